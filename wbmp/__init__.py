@@ -1,0 +1,23 @@
+"""wbmp: whole-body motion planning for the RobuTER/ULM mobile manipulator.
+
+Data flows forward: ``Problem -> World/SDF -> seed -> trajopt -> timing ->
+verify -> Solution``. See ``README.md`` and ``DESIGN.md`` for the contracts.
+"""
+
+from __future__ import annotations
+
+import logging
+
+__version__ = "0.1.0"
+
+logging.getLogger("wbmp").addHandler(logging.NullHandler())
+
+
+def plan(problem, **kwargs):
+    """Plan a whole-body reaching motion for ``problem`` (see :func:`wbmp.planning.plan`)."""
+    from wbmp.planning import plan as _plan
+
+    return _plan(problem, **kwargs)
+
+
+__all__ = ["__version__", "plan"]

@@ -1,0 +1,1 @@
+"""wbmp.perception."""
