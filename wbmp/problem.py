@@ -1,0 +1,456 @@
+"""Reaching problems: the YAML schema of DESIGN.md §3, its loader and validation.
+
+Every spec is a frozen dataclass validated in ``__post_init__``, so a problem
+built in Python is checked exactly like one read from a file. Any mistake raises
+one :class:`wbmp.errors.InputError` naming the file, the field path (e.g.
+``world.obstacles[3].size``) and what was expected.
+
+Examples
+--------
+>>> problem = load_problem("problems/office_reach.yaml")          # doctest: +SKIP
+>>> problem.with_options(clearance=0.1).options.clearance         # doctest: +SKIP
+0.1
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from wbmp.errors import InputError
+from wbmp.schemas import checks as io
+from wbmp.schemas.checks import Spec, as_path, check_keys, choice, integer, number, prefixed, vector
+from wbmp.schemas.checks import setattr_frozen as _setattr
+from wbmp.schemas.world import (
+    IDENTITY_POSE,
+    KINECT_V1,
+    CameraIntrinsics,
+    DepthFrameSpec,
+    ObstacleSpec,
+    PointCloudSpec,
+    SensingSpec,
+    WorldSpec,
+)
+
+__all__ = [
+    "IDENTITY_POSE",
+    "KINECT_V1",
+    "CameraIntrinsics",
+    "DepthFrameSpec",
+    "EndEffectorGoal",
+    "Goal",
+    "LimitOverrides",
+    "ObstacleSpec",
+    "PlanOptions",
+    "PointCloudSpec",
+    "Problem",
+    "SensingSpec",
+    "Start",
+    "WorldSpec",
+    "arm_joint_limits",
+    "load_problem",
+    "resolve_robot",
+]
+
+_LIMIT_NAMES = (
+    "base_speed",
+    "base_yaw_rate",
+    "base_accel",
+    "base_yaw_accel",
+    "wheel_rim_speed",
+    "arm_speed",
+    "arm_accel",
+)
+arm_joint_limits = io.arm_joint_limits
+resolve_robot = io.resolve_robot
+
+
+class LimitOverrides(Mapping):
+    """Read-only mapping of :class:`wbmp.robot.limits.RobotLimits` overrides.
+
+    Parameters
+    ----------
+    values : mapping, optional
+        Field name of ``RobotLimits`` -> float (or 6 floats for ``arm_speed`` /
+        ``arm_accel``), all positive.
+    """
+
+    def __init__(self, values=None):
+        values = {} if values is None else values
+        if not isinstance(values, Mapping):
+            raise InputError(f"expected a mapping of limit names, got {io.describe(values)}")
+        clean = {}
+        for key, value in values.items():
+            if key not in _LIMIT_NAMES:
+                raise InputError(
+                    f"unknown limit {key!r}; expected one of {', '.join(_LIMIT_NAMES)}",
+                    field=str(key),
+                )
+            if key.startswith("arm_") and isinstance(value, (list, tuple, np.ndarray)):
+                clean[key] = tuple(vector(value, 6, key, positive=True).tolist())
+            else:
+                clean[key] = number(value, key, positive=True)
+        self._d = clean
+
+    def __getitem__(self, key):
+        return self._d[key]
+
+    def __iter__(self):
+        return iter(self._d)
+
+    def __len__(self):
+        return len(self._d)
+
+    def __repr__(self):
+        return f"LimitOverrides({self._d!r})"
+
+    def __eq__(self, other):
+        return isinstance(other, Mapping) and dict(self) == dict(other)
+
+    def __hash__(self):
+        return hash(tuple(sorted(self._d.items())))
+
+    def apply(self, limits):
+        """Return ``limits`` (a ``RobotLimits``) with these overrides applied."""
+        return limits.replace(**self._d)
+
+
+@dataclass(frozen=True, eq=False)
+class PlanOptions(Spec):
+    """Planner options (all optional in the file).
+
+    Attributes
+    ----------
+    knots : int
+        Trajectory-optimisation knots, >= 4.
+    clearance : float
+        Distance in m kept between robot geometry and the map, >= 0.
+    time_limit : float
+        Planning time budget in s, > 0.
+    sample_dt : float
+        Output trajectory sampling period in s, > 0.
+    limits : LimitOverrides
+        Overrides of the robot's kinematic limits.
+    seed : int
+        Seed of every random generator, >= 0.
+    """
+
+    knots: int = 40
+    clearance: float = 0.05
+    time_limit: float = 10.0
+    sample_dt: float = 0.01
+    limits: object = field(default_factory=LimitOverrides)
+    seed: int = 0
+
+    def __post_init__(self):
+        _setattr(self, "knots", integer(self.knots, "knots", minimum=4))
+        _setattr(self, "clearance", number(self.clearance, "clearance", minimum=0.0))
+        _setattr(self, "time_limit", number(self.time_limit, "time_limit", positive=True))
+        _setattr(self, "sample_dt", number(self.sample_dt, "sample_dt", positive=True))
+        if not isinstance(self.limits, LimitOverrides):
+            with prefixed("limits"):
+                _setattr(self, "limits", LimitOverrides(self.limits))
+        _setattr(self, "seed", integer(self.seed, "seed", minimum=0))
+
+    def to_dict(self) -> dict:
+        d = super().to_dict()
+        d["limits"] = {k: io.plain(v) for k, v in self.limits.items()}
+        return d
+
+
+@dataclass(frozen=True, eq=False)
+class Start(Spec):
+    """Start configuration: planar base pose ``[x, y, theta]`` and ``"home"`` or six arm angles."""
+
+    base: object
+    arm: object = "home"
+
+    def __post_init__(self):
+        _setattr(self, "base", vector(self.base, 3, "base"))
+        if isinstance(self.arm, str):
+            choice(self.arm, "arm", ("home",))
+        else:
+            _setattr(self, "arm", vector(self.arm, 6, "arm", what='"home" or 6 angles in rad'))
+
+
+@dataclass(frozen=True, eq=False)
+class EndEffectorGoal(Spec):
+    """Tool-frame target: position (3,) in m, optional wxyz orientation (4,), tolerances."""
+
+    position: object
+    orientation: object = None
+    position_tolerance: float = 0.005
+    orientation_tolerance: float = 0.05
+
+    def __post_init__(self):
+        _setattr(self, "position", vector(self.position, 3, "position"))
+        if self.orientation is not None:
+            _setattr(self, "orientation", io.quaternion(self.orientation, "orientation"))
+        _setattr(
+            self,
+            "position_tolerance",
+            number(self.position_tolerance, "position_tolerance", positive=True),
+        )
+        _setattr(
+            self,
+            "orientation_tolerance",
+            number(self.orientation_tolerance, "orientation_tolerance", positive=True),
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class Goal(Spec):
+    """At least one of ``end_effector`` and ``base`` ``(x, y, theta or None)``."""
+
+    end_effector: object = None
+    base: object = None
+
+    def __post_init__(self):
+        if self.end_effector is None and self.base is None:
+            raise InputError("expected at least one of base / end_effector", field="")
+        if self.end_effector is not None:
+            _setattr(
+                self, "end_effector", io.spec(self.end_effector, "end_effector", EndEffectorGoal)
+            )
+        if self.base is not None:
+            _setattr(self, "base", io.planar_goal(self.base, "base"))
+
+
+@dataclass(frozen=True, eq=False)
+class Problem(Spec):
+    """A reaching problem (DESIGN.md §3).
+
+    Attributes
+    ----------
+    name : str
+    robot : str
+        Model name (``models/NAME.yaml``) or the absolute path of a model YAML.
+    start : Start
+    goal : Goal
+    world : WorldSpec
+    options : PlanOptions
+    source : Path or None
+        The problem file, when read from one.
+    base_dir : Path
+        Folder relative paths were resolved against.
+    """
+
+    start: object
+    goal: object
+    world: object
+    name: str = "problem"
+    robot: str = "robuter_ulm"
+    options: object = field(default_factory=PlanOptions)
+    source: object = None
+    base_dir: object = None
+
+    def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name.strip():
+            raise InputError(
+                f"expected a non-empty text, got {io.describe(self.name)}", field="name"
+            )
+        base_dir = Path(self.base_dir) if self.base_dir is not None else Path.cwd()
+        _setattr(self, "base_dir", base_dir)
+        if self.source is not None:
+            _setattr(self, "source", Path(self.source))
+        _setattr(self, "robot", str(resolve_robot(self.robot, base_dir, as_name=True)))
+        for name, cls in (
+            ("start", Start),
+            ("goal", Goal),
+            ("world", WorldSpec),
+            ("options", PlanOptions),
+        ):
+            _setattr(self, name, io.spec(getattr(self, name), name, cls))
+        self._check_inside()
+        self._check_arm()
+
+    def _check_inside(self):
+        w = self.world
+        checks = [("start.base", self.start.base, True)]
+        if self.goal.base is not None:
+            checks.append(("goal.base", self.goal.base[:2], True))
+        if self.goal.end_effector is not None:
+            checks.append(("goal.end_effector.position", self.goal.end_effector.position, False))
+        checks += [(f"world.sensing.views[{i}]", v, True) for i, v in enumerate(w.sensing.views)]
+        for name, p, planar in checks:
+            if not w.contains(p, planar=planar):
+                n = 2 if planar else 3
+                raise InputError(
+                    f"{list(np.asarray(p, dtype=float)[:n])} lies outside world.bounds "
+                    f"{w.bounds[0][:n].tolist()} .. {w.bounds[1][:n].tolist()}",
+                    field=name,
+                )
+
+    def _check_arm(self):
+        if isinstance(self.start.arm, str):
+            return
+        lower, upper = arm_joint_limits(self.robot_path)
+        for i, (q, lo, hi) in enumerate(zip(self.start.arm, lower, upper, strict=True)):
+            if not lo - 1e-9 <= q <= hi + 1e-9:
+                raise InputError(
+                    f"q{i + 1} = {q:.4g} rad is outside the joint limits [{lo:.4g}, {hi:.4g}] rad",
+                    field=f"start.arm[{i}]",
+                )
+
+    @property
+    def robot_path(self) -> Path:
+        """Path of the robot model YAML."""
+        return resolve_robot(self.robot, self.base_dir)
+
+    @classmethod
+    def from_dict(cls, d, source=None, path: str = "") -> Problem:
+        """Build a problem from plain data (as read from YAML).
+
+        Parameters
+        ----------
+        d : mapping
+            Top-level mapping of DESIGN.md §3.
+        source : path-like, optional
+            The file ``d`` came from: names the problem by default, anchors relative
+            paths and is named in errors.
+        """
+        source = None if source is None else Path(source)
+        try:
+            return _problem_from_mapping(cls, d, source)
+        except InputError as exc:
+            raise InputError(exc.message, file=exc.file or source, field=exc.field) from None
+
+    def with_options(self, **changes) -> Problem:
+        """Return a copy with some :class:`PlanOptions` fields changed."""
+        return dataclasses.replace(self, options=dataclasses.replace(self.options, **changes))
+
+    def with_start(self, **changes) -> Problem:
+        """Return a copy with some :class:`Start` fields changed (``base``, ``arm``)."""
+        return dataclasses.replace(self, start=dataclasses.replace(self.start, **changes))
+
+    def with_goal(self, **changes) -> Problem:
+        """Return a copy with some :class:`Goal` fields changed."""
+        return dataclasses.replace(self, goal=dataclasses.replace(self.goal, **changes))
+
+    def with_world(self, **changes) -> Problem:
+        """Return a copy with some :class:`WorldSpec` fields changed."""
+        return dataclasses.replace(self, world=dataclasses.replace(self.world, **changes))
+
+    def to_dict(self) -> dict:
+        """Plain data that :meth:`from_dict` reads back (paths made absolute)."""
+        d = super().to_dict()
+        for key in ("source", "base_dir"):
+            d.pop(key)
+        return d
+
+    def summary(self) -> str:
+        """Several lines describing robot, world, start, goal and options."""
+        return _summary(self)
+
+
+def _or_empty(value):
+    return {} if value is None else value
+
+
+def _problem_from_mapping(cls, d, source) -> Problem:
+    names = ("name", "robot", "start", "goal", "world", "options")
+    check_keys(d, "", names, ("start", "goal", "world"))
+    base_dir = source.resolve().parent if source is not None else Path.cwd()
+    kw = {
+        "start": Start.from_dict(d["start"], "start"),
+        "goal": Goal.from_dict(d["goal"], "goal"),
+        "world": io.world_from_dict(d["world"], base_dir, WorldSpec),
+        "options": PlanOptions.from_dict(_or_empty(d.get("options")), "options"),
+    }
+    default_name = source.stem if source is not None else "problem"
+    return cls(
+        name=d.get("name", default_name),
+        robot=d.get("robot", "robuter_ulm"),
+        source=source,
+        base_dir=base_dir,
+        **kw,
+    )
+
+
+def load_problem(path) -> Problem:
+    """Read and validate a problem YAML file.
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    Problem
+
+    Raises
+    ------
+    InputError
+        Naming the file, the field and what was expected.
+    """
+    path = as_path(path, "problem")
+    data = io.read_yaml(path)
+    return Problem.from_dict(data, source=path)
+
+
+def _fmt(values, digits=3) -> str:
+    return "[" + ", ".join(f"{float(v):.{digits}g}" for v in values) + "]"
+
+
+def _goal_text(goal: Goal) -> str:
+    parts = []
+    ee = goal.end_effector
+    if ee is not None:
+        orient = (
+            "any orientation"
+            if ee.orientation is None
+            else f"orientation wxyz {_fmt(ee.orientation)} ±{ee.orientation_tolerance:g} rad"
+        )
+        parts.append(f"tool at {_fmt(ee.position)} m ±{ee.position_tolerance * 1e3:g} mm, {orient}")
+    if goal.base is not None:
+        x, y, th = goal.base
+        parts.append(
+            f"base at x={x:g} y={y:g} " + ("any heading" if th is None else f"θ={th:g} rad")
+        )
+    return "; ".join(parts)
+
+
+def _world_text(w: WorldSpec) -> list[str]:
+    lo, hi = w.bounds
+    ext = hi - lo
+    cells = np.ceil(ext / w.resolution).astype(int)
+    kinds = {k: sum(o.type == k for o in w.obstacles) for k in ("box", "cylinder", "sphere")}
+    obstacles = ", ".join(
+        f"{n} {k}" + ("es" if k == "box" and n != 1 else "s" * (n != 1)) for k, n in kinds.items()
+    )
+    views = f"{len(w.sensing.views)} views" if w.sensing.views else "the start pose"
+    sensing = (
+        "exact (voxelised primitives)"
+        if w.sensing.mode == "exact"
+        else f"simulated Kinect from {views}"
+    )
+    omap = "none" if w.occupancy_map is None else f"{w.occupancy_map} (walls {w.wall_height:g} m)"
+    return [
+        f"world     {ext[0]:g} × {ext[1]:g} × {ext[2]:g} m from {_fmt(lo)} at "
+        f"{w.resolution:g} m ({cells[0]} × {cells[1]} × {cells[2]} voxels); "
+        f"unseen voxels count as {w.unknown}",
+        f"          obstacles: {obstacles}; occupancy map: {omap}",
+        f"          depth frames: {len(w.depth_frames)}; point clouds: {len(w.point_clouds)}; "
+        f"sensing: {sensing}",
+    ]
+
+
+def _summary(p: Problem) -> str:
+    start_arm = "home" if isinstance(p.start.arm, str) else f"{_fmt(p.start.arm)} rad"
+    o = p.options
+    limits = ", ".join(f"{k}={v}" for k, v in o.limits.items()) or "model defaults"
+    lines = [
+        f"problem   {p.name}" + (f"  ({p.source})" if p.source else ""),
+        f"robot     {p.robot}  ({p.robot_path})",
+        f"start     base x={p.start.base[0]:g} y={p.start.base[1]:g} "
+        f"θ={p.start.base[2]:g} rad; arm {start_arm}",
+        f"goal      {_goal_text(p.goal)}",
+        *_world_text(p.world),
+        f"options   knots {o.knots}, clearance {o.clearance:g} m, time limit {o.time_limit:g} s, "
+        f"sample dt {o.sample_dt:g} s, seed {o.seed}; limits: {limits}",
+    ]
+    return "\n".join(lines)

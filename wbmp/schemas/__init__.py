@@ -1,0 +1,1 @@
+"""Schemas (JSON Schema files) and the field validators behind the problem loader."""
