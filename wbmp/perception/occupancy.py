@@ -1,0 +1,297 @@
+"""3-D log-odds occupancy grid updated by ray casting.
+
+Voxel ``(i, j, k)`` has its centre at ``origin + (idx + 0.5) * resolution`` and
+covers ``origin + idx * res`` to ``origin + (idx + 1) * res``.
+
+Update rule (one frame = one update per voxel, hits win over misses): every
+voxel crossed by a ray before its return gets ``l_miss``, the voxel holding the
+return gets ``l_hit``; log-odds are clamped to ``[logit(p_min), logit(p_max)]``.
+Pixels / readings with no return are ignored (they do not clear; a Kinect "0"
+is as often a black or specular surface as free space). States follow
+map_server: occupied when p > occupied_thresh, free when p < free_thresh,
+unknown otherwise (including never observed).
+
+Depth frames use *projective* ray casting: each voxel of the camera frustum is
+projected into the depth image and is crossed by that pixel's ray before the
+return when its centre is at least one voxel nearer than the measured depth.
+That is exact ray traversal at pixel resolution and costs one pass over the
+frustum voxels, independent of the number of pixels. Unorganised clouds and
+sonar readings are ray-sampled at half-voxel spacing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from wbmp.errors import InputError
+
+
+def logit(p: float) -> float:
+    """Log-odds of probability ``p``."""
+    return float(np.log(p / (1.0 - p)))
+
+
+@dataclass(frozen=True)
+class OccupancyParams:
+    """Sensor model and thresholds (probabilities in (0, 1)).
+
+    Defaults: one hit makes a voxel occupied, one miss makes it free, a voxel
+    seen occupied once is freed by two later misses (three once saturated);
+    thresholds are map_server's 0.65 / 0.196; clamping as in OctoMap (0.12 / 0.97).
+    """
+
+    p_hit: float = 0.85
+    p_miss: float = 0.15
+    p_min: float = 0.12
+    p_max: float = 0.97
+    occupied_thresh: float = 0.65
+    free_thresh: float = 0.196
+
+    def __post_init__(self):
+        for name in ("p_hit", "p_miss", "p_min", "p_max", "occupied_thresh", "free_thresh"):
+            v = getattr(self, name)
+            if not 0.0 < v < 1.0:
+                raise InputError(f"{name} must be in (0, 1), got {v}")
+        if not (self.p_miss < 0.5 < self.p_hit and self.free_thresh < self.occupied_thresh):
+            raise InputError("need p_miss < 0.5 < p_hit and free_thresh < occupied_thresh")
+
+
+class OccupancyGrid:
+    """Log-odds voxel grid.
+
+    Parameters
+    ----------
+    origin : (3,) array
+        World position (m) of the grid's min corner.
+    resolution : float
+        Voxel edge (m).
+    shape : (3,) ints
+        Number of voxels (nx, ny, nz).
+    params : OccupancyParams, optional
+    """
+
+    def __init__(self, origin, resolution, shape, params: OccupancyParams | None = None):
+        self.origin = np.asarray(origin, float).reshape(3)
+        self.resolution = float(resolution)
+        if self.resolution <= 0:
+            raise InputError(f"resolution must be positive, got {resolution}")
+        self.shape = tuple(int(s) for s in shape)
+        if len(self.shape) != 3 or min(self.shape) < 1:
+            raise InputError(f"shape must be 3 positive ints, got {shape}")
+        self.params = params or OccupancyParams()
+        p = self.params
+        self.l_hit, self.l_miss = logit(p.p_hit), logit(p.p_miss)
+        self.l_min, self.l_max = logit(p.p_min), logit(p.p_max)
+        self.l_occ, self.l_free = logit(p.occupied_thresh), logit(p.free_thresh)
+        self.logodds = np.zeros(self.shape, dtype=np.float32)
+
+    @classmethod
+    def from_bounds(cls, bounds, resolution, params=None) -> OccupancyGrid:
+        """Grid covering ``bounds`` ((3,), (3,)) m, rounded up to whole voxels."""
+        lo, hi = (np.asarray(b, float).reshape(3) for b in bounds)
+        if np.any(hi <= lo):
+            raise InputError(f"bounds must have hi > lo, got {lo.tolist()}, {hi.tolist()}")
+        shape = np.maximum(np.ceil((hi - lo) / resolution - 1e-9).astype(int), 1)
+        return cls(lo, resolution, shape, params)
+
+    # ----------------------------------------------------------- geometry
+    @property
+    def bounds(self) -> np.ndarray:
+        """(2, 3) min and max corner, m."""
+        return np.stack([self.origin, self.origin + np.array(self.shape) * self.resolution])
+
+    def axis_centres(self, axis: int) -> np.ndarray:
+        """Voxel-centre coordinates (n,) along ``axis``, m."""
+        return self.origin[axis] + (np.arange(self.shape[axis]) + 0.5) * self.resolution
+
+    def centres(self, index) -> np.ndarray:
+        """World centres (N, 3) of voxel indices (N, 3)."""
+        return self.origin + (np.asarray(index, float) + 0.5) * self.resolution
+
+    def flat_index(self, points):
+        """Flat voxel index (N,) int64 of points (N, 3) and a bool (N,) inside-grid mask."""
+        idx = np.floor((np.asarray(points, float) - self.origin) / self.resolution).astype(np.int64)
+        ok = np.all((idx >= 0) & (idx < np.array(self.shape)), axis=1)
+        flat = np.ravel_multi_index(tuple(idx[ok].T), self.shape)
+        return flat, ok
+
+    # ----------------------------------------------------------- states
+    def state(self) -> np.ndarray:
+        """int8 (nx, ny, nz): 1 occupied, 0 free, -1 unknown."""
+        s = np.full(self.shape, -1, dtype=np.int8)
+        s[self.logodds > self.l_occ] = 1
+        s[self.logodds < self.l_free] = 0
+        return s
+
+    def occupied_mask(self, unknown_as: str = "free") -> np.ndarray:
+        """Bool (nx, ny, nz) of voxels that count as obstacles."""
+        if unknown_as not in ("free", "occupied"):
+            raise InputError(f"unknown_as must be 'free' or 'occupied', got {unknown_as!r}")
+        if unknown_as == "free":
+            return self.logodds > self.l_occ
+        return self.logodds >= self.l_free
+
+    def counts(self) -> dict:
+        """Number of occupied / free / unknown voxels."""
+        s = self.state()
+        return {
+            "occupied": int((s == 1).sum()),
+            "free": int((s == 0).sum()),
+            "unknown": int((s == -1).sum()),
+        }
+
+    def probability(self) -> np.ndarray:
+        """Occupancy probability (nx, ny, nz)."""
+        return 1.0 / (1.0 + np.exp(-self.logodds.astype(float)))
+
+    # ----------------------------------------------------------- updates
+    def apply_update(self, hit_flat, miss_flat) -> None:
+        """One-frame update: misses first, then hits (hits win); clamp."""
+        lo = self.logodds.reshape(-1)
+        miss = np.zeros(lo.size, dtype=bool)
+        miss[miss_flat] = True
+        hit = np.zeros(lo.size, dtype=bool)
+        hit[hit_flat] = True
+        miss &= ~hit
+        lo[miss] += self.l_miss
+        lo[hit] += self.l_hit
+        np.clip(lo, self.l_min, self.l_max, out=lo)
+
+    def set_occupied(self, mask, occupied: bool = True) -> None:
+        """Force voxels in bool ``mask`` (nx, ny, nz) to the clamped occupied (or free) value."""
+        self.logodds[np.asarray(mask, bool)] = self.l_max if occupied else self.l_min
+
+    def integrate_rays(self, origins, ends, hit=None, floor_height=None) -> None:
+        """Ray-sampled update from sensor origins to end points.
+
+        Parameters
+        ----------
+        origins : (3,) or (N, 3) array, m
+        ends : (N, 3) array, m
+        hit : (N,) bool, optional
+            False for max-range readings (clear the ray, no hit); default all True.
+        floor_height : float, optional
+            End points below this world z are not inserted as hits (the floor).
+        """
+        ends = np.asarray(ends, float).reshape(-1, 3)
+        org = np.broadcast_to(np.asarray(origins, float), ends.shape)
+        hit = np.ones(len(ends), bool) if hit is None else np.asarray(hit, bool)
+        res = self.resolution
+        # one ray per (origin voxel, end voxel)
+        key = np.floor(np.hstack([ends, org]) / res).astype(np.int64)
+        _, first = np.unique(key, axis=0, return_index=True)
+        e, o = ends[first], org[first]
+        vec = e - o
+        length = np.linalg.norm(vec, axis=1)
+        step = 0.5 * res
+        n = np.maximum(np.floor((length - res) / step).astype(np.int64), 0)
+        ray = np.repeat(np.arange(len(e)), n)
+        start = np.cumsum(n) - n
+        k = np.arange(n.sum()) - np.repeat(start, n)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            frac = (k + 0.5) * step / length[ray]
+        samples = o[ray] + frac[:, None] * vec[ray]
+        miss_flat, _ = self.flat_index(samples)
+        pts = ends[hit]
+        if floor_height is not None:
+            pts = pts[pts[:, 2] >= floor_height]
+        hit_flat, _ = self.flat_index(pts)
+        self.apply_update(hit_flat, miss_flat)
+
+    def integrate_cloud(self, points, sensor_origin, max_range=None, floor_height=None) -> None:
+        """Insert a world point cloud (N, 3) seen from ``sensor_origin`` (3,)."""
+        pts = np.asarray(points, float).reshape(-1, 3)
+        pts = pts[np.isfinite(pts).all(axis=1)]
+        if max_range is not None:
+            pts = pts[np.linalg.norm(pts - sensor_origin, axis=1) <= max_range]
+        self.integrate_rays(sensor_origin, pts, floor_height=floor_height)
+
+    def integrate_depth(self, depth, intr, T_world_cam, floor_height=None) -> None:
+        """Insert a depth image (H, W) m seen from optical-frame pose ``T_world_cam`` (4, 4).
+
+        See the module docstring for the projective ray-casting rule. Depth
+        outside ``[intr.min_range, intr.max_range]`` counts as no return.
+        """
+        from wbmp.perception.camera import backproject, valid_mask
+
+        depth = np.asarray(depth, float)
+        valid = valid_mask(depth, intr)
+        d = np.where(valid, depth, 0.0).astype(np.float32)
+        T = np.asarray(T_world_cam, float)
+        pts = backproject(depth, intr, T)
+        if floor_height is not None:
+            pts = pts[pts[:, 2] >= floor_height]
+        hit_flat, _ = self.flat_index(pts)
+        if not valid.any():
+            return
+        miss_flat = self._frustum_free(d, intr, T, float(d.max()))
+        self.apply_update(hit_flat, miss_flat)
+
+    def _frustum_free(self, d, intr, T, zmax):
+        """Flat indices of voxels in front of the measured depth ``d`` (H, W)."""
+        res = self.resolution
+        R, t = T[:3, :3], T[:3, 3]
+        corners_c = (
+            np.array(
+                [
+                    [u, v, 1.0]
+                    for u in (-intr.cx / intr.fx, (intr.width - intr.cx) / intr.fx)
+                    for v in (-intr.cy / intr.fy, (intr.height - intr.cy) / intr.fy)
+                ]
+            )
+            * zmax
+        )
+        pw = np.vstack([corners_c @ R.T + t, t])
+        lo = np.clip(np.floor((pw.min(0) - self.origin) / res).astype(int), 0, self.shape)
+        hi = np.clip(np.ceil((pw.max(0) - self.origin) / res).astype(int) + 1, 0, self.shape)
+        if np.any(hi <= lo):
+            return np.zeros(0, np.int64)
+        # camera-frame coordinates of the voxel centres as a sum of three 1-D terms
+        a0 = R.T @ (self.origin + (lo + 0.5) * res - t)
+        ax = [R.T[:, a] * res for a in range(3)]
+        ii = [np.arange(hi[a] - lo[a], dtype=np.float32) for a in range(3)]
+        comp = []
+        for c in range(3):
+            comp.append(
+                (a0[c] + ii[0] * ax[0][c]).astype(np.float32)[:, None, None]
+                + (ii[1] * ax[1][c]).astype(np.float32)[None, :, None]
+                + (ii[2] * ax[2][c]).astype(np.float32)[None, None, :]
+            )
+        x, y, z = comp
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv = np.float32(1.0) / z
+            u = np.rint(x * inv * np.float32(intr.fx) + np.float32(intr.cx))
+            v = np.rint(y * inv * np.float32(intr.fy) + np.float32(intr.cy))
+        inimg = (z > 0) & (u >= 0) & (u < intr.width) & (v >= 0) & (v < intr.height)
+        sel = np.flatnonzero(inimg)
+        dm = d[v.reshape(-1)[sel].astype(np.int64), u.reshape(-1)[sel].astype(np.int64)]
+        free = (dm > 0) & (z.reshape(-1)[sel] < dm - np.float32(res))
+        loc = np.unravel_index(sel[free], tuple(hi - lo))
+        return np.ravel_multi_index(tuple(loc[a] + lo[a] for a in range(3)), self.shape)
+
+    # ----------------------------------------------------------- io
+    def save(self, path, **extra) -> None:
+        """Save to ``.npz`` (origin, resolution, logodds, thresholds, extra arrays)."""
+        p = self.params
+        np.savez_compressed(
+            path,
+            origin=self.origin,
+            resolution=self.resolution,
+            logodds=self.logodds,
+            state=self.state(),
+            params=np.array(
+                [p.p_hit, p.p_miss, p.p_min, p.p_max, p.occupied_thresh, p.free_thresh]
+            ),
+            **extra,
+        )
+
+    @classmethod
+    def load(cls, path) -> OccupancyGrid:
+        """Load a grid written by :meth:`save`."""
+        with np.load(path) as f:
+            pr = OccupancyParams(*[float(x) for x in f["params"]])
+            g = cls(f["origin"], float(f["resolution"]), f["logodds"].shape, pr)
+            g.logodds[...] = f["logodds"]
+        return g

@@ -1,0 +1,194 @@
+"""Signed Euclidean distance field on an occupancy grid.
+
+Sign and surface convention: the obstacle surface is the boundary between
+occupied and free voxels. A free voxel stores the Euclidean distance from its
+centre to the nearest occupied voxel centre minus half a voxel (so a free voxel
+sharing a face with an occupied one stores +res/2, the distance to that face);
+an occupied voxel stores minus (distance to the nearest free voxel centre minus
+half a voxel). Values are in metres, positive outside obstacles. Between voxel
+centres the field is trilinear (continuous, zero on a flat boundary); outside
+the centre span the numpy queries clamp the point to it (the CasADi interpolant
+extrapolates linearly instead: query inside the window).
+
+For the optimiser, :meth:`SignedDistanceField.casadi_interpolant` builds a
+``casadi.interpolant(..., 'linear')`` on a cropped window only (cheap to build,
+~0.07 s for a full 768 k-voxel grid per LIBRARY_FACTS); the numpy queries are the
+same trilinear formula, so both agree to round-off.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import ndimage
+
+from wbmp.errors import InputError
+
+
+def _edt(mask) -> np.ndarray:
+    """Euclidean distance (voxels) of each True voxel to the nearest False one.
+
+    scipy's EDT runs ~1.6x faster with the smallest axis first in memory, so the
+    array is transposed to ascending axis sizes and back.
+    """
+    perm = tuple(int(a) for a in np.argsort(mask.shape, kind="stable"))
+    inv = tuple(int(a) for a in np.argsort(perm))
+    d = ndimage.distance_transform_edt(np.ascontiguousarray(np.transpose(mask, perm)))
+    return np.transpose(d, inv)
+
+
+def _inside_edt(mask) -> np.ndarray:
+    """Distance (voxels) of occupied voxels to the nearest free one, computed on their bounding box.
+
+    Exact: with a one-voxel free margin, clamping any outside free voxel to the
+    padded box gives a free voxel in the margin that is no farther.
+    """
+    idx = np.nonzero(mask)
+    lo = np.maximum(np.array([i.min() for i in idx]) - 1, 0)
+    hi = np.minimum(np.array([i.max() for i in idx]) + 2, mask.shape)
+    sl = tuple(slice(a, b) for a, b in zip(lo, hi, strict=True))
+    out = np.zeros(mask.shape)
+    out[sl] = _edt(mask[sl])
+    return out
+
+
+class SignedDistanceField:
+    """Signed distances (m) sampled at voxel centres ``origin + (idx + 0.5) * resolution``.
+
+    Parameters
+    ----------
+    values : (nx, ny, nz) array, m
+    origin : (3,) array, m (min corner of the voxel grid)
+    resolution : float, m
+    """
+
+    def __init__(self, values, origin, resolution):
+        v = np.asarray(values, dtype=float)
+        if v.ndim != 3:
+            raise InputError(f"SDF values must be 3-D, got shape {v.shape}")
+        for a in range(3):  # trilinear needs two samples per axis
+            if v.shape[a] == 1:
+                v = np.concatenate([v, v], axis=a)
+        self.values = v
+        self.origin = np.asarray(origin, float).reshape(3)
+        self.resolution = float(resolution)
+        self.shape = v.shape
+
+    @classmethod
+    def from_occupancy(cls, mask, origin, resolution) -> SignedDistanceField:
+        """SDF of a bool occupancy mask (nx, ny, nz) (True = obstacle)."""
+        mask = np.asarray(mask, bool)
+        res = float(resolution)
+        big = float(np.linalg.norm(np.array(mask.shape) * res))
+        if not mask.any():
+            return cls(np.full(mask.shape, big), origin, res)
+        if mask.all():
+            return cls(np.full(mask.shape, -big), origin, res)
+        vals = _edt(~mask)
+        vals -= _inside_edt(mask)
+        vals *= res
+        vals -= np.where(mask, -0.5 * res, 0.5 * res)
+        return cls(vals, origin, res)
+
+    # ------------------------------------------------------------ geometry
+    @property
+    def bounds(self) -> np.ndarray:
+        """(2, 3) min and max voxel-grid corner, m."""
+        return np.stack([self.origin, self.origin + np.array(self.shape) * self.resolution])
+
+    def axis_centres(self, axis: int) -> np.ndarray:
+        """Sample coordinates (n,) along ``axis``, m."""
+        return self.origin[axis] + (np.arange(self.shape[axis]) + 0.5) * self.resolution
+
+    # ------------------------------------------------------------ queries
+    def _cell(self, points):
+        p = np.asarray(points, float).reshape(-1, 3)
+        n = np.array(self.shape)
+        f = (p - self.origin) / self.resolution - 0.5
+        fc = np.clip(f, 0.0, n - 1.0)
+        i0 = np.minimum(np.floor(fc).astype(np.int64), n - 2)
+        return i0, fc - i0, (f >= 0) & (f <= n - 1)
+
+    def query_with_gradient(self, points):
+        """Trilinear value (N,) m and gradient (N, 3) (m/m) at points (N, 3) m.
+
+        The gradient is the exact derivative of the trilinear interpolant (zero
+        along axes where the point lies outside the sample span and is clamped).
+        """
+        i0, t, inside = self._cell(points)
+        v = self.values
+        ix, iy, iz = i0.T
+        tx, ty, tz = t.T
+
+        def c(a, b, d):
+            return v[ix + a, iy + b, iz + d]
+
+        c00 = c(0, 0, 0) * (1 - tx) + c(1, 0, 0) * tx
+        c10 = c(0, 1, 0) * (1 - tx) + c(1, 1, 0) * tx
+        c01 = c(0, 0, 1) * (1 - tx) + c(1, 0, 1) * tx
+        c11 = c(0, 1, 1) * (1 - tx) + c(1, 1, 1) * tx
+        c0 = c00 * (1 - ty) + c10 * ty
+        c1 = c01 * (1 - ty) + c11 * ty
+        val = c0 * (1 - tz) + c1 * tz
+        dx0 = (c(1, 0, 0) - c(0, 0, 0)) * (1 - ty) + (c(1, 1, 0) - c(0, 1, 0)) * ty
+        dx1 = (c(1, 0, 1) - c(0, 0, 1)) * (1 - ty) + (c(1, 1, 1) - c(0, 1, 1)) * ty
+        gx = dx0 * (1 - tz) + dx1 * tz
+        gy = (c10 - c00) * (1 - tz) + (c11 - c01) * tz
+        gz = c1 - c0
+        grad = np.stack([gx, gy, gz], axis=1) / self.resolution
+        return val, np.where(inside, grad, 0.0)
+
+    def query(self, points) -> np.ndarray:
+        """Trilinear value (N,) m at points (N, 3) m."""
+        return self.query_with_gradient(points)[0]
+
+    def voxel_values(self, points) -> np.ndarray:
+        """Value of the voxel containing each point (N, 3) (nearest sample, no interpolation)."""
+        p = np.asarray(points, float).reshape(-1, 3)
+        idx = np.floor((p - self.origin) / self.resolution).astype(np.int64)
+        idx = np.clip(idx, 0, np.array(self.shape) - 1)
+        return self.values[idx[:, 0], idx[:, 1], idx[:, 2]]
+
+    # ------------------------------------------------------------ windows
+    def crop(self, lo, hi, margin: float = 0.0) -> SignedDistanceField:
+        """Sub-field whose sample span covers the box [lo - margin, hi + margin] (clipped)."""
+        lo = np.asarray(lo, float).reshape(3) - margin
+        hi = np.asarray(hi, float).reshape(3) + margin
+        n = np.array(self.shape)
+        i0 = np.clip(np.floor((lo - self.origin) / self.resolution - 0.5).astype(int), 0, n - 2)
+        i1 = np.clip(np.ceil((hi - self.origin) / self.resolution - 0.5).astype(int) + 1, i0 + 2, n)
+        sub = self.values[i0[0] : i1[0], i0[1] : i1[1], i0[2] : i1[2]]
+        return SignedDistanceField(sub.copy(), self.origin + i0 * self.resolution, self.resolution)
+
+    def casadi_interpolant(self, lo=None, hi=None, margin: float = 0.0, name: str = "sdf"):
+        """CasADi ``interpolant('linear')`` of the field on the window [lo, hi] (all if None).
+
+        Returns
+        -------
+        casadi.Function
+            ``x (3) -> sdf (1)``; values are trilinear on the same samples as
+            :meth:`query`. Cropping keeps the build cost and the table small.
+        """
+        import casadi as ca
+
+        f = (
+            self
+            if lo is None and hi is None
+            else self.crop(
+                self.bounds[0] if lo is None else lo, self.bounds[1] if hi is None else hi, margin
+            )
+        )
+        grid = [f.axis_centres(a) for a in range(3)]
+        opts = {"lookup_mode": ["exact"] * 3}
+        return ca.interpolant(name, "linear", grid, f.values.ravel(order="F"), opts)
+
+    def save(self, path) -> None:
+        """Save to ``.npz`` (values, origin, resolution)."""
+        np.savez_compressed(
+            path, values=self.values, origin=self.origin, resolution=self.resolution
+        )
+
+    @classmethod
+    def load(cls, path) -> SignedDistanceField:
+        """Load from :meth:`save` output."""
+        with np.load(path) as f:
+            return cls(f["values"], f["origin"], float(f["resolution"]))
