@@ -1,0 +1,258 @@
+"""Geometric path through optimised knots, ready for TOPP-RA.
+
+The trajectory optimiser returns K knots q_k (9,) whose base segments satisfy the
+midpoint non-holonomic constraint: the chord p_{k+1} − p_k points along
+θ_k + Δθ_k / 2, i.e. each base segment is (close to) a circular arc of the
+differential drive (thesis eq. 2.9). A cubic spline through the knots alone
+would wiggle sideways between them, so the base part is built from the arcs
+themselves:
+
+1. θ is unwrapped and exact duplicate knots are removed.
+2. Each segment gets a chord-length-like parameter length
+   ``ℓ_k = max(sqrt(L_k² + (l Δθ_k)² + (ρ |Δq_arm,k|)²), floor)``
+   (L_k signed arc length, l the half-track so that l Δθ is wheel travel from
+   turning, ρ in m/rad weighting arm travel). Zero-length base segments
+   (the base stops while the arm moves) therefore keep a positive length.
+3. Each segment is sampled at ``n_sub`` points on its exact arc (θ linear in the
+   parameter, x/y on the arc; the optimiser's small lateral residual, if any,
+   is spread linearly), the arm from a monotone PCHIP interpolant through the
+   arm knots (no overshoot where the arm rests).
+4. One C² cubic spline through all these samples is the path handed to
+   TOPP-RA. Its deviation from the arcs is O(h⁴); the lateral speed of the
+   final timed trajectory is measured by the tests.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import PchipInterpolator
+from toppra import SplineInterpolator
+
+from wbmp.errors import InputError
+
+ARM_SCALE = 0.5  # m per rad of arm joint travel in the path parameter
+LENGTH_FLOOR = 1e-3  # smallest segment length in the path parameter
+
+
+@dataclass(frozen=True)
+class GeometricPath:
+    """A 9-DoF path q(s) for TOPP-RA plus its bookkeeping.
+
+    Attributes
+    ----------
+    spline : toppra.SplineInterpolator
+        q(s), q'(s), q''(s) via ``spline(s, order)``; s ∈ [0, s_end].
+    s_knots : ndarray, shape (K,)
+        Parameter of every input knot (duplicates share a value).
+    knots : ndarray, shape (K', 9)
+        De-duplicated knots with θ unwrapped.
+    s_dense, q_dense : ndarray, shapes (D,), (D, 9)
+        The arc samples the spline interpolates.
+    lateral_residual : ndarray, shape (K' − 1,)
+        Sideways chord component (m) of each knot segment, i.e. how far the
+        optimiser's knots are from an exact arc.
+    """
+
+    spline: SplineInterpolator
+    s_knots: np.ndarray
+    knots: np.ndarray
+    s_dense: np.ndarray
+    q_dense: np.ndarray
+    lateral_residual: np.ndarray
+
+    @property
+    def s_end(self) -> float:
+        """Path parameter at the end."""
+        return float(self.s_dense[-1])
+
+
+def unwrap_and_dedup(path_q):
+    """Unwrap θ and drop exact consecutive duplicates.
+
+    Parameters
+    ----------
+    path_q : array_like, shape (K, 9)
+
+    Returns
+    -------
+    knots : ndarray, shape (K', 9)
+        θ continuous (no 2π jumps), first θ unchanged.
+    index : ndarray of int, shape (K,)
+        For each input knot, the row of ``knots`` it maps to.
+    """
+    q = np.array(path_q, dtype=float)
+    if q.ndim != 2 or q.shape[1] != 9 or q.shape[0] < 1:
+        raise InputError(f"path must have shape (K, 9), got {q.shape}", field="path_q")
+    if not np.all(np.isfinite(q)):
+        raise InputError("path contains NaN or infinite values", field="path_q")
+    q[:, 2] = np.unwrap(q[:, 2])
+    keep = np.ones(len(q), dtype=bool)
+    keep[1:] = np.any(np.abs(np.diff(q, axis=0)) > 1e-12, axis=1)
+    index = np.cumsum(keep) - 1
+    return q[keep], index
+
+
+def segment_arcs(knots):
+    """Arc geometry of each base segment.
+
+    Parameters
+    ----------
+    knots : ndarray, shape (K, 9)
+        θ unwrapped.
+
+    Returns
+    -------
+    length : ndarray, shape (K − 1,)
+        Signed arc length L (m, negative when reversing).
+    dtheta : ndarray, shape (K − 1,)
+        Heading change Δθ (rad).
+    lateral : ndarray, shape (K − 1,)
+        Chord component normal to θ + Δθ/2 (m); 0 for an exact arc.
+    """
+    dp = np.diff(knots[:, :2], axis=0)
+    dth = np.diff(knots[:, 2])
+    mid = knots[:-1, 2] + 0.5 * dth
+    fwd = dp[:, 0] * np.cos(mid) + dp[:, 1] * np.sin(mid)
+    lat = -dp[:, 0] * np.sin(mid) + dp[:, 1] * np.cos(mid)
+    sinc = np.sinc(dth / (2.0 * np.pi))  # sin(Δθ/2)/(Δθ/2)
+    sinc = np.where(np.abs(sinc) < 0.05, 0.05, sinc)
+    return fwd / sinc, dth, lat
+
+
+def segment_lengths(knots, half_track, arm_scale=ARM_SCALE, floor=LENGTH_FLOOR):
+    """Weighted chord length ℓ_k of each segment (see module notes), shape (K − 1,)."""
+    length, dth, _ = segment_arcs(knots)
+    arm = np.linalg.norm(np.diff(knots[:, 3:], axis=0), axis=1)
+    ell = np.sqrt(length**2 + (half_track * dth) ** 2 + (arm_scale * arm) ** 2)
+    return np.maximum(ell, floor)
+
+
+def _smoothstep(t):
+    """3t² − 2t³: 0 → 1 with zero slope at both ends."""
+    return t * t * (3.0 - 2.0 * t)
+
+
+def _bump(t):
+    """t²(1 − t)²: zero value and slope at both ends, mean 1/30."""
+    return (t * (1.0 - t)) ** 2
+
+
+def _segment(theta, ddist, knots, s0, s1, k, n_fine, iters=4):
+    """Heading-bump amplitude and integrated displacement of one segment.
+
+    θ_k(s) = PCHIP(s) + c_k·bump(τ); c_k is found by Newton steps so that the
+    integrated chord has no sideways component with respect to the knot chord
+    direction θ_k + Δθ_k/2.
+
+    Returns
+    -------
+    c : float
+        Bump amplitude in rad.
+    sf : ndarray, shape (n_fine + 1,)
+    cum : ndarray, shape (n_fine + 1, 2)
+        Integrated displacement from the knot.
+    """
+    sf = np.linspace(s0, s1, n_fine + 1)
+    tau = (sf - s0) / (s1 - s0)
+    th0, dv = theta(sf), ddist(sf)
+    mid = 0.5 * (knots[k, 2] + knots[k + 1, 2])
+    normal = np.array([-np.sin(mid), np.cos(mid)])
+    dp = knots[k + 1, :2] - knots[k, :2]
+    c = 0.0
+    w = np.diff(sf)
+    for _ in range(iters + 1):
+        th = th0 + c * _bump(tau)
+        vel = dv[:, None] * np.column_stack([np.cos(th), np.sin(th)])
+        cum = np.vstack([[0.0, 0.0], np.cumsum(0.5 * (vel[1:] + vel[:-1]) * w[:, None], 0)])
+        resid = (dp - cum[-1]) @ normal
+        slope = np.trapezoid(dv * _bump(tau) * np.cos(th - mid), sf)
+        if abs(slope) < 1e-9 or abs(resid) < 1e-10:
+            break
+        c += resid / slope
+    return c, sf, cum
+
+
+def base_samples(knots, s_k, s_eval, n_fine=32):
+    """Non-holonomic base (x, y, θ) at parameters ``s_eval``.
+
+    θ(s) and the travelled distance D(s) are monotone piecewise-cubic (PCHIP)
+    interpolants of the knot headings and cumulative signed arc lengths, so
+    curvature is continuous, straight lines and arcs of constant curvature
+    are reproduced exactly, and D′ = 0 where the base stops or reverses. A
+    per-segment bump c_k τ²(1−τ)² added to θ (values and slopes at knots
+    unchanged) removes the sideways error of the integrated chord. The
+    position integrates p′ = D′ (cos θ, sin θ) from each knot; the remaining
+    mismatch e_k with the next knot (mostly along the chord) is blended in
+    with a smoothstep.
+
+    Parameters
+    ----------
+    knots : ndarray, shape (K, 9)
+    s_k : ndarray, shape (K,)
+        Knot parameters, strictly increasing.
+    s_eval : ndarray, shape (D,)
+        Parameters to evaluate, within [s_k[0], s_k[-1]].
+    n_fine : int
+        Quadrature points per segment.
+
+    Returns
+    -------
+    base : ndarray, shape (D, 3)
+    mismatch : ndarray, shape (K − 1, 2)
+        e_k in m (world frame).
+    """
+    length, _, _ = segment_arcs(knots)
+    theta = PchipInterpolator(s_k, knots[:, 2])
+    ddist = PchipInterpolator(s_k, np.concatenate([[0.0], np.cumsum(length)])).derivative()
+    seg = np.clip(np.searchsorted(s_k, s_eval, side="right") - 1, 0, len(s_k) - 2)
+    out = np.empty((len(s_eval), 3))
+    mismatch = np.zeros((len(s_k) - 1, 2))
+    for k in range(len(s_k) - 1):
+        c, sf, cum = _segment(theta, ddist, knots, s_k[k], s_k[k + 1], k, n_fine)
+        mismatch[k] = knots[k + 1, :2] - knots[k, :2] - cum[-1]
+        sel = seg == k
+        if np.any(sel):
+            se = s_eval[sel]
+            tau = (se - s_k[k]) / (s_k[k + 1] - s_k[k])
+            inner = np.column_stack([np.interp(se, sf, cum[:, i]) for i in range(2)])
+            out[sel, :2] = knots[k, :2] + inner + _smoothstep(tau)[:, None] * mismatch[k]
+            out[sel, 2] = theta(se) + c * _bump(tau)
+    return out, mismatch
+
+
+def build_path(path_q, half_track=0.28, n_sub=8, arm_scale=ARM_SCALE) -> GeometricPath:
+    """Build the TOPP-RA path through optimised knots.
+
+    Parameters
+    ----------
+    path_q : array_like, shape (K, 9)
+        Knots in DESIGN order; K ≥ 2 distinct knots.
+    half_track : float
+        l in m (weights turning in the path parameter).
+    n_sub : int
+        Arc samples per knot segment (≥ 2).
+    arm_scale : float
+        ρ in m/rad, weight of arm travel in the path parameter.
+
+    Returns
+    -------
+    GeometricPath
+    """
+    knots, index = unwrap_and_dedup(path_q)
+    if len(knots) < 2:
+        raise InputError("path has fewer than two distinct knots: nothing to time", field="path_q")
+    if n_sub < 2:
+        raise InputError(f"n_sub must be >= 2, got {n_sub}", field="n_sub")
+    ell = segment_lengths(knots, half_track, arm_scale)
+    s_k = np.concatenate([[0.0], np.cumsum(ell)])
+    tau = np.arange(n_sub) / n_sub
+    s_dense = (s_k[:-1, None] + tau[None, :] * ell[:, None]).ravel()
+    s_dense = np.concatenate([s_dense, [s_k[-1]]])
+    base, mismatch = base_samples(knots, s_k, s_dense)
+    arm = PchipInterpolator(s_k, knots[:, 3:], axis=0)(s_dense)
+    q_dense = np.hstack([base, arm])
+    q_dense[:: n_sub] = knots  # exact at knots
+    spline = SplineInterpolator(s_dense, q_dense, bc_type="not-a-knot")
+    return GeometricPath(spline, s_k[index], knots, s_dense, q_dense, mismatch)

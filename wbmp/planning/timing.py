@@ -1,0 +1,295 @@
+"""Time-optimal timing of a 9-DoF path with TOPP-RA and sampling of the result.
+
+The path (``wbmp.planning.path.build_path``) is parameterised with toppra's
+reachability-analysis algorithm (Pham & Pham, IEEE T-RO 2018) under the exact
+base and wheel constraints of ``wbmp.planning.constraints``, rest to rest.
+Between gridpoints the path acceleration s̈ is constant (what TOPP-RA's
+discretisation assumes), so the trajectory is sampled in closed form:
+s(t) = s_i + ṡ_i τ + ½ u_i τ², q = q(s), q̇ = q′ ṡ, q̈ = q′ s̈ + q″ ṡ².
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import toppra
+import toppra.algorithm as algo
+
+from wbmp.errors import InputError
+from wbmp.planning.constraints import BaseArmAccelerationConstraint, BaseArmVelocityConstraint
+from wbmp.planning.path import GeometricPath, build_path
+from wbmp.robot.diffdrive import lateral_speed
+
+log = logging.getLogger("wbmp")
+
+SOLVED = "solved"
+INFEASIBLE = "infeasible"
+DEFAULT_MARGIN = 0.99  # limits are scaled by this inside TOPP-RA (discretisation error)
+
+
+@dataclass(frozen=True)
+class TimingResult:
+    """Outcome of :func:`time_parameterise`.
+
+    Attributes
+    ----------
+    ok : bool
+        True when a trajectory was found.
+    status : str
+        ``"solved"`` or ``"infeasible"``.
+    message : str
+        Human-readable reason when not ok.
+    t : ndarray, shape (M,)
+        Sample times in s, 0 … duration, every ``sample_dt`` plus the exact end.
+    q, qd, qdd : ndarray, shape (M, 9)
+        Positions, velocities and accelerations (SI units, θ unwrapped).
+    duration : float
+        Motion time in s (0 when not ok).
+    s_knots : ndarray, shape (K,)
+        Path parameter of each input knot.
+    path_s, path_q : ndarray, shapes (D,), (D, 9)
+        Samples of the geometric path (for the Solution's ``path`` field).
+    toppra_time_s : float
+        Wall time of constraint evaluation plus TOPP-RA, s.
+    gridpoints : int
+        Number of TOPP-RA gridpoints used.
+    max_lateral_speed : float
+        max |−sinθ ẋ + cosθ ẏ| over the samples, m/s (0 for a perfect
+        non-holonomic path).
+    geometric_path : GeometricPath or None
+        The path object, for diagnostics.
+    """
+
+    ok: bool
+    status: str
+    message: str
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    duration: float
+    s_knots: np.ndarray
+    path_s: np.ndarray
+    path_q: np.ndarray
+    toppra_time_s: float
+    gridpoints: int = 0
+    max_lateral_speed: float = 0.0
+    geometric_path: GeometricPath | None = None
+
+    @property
+    def s(self) -> np.ndarray:
+        """Alias of ``s_knots`` (INTERFACES.md name)."""
+        return self.s_knots
+
+
+def default_gridpoints(path: GeometricPath) -> int:
+    """Two gridpoints per spline piece, clipped to [200, 1000]."""
+    return int(np.clip(2 * len(path.s_dense), 200, 1000))
+
+
+def make_gridpoints(path: GeometricPath, n: int) -> np.ndarray:
+    """About ``n`` increasing gridpoints containing the spline breakpoints.
+
+    q″ of a cubic spline is linear between breakpoints, so its extremes (the
+    yaw/forward acceleration peaks where arcs of different curvature meet)
+    are at breakpoints; putting gridpoints there keeps TOPP-RA from missing
+    them. With ``n`` smaller than the breakpoint count, a uniform grid is used.
+    """
+    brk = path.s_dense
+    if n < len(brk):
+        return np.linspace(0.0, path.s_end, n)
+    ss = np.union1d(brk, np.linspace(0.0, path.s_end, n - len(brk) + 2))
+    keep = np.concatenate([[True], np.diff(ss) > 1e-9 * max(1.0, path.s_end)])
+    ss = ss[keep]
+    ss[-1] = path.s_end
+    return ss
+
+
+def _failure(status, message, path=None, elapsed=0.0, n=0) -> TimingResult:
+    empty = np.zeros((0, 9))
+    return TimingResult(
+        ok=False,
+        status=status,
+        message=message,
+        t=np.zeros(0),
+        q=empty,
+        qd=empty.copy(),
+        qdd=empty.copy(),
+        duration=0.0,
+        s_knots=path.s_knots if path is not None else np.zeros(0),
+        path_s=path.s_dense if path is not None else np.zeros(0),
+        path_q=path.q_dense if path is not None else empty.copy(),
+        toppra_time_s=elapsed,
+        gridpoints=n,
+        geometric_path=path,
+    )
+
+
+def solve_toppra(
+    path: GeometricPath, limits, half_track, n_grid, margin=DEFAULT_MARGIN, extra_constraints=()
+):
+    """Run TOPP-RA on ``path`` (rest to rest) with the exact base/arm constraints.
+
+    ``extra_constraints`` are further toppra constraint objects (9 DoF).
+
+    Returns
+    -------
+    ss : ndarray, shape (N+1,)
+        Gridpoints.
+    sd : ndarray or None, shape (N+1,)
+        Path velocities ṡ (None on failure).
+    message : str
+        Empty on success.
+    elapsed : float
+        Wall time in s.
+    """
+    ss = make_gridpoints(path, int(n_grid))
+    cons = [
+        BaseArmVelocityConstraint(limits, half_track, margin),
+        BaseArmAccelerationConstraint(limits, margin),
+        *extra_constraints,
+    ]
+    t0 = time.perf_counter()
+    try:
+        inst = algo.TOPPRA(cons, path.spline, gridpoints=ss, solver_wrapper="seidel")
+        _, sd, _ = inst.compute_parameterization(0.0, 0.0)
+        code = inst.problem_data.return_code
+    except (ValueError, RuntimeError, toppra.exceptions.ToppraError) as exc:
+        return ss, None, f"TOPP-RA raised {type(exc).__name__}: {exc}", time.perf_counter() - t0
+    elapsed = time.perf_counter() - t0
+    if sd is None or code != algo.ParameterizationReturnCode.Ok or not np.all(np.isfinite(sd)):
+        return ss, None, f"TOPP-RA found no parameterisation (return code {code})", elapsed
+    return ss, np.maximum(sd, 0.0), "", elapsed
+
+
+def stage_times(ss, sd):
+    """Times t_i at the gridpoints and constant path accelerations u_i per stage.
+
+    Parameters
+    ----------
+    ss, sd : ndarray, shape (N+1,)
+
+    Returns
+    -------
+    t_grid : ndarray, shape (N+1,)
+    u : ndarray, shape (N,)
+        s̈ on each stage, from x_{i+1} = x_i + 2 u_i Δs_i.
+    """
+    ds = np.diff(ss)
+    vsum = sd[:-1] + sd[1:]
+    if np.any(vsum <= 1e-12):
+        raise FloatingPointError("path velocity vanishes on a stage inside the path")
+    t_grid = np.concatenate([[0.0], np.cumsum(2.0 * ds / vsum)])
+    u = (sd[1:] ** 2 - sd[:-1] ** 2) / (2.0 * ds)
+    return t_grid, u
+
+
+def sample_times(duration, dt):
+    """0, dt, 2dt, … < duration, then exactly ``duration``; shape (M,)."""
+    t = np.arange(0.0, duration, dt)
+    if duration - t[-1] < 1e-9 * max(1.0, duration):
+        t = t[:-1]
+    return np.append(t, duration)
+
+
+def sample_trajectory(path: GeometricPath, ss, sd, dt):
+    """Closed-form samples of the constant-s̈-per-stage trajectory.
+
+    Returns
+    -------
+    t : ndarray, shape (M,)
+    q, qd, qdd : ndarray, shape (M, 9)
+    """
+    t_grid, u = stage_times(ss, sd)
+    t = sample_times(t_grid[-1], dt)
+    i = np.clip(np.searchsorted(t_grid, t, side="right") - 1, 0, len(u) - 1)
+    tau = t - t_grid[i]
+    s = np.clip(ss[i] + sd[i] * tau + 0.5 * u[i] * tau**2, ss[i], ss[i + 1])
+    sdot = np.maximum(sd[i] + u[i] * tau, 0.0)
+    s[-1] = ss[-1]
+    sdot[[0, -1]] = 0.0
+    q = path.spline(s, 0)
+    qs = path.spline(s, 1)
+    qss = path.spline(s, 2)
+    qd = qs * sdot[:, None]
+    qdd = qs * u[i][:, None] + qss * (sdot**2)[:, None]
+    q[0] = path.knots[0]
+    q[-1] = path.knots[-1]
+    return t, q, qd, qdd
+
+
+def time_parameterise(
+    path_q,
+    limits,
+    half_track=0.28,
+    sample_dt=0.01,
+    gridpoints=None,
+    margin=DEFAULT_MARGIN,
+    n_sub=8,
+    extra_constraints=(),
+) -> TimingResult:
+    """Fastest rest-to-rest trajectory along the knots under all robot limits.
+
+    Parameters
+    ----------
+    path_q : array_like, shape (K, 9)
+        Optimised knots (DESIGN order); θ may wrap, duplicates are removed.
+    limits : wbmp.robot.limits.RobotLimits
+        Speed/acceleration bounds (forward, yaw, wheel rim, arm).
+    half_track : float
+        l in m.
+    sample_dt : float
+        Sampling period of the output in s.
+    gridpoints : int, optional
+        TOPP-RA gridpoints (default :func:`default_gridpoints`).
+    margin : float
+        Factor in (0, 1] on every limit inside TOPP-RA, so the sampled
+        trajectory stays within the limits despite discretisation.
+    n_sub : int
+        Arc samples per knot segment for the geometric path.
+    extra_constraints : sequence of toppra constraints
+        Added to the base/arm constraints (e.g. a clearance-dependent speed cap).
+
+    Returns
+    -------
+    TimingResult
+        ``ok`` False and ``status`` ``"infeasible"`` if TOPP-RA finds nothing;
+        arrays are then empty, never None.
+    """
+    if not (np.isfinite(sample_dt) and sample_dt > 0):
+        raise InputError(f"sample_dt must be positive, got {sample_dt}", field="sample_dt")
+    if not 0 < margin <= 1:
+        raise InputError(f"margin must be in (0, 1], got {margin}", field="margin")
+    path = build_path(path_q, half_track, n_sub=n_sub)
+    n = int(gridpoints) if gridpoints is not None else default_gridpoints(path)
+    if n < 2:
+        raise InputError(f"gridpoints must be >= 2, got {n}", field="gridpoints")
+    ss, sd, msg, elapsed = solve_toppra(path, limits, half_track, n, margin, extra_constraints)
+    if sd is None:
+        log.warning("time parameterisation failed: %s", msg)
+        return _failure(INFEASIBLE, msg, path, elapsed, n)
+    try:
+        t, q, qd, qdd = sample_trajectory(path, ss, sd, sample_dt)
+    except FloatingPointError as exc:
+        log.warning("time parameterisation failed: %s", exc)
+        return _failure(INFEASIBLE, str(exc), path, elapsed, n)
+    return TimingResult(
+        ok=True,
+        status=SOLVED,
+        message="",
+        t=t,
+        q=q,
+        qd=qd,
+        qdd=qdd,
+        duration=float(t[-1]),
+        s_knots=path.s_knots,
+        path_s=path.s_dense,
+        path_q=path.q_dense,
+        toppra_time_s=elapsed,
+        gridpoints=n,
+        max_lateral_speed=float(np.max(np.abs(lateral_speed(q, qd)))),
+        geometric_path=path,
+    )
