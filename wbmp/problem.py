@@ -23,7 +23,7 @@ import numpy as np
 
 from wbmp.errors import InputError
 from wbmp.schemas import checks as io
-from wbmp.schemas.checks import Spec, as_path, check_keys, choice, integer, number, prefixed, vector
+from wbmp.schemas.checks import Spec, as_path, check_keys, integer, number, prefixed, vector
 from wbmp.schemas.checks import setattr_frozen as _setattr
 from wbmp.schemas.world import (
     IDENTITY_POSE,
@@ -171,9 +171,11 @@ class Start(Spec):
 
     def __post_init__(self):
         _setattr(self, "base", vector(self.base, 3, "base"))
-        if isinstance(self.arm, str):
-            choice(self.arm, "arm", ("home",))
-        else:
+        if isinstance(self.arm, str) and self.arm != "home":
+            raise InputError(
+                f'expected "home" or 6 angles in rad, got {io.describe(self.arm)}', field="arm"
+            )
+        if not isinstance(self.arm, str):
             _setattr(self, "arm", vector(self.arm, 6, "arm", what='"home" or 6 angles in rad'))
 
 
@@ -280,7 +282,7 @@ class Problem(Spec):
             if not w.contains(p, planar=planar):
                 n = 2 if planar else 3
                 raise InputError(
-                    f"{list(np.asarray(p, dtype=float)[:n])} lies outside world.bounds "
+                    f"{np.asarray(p, dtype=float)[:n].tolist()} lies outside world.bounds "
                     f"{w.bounds[0][:n].tolist()} .. {w.bounds[1][:n].tolist()}",
                     field=name,
                 )

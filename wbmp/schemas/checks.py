@@ -423,7 +423,9 @@ def _parse(text, path):
         mark = exc.problem_mark or exc.context_mark
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         what = exc.problem or exc.context or "invalid YAML"
-        raise InputError(f"YAML syntax error{where}: {what}", file=path) from None
+        bad_tag = isinstance(exc, yaml.constructor.ConstructorError)
+        kind = "invalid YAML" if bad_tag else "YAML syntax error"
+        raise InputError(f"{kind}{where}: {what}", file=path) from None
     except (yaml.YAMLError, RecursionError, ValueError, OverflowError) as exc:
         raise InputError(
             f"YAML syntax error: {str(exc).splitlines()[0][:120]}", file=path

@@ -1,0 +1,2 @@
+# Broken on purpose: a Python object tag.
+name: !!python/object/apply:os.system ['true']
