@@ -1,0 +1,198 @@
+"""``build_world``: the occupancy map and SDF a problem implies.
+
+Sources, applied in this order to one log-odds grid over ``world.bounds``:
+
+1. ``occupancy_map`` (ROS map_server): occupied cells extruded to ``wall_height``,
+   free cells free columns (a prior).
+2. ``obstacles`` with ``sensing.mode``:
+   * ``exact``: every voxel whose centre lies inside a primitive is occupied and,
+     when there is no ROS map (whose unknown cells stay unknown), every other
+     voxel is free;
+   * ``kinect`` (default): the robot stands at each view (``robot.home(base=view)``,
+     the start base when no view is given), a noisy Kinect frame of the
+     primitives and the floor is rendered from ``robot.camera_pose(q)`` and
+     integrated. The robot does not see itself. Skipped when there are no
+     obstacles (nothing to simulate; real data is not overwritten).
+3. ``depth_frames`` (real files, optical-frame poses in world), then
+   ``point_clouds`` (sensor-frame points, sensor pose in world).
+
+Floor rule: the base drives on z = 0, so returns with world ``z < floor_height``
+(default 0.05 m, one 5 cm voxel layer; Kinect floor noise at 4 m stays within
+~2 cm vertically) are not inserted as hits (their rays still clear space), and in
+the SDF mask the voxels with centre below ``floor_height`` count as obstacles
+only when they are known occupied, never because they are unknown.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from wbmp.perception.camera import KinectIntrinsics, KinectNoise, backproject
+from wbmp.perception.occupancy import OccupancyGrid, OccupancyParams
+from wbmp.perception.primitives import primitives_from_problem, world_aabb
+from wbmp.perception.sdf import SignedDistanceField
+from wbmp.transforms import pose_wxyz_to_matrix
+
+log = logging.getLogger("wbmp")
+
+FLOOR_HEIGHT = 0.05
+
+
+@dataclass
+class World:
+    """The perceived world handed to the planner.
+
+    Attributes
+    ----------
+    bounds : (2, 3) array, m
+    resolution : float, m
+    grid : OccupancyGrid
+    sdf : SignedDistanceField
+    primitives : list of Box / Cylinder / Sphere (ground truth)
+    clouds : list of (N, 3) world point arrays (simulated and real)
+    timings : dict, s per stage
+    unknown_as : str
+    """
+
+    bounds: np.ndarray
+    resolution: float
+    grid: OccupancyGrid
+    sdf: SignedDistanceField
+    primitives: list = field(default_factory=list)
+    clouds: list = field(default_factory=list)
+    timings: dict = field(default_factory=dict)
+    unknown_as: str = "free"
+
+
+def voxelise(grid: OccupancyGrid, prims) -> np.ndarray:
+    """Bool (nx, ny, nz): voxels whose centre lies inside a primitive."""
+    mask = np.zeros(grid.shape, bool)
+    res, n = grid.resolution, np.array(grid.shape)
+    for prim in prims:
+        lo, hi = world_aabb(prim)
+        i0 = np.clip(np.floor((lo - grid.origin) / res).astype(int), 0, n)
+        i1 = np.clip(np.ceil((hi - grid.origin) / res).astype(int) + 1, 0, n)
+        if np.any(i1 <= i0):
+            continue
+        axes = [grid.axis_centres(a)[i0[a] : i1[a]] for a in range(3)]
+        X, Y, Z = np.meshgrid(*axes, indexing="ij")
+        pts = np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
+        R, p = prim.T[:3, :3], prim.T[:3, 3]
+        inside = prim.local_inside((pts - p) @ R).reshape(X.shape)
+        mask[i0[0] : i1[0], i0[1] : i1[1], i0[2] : i1[2]] |= inside
+    return mask
+
+
+def sdf_mask(grid: OccupancyGrid, unknown_as="free", floor_height=FLOOR_HEIGHT) -> np.ndarray:
+    """Obstacle mask for the SDF: ``unknown_as`` above the floor layer, known-occupied below."""
+    mask = grid.occupied_mask(unknown_as)
+    low = grid.axis_centres(2) < floor_height
+    if low.any():
+        mask[:, :, low] = grid.logodds[:, :, low] > grid.l_occ
+    return mask
+
+
+def _intrinsics_for(robot) -> KinectIntrinsics:
+    return KinectIntrinsics.from_any(getattr(robot, "kinect", None))
+
+
+def simulate_views(grid, prims, robot, views, seed=0, floor_height=FLOOR_HEIGHT, noise=True):
+    """Render and integrate one Kinect frame per base view; returns the world clouds."""
+    intr = _intrinsics_for(robot)
+    clouds = []
+    for i, view in enumerate(views):
+        q = robot.home(base=tuple(float(v) for v in view))
+        T = robot.camera_pose(q)
+        from wbmp.perception.simulate import render_depth
+
+        depth = render_depth(prims, T, intr, noise=KinectNoise() if noise else None, seed=seed + i)
+        grid.integrate_depth(depth, intr, T, floor_height=floor_height)
+        clouds.append(backproject(depth, intr, T))
+    return clouds
+
+
+def integrate_depth_frames(grid, specs, floor_height=FLOOR_HEIGHT) -> list:
+    """Integrate problem ``depth_frames`` (DepthFrameSpec); returns the world clouds."""
+    from wbmp.perception.io import read_depth
+
+    clouds = []
+    for spec in specs:
+        depth = read_depth(spec.depth, spec.depth_scale)
+        intr = KinectIntrinsics.from_any(spec.intrinsics)
+        intr = intr.replace(height=depth.shape[0], width=depth.shape[1])
+        T = pose_wxyz_to_matrix(spec.pose)
+        grid.integrate_depth(depth, intr, T, floor_height=floor_height)
+        clouds.append(backproject(depth, intr, T))
+    return clouds
+
+
+def integrate_point_clouds(grid, specs, floor_height=FLOOR_HEIGHT) -> list:
+    """Integrate problem ``point_clouds`` (PointCloudSpec); returns the world clouds."""
+    from wbmp.perception.io import read_point_cloud
+
+    clouds = []
+    for spec in specs:
+        T = pose_wxyz_to_matrix(spec.pose)
+        pts = read_point_cloud(spec.file) @ T[:3, :3].T + T[:3, 3]
+        grid.integrate_cloud(pts, T[:3, 3], floor_height=floor_height)
+        clouds.append(pts)
+    return clouds
+
+
+def build_world(problem, robot=None, params: OccupancyParams | None = None, noise=True) -> World:
+    """Build the occupancy grid and SDF of ``problem`` (see the module docstring).
+
+    Parameters
+    ----------
+    problem : wbmp.problem.Problem
+    robot : wbmp.robot.Robot, optional
+        Needed for simulated Kinect views; loaded from ``problem.robot`` if None.
+    params : OccupancyParams, optional
+    noise : bool
+        Add the Kinect noise model to simulated frames (seeded by ``options.seed``).
+
+    Returns
+    -------
+    World
+    """
+    t_all = time.perf_counter()
+    w = problem.world
+    grid = OccupancyGrid.from_bounds(w.bounds, w.resolution, params)
+    prims = primitives_from_problem(problem)
+    timings, clouds = {}, []
+    if w.occupancy_map is not None:
+        from wbmp.perception.rosmap import extrude_into, read_map
+
+        t = time.perf_counter()
+        extrude_into(grid, read_map(w.occupancy_map), w.wall_height)
+        timings["occupancy_map"] = time.perf_counter() - t
+    t = time.perf_counter()
+    if w.sensing.mode == "exact":
+        if w.occupancy_map is None:
+            grid.logodds[grid.logodds == 0] = grid.l_min
+        grid.set_occupied(voxelise(grid, prims))
+    elif prims:
+        if robot is None:
+            from wbmp.robot import load_robot
+
+            robot = load_robot(problem.robot_path)
+        views = w.sensing.views or (np.asarray(problem.start.base, float),)
+        seed = int(getattr(problem.options, "seed", 0))
+        clouds += simulate_views(grid, prims, robot, views, seed=seed, noise=noise)
+    timings["sensing"] = time.perf_counter() - t
+    t = time.perf_counter()
+    clouds += integrate_depth_frames(grid, w.depth_frames)
+    clouds += integrate_point_clouds(grid, w.point_clouds)
+    timings["data_files"] = time.perf_counter() - t
+    t = time.perf_counter()
+    sdf = SignedDistanceField.from_occupancy(
+        sdf_mask(grid, w.unknown), grid.origin, grid.resolution
+    )
+    timings["sdf"] = time.perf_counter() - t
+    timings["total"] = time.perf_counter() - t_all
+    log.info("world %s built in %.3f s: %s", grid.shape, timings["total"], grid.counts())
+    return World(grid.bounds, grid.resolution, grid, sdf, prims, clouds, timings, w.unknown)
