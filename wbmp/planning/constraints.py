@@ -93,7 +93,7 @@ class BaseArmVelocityConstraint(LinearConstraint):
         q, qs = _unpack(path, gridpoints)
         ratio = np.abs(velocity_rows(q, qs, self.half_track)) / self.vmax
         worst = ratio.max(axis=1)
-        xmax = np.where(worst > 1.0 / np.sqrt(X_CAP), 1.0 / np.maximum(worst, 1e-300) ** 2, X_CAP)
+        xmax = 1.0 / np.maximum(worst, 1.0 / np.sqrt(X_CAP)) ** 2
         xbound = np.column_stack([np.zeros_like(xmax), xmax])
         return None, None, None, None, None, None, xbound
 

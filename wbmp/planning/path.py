@@ -4,8 +4,9 @@ The trajectory optimiser returns K knots q_k (9,) whose base segments satisfy th
 midpoint non-holonomic constraint: the chord p_{k+1} − p_k points along
 θ_k + Δθ_k / 2, i.e. each base segment is (close to) a circular arc of the
 differential drive (thesis eq. 2.9). A cubic spline through the knots alone
-would wiggle sideways between them, so the base part is built from the arcs
-themselves:
+would wiggle sideways between them, and the piecewise arcs themselves have
+curvature jumps at the knots (an instantaneous change of ω, i.e. unbounded
+yaw acceleration). The path is therefore built as follows:
 
 1. θ is unwrapped and exact duplicate knots are removed.
 2. Each segment gets a chord-length-like parameter length
@@ -13,13 +14,17 @@ themselves:
    (L_k signed arc length, l the half-track so that l Δθ is wheel travel from
    turning, ρ in m/rad weighting arm travel). Zero-length base segments
    (the base stops while the arm moves) therefore keep a positive length.
-3. Each segment is sampled at ``n_sub`` points on its exact arc (θ linear in the
-   parameter, x/y on the arc; the optimiser's small lateral residual, if any,
-   is spread linearly), the arm from a monotone PCHIP interpolant through the
-   arm knots (no overshoot where the arm rests).
-4. One C² cubic spline through all these samples is the path handed to
-   TOPP-RA. Its deviation from the arcs is O(h⁴); the lateral speed of the
-   final timed trajectory is measured by the tests.
+3. The base integrates the unicycle model p′ = D′(s) (cos θ, sin θ) with θ(s)
+   and the travelled distance D(s) monotone piecewise-cubic (PCHIP) through
+   the knots (continuous curvature; lines and constant-curvature arcs are
+   reproduced exactly; D′ = 0 where the base stops or reverses), plus a
+   per-segment heading bump that removes the sideways error of the chord
+   (see :func:`base_samples`). The arm is a PCHIP interpolant of its knots
+   (no overshoot where the arm rests).
+4. The handed-over path is a C¹ cubic Hermite interpolant of ``n_sub`` samples
+   per segment with their exact slopes (:class:`HermitePath`); no global
+   spline, hence no ringing. The lateral speed of the final timed
+   trajectory is measured by the tests.
 """
 
 from __future__ import annotations
@@ -27,13 +32,52 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
-from toppra import SplineInterpolator
+from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
+from toppra.interpolator import AbstractGeometricPath
 
 from wbmp.errors import InputError
 
 ARM_SCALE = 0.5  # m per rad of arm joint travel in the path parameter
 LENGTH_FLOOR = 1e-3  # smallest segment length in the path parameter
+
+
+class HermitePath(AbstractGeometricPath):
+    """Piecewise-cubic Hermite q(s) (C¹) through samples with exact slopes, for toppra.
+
+    Parameters
+    ----------
+    s : ndarray, shape (D,)
+        Increasing breakpoints.
+    q, dq : ndarray, shape (D, n)
+        Values and derivatives dq/ds at the breakpoints.
+    """
+
+    def __init__(self, s, q, dq):
+        self._spl = CubicHermiteSpline(s, q, dq, axis=0)
+        self._d1 = self._spl.derivative(1)
+        self._d2 = self._spl.derivative(2)
+        self._interval = np.array([s[0], s[-1]], dtype=float)
+        self._dof = q.shape[1]
+
+    def __call__(self, path_positions, order=0):
+        """q (order 0), q′ (1) or q″ (2) at ``path_positions``."""
+        fn = (self._spl, self._d1, self._d2)[order]
+        return fn(path_positions)
+
+    @property
+    def dof(self):
+        """Number of coordinates (9)."""
+        return self._dof
+
+    @property
+    def path_interval(self):
+        """[s_start, s_end]."""
+        return self._interval
+
+    @property
+    def breakpoints(self):
+        """Breakpoints s, shape (D,)."""
+        return self._spl.x
 
 
 @dataclass(frozen=True)
@@ -42,7 +86,7 @@ class GeometricPath:
 
     Attributes
     ----------
-    spline : toppra.SplineInterpolator
+    spline : HermitePath
         q(s), q'(s), q''(s) via ``spline(s, order)``; s ∈ [0, s_end].
     s_knots : ndarray, shape (K,)
         Parameter of every input knot (duplicates share a value).
@@ -55,7 +99,7 @@ class GeometricPath:
         optimiser's knots are from an exact arc.
     """
 
-    spline: SplineInterpolator
+    spline: HermitePath
     s_knots: np.ndarray
     knots: np.ndarray
     s_dense: np.ndarray
@@ -134,6 +178,16 @@ def _smoothstep(t):
     return t * t * (3.0 - 2.0 * t)
 
 
+def _smoothstep_d(t):
+    """d/dt of :func:`_smoothstep`."""
+    return 6.0 * t * (1.0 - t)
+
+
+def _bump_d(t):
+    """d/dt of :func:`_bump`."""
+    return 2.0 * t * (1.0 - t) * (1.0 - 2.0 * t)
+
+
 def _bump(t):
     """t²(1 − t)²: zero value and slope at both ends, mean 1/30."""
     return (t * (1.0 - t)) ** 2
@@ -200,6 +254,8 @@ def base_samples(knots, s_k, s_eval, n_fine=32):
     Returns
     -------
     base : ndarray, shape (D, 3)
+    dbase : ndarray, shape (D, 3)
+        Exact derivatives d(x, y, θ)/ds of the construction.
     mismatch : ndarray, shape (K − 1, 2)
         e_k in m (world frame).
     """
@@ -207,7 +263,9 @@ def base_samples(knots, s_k, s_eval, n_fine=32):
     theta = PchipInterpolator(s_k, knots[:, 2])
     ddist = PchipInterpolator(s_k, np.concatenate([[0.0], np.cumsum(length)])).derivative()
     seg = np.clip(np.searchsorted(s_k, s_eval, side="right") - 1, 0, len(s_k) - 2)
+    dtheta = theta.derivative()
     out = np.empty((len(s_eval), 3))
+    der = np.empty((len(s_eval), 3))
     mismatch = np.zeros((len(s_k) - 1, 2))
     for k in range(len(s_k) - 1):
         c, sf, cum = _segment(theta, ddist, knots, s_k[k], s_k[k + 1], k, n_fine)
@@ -217,9 +275,14 @@ def base_samples(knots, s_k, s_eval, n_fine=32):
             se = s_eval[sel]
             tau = (se - s_k[k]) / (s_k[k + 1] - s_k[k])
             inner = np.column_stack([np.interp(se, sf, cum[:, i]) for i in range(2)])
+            h = s_k[k + 1] - s_k[k]
             out[sel, :2] = knots[k, :2] + inner + _smoothstep(tau)[:, None] * mismatch[k]
             out[sel, 2] = theta(se) + c * _bump(tau)
-    return out, mismatch
+            dth = dtheta(se) + c * _bump_d(tau) / h
+            head = np.column_stack([np.cos(out[sel, 2]), np.sin(out[sel, 2])])
+            der[sel, :2] = ddist(se)[:, None] * head + _smoothstep_d(tau)[:, None] * mismatch[k] / h
+            der[sel, 2] = dth
+    return out, der, mismatch
 
 
 def build_path(path_q, half_track=0.28, n_sub=8, arm_scale=ARM_SCALE) -> GeometricPath:
@@ -250,9 +313,11 @@ def build_path(path_q, half_track=0.28, n_sub=8, arm_scale=ARM_SCALE) -> Geometr
     tau = np.arange(n_sub) / n_sub
     s_dense = (s_k[:-1, None] + tau[None, :] * ell[:, None]).ravel()
     s_dense = np.concatenate([s_dense, [s_k[-1]]])
-    base, mismatch = base_samples(knots, s_k, s_dense)
-    arm = PchipInterpolator(s_k, knots[:, 3:], axis=0)(s_dense)
+    base, dbase, mismatch = base_samples(knots, s_k, s_dense, n_fine=4 * n_sub)
+    arm_fn = PchipInterpolator(s_k, knots[:, 3:], axis=0)
+    arm, darm = arm_fn(s_dense), arm_fn.derivative()(s_dense)
     q_dense = np.hstack([base, arm])
-    q_dense[:: n_sub] = knots  # exact at knots
-    spline = SplineInterpolator(s_dense, q_dense, bc_type="not-a-knot")
+    q_dense[::n_sub] = knots  # exact at knots
+    dq_dense = np.hstack([dbase, darm])
+    spline = HermitePath(s_dense, q_dense, dq_dense)
     return GeometricPath(spline, s_k[index], knots, s_dense, q_dense, mismatch)

@@ -19,7 +19,12 @@ import toppra
 import toppra.algorithm as algo
 
 from wbmp.errors import InputError
-from wbmp.planning.constraints import BaseArmAccelerationConstraint, BaseArmVelocityConstraint
+from wbmp.planning.constraints import (
+    BaseArmAccelerationConstraint,
+    BaseArmVelocityConstraint,
+    acceleration_rows,
+    velocity_rows,
+)
 from wbmp.planning.path import GeometricPath, build_path
 from wbmp.robot.diffdrive import lateral_speed
 
@@ -101,7 +106,9 @@ def make_gridpoints(path: GeometricPath, n: int) -> np.ndarray:
     brk = path.s_dense
     if n < len(brk):
         return np.linspace(0.0, path.s_end, n)
-    ss = np.union1d(brk, np.linspace(0.0, path.s_end, n - len(brk) + 2))
+    eps = 1e-7 * max(1.0, path.s_end)  # left limits: q″ of a C¹ path jumps at breakpoints
+    ss = np.union1d(brk, np.linspace(0.0, path.s_end, max(n - 2 * len(brk), 0) + 2))
+    ss = np.union1d(ss, brk[1:] - eps)
     keep = np.concatenate([[True], np.diff(ss) > 1e-9 * max(1.0, path.s_end)])
     ss = ss[keep]
     ss[-1] = path.s_end
@@ -128,12 +135,50 @@ def _failure(status, message, path=None, elapsed=0.0, n=0) -> TimingResult:
     )
 
 
+def stage_excess(path: GeometricPath, ss, sd, limits, half_track, fractions=(0.25, 0.5, 0.75)):
+    """Worst limit ratio inside each stage (between gridpoints), shape (N,).
+
+    TOPP-RA enforces the constraints at the gridpoints only; with u constant
+    and x = ṡ² linear in s on a stage, the exact speeds and accelerations are
+    evaluated at interior points. A value above 1 means a limit is exceeded.
+    """
+    x = sd**2
+    vmax = np.array(
+        [
+            limits.base_speed,
+            limits.base_yaw_rate,
+            limits.wheel_rim_speed,
+            limits.wheel_rim_speed,
+            *limits.arm_speed,
+        ]
+    )
+    amax = np.array([limits.base_accel, limits.base_yaw_accel, *limits.arm_accel])
+    u = (x[1:] - x[:-1]) / (2.0 * np.diff(ss))
+    worst = np.zeros(len(u))
+    for f in fractions:
+        sm = ss[:-1] + f * np.diff(ss)
+        xm = x[:-1] + f * (x[1:] - x[:-1])
+        q, qs, qss = (np.asarray(path.spline(sm, k)).reshape(-1, 9) for k in range(3))
+        vel = np.abs(velocity_rows(q, qs, half_track)) * np.sqrt(xm)[:, None] / vmax
+        a, b = acceleration_rows(q, qs, qss)
+        acc = np.abs(a * u[:, None] + b * xm[:, None]) / amax
+        worst = np.maximum(worst, np.maximum(vel.max(axis=1), acc.max(axis=1)))
+    return worst
+
+
 def solve_toppra(
-    path: GeometricPath, limits, half_track, n_grid, margin=DEFAULT_MARGIN, extra_constraints=()
+    path: GeometricPath,
+    limits,
+    half_track,
+    n_grid,
+    margin=DEFAULT_MARGIN,
+    extra_constraints=(),
+    gridpoints=None,
 ):
     """Run TOPP-RA on ``path`` (rest to rest) with the exact base/arm constraints.
 
-    ``extra_constraints`` are further toppra constraint objects (9 DoF).
+    ``extra_constraints`` are further toppra constraint objects (9 DoF);
+    ``gridpoints`` (increasing, from 0 to ``path.s_end``) overrides ``n_grid``.
 
     Returns
     -------
@@ -146,7 +191,7 @@ def solve_toppra(
     elapsed : float
         Wall time in s.
     """
-    ss = make_gridpoints(path, int(n_grid))
+    ss = make_gridpoints(path, int(n_grid)) if gridpoints is None else np.asarray(gridpoints)
     cons = [
         BaseArmVelocityConstraint(limits, half_track, margin),
         BaseArmAccelerationConstraint(limits, margin),
@@ -230,6 +275,7 @@ def time_parameterise(
     margin=DEFAULT_MARGIN,
     n_sub=8,
     extra_constraints=(),
+    refine=3,
 ) -> TimingResult:
     """Fastest rest-to-rest trajectory along the knots under all robot limits.
 
@@ -252,6 +298,9 @@ def time_parameterise(
         Arc samples per knot segment for the geometric path.
     extra_constraints : sequence of toppra constraints
         Added to the base/arm constraints (e.g. a clearance-dependent speed cap).
+    refine : int
+        Rounds of grid refinement: stages where a limit is exceeded between
+        gridpoints (:func:`stage_excess`) are split and TOPP-RA is re-run.
 
     Returns
     -------
@@ -268,6 +317,16 @@ def time_parameterise(
     if n < 2:
         raise InputError(f"gridpoints must be >= 2, got {n}", field="gridpoints")
     ss, sd, msg, elapsed = solve_toppra(path, limits, half_track, n, margin, extra_constraints)
+    for _ in range(refine if sd is not None else 0):
+        bad = stage_excess(path, ss, sd, limits, half_track) > 1.0
+        if not np.any(bad):
+            break
+        ss = np.sort(np.concatenate([ss, 0.5 * (ss[:-1] + ss[1:])[bad]]))
+        ss, sd, msg, dt_solve = solve_toppra(
+            path, limits, half_track, 0, margin, extra_constraints, gridpoints=ss
+        )
+        elapsed += dt_solve
+        n = len(ss)
     if sd is None:
         log.warning("time parameterisation failed: %s", msg)
         return _failure(INFEASIBLE, msg, path, elapsed, n)
