@@ -453,8 +453,10 @@ def validate_solution_json(obj) -> None:
     InputError
         With the JSON path of the first error (e.g. ``trajectory.q[3]``).
     """
-    errors = sorted(_validator().iter_errors(obj), key=lambda e: list(e.absolute_path))
+    import jsonschema
+
+    errors = list(_validator().iter_errors(obj))
     if errors:
-        err = errors[0]
+        err = jsonschema.exceptions.best_match(errors)  # the most specific error
         where = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in err.absolute_path)
         raise InputError(err.message[:300], field=where.lstrip(".") or None)
