@@ -14,8 +14,8 @@
     <inertial><mass value="150.0"/><origin xyz="0 0 0"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
     <visual name="base_box"><origin xyz="0.0725 0 0.22" rpy="0 0 0"/><geometry><box size="1.025 0.68 0.44"/></geometry><material name="base_box_mat"><color rgba="0.75 0.75 0.78 1"/></material></visual>
     <collision name="base_box"><origin xyz="0.0725 0 0.22" rpy="0 0 0"/><geometry><box size="1.025 0.68 0.44"/></geometry></collision>
-    <visual name="wheel_left"><origin xyz="0 0.28 0.125" rpy="1.570796327 0 0"/><geometry><cylinder radius="0.125" length="0.06"/></geometry><material name="wheel_left_mat"><color rgba="0.1 0.1 0.1 1"/></material></visual>
-    <visual name="wheel_right"><origin xyz="0 -0.28 0.125" rpy="1.570796327 0 0"/><geometry><cylinder radius="0.125" length="0.06"/></geometry><material name="wheel_right_mat"><color rgba="0.1 0.1 0.1 1"/></material></visual>
+    <visual name="wheel_left"><origin xyz="0 0.28 0.125" rpy="1.5707963267949 0 0"/><geometry><cylinder radius="0.125" length="0.06"/></geometry><material name="wheel_left_mat"><color rgba="0.1 0.1 0.1 1"/></material></visual>
+    <visual name="wheel_right"><origin xyz="0 -0.28 0.125" rpy="1.5707963267949 0 0"/><geometry><cylinder radius="0.125" length="0.06"/></geometry><material name="wheel_right_mat"><color rgba="0.1 0.1 0.1 1"/></material></visual>
     <visual name="caster_left"><origin xyz="-0.36 0.22 0.05" rpy="0 0 0"/><geometry><sphere radius="0.05"/></geometry><material name="caster_left_mat"><color rgba="0.1 0.1 0.1 1"/></material></visual>
     <visual name="caster_right"><origin xyz="-0.36 -0.22 0.05" rpy="0 0 0"/><geometry><sphere radius="0.05"/></geometry><material name="caster_right_mat"><color rgba="0.1 0.1 0.1 1"/></material></visual>
     <visual name="kinect_mast_capsule"><origin xyz="0.5 0 0.655" rpy="0 0 0"/><geometry><cylinder radius="0.025" length="0.43"/></geometry><material name="kinect_mast_capsule_mat"><color rgba="0.3 0.3 0.3 1"/></material></visual>
@@ -30,40 +30,40 @@
   <joint name="ulm_mount" type="fixed"><parent link="base_link"/><child link="ulm_base"/><origin xyz="0.3 0 0.44" rpy="0 0 0"/></joint>
   <link name="ulm_link1">
     <inertial><mass value="1.0"/><origin xyz="0 0 0"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
-    <visual name="ulm_link1_capsule"><origin xyz="0 -0.054245 3.321548281e-18" rpy="0 1.570796327 -1.570796327"/><geometry><cylinder radius="0.07" length="0.10849"/></geometry><material name="ulm_link1_capsule_mat"><color rgba="0.95 0.55 0.1 1"/></material></visual>
-    <collision name="ulm_link1_capsule"><origin xyz="0 -0.054245 3.321548281e-18" rpy="0 1.570796327 -1.570796327"/><geometry><cylinder radius="0.07" length="0.10849"/></geometry></collision>
+    <visual name="ulm_link1_capsule"><origin xyz="0 -0.054245 3.32154828098741e-18" rpy="0 1.5707963267949 -1.5707963267949"/><geometry><cylinder radius="0.07" length="0.10849"/></geometry><material name="ulm_link1_capsule_mat"><color rgba="0.95 0.55 0.1 1"/></material></visual>
+    <collision name="ulm_link1_capsule"><origin xyz="0 -0.054245 3.32154828098741e-18" rpy="0 1.5707963267949 -1.5707963267949"/><geometry><cylinder radius="0.07" length="0.10849"/></geometry></collision>
   </link>
-  <joint name="ulm_q1" type="revolute"><parent link="ulm_base"/><child link="ulm_link1"/><origin xyz="0 -0 0.29" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-1.658062789" upper="1.675516082" effort="100" velocity="1"/></joint>
+  <joint name="ulm_q1" type="revolute"><parent link="ulm_base"/><child link="ulm_link1"/><origin xyz="0 -0 0.29" rpy="0 0 0"/><axis xyz="0 0 1"/><limit lower="-1.65806278939461" upper="1.67551608191456" effort="100" velocity="1"/></joint>
   <link name="ulm_link2">
     <inertial><mass value="1.0"/><origin xyz="0 0 0"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
-    <visual name="ulm_link2_capsule"><origin xyz="0.201 0.0565 3.459627208e-18" rpy="0 1.570796327 0.2740233693"/><geometry><cylinder radius="0.06" length="0.4175799325"/></geometry><material name="ulm_link2_capsule_mat"><color rgba="0.95 0.55 0.1 1"/></material></visual>
-    <collision name="ulm_link2_capsule"><origin xyz="0.201 0.0565 3.459627208e-18" rpy="0 1.570796327 0.2740233693"/><geometry><cylinder radius="0.06" length="0.4175799325"/></geometry></collision>
+    <visual name="ulm_link2_capsule"><origin xyz="0.201 0.0565 3.45962720759127e-18" rpy="0 1.5707963267949 0.274023369282172"/><geometry><cylinder radius="0.06" length="0.417579932468025"/></geometry><material name="ulm_link2_capsule_mat"><color rgba="0.95 0.55 0.1 1"/></material></visual>
+    <collision name="ulm_link2_capsule"><origin xyz="0.201 0.0565 3.45962720759127e-18" rpy="0 1.5707963267949 0.274023369282172"/><geometry><cylinder radius="0.06" length="0.417579932468025"/></geometry></collision>
   </link>
-  <joint name="ulm_q2" type="revolute"><parent link="ulm_link1"/><child link="ulm_link2"/><origin xyz="0 -0.10849 6.643096562e-18" rpy="1.570796327 0 0"/><axis xyz="0 0 1"/><limit lower="-0.4188790205" upper="1.535889742" effort="100" velocity="1"/></joint>
+  <joint name="ulm_q2" type="revolute"><parent link="ulm_link1"/><child link="ulm_link2"/><origin xyz="0 -0.10849 6.64309656197482e-18" rpy="1.5707963267949 0 0"/><axis xyz="0 0 1"/><limit lower="-0.418879020478639" upper="1.53588974175501" effort="100" velocity="1"/></joint>
   <link name="ulm_row3"/>
-  <joint name="ulm_row3_fixed" type="fixed"><parent link="ulm_link2"/><child link="ulm_row3"/><origin xyz="0.402 0.113 6.919254415e-18" rpy="-1.570796327 0 0"/></joint>
+  <joint name="ulm_row3_fixed" type="fixed"><parent link="ulm_link2"/><child link="ulm_row3"/><origin xyz="0.402 0.113 6.91925441518255e-18" rpy="-1.5707963267949 0 0"/></joint>
   <link name="ulm_link3">
     <inertial><mass value="1.0"/><origin xyz="0 0 0"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
-    <visual name="ulm_link3_capsule"><origin xyz="0 -0.1945 1.190969012e-17" rpy="0 1.570796327 -1.570796327"/><geometry><cylinder radius="0.055" length="0.389"/></geometry><material name="ulm_link3_capsule_mat"><color rgba="0.95 0.55 0.1 1"/></material></visual>
-    <collision name="ulm_link3_capsule"><origin xyz="0 -0.1945 1.190969012e-17" rpy="0 1.570796327 -1.570796327"/><geometry><cylinder radius="0.055" length="0.389"/></geometry></collision>
+    <visual name="ulm_link3_capsule"><origin xyz="0 -0.1945 1.1909690121708e-17" rpy="0 1.5707963267949 -1.5707963267949"/><geometry><cylinder radius="0.055" length="0.389"/></geometry><material name="ulm_link3_capsule_mat"><color rgba="0.95 0.55 0.1 1"/></material></visual>
+    <collision name="ulm_link3_capsule"><origin xyz="0 -0.1945 1.1909690121708e-17" rpy="0 1.5707963267949 -1.5707963267949"/><geometry><cylinder radius="0.055" length="0.389"/></geometry></collision>
   </link>
-  <joint name="ulm_q3" type="revolute"><parent link="ulm_row3"/><child link="ulm_link3"/><origin xyz="0 -0 0" rpy="1.570796327 0 0"/><axis xyz="0 0 1"/><limit lower="-0.03490658504" upper="2.792526803" effort="100" velocity="1"/></joint>
+  <joint name="ulm_q3" type="revolute"><parent link="ulm_row3"/><child link="ulm_link3"/><origin xyz="0 -0 0" rpy="1.5707963267949 0 0"/><axis xyz="0 0 1"/><limit lower="-0.0349065850398866" upper="2.79252680319093" effort="100" velocity="1"/></joint>
   <link name="ulm_link4">
     <inertial><mass value="1.0"/><origin xyz="0 0 0"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
     <visual name="ulm_wrist_capsule"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.06"/></geometry><material name="ulm_wrist_capsule_mat"><color rgba="0.95 0.55 0.1 1"/></material></visual>
     <collision name="ulm_wrist_capsule"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><sphere radius="0.06"/></geometry></collision>
   </link>
-  <joint name="ulm_q4" type="revolute"><parent link="ulm_link3"/><child link="ulm_link4"/><origin xyz="0 -0.389 2.381938024e-17" rpy="1.570796327 0 0"/><axis xyz="0 0 1"/><limit lower="-0.872664626" upper="1.8675023" effort="100" velocity="1"/></joint>
+  <joint name="ulm_q4" type="revolute"><parent link="ulm_link3"/><child link="ulm_link4"/><origin xyz="0 -0.389 2.3819380243416e-17" rpy="1.5707963267949 0 0"/><axis xyz="0 0 1"/><limit lower="-0.872664625997165" upper="1.86750229963393" effort="100" velocity="1"/></joint>
   <link name="ulm_link5">
     <inertial><mass value="1.0"/><origin xyz="0 0 0"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
   </link>
-  <joint name="ulm_q5" type="revolute"><parent link="ulm_link4"/><child link="ulm_link5"/><origin xyz="0 0 0" rpy="-1.570796327 0 0"/><axis xyz="0 0 1"/><limit lower="-1.274090354" upper="0.6981317008" effort="100" velocity="1"/></joint>
+  <joint name="ulm_q5" type="revolute"><parent link="ulm_link4"/><child link="ulm_link5"/><origin xyz="0 0 0" rpy="-1.5707963267949 0 0"/><axis xyz="0 0 1"/><limit lower="-1.27409035395586" upper="0.698131700797732" effort="100" velocity="1"/></joint>
   <link name="ulm_link6">
     <inertial><mass value="1.0"/><origin xyz="0 0 0"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
     <visual name="ulm_tool_capsule"><origin xyz="0 0 -0.11" rpy="0 0 0"/><geometry><cylinder radius="0.04" length="0.22"/></geometry><material name="ulm_tool_capsule_mat"><color rgba="0.95 0.55 0.1 1"/></material></visual>
     <collision name="ulm_tool_capsule"><origin xyz="0 0 -0.11" rpy="0 0 0"/><geometry><cylinder radius="0.04" length="0.22"/></geometry></collision>
   </link>
-  <joint name="ulm_q6" type="revolute"><parent link="ulm_link5"/><child link="ulm_link6"/><origin xyz="0 -0.22 1.347111479e-17" rpy="1.570796327 0 0"/><axis xyz="0 0 1"/><limit lower="-1.588249619" upper="1.588249619" effort="100" velocity="1"/></joint>
+  <joint name="ulm_q6" type="revolute"><parent link="ulm_link5"/><child link="ulm_link6"/><origin xyz="0 -0.22 1.34711147906209e-17" rpy="1.5707963267949 0 0"/><axis xyz="0 0 1"/><limit lower="-1.58824961931484" upper="1.58824961931484" effort="100" velocity="1"/></joint>
   <link name="ulm_tool"/>
   <joint name="ulm_tool_fixed" type="fixed"><parent link="ulm_link6"/><child link="ulm_tool"/><origin xyz="0 0 0" rpy="0 0 0"/></joint>
   <link name="kinect_link">
@@ -72,6 +72,6 @@
     <collision name="kinect_body"><origin xyz="0 0 0" rpy="0 0 0"/><geometry><box size="0.07 0.28 0.07"/></geometry></collision>
   </link>
   <link name="kinect_optical"/>
-  <joint name="kinect_mount" type="fixed"><parent link="base_link"/><child link="kinect_link"/><origin xyz="0.5 0 0.9" rpy="0 0.3490658504 0"/></joint>
-  <joint name="kinect_optical_joint" type="fixed"><parent link="kinect_link"/><child link="kinect_optical"/><origin xyz="0 0 0" rpy="-1.570796327 0 -1.570796327"/></joint>
+  <joint name="kinect_mount" type="fixed"><parent link="base_link"/><child link="kinect_link"/><origin xyz="0.5 0 0.9" rpy="0 0.349065850398866 0"/></joint>
+  <joint name="kinect_optical_joint" type="fixed"><parent link="kinect_link"/><child link="kinect_optical"/><origin xyz="0 0 0" rpy="-1.5707963267949 0 -1.5707963267949"/></joint>
 </robot>

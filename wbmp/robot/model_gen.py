@@ -98,7 +98,7 @@ def arm_segments() -> list[Segment]:
 
 
 def _fmt(v) -> str:
-    return " ".join(f"{float(x):.10g}" for x in v)
+    return " ".join(f"{float(x):.15g}" for x in v)
 
 
 def _cyl_origin(p0, p1) -> tuple[np.ndarray, np.ndarray, float]:
@@ -129,9 +129,9 @@ def _geom_xml(tag: str, name: str, xyz, rpy, shape: str, rgba=None) -> str:
 def _segment_xml(seg: Segment, rgba) -> str:
     xyz, rpy, length = _cyl_origin(seg.p0, seg.p1)
     if length < 1e-9:
-        shape = f'<sphere radius="{seg.radius:.10g}"/>'
+        shape = f'<sphere radius="{seg.radius:.15g}"/>'
     else:
-        shape = f'<cylinder radius="{seg.radius:.10g}" length="{length:.10g}"/>'
+        shape = f'<cylinder radius="{seg.radius:.15g}" length="{length:.15g}"/>'
     return _geom_xml("visual", seg.name, xyz, rpy, shape, rgba) + _geom_xml(
         "collision", seg.name, xyz, rpy, shape
     )
@@ -152,7 +152,7 @@ def _joint(name, jtype, parent, child, xyz, rpy, axis=None, limit=None) -> str:
         s += f'<axis xyz="{_fmt(axis)}"/>'
     if limit is not None:
         lo, hi, vel = limit
-        s += f'<limit lower="{lo:.10g}" upper="{hi:.10g}" effort="100" velocity="{vel:.10g}"/>'
+        s += f'<limit lower="{lo:.15g}" upper="{hi:.15g}" effort="100" velocity="{vel:.15g}"/>'
     return s + "</joint>\n"
 
 
