@@ -144,11 +144,13 @@ def scene_bounds(md: MapData, extra_points=()) -> np.ndarray:
     return np.stack([lo - 0.5, hi + 0.5])
 
 
-def set_camera(vis, bounds, background=(1.0, 1.0, 1.0), show_grid=False) -> None:
+def set_camera(vis, bounds, background=(1.0, 1.0, 1.0), show_grid=False, root="wbmp") -> None:
     """Look at the centre of ``bounds`` (2, 3) from the front-left, above; plain background.
 
-    meshcat's camera sits in ``/Cameras/default/rotated`` (y up), so a world
-    offset ``(x, y, z)`` from the orbit centre is the position ``(x, z, -y)`` there.
+    meshcat's orbit controls always turn around the world origin, so the scene
+    root ``root`` is shifted by minus the centre (the camera rig stays put).
+    The camera sits in ``/Cameras/default/rotated`` (y up): a world offset
+    ``(x, y, z)`` is the position ``(x, z, -y)`` there.
     """
     b = np.asarray(bounds, float).reshape(2, 3)
     centre = b.mean(axis=0)
@@ -157,8 +159,9 @@ def set_camera(vis, bounds, background=(1.0, 1.0, 1.0), show_grid=False) -> None
     span = max(float(np.linalg.norm(ext[:2])), 1.5)
     offset = np.array([-0.35 * span, -0.5 * span, 0.42 * span])
     T = np.eye(4)
-    T[:3, 3] = centre
-    vis["/Cameras/default"].set_transform(T)
+    T[:3, 3] = -centre
+    vis[root].set_transform(T)
+    vis["/Cameras/default"].set_transform(np.eye(4))
     vis["/Cameras/default/rotated/<object>"].set_property(
         "position", [float(offset[0]), float(offset[2]), float(-offset[1])]
     )
