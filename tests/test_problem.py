@@ -319,7 +319,7 @@ BASE["world"]["obstacles"] += [
 BASE["world"]["sensing"] = {"mode": "kinect", "views": [[0.5, 0.5, 0.0]]}
 BASE["world"]["depth_frames"] = [
     {
-        "depth": "../bad_problems/frames/depth.png",
+        "depth": str(DATA / "bad_problems/frames/depth.png"),
         "pose": [1, 1, 1, 1, 0, 0, 0],
         "intrinsics": "kinect_v1",
     }
@@ -327,27 +327,35 @@ BASE["world"]["depth_frames"] = [
 BASE["options"]["limits"] = {"base_speed": 1.0, "arm_speed": [1, 1, 1, 1, 1, 1]}
 
 
-def test_fuzz_base_is_valid():
+def test_fuzz_base_is_valid(tmp_path):
     Problem.from_dict(BASE, source=MINIMAL)
+    load_problem(_write(tmp_path, BASE))
 
 
 @settings(
     max_examples=200,
     deadline=None,
     derandomize=True,
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+    suppress_health_check=[
+        HealthCheck.too_slow,
+        HealthCheck.data_too_large,
+        HealthCheck.function_scoped_fixture,
+    ],
 )
 @given(_mutated(BASE))
-def test_fuzz_mutations_raise_only_input_error(d):
+def test_fuzz_mutations_raise_only_input_error(tmp_path, d):
+    path = tmp_path / "mutated.yaml"
+    path.write_text(yaml.safe_dump(d, sort_keys=False, allow_unicode=True))
     try:
-        p = Problem.from_dict(d, source=MINIMAL)
+        p = load_problem(path)
     except InputError as exc:
-        assert exc.file == str(MINIMAL)
+        assert exc.file == str(path)
         assert "\n" not in str(exc)
         return
     # whatever was accepted is fully valid and finite
     assert np.all(np.isfinite(p.start.base))
     assert math.isfinite(p.options.clearance)
+    assert p.goal.base is not None or p.goal.end_effector is not None
 
 
 @settings(
