@@ -34,8 +34,9 @@ class SceneOptions:
     max_frames : int
         Cap on animation frames (long motions get a lower rate).
     voxel_style : {"auto", "cubes", "points"}
-        ``auto`` draws cubes up to ``max_cube_voxels`` occupied voxels, points above.
-    max_cube_voxels : int
+        ``auto`` draws cubes while the map has at most ``max_cube_faces`` exposed
+        voxel faces (about 160 bytes of HTML each), points (32 bytes per voxel) above.
+    max_cube_faces : int
     max_cloud_points : int
         Total points kept over all clouds (seeded subsample).
     primitive_opacity : float
@@ -49,7 +50,7 @@ class SceneOptions:
     fps: float = 25.0
     max_frames: int = 2000
     voxel_style: str = "auto"
-    max_cube_voxels: int = 20000
+    max_cube_faces: int = 60000
     max_cloud_points: int = 20000
     primitive_opacity: float = 0.35
     show_clouds: bool = True
@@ -220,7 +221,8 @@ def build_scene(
     if len(md.voxels):
         style = opts.voxel_style
         if style == "auto":
-            style = "cubes" if len(md.voxels) <= opts.max_cube_voxels else "points"
+            n_faces = int(map_geom.exposed_faces(md.voxels, md.resolution).sum())
+            style = "cubes" if n_faces <= opts.max_cube_faces else "points"
         z_range = None if md.bounds is None else (md.bounds[0, 2], md.bounds[1, 2])
         colours = map_geom.height_colours(md.voxels[:, 2], z_range)
         make = map_geom.voxel_mesh if style == "cubes" else map_geom.voxel_points
