@@ -1,0 +1,135 @@
+"""The base's 2-D costmap: obstacles of the base's height band and their distance field.
+
+The base box spans z in [0, 0.44] m; every occupied voxel whose centre lies in
+``z_band`` blocks it. The band is projected to a 2-D mask and turned into a
+Euclidean distance field (m, distance from a cell centre to the nearest
+blocked cell's boundary), queried bilinearly. The footprint is checked with the
+circles of the model's ``base.footprint_circles`` (a distance >= radius +
+clearance at every circle centre keeps the outline clear).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+
+@dataclass(frozen=True)
+class BaseCostmap:
+    """2-D distance field of the base band.
+
+    Attributes
+    ----------
+    dist : ndarray (nx, ny)
+        Distance in m from each cell centre to the nearest blocked cell (signed:
+        negative inside blocked cells).
+    origin : ndarray (2,)
+        World (x, y) of the lower corner of cell (0, 0), m.
+    resolution : float
+        Cell size, m.
+    blocked : ndarray of bool (nx, ny)
+        The projected obstacle mask.
+    """
+
+    dist: np.ndarray
+    origin: np.ndarray
+    resolution: float
+    blocked: np.ndarray
+
+    @classmethod
+    def from_mask3d(cls, mask, origin, resolution, z_band=(0.03, 0.50)) -> BaseCostmap:
+        """Project a 3-D occupied mask (nx, ny, nz) over ``z_band`` (m) and build the field.
+
+        Cells outside the map count as blocked (the map bounds are walls).
+        """
+        mask = np.asarray(mask, bool)
+        origin = np.asarray(origin, float)
+        zc = origin[2] + (np.arange(mask.shape[2]) + 0.5) * resolution
+        band = (zc >= z_band[0]) & (zc <= z_band[1])
+        blocked = mask[:, :, band].any(axis=2)
+        return cls.from_blocked(blocked, origin[:2], resolution)
+
+    @classmethod
+    def from_blocked(cls, blocked, origin, resolution) -> BaseCostmap:
+        """Distance field of a 2-D blocked mask, with the map border as an obstacle."""
+        b = np.pad(np.asarray(blocked, bool), 1, constant_values=True)
+        outside = ndimage.distance_transform_edt(~b) * resolution
+        inside = ndimage.distance_transform_edt(b) * resolution
+        d = np.where(b, -(inside - 0.5 * resolution), outside - 0.5 * resolution)
+        return cls(
+            d[1:-1, 1:-1],
+            np.asarray(origin, float)[:2],
+            float(resolution),
+            np.asarray(blocked, bool),
+        )
+
+    @property
+    def shape(self) -> tuple:
+        return self.dist.shape
+
+    def query(self, xy) -> np.ndarray:
+        """Bilinear distance (M,) at world points ``xy`` (M, 2); outside the map: -1."""
+        v, _ = self.query_with_gradient(xy)
+        return v
+
+    def query_with_gradient(self, xy):
+        """Bilinear distance (M,) and its gradient (M, 2) at ``xy`` (M, 2), m."""
+        xy = np.atleast_2d(np.asarray(xy, float))
+        g = (xy - self.origin) / self.resolution - 0.5
+        nx, ny = self.dist.shape
+        outside = (g[:, 0] < 0) | (g[:, 1] < 0) | (g[:, 0] > nx - 1) | (g[:, 1] > ny - 1)
+        g = np.clip(g, 0, [nx - 1 - 1e-9, ny - 1 - 1e-9])
+        i0 = np.floor(g).astype(int)
+        f = g - i0
+        i1 = np.minimum(i0 + 1, [nx - 1, ny - 1])
+        d = self.dist
+        d00, d10 = d[i0[:, 0], i0[:, 1]], d[i1[:, 0], i0[:, 1]]
+        d01, d11 = d[i0[:, 0], i1[:, 1]], d[i1[:, 0], i1[:, 1]]
+        fx, fy = f[:, 0], f[:, 1]
+        v = d00 * (1 - fx) * (1 - fy) + d10 * fx * (1 - fy) + d01 * (1 - fx) * fy + d11 * fx * fy
+        gx = ((d10 - d00) * (1 - fy) + (d11 - d01) * fy) / self.resolution
+        gy = ((d01 - d00) * (1 - fx) + (d11 - d10) * fx) / self.resolution
+        v = np.where(outside, -1.0, v)
+        return v, np.stack([gx, gy], axis=1)
+
+    def cell_of(self, xy) -> np.ndarray:
+        """Integer cell indices (M, 2) of world points (M, 2) (clipped into the map)."""
+        idx = np.floor((np.atleast_2d(xy) - self.origin) / self.resolution).astype(int)
+        return np.clip(idx, 0, np.array(self.dist.shape) - 1)
+
+    def cell_centres(self) -> tuple[np.ndarray, np.ndarray]:
+        """World x (nx,) and y (ny,) of the cell centres."""
+        nx, ny = self.dist.shape
+        return (
+            self.origin[0] + (np.arange(nx) + 0.5) * self.resolution,
+            self.origin[1] + (np.arange(ny) + 0.5) * self.resolution,
+        )
+
+
+def footprint_points(circles, pose) -> np.ndarray:
+    """World (x, y) (C, 2) of footprint circle centres (C, 3: x, y, r) at base ``pose`` (3,)."""
+    x, y, th = pose
+    c, s = np.cos(th), np.sin(th)
+    lx, ly = circles[:, 0], circles[:, 1]
+    return np.stack([x + c * lx - s * ly, y + s * lx + c * ly], axis=1)
+
+
+def footprint_clearance(costmap: BaseCostmap, circles, poses) -> np.ndarray:
+    """Smallest (distance - circle radius) (P,) over the footprint, for poses (P, 3)."""
+    poses = np.atleast_2d(poses)
+    pts = np.concatenate([footprint_points(circles, p) for p in poses])
+    d = costmap.query(pts).reshape(len(poses), len(circles)) - circles[:, 2]
+    return d.min(axis=1)
+
+
+def free_components(costmap: BaseCostmap, radius: float) -> np.ndarray:
+    """Connected-component labels (nx, ny) of cells farther than ``radius`` from obstacles.
+
+    A base whose inscribed circle (``radius`` m) does not fit cannot pass, so two
+    poses in different components (label 0 = not free) are not connected.
+    """
+    free = costmap.dist > radius
+    labels, _ = ndimage.label(free)
+    return labels
