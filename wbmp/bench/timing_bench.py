@@ -1,0 +1,106 @@
+"""Benchmark of the TOPP-RA time parameterisation (not a timed unit test).
+
+``run_timing_benchmark()`` times TOPP-RA (Pham & Pham 2018) on a synthetic
+40-knot RobuTER/ULM path (≈ 12 m of arcs of varying curvature with the arm
+moving) with all base and wheel constraints, for several gridpoint counts,
+and compares the motion time with a simple lower bound.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from wbmp.planning.path import build_path
+from wbmp.planning.timing import solve_toppra, time_parameterise
+from wbmp.robot.diffdrive import arc_pose
+from wbmp.robot.limits import RobotLimits
+
+
+def benchmark_knots(K=40, seg=0.3):
+    """Synthetic optimiser-like knots (K, 9): exact arcs, arm moving along."""
+    q = np.zeros((K, 9))
+    q[0, :3] = (0.5, 0.5, 0.2)
+    for k in range(1, K):
+        q[k, :3] = arc_pose(q[k - 1, :3], seg, 0.25 * np.sin(k / 4))
+        q[k, 3:] = q[k - 1, 3:] + np.array([0.05, -0.03, 0.02, 0.0, 0.04, -0.01])
+    return q
+
+
+def motion_lower_bound(knots, limits: RobotLimits, path=None):
+    """max(route length / v_max, |Δθ| total / ω_max, arm travel_j / speed_j), s.
+
+    Route length is the base arc length of the geometric path (m).
+    """
+    path = path or build_path(knots)
+    s = np.linspace(0.0, path.s_end, 20001)
+    q = path.spline(s)
+    route = np.sum(np.linalg.norm(np.diff(q[:, :2], axis=0), axis=1))
+    turn = np.sum(np.abs(np.diff(q[:, 2])))
+    arm = np.sum(np.abs(np.diff(q[:, 3:], axis=0)), axis=0) / np.array(limits.arm_speed)
+    return float(max(route / limits.base_speed, turn / limits.base_yaw_rate, arm.max())), float(
+        route
+    )
+
+
+def run_timing_benchmark(gridpoints=(100, 200, 500), repeats=7, half_track=0.28) -> dict:
+    """Time TOPP-RA and report motion-time optimality.
+
+    Parameters
+    ----------
+    gridpoints : sequence of int
+        Gridpoint counts to time (uniform grids, one TOPP-RA solve each).
+    repeats : int
+        Repetitions; the median is reported.
+    half_track : float
+        l in m.
+
+    Returns
+    -------
+    dict
+        ``toppra_ms`` {N: median ms of constraint evaluation + TOPP-RA},
+        ``duration_s`` {N: motion time}, ``default`` (gridpoints, ms incl.
+        refinement, duration of :func:`time_parameterise`), ``lower_bound_s``,
+        ``route_length_m``, ``ratio_to_lower_bound``.
+    """
+    limits = RobotLimits()
+    knots = benchmark_knots()
+    path = build_path(knots, half_track)
+    out = {"knots": len(knots), "toppra_ms": {}, "duration_s": {}}
+    for n in gridpoints:
+        times = []
+        for _ in range(repeats):
+            ss = np.linspace(0.0, path.s_end, n)
+            _, sd, _, el = solve_toppra(path, limits, half_track, n, gridpoints=ss)
+            times.append(el)
+        out["toppra_ms"][int(n)] = 1e3 * float(np.median(times))
+        out["duration_s"][int(n)] = _duration(ss, sd)
+    walls = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        res = time_parameterise(knots, limits, half_track)
+        walls.append(time.perf_counter() - t0)
+    lb, route = motion_lower_bound(knots, limits, path)
+    out["default"] = {
+        "gridpoints": res.gridpoints,
+        "toppra_ms": 1e3 * res.toppra_time_s,
+        "wall_ms": 1e3 * float(np.median(walls)),
+        "duration_s": res.duration,
+    }
+    out["lower_bound_s"] = lb
+    out["route_length_m"] = route
+    out["ratio_to_lower_bound"] = res.duration / lb
+    return out
+
+
+def _duration(ss, sd):
+    if sd is None:
+        return float("nan")
+    return float(np.sum(2.0 * np.diff(ss) / (sd[:-1] + sd[1:])))
+
+
+if __name__ == "__main__":  # pragma: no cover
+    import json
+
+    print(json.dumps(run_timing_benchmark(), indent=2))  # noqa: T201
