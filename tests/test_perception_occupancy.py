@@ -38,7 +38,7 @@ def fuse(depths, poses, intr, res=0.05):
 
 
 def free_along_rays(grid, T, depth, intr, n=200):
-    """Fraction of free voxels on ``n`` random valid pixel rays, 0.3 m to 0.2 m before the return."""
+    """Fraction of free voxels on ``n`` random valid rays, 0.3 m to 0.2 m before the return."""
     rng = np.random.default_rng(0)
     v, u = np.nonzero((depth >= intr.min_range) & (depth <= intr.max_range))
     pick = rng.choice(len(u), n, replace=False)
@@ -84,7 +84,9 @@ def test_slambook_level_frame(room):
     assert angle_deg(n, README_FLOOR_N) < 5.0 and abs(abs(d) - 1.40) < 0.05
     stored, _ = read_pose_list(ROOM / "poses_level.txt")
     assert np.allclose(stored, T @ poses, atol=1e-6)
-    cloud = np.vstack([backproject(dd, SLAMBOOK_INTRINSICS, P) for dd, P in zip(depths, stored)])
+    cloud = np.vstack(
+        [backproject(dd, SLAMBOOK_INTRINSICS, P) for dd, P in zip(depths, stored, strict=True)]
+    )
     n2, d2, _ = fit_plane_ransac(cloud, threshold=0.03, normal_hint=[0, 0, 1])
     assert angle_deg(n2, [0, 0, 1]) < 1.0 and abs(d2) < 0.02  # floor is z = 0
     assert np.all(stored[:, 2, 3] > 1.2)  # cameras ~1.4 m above the floor
