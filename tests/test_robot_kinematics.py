@@ -98,9 +98,11 @@ def test_joint_order_and_limits_match_table_2_1(robot):
 
 
 def test_pinocchio_tool_fk_equals_mdh_product(robot):
-    # 1000 configurations inside the limits plus a margin (FK is defined beyond them)
+    # 1000 configurations inside the limits plus a margin (FK is defined beyond them).
+    # Required: 1e-9. The URDF is written with 15 significant digits, so the match is
+    # at round-off level (~1e-14); 1e-12 guards against a lossy URDF writer.
     for q in random_qs(1000, seed=1, margin=0.3):
-        np.testing.assert_allclose(robot.tool_pose(q), world_tool(q), rtol=0, atol=1e-9)
+        np.testing.assert_allclose(robot.tool_pose(q), world_tool(q), rtol=0, atol=1e-12)
 
 
 def test_intermediate_frames_are_the_mdh_frames(robot):
