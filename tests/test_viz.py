@@ -270,3 +270,15 @@ def test_view_command_writes_html(robot, tmp_path):
     assert "/meshcat/wbmp/map/occupied" not in paths
     (tmp_path / "bad.json").write_text("{not json")
     assert main(["view", str(tmp_path / "bad.json"), "--html", str(out)]) == 2
+
+
+def test_serve_non_blocking_builds_the_scene_and_closes(robot):
+    from wbmp.viz import serve
+
+    server = serve(make_solution(robot), None, robot, block=False)
+    try:
+        html = server.vis.static_html()
+        assert "MeshCat.Viewer" in html and server.url.startswith("http://127.0.0.1:")
+    finally:
+        server.close()
+    assert server.proc.poll() is not None

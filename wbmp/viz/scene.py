@@ -131,18 +131,27 @@ def _solution_motion(solution):
 
 
 def scene_bounds(md: MapData, extra_points=()) -> np.ndarray:
-    """(2, 3) box around everything drawn, m (map bounds win when known)."""
-    if md.bounds is not None:
-        return md.bounds
-    pts = [np.zeros((1, 3))] + [np.asarray(p, float).reshape(-1, 3) for p in extra_points]
+    """(2, 3) box around what is drawn (voxels, primitives, robot, paths), m.
+
+    The map's ``bounds`` are used only when nothing else is drawn, so that a
+    large, mostly empty room does not push the camera away from the action.
+    """
+    pts = [np.asarray(p, float).reshape(-1, 3) for p in extra_points]
     if len(md.voxels):
         pts.append(md.voxels)
     for prim in md.primitives:
-        pts.append(np.asarray(prim.T, float)[:3, 3].reshape(1, 3))
+        c = np.asarray(prim.T, float)[:3, 3]
+        r = float(np.max(getattr(prim, "half_extents", np.zeros(3))))
+        pts.append(np.stack([c - r, c + r]))
+    pts = [p for p in pts if len(p)]
+    if not pts:
+        if md.bounds is not None:
+            return md.bounds
+        pts = [np.zeros((1, 3))]
     allp = np.concatenate(pts)
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     lo[2], hi[2] = min(lo[2], 0.0), max(hi[2], 1.5)
-    return np.stack([lo - 0.5, hi + 0.5])
+    return np.stack([lo - 0.3, hi + 0.3])
 
 
 def set_camera(vis, bounds, background=(1.0, 1.0, 1.0), show_grid=False, root="wbmp") -> None:
