@@ -192,6 +192,8 @@ def test_lateral_slip_small_on_arc_paths(arc_result):
         assert res.ok
         slip = np.sum(np.abs(lateral_speed(res.q, res.qd))[:-1] * np.diff(res.t))
         assert slip <= 0.01, slip
+        assert res.lateral_slip_m == pytest.approx(slip, abs=1e-3)
+        assert res.message == ""
         assert res.max_lateral_speed <= 0.01
 
 
@@ -246,3 +248,15 @@ def test_infeasible_is_a_status_not_none():
     assert res.message
     assert res.q.shape == (0, 9) and res.t.shape == (0,)
     assert res.s_knots.shape == (6,)
+
+
+def test_zero_motion_and_sideways_paths():
+    still = time_parameterise(np.zeros((3, 9)), LIM, L)
+    assert still.ok and still.duration == 0.0 and still.q.shape == (1, 9)
+    # a knot pair that slides sideways (an optimiser failure) is timed but flagged
+    side = np.zeros((2, 9))
+    side[1, 1] = 1.0
+    res = time_parameterise(side, LIM, L)
+    assert res.ok and "not non-holonomic" in res.message
+    assert res.max_lateral_speed <= TOL * LIM.base_speed
+    assert res.lateral_slip_m == pytest.approx(1.0, abs=0.02)

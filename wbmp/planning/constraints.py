@@ -10,8 +10,9 @@ Base quantities depend on θ(s), so per-axis boxes on ẋ, ẏ are wrong (a box
 c(s) = (cos θ, sin θ) and n(s) = (−sin θ, cos θ) acting on (x, y):
 
 * forward speed  v = cᵀ p′ ṡ,   yaw rate ω = θ′ ṡ,   rim speeds v ± l ω,
-  arm speeds q′_j ṡ: all of the form |r_iᵀ q′| ṡ ≤ v_i, i.e. an upper bound
-  on x: ``xbound = [0, min_i (v_i / |r_iᵀ q′|)²]`` (first order).
+  arm speeds q′_j ṡ (and the sideways speed nᵀ p′ ṡ, ≈ 0): all of the form
+  |r_iᵀ q′| ṡ ≤ v_i, i.e. an upper bound on x,
+  ``xbound = [0, min_i (v_i / |r_iᵀ q′|)²]`` (first order).
 * forward acceleration, from v = cᵀ ṗ:
   v̇ = cᵀ p̈ + θ̇ nᵀ ṗ = (cᵀ p′) u + (cᵀ p″ + θ′ nᵀ p′) x
   (the last term vanishes on an exactly non-holonomic path but is kept);
@@ -49,15 +50,32 @@ def velocity_rows(q, qs, half_track):
 
     Returns
     -------
-    ndarray, shape (N, 10)
+    ndarray, shape (N, 11)
         Columns: forward v′ (m), yaw θ′ (rad), right rim v′ + l θ′, left rim
-        v′ − l θ′ (m), arm q′_1..6 (rad) — multiply by ṡ for speeds.
+        v′ − l θ′ (m), arm q′_1..6 (rad), lateral nᵀp′ (m) — multiply by ṡ
+        for speeds. The lateral row is 0 on a non-holonomic path; bounding it
+        keeps a path that slides sideways (an optimiser failure) time-bounded.
     """
     c, s = np.cos(q[:, 2]), np.sin(q[:, 2])
     fwd = c * qs[:, 0] + s * qs[:, 1]
+    lat = -s * qs[:, 0] + c * qs[:, 1]
     yaw = qs[:, 2]
     cols = [fwd, yaw, fwd + half_track * yaw, fwd - half_track * yaw]
-    return np.column_stack(cols + [qs[:, 3 + j] for j in range(6)])
+    return np.column_stack(cols + [qs[:, 3 + j] for j in range(6)] + [lat])
+
+
+def velocity_bounds(limits):
+    """Bounds (11,) matching the columns of :func:`velocity_rows`."""
+    return np.array(
+        [
+            limits.base_speed,
+            limits.base_yaw_rate,
+            limits.wheel_rim_speed,
+            limits.wheel_rim_speed,
+            *limits.arm_speed,
+            limits.base_speed,
+        ]
+    )
 
 
 class BaseArmVelocityConstraint(LinearConstraint):
@@ -77,15 +95,7 @@ class BaseArmVelocityConstraint(LinearConstraint):
         super().__init__()
         self.dof = 9
         self.half_track = float(half_track)
-        self.vmax = margin * np.array(
-            [
-                limits.base_speed,
-                limits.base_yaw_rate,
-                limits.wheel_rim_speed,
-                limits.wheel_rim_speed,
-                *limits.arm_speed,
-            ]
-        )
+        self.vmax = margin * velocity_bounds(limits)
         self._format_string = f"    base/wheel/arm speed limits: {self.vmax.tolist()}\n"
 
     def compute_constraint_params(self, path, gridpoints, *args, **kwargs):

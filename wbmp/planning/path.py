@@ -39,6 +39,7 @@ from wbmp.errors import InputError
 
 ARM_SCALE = 0.5  # m per rad of arm joint travel in the path parameter
 LENGTH_FLOOR = 1e-3  # smallest segment length in the path parameter
+MAX_BUMP = 0.3  # rad, largest heading bump; what it cannot fix is left as sideways slip
 
 
 class HermitePath(AbstractGeometricPath):
@@ -224,7 +225,7 @@ def _segment(theta, ddist, knots, s0, s1, k, n_fine, iters=4):
         slope = np.trapezoid(dv * _bump(tau) * np.cos(th - mid), sf)
         if abs(slope) < 1e-9 or abs(resid) < 1e-10:
             break
-        c += resid / slope
+        c = float(np.clip(c + resid / slope, -MAX_BUMP, MAX_BUMP))
     return c, sf, cum
 
 

@@ -23,15 +23,17 @@ from wbmp.planning.constraints import (
     BaseArmAccelerationConstraint,
     BaseArmVelocityConstraint,
     acceleration_rows,
+    velocity_bounds,
     velocity_rows,
 )
-from wbmp.planning.path import GeometricPath, build_path
+from wbmp.planning.path import GeometricPath, build_path, unwrap_and_dedup
 from wbmp.robot.diffdrive import lateral_speed
 
 log = logging.getLogger("wbmp")
 
 SOLVED = "solved"
 INFEASIBLE = "infeasible"
+SLIP_WARN_M = 0.01  # m of integrated sideways slip before the result warns
 DEFAULT_MARGIN = 0.99  # limits are scaled by this inside TOPP-RA (discretisation error)
 
 
@@ -64,6 +66,9 @@ class TimingResult:
     max_lateral_speed : float
         max |−sinθ ẋ + cosθ ẏ| over the samples, m/s (0 for a perfect
         non-holonomic path).
+    lateral_slip_m : float
+        ∫ |lateral speed| dt, m; above 1 cm ``message`` warns that the path
+        is not non-holonomic (it is still timed, sideways speed ≤ base_speed).
     geometric_path : GeometricPath or None
         The path object, for diagnostics.
     """
@@ -82,6 +87,7 @@ class TimingResult:
     toppra_time_s: float
     gridpoints: int = 0
     max_lateral_speed: float = 0.0
+    lateral_slip_m: float = 0.0
     geometric_path: GeometricPath | None = None
 
     @property
@@ -143,15 +149,7 @@ def stage_excess(path: GeometricPath, ss, sd, limits, half_track, fractions=(0.2
     evaluated at interior points. A value above 1 means a limit is exceeded.
     """
     x = sd**2
-    vmax = np.array(
-        [
-            limits.base_speed,
-            limits.base_yaw_rate,
-            limits.wheel_rim_speed,
-            limits.wheel_rim_speed,
-            *limits.arm_speed,
-        ]
-    )
+    vmax = velocity_bounds(limits)
     amax = np.array([limits.base_accel, limits.base_yaw_accel, *limits.arm_accel])
     u = (x[1:] - x[:-1]) / (2.0 * np.diff(ss))
     worst = np.zeros(len(u))
@@ -312,6 +310,23 @@ def time_parameterise(
         raise InputError(f"sample_dt must be positive, got {sample_dt}", field="sample_dt")
     if not 0 < margin <= 1:
         raise InputError(f"margin must be in (0, 1], got {margin}", field="margin")
+    knots, _ = unwrap_and_dedup(path_q)
+    if len(knots) == 1:  # nothing moves: a zero-length motion
+        zero = np.zeros((1, 9))
+        return TimingResult(
+            True,
+            SOLVED,
+            "",
+            np.zeros(1),
+            knots.copy(),
+            zero,
+            zero.copy(),
+            0.0,
+            np.zeros(len(path_q)),
+            np.zeros(1),
+            knots.copy(),
+            0.0,
+        )
     path = build_path(path_q, half_track, n_sub=n_sub)
     n = int(gridpoints) if gridpoints is not None else default_gridpoints(path)
     if n < 2:
@@ -335,10 +350,16 @@ def time_parameterise(
     except FloatingPointError as exc:
         log.warning("time parameterisation failed: %s", exc)
         return _failure(INFEASIBLE, str(exc), path, elapsed, n)
+    lat = np.abs(lateral_speed(q, qd))
+    slip = float(np.sum(0.5 * (lat[1:] + lat[:-1]) * np.diff(t)))
+    note = ""
+    if slip > SLIP_WARN_M:
+        note = f"path is not non-holonomic: {slip:.3f} m of sideways slip (max {lat.max():.2f} m/s)"
+        log.warning(note)
     return TimingResult(
         ok=True,
         status=SOLVED,
-        message="",
+        message=note,
         t=t,
         q=q,
         qd=qd,
@@ -349,6 +370,7 @@ def time_parameterise(
         path_q=path.q_dense,
         toppra_time_s=elapsed,
         gridpoints=n,
-        max_lateral_speed=float(np.max(np.abs(lateral_speed(q, qd)))),
+        max_lateral_speed=float(lat.max()),
+        lateral_slip_m=slip,
         geometric_path=path,
     )
