@@ -115,3 +115,16 @@ def test_kanayama_reversing_is_stable():
         ref = arc_pose(ref, v_r * dt, 0.0)
     assert abs(pose[2] - ref[2]) < 0.01
     assert np.linalg.norm(pose[:2] - ref[:2]) < 0.01
+
+
+def test_with_the_robot_model_fk():
+    """Same check with the real RobuTER/ULM model (pinocchio FK of ulm_tool, robot limits)."""
+    from wbmp.robot import load_robot
+
+    robot = load_robot("robuter_ulm")
+    knots = route_knots()
+    knots[:, 3:] += robot.q_home_arm
+    res = time_parameterise(knots, robot.limits, robot.half_track)
+    rep = simulate_execution(res, robot, seed=0)
+    assert rep.ok, rep.message
+    assert rep.final_tool_error_m <= 0.01 and rep.max_base_error_m <= 0.05
