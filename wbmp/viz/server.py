@@ -127,6 +127,7 @@ def serve(solution=None, world=None, robot=None, block: bool = True, **kwargs):
     log.warning("wbmp viewer: open %s (Ctrl-C to stop)", server.url)
     if not block:
         return server
+    restore = _interrupt_on_signals()
     try:
         while server.proc.poll() is None:
             time.sleep(0.5)
@@ -134,4 +135,29 @@ def serve(solution=None, world=None, robot=None, block: bool = True, **kwargs):
         pass
     finally:
         server.close()
+        restore()
     return server.url
+
+
+def _interrupt_on_signals():
+    """Make SIGINT and SIGTERM raise KeyboardInterrupt (main thread only); returns a restorer.
+
+    A process started in the background by a shell inherits an ignored SIGINT,
+    and service managers stop with SIGTERM: both must still shut the server down.
+    """
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        return lambda: None
+
+    def _raise(signum, frame):
+        raise KeyboardInterrupt
+
+    old = {sig: signal.signal(sig, _raise) for sig in (signal.SIGINT, signal.SIGTERM)}
+
+    def restore():
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
+
+    return restore
