@@ -95,9 +95,10 @@ class GeometricPath:
         De-duplicated knots with θ unwrapped.
     s_dense, q_dense : ndarray, shapes (D,), (D, 9)
         The arc samples the spline interpolates.
-    lateral_residual : ndarray, shape (K' − 1,)
-        Sideways chord component (m) of each knot segment, i.e. how far the
-        optimiser's knots are from an exact arc.
+    lateral_residual : ndarray, shape (K' − 1, 2)
+        Per segment, the world-frame position mismatch (m) left after the
+        heading correction and blended in with a smoothstep; its sideways
+        part is the only lateral motion of the path (≈ 0 for optimiser knots).
     """
 
     spline: HermitePath

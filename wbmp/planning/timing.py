@@ -6,6 +6,12 @@ base and wheel constraints of ``wbmp.planning.constraints``, rest to rest.
 Between gridpoints the path acceleration s̈ is constant (what TOPP-RA's
 discretisation assumes), so the trajectory is sampled in closed form:
 s(t) = s_i + ṡ_i τ + ½ u_i τ², q = q(s), q̇ = q′ ṡ, q̈ = q′ s̈ + q″ ṡ².
+
+Gridpoints contain the path's breakpoints and points just left of them (q″
+of the C¹ path jumps there), and stages where a limit is exceeded between
+gridpoints are split and re-solved (``refine`` rounds), so the sampled
+trajectory respects the limits, not only the gridpoints. Limits are scaled by
+``margin`` = 0.99 inside TOPP-RA.
 """
 
 from __future__ import annotations
