@@ -202,3 +202,21 @@ def test_exact_voxelisation_volume_and_states(tmp_path):
     grid.save(tmp_path / "g.npz")
     g2 = OccupancyGrid.load(tmp_path / "g.npz")
     assert np.array_equal(g2.state(), grid.state()) and np.allclose(g2.origin, grid.origin)
+
+
+def test_readings_beyond_max_range_clear_up_to_max_range():
+    intr = KinectIntrinsics()
+    T = make_transform(R_LOOK_X, [0.5, 3.0, 1.0])
+    depth = np.full((480, 640), 6.0)  # a wall at 6 m: beyond the 4 m range
+    grid = OccupancyGrid.from_bounds([[0, 0, 0], [8, 6, 2]], 0.05)
+    grid.integrate_depth(depth, intr, T)
+    s = grid.state()
+    assert not (s == 1).any()
+    axis = np.c_[np.arange(0.6, 8.0, 0.05) + 0.5, np.full(148, 3.0), np.full(148, 1.0)]
+    flat, _ = grid.flat_index(axis)
+    along = s.reshape(-1)[flat]
+    x = axis[: len(along), 0]
+    assert (along[(x > 1.0) & (x < 4.3)] == 0).all() and (along[x > 4.7] == -1).all()
+    g2 = OccupancyGrid.from_bounds([[0, 0, 0], [8, 6, 2]], 0.05)
+    g2.integrate_depth(depth, intr, T, clear_beyond_range=False)
+    assert g2.counts()["unknown"] == g2.logodds.size

@@ -110,3 +110,15 @@ def test_mapping_benchmark_runs():
     r = run_mapping_benchmark(repeats=1)
     assert r["voxels"] == 160 * 120 * 40 and r["valid_pixels"] > 100_000
     assert r["integrate_ms"] > 0 and r["sdf_ms"] > 0 and r["occupied"] > 0
+
+
+def test_robot_volume_is_free_when_unknown_counts_as_occupied():
+    from wbmp.robot import load_robot
+
+    problem = load_problem(PROBLEMS / "sim_kinect.yaml").with_world(unknown="occupied")
+    robot = load_robot("robuter_ulm")
+    w = build_world(problem, robot)
+    q = robot.home(base=tuple(problem.start.base))
+    clearance = w.sdf.query(robot.sphere_centres(q)) - robot.sphere_radii
+    assert clearance.min() >= problem.options.clearance
+    assert w.sdf.query([[7.5, 0.5, 1.0]])[0] < 0  # never seen: counted as occupied

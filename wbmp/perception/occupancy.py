@@ -7,7 +7,8 @@ Update rule (one frame = one update per voxel, hits win over misses): every
 voxel crossed by a ray before its return gets ``l_miss``, the voxel holding the
 return gets ``l_hit``; log-odds are clamped to ``[logit(p_min), logit(p_max)]``.
 Pixels / readings with no return are ignored (they do not clear; a Kinect "0"
-is as often a black or specular surface as free space). States follow
+is as often a black or specular surface as free space); depth readings beyond
+the sensor's max range clear their ray up to max range without a hit. States follow
 map_server: occupied when p > occupied_thresh, free when p < free_thresh,
 unknown otherwise (including never observed).
 
@@ -208,23 +209,33 @@ class OccupancyGrid:
             pts = pts[np.linalg.norm(pts - sensor_origin, axis=1) <= max_range]
         self.integrate_rays(sensor_origin, pts, floor_height=floor_height)
 
-    def integrate_depth(self, depth, intr, T_world_cam, floor_height=None) -> None:
+    def integrate_depth(
+        self, depth, intr, T_world_cam, floor_height=None, clear_beyond_range=True
+    ) -> None:
         """Insert a depth image (H, W) m seen from optical-frame pose ``T_world_cam`` (4, 4).
 
-        See the module docstring for the projective ray-casting rule. Depth
-        outside ``[intr.min_range, intr.max_range]`` counts as no return.
+        See the module docstring for the projective ray-casting rule. Depth in
+        ``[intr.min_range, intr.max_range]`` gives hits; 0 / NaN / below
+        ``min_range`` is no return (ignored). A reading beyond ``max_range`` is
+        a real but too noisy return: with ``clear_beyond_range`` its ray is
+        cleared up to ``max_range`` and no hit is inserted.
         """
         from wbmp.perception.camera import backproject, valid_mask
 
         depth = np.asarray(depth, float)
         valid = valid_mask(depth, intr)
-        d = np.where(valid, depth, 0.0).astype(np.float32)
+        d = np.where(valid, depth, 0.0)
+        if clear_beyond_range:
+            with np.errstate(invalid="ignore"):
+                far = np.isfinite(depth) & (depth > intr.max_range)
+            d[far] = intr.max_range + self.resolution
+        d = d.astype(np.float32)
         T = np.asarray(T_world_cam, float)
         pts = backproject(depth, intr, T)
         if floor_height is not None:
             pts = pts[pts[:, 2] >= floor_height]
         hit_flat, _ = self.flat_index(pts)
-        if not valid.any():
+        if not (d > 0).any():
             return
         miss_flat = self._frustum_free(d, intr, T, float(d.max()))
         self.apply_update(hit_flat, miss_flat)

@@ -11,7 +11,8 @@ Sources, applied in this order to one log-odds grid over ``world.bounds``:
    * ``kinect`` (default): the robot stands at each view (``robot.home(base=view)``,
      the start base when no view is given), a noisy Kinect frame of the
      primitives and the floor is rendered from ``robot.camera_pose(q)`` and
-     integrated. The robot does not see itself. Skipped when there are no
+     integrated; the robot's own volume at each view is marked free. The robot
+     does not see itself. Skipped when there are no
      obstacles (nothing to simulate; real data is not overwritten).
 3. ``depth_frames`` (real files, optical-frame poses in world), then
    ``point_clouds`` (sensor-frame points, sensor pose in world).
@@ -100,8 +101,32 @@ def _intrinsics_for(robot) -> KinectIntrinsics:
     return KinectIntrinsics.from_any(getattr(robot, "kinect", None))
 
 
+def free_robot_volume(grid, robot, q, margin: float = 0.15) -> None:
+    """Mark voxels within ``margin`` m of the robot's spheres at ``q`` free (it stood there)."""
+    c = np.asarray(robot.sphere_centres(q), float)
+    r = np.asarray(robot.sphere_radii, float) + margin
+    res = grid.resolution
+    lo = np.clip(np.floor((c.min(0) - r.max() - grid.origin) / res).astype(int), 0, grid.shape)
+    hi = np.clip(np.ceil((c.max(0) + r.max() - grid.origin) / res).astype(int), 0, grid.shape)
+    if np.any(hi <= lo):
+        return
+    axes = [grid.axis_centres(a)[lo[a] : hi[a]] for a in range(3)]
+    X, Y, Z = np.meshgrid(*axes, indexing="ij")
+    p = np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
+    inside = np.zeros(len(p), bool)
+    for ci, ri in zip(c, r, strict=True):
+        inside |= np.sum((p - ci) ** 2, axis=1) <= ri**2
+    sub = grid.logodds[lo[0] : hi[0], lo[1] : hi[1], lo[2] : hi[2]]
+    sub[inside.reshape(X.shape)] = grid.l_min
+
+
 def simulate_views(grid, prims, robot, views, seed=0, floor_height=FLOOR_HEIGHT, noise=True):
-    """Render and integrate one Kinect frame per base view; returns the world clouds."""
+    """Render and integrate one Kinect frame per base view; returns the world clouds.
+
+    The volume of the robot's collision spheres at each view is marked free
+    (the robot stood there), so that ``unknown: occupied`` does not put the
+    robot inside an obstacle.
+    """
     intr = _intrinsics_for(robot)
     clouds = []
     for i, view in enumerate(views):
@@ -111,6 +136,7 @@ def simulate_views(grid, prims, robot, views, seed=0, floor_height=FLOOR_HEIGHT,
 
         depth = render_depth(prims, T, intr, noise=KinectNoise() if noise else None, seed=seed + i)
         grid.integrate_depth(depth, intr, T, floor_height=floor_height)
+        free_robot_volume(grid, robot, q)
         clouds.append(backproject(depth, intr, T))
     return clouds
 
