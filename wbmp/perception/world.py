@@ -36,6 +36,7 @@ from wbmp.perception.camera import KinectIntrinsics, KinectNoise, backproject
 from wbmp.perception.occupancy import OccupancyGrid, OccupancyParams
 from wbmp.perception.primitives import primitives_from_problem, world_aabb
 from wbmp.perception.sdf import SignedDistanceField
+from wbmp.perception.simulate import render_depth
 from wbmp.transforms import pose_wxyz_to_matrix
 
 log = logging.getLogger("wbmp")
@@ -132,8 +133,6 @@ def simulate_views(grid, prims, robot, views, seed=0, floor_height=FLOOR_HEIGHT,
     for i, view in enumerate(views):
         q = robot.home(base=tuple(float(v) for v in view))
         T = robot.camera_pose(q)
-        from wbmp.perception.simulate import render_depth
-
         depth = render_depth(prims, T, intr, noise=KinectNoise() if noise else None, seed=seed + i)
         grid.integrate_depth(depth, intr, T, floor_height=floor_height)
         free_robot_volume(grid, robot, q)
