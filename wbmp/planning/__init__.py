@@ -1,1 +1,6 @@
-"""wbmp.planning."""
+"""Planning: goal configurations, lattice seed, CasADi trajectory optimisation, TOPP-RA
+timing and coal verification (DESIGN.md §1)."""
+
+from wbmp.planning.planner import Planner, PlannerOptions, plan
+
+__all__ = ["Planner", "PlannerOptions", "plan"]

@@ -109,17 +109,21 @@ class BaseCostmap:
 
 
 def footprint_points(circles, pose) -> np.ndarray:
-    """World (x, y) (C, 2) of footprint circle centres (C, 3: x, y, r) at base ``pose`` (3,)."""
-    x, y, th = pose
+    """World (x, y) of footprint circle centres (C, 3: x, y, r) at base pose(s).
+
+    ``pose`` (3,) gives (C, 2); poses (P, 3) give (P, C, 2).
+    """
+    pose = np.asarray(pose, float)
+    x, y, th = pose[..., 0, None], pose[..., 1, None], pose[..., 2, None]
     c, s = np.cos(th), np.sin(th)
     lx, ly = circles[:, 0], circles[:, 1]
-    return np.stack([x + c * lx - s * ly, y + s * lx + c * ly], axis=1)
+    return np.stack([x + c * lx - s * ly, y + s * lx + c * ly], axis=-1)
 
 
 def footprint_clearance(costmap: BaseCostmap, circles, poses) -> np.ndarray:
     """Smallest (distance - circle radius) (P,) over the footprint, for poses (P, 3)."""
     poses = np.atleast_2d(poses)
-    pts = np.concatenate([footprint_points(circles, p) for p in poses])
+    pts = footprint_points(circles, poses).reshape(-1, 2)
     d = costmap.query(pts).reshape(len(poses), len(circles)) - circles[:, 2]
     return d.min(axis=1)
 

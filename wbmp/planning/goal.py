@@ -139,7 +139,6 @@ class _IkSolver:
         self.robot = ctx.robot
         self.fid = self.robot.frame_id(self.robot.tool_frame)
         self.arm_idx = np.flatnonzero(self.robot.arm_sphere_mask)
-        n = 9
         self.prob = None
 
     def errors(self, q):

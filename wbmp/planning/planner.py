@@ -1,0 +1,315 @@
+"""The planner: Problem -> World/SDF -> goal -> seed -> trajopt -> timing -> verify -> Solution.
+
+:class:`Planner` keeps what can be reused across problems (the robot, its
+CasADi kinematics); :func:`plan` is the one-call API.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from wbmp.planning.context import PlanningContext
+from wbmp.planning.goal import GoalOptions, find_goal_configurations
+from wbmp.planning.kin import planner_kinematics
+from wbmp.planning.seed import SeedOptions, plan_seed
+from wbmp.planning.trajopt import GoalSpec, TrajectoryOptimiser, TrajoptOptions
+from wbmp.planning.verify import MotionVerifier
+from wbmp.solution import Solution, StageTiming, Status
+
+log = logging.getLogger("wbmp")
+
+#: highest tool point the arm reaches (shoulder 0.73 m + reach 1.03 m), m
+MAX_TOOL_HEIGHT = 1.75
+#: farthest horizontal distance from the base's footprint centre to a reachable target, m
+MAX_HORIZONTAL_REACH = 1.35
+
+
+@dataclass(frozen=True)
+class PlannerOptions:
+    """Options of the whole pipeline (problem ``options`` override knots/clearance/time)."""
+
+    goal: GoalOptions = field(default_factory=GoalOptions)
+    seed: SeedOptions = field(default_factory=SeedOptions)
+    trajopt: TrajoptOptions = field(default_factory=TrajoptOptions)
+    max_candidates: int = 3
+    verify_step: float = 0.02
+
+
+class _Clock:
+    """Stage timer that also reports progress."""
+
+    def __init__(self, progress):
+        self.t0 = time.perf_counter()
+        self.times = {}
+        self.progress = progress
+
+    def stage(self, name, info=""):
+        if self.progress is not None:
+            self.progress(name, None, info)
+        return _Stage(self, name)
+
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.t0
+
+
+class _Stage:
+    def __init__(self, clock, name):
+        self.clock, self.name = clock, name
+
+    def __enter__(self):
+        self.t = time.perf_counter()
+        return self
+
+    def __exit__(self, *exc):
+        self.clock.times[self.name] = self.clock.times.get(self.name, 0.0) + (
+            time.perf_counter() - self.t
+        )
+        return False
+
+
+class Planner:
+    """Reusable whole-body planner for one robot model.
+
+    Parameters
+    ----------
+    robot : wbmp.robot.Robot, optional
+        Loaded from the first problem when None.
+    options : PlannerOptions, optional
+    """
+
+    def __init__(self, robot=None, options: PlannerOptions | None = None):
+        self.robot = robot
+        self.options = options or PlannerOptions()
+
+    def _robot_for(self, problem):
+        from wbmp.robot import load_robot
+
+        robot = load_robot(problem.robot_path)
+        if self.robot is None or self.robot.model_yaml != robot.model_yaml:
+            self.robot = robot
+        return self.robot
+
+    def plan(self, problem, progress=None, world=None) -> Solution:
+        """Plan ``problem`` (a :class:`wbmp.problem.Problem`); never raises on planning failure.
+
+        Parameters
+        ----------
+        progress : callable(stage: str, fraction: float or None, info: str), optional
+        world : wbmp.perception.World, optional
+            A world already built for this problem (skips the map stage).
+        """
+        clock = _Clock(progress)
+        robot = self._robot_for(problem)
+        if world is None:
+            from wbmp.perception import build_world
+
+            with clock.stage("map", "building the occupancy map and SDF"):
+                world = build_world(problem, robot)
+        sol = self._plan_in_world(problem, robot, world, clock)
+        sol.world, sol.problem_spec = world, problem
+        return sol
+
+    # ------------------------------------------------------------------
+    def _plan_in_world(self, problem, robot, world, clock) -> Solution:
+        from wbmp.perception.world import sdf_mask
+
+        opts = problem.options
+        limits = opts.limits.apply(robot.limits)
+        mask = sdf_mask(world.grid, world.unknown_as)
+        kin = planner_kinematics(robot)
+        ctx = PlanningContext.build(
+            robot, kin, world.sdf, mask, world.grid.origin, world.grid.resolution, opts.clearance
+        )
+        verifier = MotionVerifier(
+            robot, mask, world.grid.origin, world.grid.resolution, world.primitives
+        )
+        q_start = _start_configuration(problem, robot)
+        goal = _goal_spec(problem)
+        early = self._early_status(ctx, verifier, q_start, goal)
+        if early is not None:
+            return self._fail(problem, early[0], early[1], clock)
+        with clock.stage("goal", "searching goal configurations"):
+            cands = find_goal_configurations(
+                ctx,
+                q_start,
+                goal.position,
+                goal.rotation,
+                goal.base,
+                self.options.goal,
+                pos_tol=0.002,
+                ori_tol=goal.orientation_tolerance,
+            )
+        if not cands:
+            return self._fail(
+                problem,
+                Status.UNREACHABLE_GOAL,
+                "no collision-free goal configuration reachable from the start",
+                clock,
+            )
+        return self._optimise_candidates(
+            problem, ctx, verifier, limits, q_start, goal, cands, clock
+        )
+
+    def _early_status(self, ctx, verifier, q_start, goal):
+        """(status, message) for problems decided without planning, else None."""
+        robot = ctx.robot
+        dm, dt, ds = verifier.clearances(q_start)
+        if dm < -1e-3 or (verifier.has_truth and dt < -1e-3):
+            return Status.START_IN_COLLISION, f"the start configuration collides (map {dm:.3f} m)"
+        if ds < -1e-3:
+            return Status.START_IN_COLLISION, "the start configuration collides with itself"
+        if not robot.within_limits(q_start):
+            return Status.START_IN_COLLISION, "the start arm configuration is outside joint limits"
+        if goal.position is not None:
+            p = np.asarray(goal.position)
+            if ctx.sdf.query(p[None])[0] < 0.04:
+                return Status.GOAL_IN_COLLISION, "the target point lies inside an obstacle"
+            if p[2] > MAX_TOOL_HEIGHT:
+                return Status.UNREACHABLE_GOAL, f"the target is higher than {MAX_TOOL_HEIGHT} m"
+            if not _base_can_get_near(ctx, p, q_start):
+                return Status.UNREACHABLE_GOAL, (
+                    "no free base position within reach of the target is connected to the start"
+                )
+        if goal.base is not None:
+            from wbmp.planning.costmap import footprint_clearance
+
+            x, y, th = goal.base
+            ths = [th] if th is not None else np.linspace(-np.pi, np.pi, 16, endpoint=False)
+            clr = max(
+                footprint_clearance(ctx.costmap, robot.footprint_circles, [[x, y, t]])[0]
+                for t in ths
+            )
+            if clr < 0:
+                return Status.GOAL_IN_COLLISION, "the goal base pose collides with the map"
+        return None
+
+    def _optimise_candidates(self, problem, ctx, verifier, limits, q_start, goal, cands, clock):
+        opts = problem.options
+        N = int(opts.knots)
+        last = (Status.INFEASIBLE, "the optimiser found no feasible motion")
+        for cand in cands[: self.options.max_candidates]:
+            for unfold in (self.options.seed.unfold_fraction, 0.8):
+                if clock.elapsed() > opts.time_limit:
+                    return self._fail(
+                        problem, Status.TIMEOUT, f"time limit of {opts.time_limit} s reached", clock
+                    )
+                with clock.stage("seed", "lattice search for the base route"):
+                    seed_opts = _replace(self.options.seed, unfold_fraction=unfold)
+                    seed = plan_seed(ctx, q_start, cand.q, N, seed_opts)
+                if seed is None:
+                    last = (Status.UNREACHABLE_GOAL, "no base route to the goal configuration")
+                    break
+                with clock.stage("optimise", "trajectory optimisation (IPOPT)"):
+                    res = TrajectoryOptimiser(ctx, N, self.options.trajopt).solve(
+                        seed, goal, time_limit=max(0.5, opts.time_limit - clock.elapsed())
+                    )
+                if not res.ok:
+                    last = (Status.INFEASIBLE, f"IPOPT: {res.status}")
+                    continue
+                sol = self._finish(problem, ctx, verifier, limits, res.Q, goal, clock)
+                if sol.success:
+                    return sol
+                last = (sol.status, sol.message)
+        return self._fail(problem, last[0], last[1], clock)
+
+    def _finish(self, problem, ctx, verifier, limits, Q, goal, clock) -> Solution:
+        from wbmp.planning.outputs import build_solution
+        from wbmp.planning.timing import time_parameterise
+
+        robot = ctx.robot
+        with clock.stage("time_parameterise", "TOPP-RA"):
+            timed = time_parameterise(
+                Q, limits, half_track=robot.half_track, sample_dt=problem.options.sample_dt
+            )
+        if not timed.ok:
+            return self._fail(problem, Status.INFEASIBLE, f"TOPP-RA: {timed.message}", clock)
+        with clock.stage("verify", "coal verification"):
+            report = verifier.verify(timed.q, max_step=self.options.verify_step)
+        if not report.ok:
+            return self._fail(
+                problem, Status.INFEASIBLE, f"verification failed: {report.message}", clock
+            )
+        return build_solution(problem, robot, timed, report, goal, _timing(clock))
+
+    def _fail(self, problem, status, message, clock) -> Solution:
+        log.info("%s: %s (%s)", problem.name, status, message)
+        return Solution.failure(problem.name, status, message, timing=_timing(clock))
+
+
+def _replace(obj, **kw):
+    import dataclasses
+
+    return dataclasses.replace(obj, **kw)
+
+
+def _timing(clock) -> StageTiming:
+    t = clock.times
+    extra = {"goal": t.get("goal", 0.0)}
+    return StageTiming(
+        map=t.get("map", 0.0),
+        seed=t.get("seed", 0.0),
+        optimise=t.get("optimise", 0.0),
+        time_parameterise=t.get("time_parameterise", 0.0),
+        verify=t.get("verify", 0.0),
+        total=clock.elapsed(),
+        extra=extra,
+    )
+
+
+def _start_configuration(problem, robot) -> np.ndarray:
+    arm = problem.start.arm
+    base = np.asarray(problem.start.base, float)
+    if isinstance(arm, str):
+        return robot.home(base)
+    return np.concatenate([base, np.asarray(arm, float)])
+
+
+def _goal_spec(problem) -> GoalSpec:
+    from wbmp.transforms import quat_wxyz_to_matrix
+
+    ee = problem.goal.end_effector
+    base = problem.goal.base
+    base = None if base is None else tuple(None if v is None else float(v) for v in base)
+    if ee is None:
+        return GoalSpec(None, None, 0.05, base)
+    R = None if ee.orientation is None else quat_wxyz_to_matrix(ee.orientation)
+    return GoalSpec(np.asarray(ee.position, float), R, float(ee.orientation_tolerance), base)
+
+
+def _base_can_get_near(ctx, p, q_start) -> bool:
+    """True when some free cell of the start's component lies within reach of target ``p``."""
+    comp = ctx.component(q_start[:3])
+    if comp == 0:
+        return True  # the start is tight; let the search decide
+    xs, ys = ctx.costmap.cell_centres()
+    near = (xs[:, None] - p[0]) ** 2 + (ys[None, :] - p[1]) ** 2 <= MAX_HORIZONTAL_REACH**2
+    return bool(np.any(near & (ctx.labels == comp)))
+
+
+def plan(problem, progress=None, planner: Planner | None = None, world=None) -> Solution:
+    """Plan a whole-body reaching motion for ``problem``.
+
+    Parameters
+    ----------
+    problem : wbmp.problem.Problem or str or Path
+        The problem, or a path to its YAML file.
+    progress : callable(stage, fraction, info), optional
+    planner : Planner, optional
+        Reuse a planner across problems.
+    world : World, optional
+        A prebuilt world for this problem.
+
+    Returns
+    -------
+    Solution
+        ``status`` says whether and why not it was solved.
+    """
+    if not hasattr(problem, "world"):
+        from wbmp.problem import load_problem
+
+        problem = load_problem(problem)
+    return (planner or Planner()).plan(problem, progress=progress, world=world)

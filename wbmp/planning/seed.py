@@ -1,0 +1,265 @@
+"""Coarse grid-search seed: a lattice search over (x, y, θ) with differential-drive primitives.
+
+A hybrid-A* search (Dolgov et al. 2008) on the base costmap: forward and
+backward arcs and straights of fixed length, and turns in place, each checked
+with the footprint circles against the 2-D distance field; the closed set is a
+coarse (x, y, θ) lattice, and the heuristic is the obstacle-aware 2-D distance
+to the goal (Dijkstra on the free cells). The search ends with an analytic
+rotate–drive–rotate connection to the exact goal pose.
+
+The resulting base route is resampled at the optimiser's knots; the arm stays
+tucked while driving and unfolds towards the goal configuration over the last
+part of the route.
+"""
+
+from __future__ import annotations
+
+import heapq
+import logging
+from dataclasses import dataclass
+
+import numpy as np
+
+from wbmp.planning.context import PlanningContext
+from wbmp.planning.costmap import footprint_clearance
+
+log = logging.getLogger("wbmp")
+
+
+@dataclass(frozen=True)
+class SeedOptions:
+    """Options of the lattice search.
+
+    Attributes
+    ----------
+    step : float
+        Arc length of a driving primitive, m.
+    n_headings : int
+        Heading bins of the lattice (turn-in-place step = 2π / n_headings).
+    xy_resolution : float
+        Lattice cell of the closed set, m.
+    sample : float
+        Spacing of collision checks along a primitive, m (or rad × 0.3 m).
+    reverse_cost, turn_cost : float
+        Cost multiplier of backward driving; cost per rad of turning in place (m/rad).
+    max_expansions : int
+        Search budget.
+    goal_radius, goal_heading : float
+        Distance (m) and heading difference (rad) from which the analytic
+        connection to the goal is tried.
+    unfold_fraction : float
+        Fraction of the knots over which the arm unfolds at the end.
+    """
+
+    step: float = 0.25
+    n_headings: int = 16
+    xy_resolution: float = 0.1
+    sample: float = 0.06
+    reverse_cost: float = 2.5
+    turn_cost: float = 0.35
+    max_expansions: int = 30000
+    goal_radius: float = 0.6
+    goal_heading: float = 1.0
+    unfold_fraction: float = 0.4
+
+    def __post_init__(self):
+        if self.step <= 0 or self.n_headings < 4 or self.xy_resolution <= 0:
+            raise ValueError("SeedOptions: step, n_headings, xy_resolution must be positive")
+
+
+def _arc(pose, length, dtheta, n):
+    """Poses (n, 3) along an arc from ``pose`` of signed ``length`` and heading change."""
+    t = np.linspace(0, 1, n + 1)[1:]
+    x, y, th = pose
+    ths = th + dtheta * t
+    if abs(dtheta) < 1e-9:
+        xs, ys = x + length * t * np.cos(th), y + length * t * np.sin(th)
+    else:
+        r = length / dtheta
+        xs = x + r * (np.sin(ths) - np.sin(th))
+        ys = y - r * (np.cos(ths) - np.cos(th))
+    return np.stack([xs, ys, ths], axis=1)
+
+
+def _rotate_drive_rotate(a, b, sample):
+    """Poses from ``a`` to ``b``: turn to face b, drive straight, turn to b's heading."""
+    d = b[:2] - a[:2]
+    dist = float(np.hypot(*d))
+    out = []
+    th = a[2]
+    if dist > 1e-6:
+        head = np.arctan2(d[1], d[0])
+        dth = np.angle(np.exp(1j * (head - th)))
+        # drive backwards when that needs less turning
+        if abs(dth) > np.pi / 2:
+            dth = np.angle(np.exp(1j * (head + np.pi - th)))
+            dist = -dist
+        n = max(1, int(np.ceil(abs(dth) * 0.3 / sample)))
+        out.append(_arc(a, 0.0, dth, n))
+        th = th + dth
+        n = max(1, int(np.ceil(abs(dist) / sample)))
+        out.append(_arc(np.r_[a[:2], th], dist, 0.0, n))
+    last = np.r_[b[:2], th]
+    dth = np.angle(np.exp(1j * (b[2] - th)))
+    n = max(1, int(np.ceil(abs(dth) * 0.3 / sample)))
+    out.append(_arc(last, 0.0, dth, n))
+    return np.concatenate(out)
+
+
+class LatticeSearch:
+    """Hybrid-A* search for one (start, goal) pair on a planning context."""
+
+    def __init__(self, ctx: PlanningContext, opts: SeedOptions, clearance: float):
+        self.ctx, self.opts, self.clearance = ctx, opts, clearance
+        self.circles = ctx.robot.footprint_circles
+        dth = 2 * np.pi / opts.n_headings
+        s, n = opts.step, max(2, int(np.ceil(opts.step / opts.sample)))
+        nt = max(2, int(np.ceil(dth * 0.3 / opts.sample)))
+        #: (length, dtheta, samples, cost)
+        prims = [
+            (s, 0.0, n, s),
+            (s, dth, n, s * 1.05),
+            (s, -dth, n, s * 1.05),
+            (-s, 0.0, n, s * opts.reverse_cost),
+            (-s, dth, n, s * opts.reverse_cost * 1.05),
+            (-s, -dth, n, s * opts.reverse_cost * 1.05),
+            (0.0, dth, nt, dth * opts.turn_cost),
+            (0.0, -dth, nt, dth * opts.turn_cost),
+        ]
+        m = max(p[2] for p in prims)
+        # every primitive as m poses relative to its start pose (padded by repeating the end)
+        local = []
+        for length, d, k, _ in prims:
+            seg = _arc(np.zeros(3), length, d, k)
+            local.append(np.vstack([seg, np.repeat(seg[-1:], m - k, axis=0)]))
+        self.local = np.stack(local)  # (n_prims, m, 3)
+        self.costs = np.array([p[3] for p in prims])
+
+    def expand(self, pose):
+        """World poses (n_prims, m, 3) of every primitive from ``pose`` and their clearance."""
+        c, s = np.cos(pose[2]), np.sin(pose[2])
+        lx, ly = self.local[..., 0], self.local[..., 1]
+        segs = np.stack(
+            [pose[0] + c * lx - s * ly, pose[1] + s * lx + c * ly, pose[2] + self.local[..., 2]],
+            axis=-1,
+        )
+        clr = footprint_clearance(self.ctx.costmap, self.circles, segs.reshape(-1, 3))
+        return segs, clr.reshape(segs.shape[:2]).min(axis=1)
+
+    def free(self, poses) -> bool:
+        """True when every pose (P, 3) keeps the footprint ``clearance`` from the map."""
+        return bool(
+            footprint_clearance(self.ctx.costmap, self.circles, poses).min() >= self.clearance
+        )
+
+    def _key(self, pose):
+        o = self.opts
+        return (
+            int(np.floor(pose[0] / o.xy_resolution)),
+            int(np.floor(pose[1] / o.xy_resolution)),
+            int(np.round(pose[2] / (2 * np.pi / o.n_headings))) % o.n_headings,
+        )
+
+    def search(self, start, goal):
+        """Dense base poses (M, 3) from ``start`` to ``goal`` (θ continuous), or None."""
+        start, goal = np.asarray(start, float), np.asarray(goal, float)
+        ctx = self.ctx
+        geo = ctx.geodesic_from(ctx.footprint_centre(goal))
+
+        def h(p):
+            i, j = ctx.costmap.cell_of(ctx.footprint_centre(p)[None])[0]
+            return geo[i, j]
+
+        if not np.isfinite(h(start)):
+            return None
+        direct = _rotate_drive_rotate(start, goal, self.opts.sample)
+        if np.hypot(*(goal[:2] - start[:2])) < 1.5 and self.free(direct):
+            return np.vstack([start, direct])
+        nodes = [(start, -1, None)]  # pose, parent index, segment poses
+        heap = [(h(start), 0.0, 0)]
+        closed = set()
+        for _ in range(self.opts.max_expansions):
+            if not heap:
+                return None
+            _, g, k = heapq.heappop(heap)
+            pose = nodes[k][0]
+            key = self._key(pose)
+            if key in closed:
+                continue
+            closed.add(key)
+            if self._near_goal(pose, goal):
+                tail = _rotate_drive_rotate(pose, goal, self.opts.sample)
+                if self.free(tail):
+                    return self._path(nodes, k, tail, start)
+            segs, clr = self.expand(pose)
+            for seg, ok, cost in zip(segs, clr >= self.clearance, self.costs, strict=True):
+                if not ok or self._key(seg[-1]) in closed:
+                    continue
+                nodes.append((seg[-1], k, seg))
+                g2 = g + cost
+                heapq.heappush(heap, (g2 + h(seg[-1]), g2, len(nodes) - 1))
+        log.debug("lattice search: expansion budget exhausted")
+        return None
+
+    def _near_goal(self, pose, goal) -> bool:
+        d = np.hypot(*(goal[:2] - pose[:2]))
+        return d < self.opts.goal_radius and abs(np.angle(np.exp(1j * (goal[2] - pose[2])))) < (
+            self.opts.goal_heading + 2.0 * d
+        )
+
+    @staticmethod
+    def _path(nodes, k, tail, start):
+        segs = [tail]
+        while k > 0:
+            segs.append(nodes[k][2])
+            k = nodes[k][1]
+        return np.vstack([start[None], *reversed(segs)])
+
+
+def resample_route(route, n_knots: int, rot_weight: float = 0.3) -> tuple[np.ndarray, np.ndarray]:
+    """Knots (n_knots, 3) spaced evenly in (arc length + rot_weight·|Δθ|) along ``route``.
+
+    Returns the knots and their normalised route parameter (n_knots,) in [0, 1].
+    """
+    route = np.asarray(route, float).copy()
+    route[:, 2] = np.unwrap(route[:, 2])
+    d = np.diff(route, axis=0)
+    seg = np.hypot(d[:, 0], d[:, 1]) + rot_weight * np.abs(d[:, 2])
+    s = np.r_[0.0, np.cumsum(seg)]
+    if s[-1] < 1e-9:
+        return np.repeat(route[:1], n_knots, axis=0), np.linspace(0, 1, n_knots)
+    t = np.linspace(0, s[-1], n_knots)
+    knots = np.stack([np.interp(t, s, route[:, i]) for i in range(3)], axis=1)
+    return knots, t / s[-1]
+
+
+def build_seed(base_knots, q_start, q_goal, unfold_fraction: float) -> np.ndarray:
+    """A 9-DoF seed (N, 9): base knots, arm from the start posture to the goal's.
+
+    The arm holds its start posture until ``1 - unfold_fraction`` of the knots,
+    then moves linearly to the goal arm configuration.
+    """
+    n = len(base_knots)
+    k0 = int(np.floor((1.0 - unfold_fraction) * (n - 1)))
+    w = np.clip((np.arange(n) - k0) / max(1, n - 1 - k0), 0.0, 1.0)
+    w = 0.5 - 0.5 * np.cos(np.pi * w)  # smooth start and stop
+    arm = q_start[3:] + w[:, None] * (q_goal[3:] - q_start[3:])
+    Q = np.hstack([base_knots, arm])
+    Q[0] = q_start
+    return Q
+
+
+def plan_seed(ctx: PlanningContext, q_start, q_goal, n_knots: int, opts: SeedOptions | None = None):
+    """Seed path (n_knots, 9) from ``q_start`` to ``q_goal``, or None when no route exists."""
+    opts = opts or SeedOptions()
+    goal_base = q_goal[:3].copy()
+    goal_base[2] = q_start[2] + np.angle(np.exp(1j * (goal_base[2] - q_start[2])))
+    search = LatticeSearch(ctx, opts, clearance=ctx.clearance)
+    route = search.search(q_start[:3], goal_base)
+    if route is None:
+        return None
+    knots, _ = resample_route(route, n_knots)
+    knots[0] = q_start[:3]
+    q_goal = q_goal.copy()
+    q_goal[2] = knots[-1, 2]
+    return build_seed(knots, q_start, q_goal, opts.unfold_fraction)

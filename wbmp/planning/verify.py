@@ -1,0 +1,248 @@
+"""Independent verification of a motion with coal, on the URDF collision geometry.
+
+Nothing here uses the optimiser's spheres or the SDF values: the motion is
+resampled so that no point of the robot travels more than ``max_step`` between
+samples, and at every sample coal measures the exact distance between every
+collision geometry of the URDF (base box, capsules, Kinect) and
+
+* the occupied map, as a triangle mesh of the occupied voxels' outer faces
+  (a BVH, so one query costs microseconds); a geometry whose centre lies in an
+  occupied voxel counts as penetrating;
+* the ground-truth primitives, when the problem has them;
+* the robot itself (the URDF's self-collision pairs).
+
+A broad phase skips geometry far from the map (voxel distance transform); the
+clearance reported is capped at ``far`` (m).
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+import pinocchio as pin
+from scipy import ndimage
+
+log = logging.getLogger("wbmp")
+
+
+@dataclass(frozen=True)
+class VerifyReport:
+    """Result of :func:`verify_motion`.
+
+    Attributes
+    ----------
+    ok : bool
+        No penetration of the map, the true obstacles or the robot itself
+        (clearances >= ``-tolerance``).
+    min_clearance_map, min_clearance_truth, min_clearance_self : float
+        Smallest distances in m (``far`` when nothing was near; truth is None when
+        the problem has no primitives).
+    n_samples : int
+    worst_sample : int
+        Index into the dense samples of the smallest clearance.
+    samples : ndarray (M, 9)
+        The dense configurations checked.
+    time_s : float
+    """
+
+    ok: bool
+    min_clearance_map: float
+    min_clearance_truth: float | None
+    min_clearance_self: float
+    n_samples: int
+    worst_sample: int
+    samples: np.ndarray
+    time_s: float
+    message: str = ""
+
+    @property
+    def min_clearance(self) -> float:
+        vals = [self.min_clearance_map]
+        if self.min_clearance_truth is not None:
+            vals.append(self.min_clearance_truth)
+        return float(min(vals))
+
+
+def voxel_mesh(mask, origin, resolution) -> coal.BVHModelOBBRSS | None:
+    """Triangle mesh (BVH) of the faces between occupied and free voxels of ``mask``."""
+    mask = np.asarray(mask, bool)
+    if not mask.any():
+        return None
+    pad = np.pad(mask, 1)
+    verts, tris = [], []
+    corner = np.array(
+        [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]
+    )
+    faces = {  # neighbour offset -> the 4 corners of the shared face
+        (-1, 0, 0): [0, 3, 7, 4],
+        (1, 0, 0): [1, 5, 6, 2],
+        (0, -1, 0): [0, 4, 5, 1],
+        (0, 1, 0): [3, 2, 6, 7],
+        (0, 0, -1): [0, 1, 2, 3],
+        (0, 0, 1): [4, 7, 6, 5],
+    }
+    n = 0
+    for off, quad in faces.items():
+        nb = np.roll(pad, shift=tuple(-o for o in off), axis=(0, 1, 2))
+        idx = np.argwhere(pad & ~nb) - 1  # occupied voxels with a free neighbour at ``off``
+        if len(idx) == 0:
+            continue
+        v = (idx[:, None, :] + corner[quad][None]) * resolution + origin  # (F, 4, 3)
+        verts.append(v.reshape(-1, 3))
+        k = n + 4 * np.arange(len(idx))[:, None]
+        tris.append(np.concatenate([k + [0, 1, 2], k + [0, 2, 3]]))
+        n += 4 * len(idx)
+    V, T = np.concatenate(verts), np.concatenate(tris)
+    m = coal.BVHModelOBBRSS()
+    m.beginModel(len(T), len(V))
+    m.addVertices(V.astype(float))
+    m.addTriangles(T.astype(np.int64))
+    m.endModel()
+    return m
+
+
+def primitive_geometry(prim):
+    """coal shape and placement of a ground-truth primitive (Box, Cylinder or Sphere)."""
+    name = type(prim).__name__
+    if name == "Box":
+        shape = coal.Box(*np.asarray(prim.size, float))
+    elif name == "Cylinder":
+        shape = coal.Cylinder(float(prim.radius), float(prim.height))
+    elif name == "Sphere":
+        shape = coal.Sphere(float(prim.radius))
+    else:
+        raise TypeError(f"unknown primitive {name}")
+    T = np.asarray(prim.T, float)
+    return shape, coal.Transform3s(T[:3, :3], T[:3, 3])
+
+
+class MotionVerifier:
+    """Reusable verifier for one world (map mesh and primitives built once)."""
+
+    def __init__(self, robot, mask, origin, resolution, primitives=(), far: float = 0.5):
+        t0 = time.perf_counter()
+        self.robot, self.far = robot, float(far)
+        self.origin, self.res = np.asarray(origin, float), float(resolution)
+        self.mask = np.asarray(mask, bool)
+        self.mesh = voxel_mesh(self.mask, self.origin, self.res)
+        self.edt = (
+            ndimage.distance_transform_edt(~self.mask) * self.res
+            if self.mask.any()
+            else np.full(self.mask.shape, np.inf)
+        )
+        self.prims = [primitive_geometry(p) for p in primitives]
+        self.has_truth = len(self.prims) > 0
+        self.gm = robot.collision_model
+        self.gd = pin.GeometryData(self.gm)
+        self.radius = np.array([_bounding_radius(g.geometry) for g in self.gm.geometryObjects])
+        self.build_time = time.perf_counter() - t0
+
+    def _near_map(self, p) -> float:
+        """Distance (m) from point p to the nearest occupied voxel centre (inf off the map)."""
+        i = np.floor((p - self.origin) / self.res).astype(int)
+        if np.any(i < 0) or np.any(i >= self.mask.shape):
+            return np.inf
+        return float(self.edt[tuple(i)])
+
+    def _occupied(self, p) -> bool:
+        i = np.floor((p - self.origin) / self.res).astype(int)
+        return bool(np.all(i >= 0) and np.all(i < self.mask.shape) and self.mask[tuple(i)])
+
+    def clearances(self, q) -> tuple[float, float, float]:
+        """(map, truth, self) clearance in m at configuration q (9,)."""
+        robot = self.robot
+        pin.framesForwardKinematics(robot.model, robot.data, q)
+        pin.updateGeometryPlacements(robot.model, robot.data, self.gm, self.gd)
+        d_map, d_truth = self.far, self.far
+        req = coal.DistanceRequest()
+        for k, go in enumerate(self.gm.geometryObjects):
+            M = self.gd.oMg[k]
+            tf = coal.Transform3s(M.rotation, M.translation)
+            near = self._near_map(M.translation) - self.radius[k] - self.res
+            if self.mesh is not None and near < self.far:
+                if self._occupied(M.translation):
+                    d_map = min(d_map, -self.res)
+                else:
+                    res = coal.DistanceResult()
+                    d_map = min(
+                        d_map,
+                        coal.distance(go.geometry, tf, self.mesh, coal.Transform3s(), req, res),
+                    )
+            for shape, ptf in self.prims:
+                res = coal.DistanceResult()
+                d_truth = min(d_truth, coal.distance(go.geometry, tf, shape, ptf, req, res))
+        pin.computeDistances(self.gm, self.gd)
+        d_self = min((r.min_distance for r in self.gd.distanceResults), default=self.far)
+        return float(d_map), float(d_truth), float(d_self)
+
+    def verify(self, Q, max_step: float = 0.02, tolerance: float = 1e-3) -> VerifyReport:
+        """Check the motion through configurations Q (M, 9), densely resampled."""
+        t0 = time.perf_counter()
+        S = densify(self.robot, Q, max_step)
+        vals = np.array([self.clearances(q) for q in S])
+        worst = vals.min(axis=1) if self.has_truth else vals[:, [0, 2]].min(axis=1)
+        k = int(np.argmin(worst))
+        dm, dt, ds = vals[:, 0].min(), vals[:, 1].min(), vals[:, 2].min()
+        ok = dm >= -tolerance and ds >= -tolerance and (not self.has_truth or dt >= -tolerance)
+        msg = (
+            ""
+            if ok
+            else (
+                f"collision at sample {k}/{len(S)}: map {dm:.3f} m, "
+                f"true obstacles {dt:.3f} m, self {ds:.3f} m"
+            )
+        )
+        return VerifyReport(
+            bool(ok),
+            float(dm),
+            float(dt) if self.has_truth else None,
+            float(ds),
+            len(S),
+            k,
+            S,
+            time.perf_counter() - t0,
+            msg,
+        )
+
+
+def _bounding_radius(shape) -> float:
+    if isinstance(shape, coal.Box):
+        return float(np.linalg.norm(shape.halfSide))
+    if isinstance(shape, coal.Capsule):
+        return float(shape.halfLength + shape.radius)
+    if isinstance(shape, coal.Cylinder):
+        return float(np.hypot(shape.halfLength, shape.radius))
+    if isinstance(shape, coal.Sphere):
+        return float(shape.radius)
+    return 1.0
+
+
+def densify(robot, Q, max_step: float) -> np.ndarray:
+    """Resample Q (M, 9) linearly so no sphere centre moves more than ``max_step`` (m).
+
+    The tool tip and every collision sphere centre are the "points of the robot"
+    measured; the base box corners are added for the heading.
+    """
+    Q = np.atleast_2d(np.asarray(Q, float))
+    if len(Q) < 2:
+        return Q.copy()
+    from wbmp.planning.kin import planner_kinematics
+
+    kin = planner_kinematics(robot)
+    C = kin.sphere_centres_batch(Q)
+    lo, hi = robot.base_box
+    reach = np.hypot(max(abs(lo[0]), hi[0]), hi[1])  # farthest base corner from the origin
+    move = np.linalg.norm(np.diff(C, axis=0), axis=2).max(axis=1)
+    move = np.maximum(
+        move, np.hypot(*np.diff(Q[:, :2], axis=0).T) + reach * np.abs(np.diff(Q[:, 2]))
+    )
+    out = [Q[:1]]
+    for k, m in enumerate(move):
+        n = max(1, int(np.ceil(m / max_step)))
+        t = np.arange(1, n + 1)[:, None] / n
+        out.append(Q[k] + t * (Q[k + 1] - Q[k]))
+    return np.concatenate(out)
