@@ -32,6 +32,7 @@ import casadi as ca
 import numpy as np
 
 from wbmp.planning.context import PlanningContext
+from wbmp.planning.nlp import compiled_nlp
 
 log = logging.getLogger("wbmp")
 
@@ -56,7 +57,8 @@ class TrajoptOptions:
 
     prune_margin: float = 0.30
     self_margin: float = 0.05
-    max_rounds: int = 3
+    max_rounds: int = 4
+    proximal_weight: float = 1.0
     step_base: float = 0.35
     step_theta: float = 0.5
     step_arm: float = 0.35
@@ -147,113 +149,20 @@ def _called(fn: ca.Function) -> ca.Function:
 
 
 class TrajectoryOptimiser:
-    """Builds and solves the NLP for one problem (one map window, one goal)."""
+    """Sequential convex programming on the distance fields, each step an IPOPT solve of the
+    cached fixed-structure NLP (:mod:`wbmp.planning.nlp`)."""
 
     def __init__(self, ctx: PlanningContext, n_knots: int, opts: TrajoptOptions | None = None):
         self.ctx, self.N = ctx, int(n_knots)
         self.opts = opts or TrajoptOptions()
-
-    # --------------------------------------------------------------- fields
-    def _fields(self, seed):
-        ctx = self.ctx
-        C = ctx.kin.sphere_centres_batch(eval_points(seed)).reshape(-1, 3)
-        lo, hi = C.min(axis=0) - 0.6, C.max(axis=0) + 0.6
-        sdf3 = ctx.sdf.casadi_interpolant(lo, hi, name="sdf3")
-        cm = ctx.costmap
-        gx, gy = cm.cell_centres()
-        sdf2 = ca.interpolant("sdf2", "linear", [gx, gy], cm.dist.ravel(order="F"))
-        return sdf3, sdf2
-
-    # ---------------------------------------------------------------- build
-    def _build(self, seed, goal: GoalSpec, active):
-        ctx, robot, N, o = self.ctx, self.ctx.robot, self.N, self.opts
-        sdf3, sdf2 = self._fields(seed)
-        X = ca.SX.sym("Q", 9, N)
-        g, lbg, ubg = [], [], []
-
-        def add(expr, lo, hi):
-            g.append(expr)
-            lbg.append(np.full(expr.shape[0], lo))
-            ubg.append(np.full(expr.shape[0], hi))
-
-        dX = X[:, 1:] - X[:, :-1]
-        thm = 0.5 * (X[2, 1:] + X[2, :-1])
-        add((-ca.sin(thm) * dX[0, :] + ca.cos(thm) * dX[1, :]).T, 0.0, 0.0)
-        self._collision(X, sdf3, sdf2, active, add)
-        self._goal(X[:, N - 1], goal, add)
-        w = np.r_[o.weights[0], o.weights[0], o.weights[1], np.full(6, o.weights[2])]
-        W = ca.DM(w)
-        d2 = X[:, 2:] - 2 * X[:, 1:-1] + X[:, :-2]
-        cost = o.smooth_weight * ca.sum2(ca.sum1(W * d2**2)) + ca.sum2(ca.sum1(W * dX**2))
-        nlp = {"x": ca.vec(X), "f": cost, "g": ca.vertcat(*g)}
-        ipopt = {
-            "print_level": 0,
-            "mu_strategy": "adaptive",
-            "max_iter": 300,
-            "tol": 1e-6,
-            "acceptable_tol": 1e-4,
-            "acceptable_iter": 5,
-            "constr_viol_tol": 1e-5,
-            "sb": "yes",
-            **o.ipopt,
-        }
-        solver = ca.nlpsol("trajopt", "ipopt", nlp, {"ipopt": ipopt, "print_time": False})
-        return solver, np.concatenate(lbg), np.concatenate(ubg)
-
-    def _collision(self, X, sdf3, sdf2, active, add):
-        robot, c = self.ctx.robot, self.ctx.clearance
-        circles = robot.footprint_circles
-        kin = self.ctx.kin
-        centres, self_dist = kin.centres, kin.self_dist
-        for m, (sph, circ, selfp) in active.items():
-            k, half = divmod(m, 2)
-            q = X[:, k] if not half else 0.5 * (X[:, k] + X[:, k + 1])
-            if len(sph):
-                C = centres(q)[sph.tolist(), :]
-                d = sdf3(C.T)
-                add(d.T - robot.sphere_radii[sph] - c, 0.0, np.inf)
-            if len(circ):
-                x, y, th = q[0], q[1], q[2]
-                lx, ly = circles[circ, 0], circles[circ, 1]
-                px = x + ca.cos(th) * lx - ca.sin(th) * ly
-                py = y + ca.sin(th) * lx + ca.cos(th) * ly
-                d = sdf2(ca.horzcat(px, py).T)
-                add(d.T - circles[circ, 2] - c, 0.0, np.inf)
-            if len(selfp):
-                add(self_dist(q)[selfp.tolist()], SELF_MARGIN, np.inf)
-
-    def _goal(self, q, goal: GoalSpec, add):
-        T = self.ctx.kin.tool(q)
-        if goal.position is not None:
-            add(T[:3, 3] - ca.DM(goal.position), 0.0, 0.0)
-        if goal.rotation is not None:
-            tr = ca.trace(ca.DM(goal.rotation).T @ T[:3, :3])
-            add(tr, 1.0 + 2.0 * np.cos(goal.orientation_tolerance * 0.9), 3.0)
-        if goal.base is not None:
-            x, y, th = goal.base
-            add(q[:2] - ca.DM([x, y]), 0.0, 0.0)
-            if th is not None:
-                add(q[2] - th, 0.0, 0.0)
-
-    # ---------------------------------------------------------------- solve
-    def _active(self, slacks, margin, previous=None):
-        out = {}
-        margins = {"spheres": margin, "circles": margin, "self": min(margin, self.opts.self_margin)}
-        for m in range(slacks["spheres"].shape[0]):
-            sets = [
-                np.flatnonzero(slacks[k][m] < margins[k]) for k in ("spheres", "circles", "self")
-            ]
-            if previous is not None and m in previous:
-                sets = [np.union1d(a, b) for a, b in zip(sets, previous[m], strict=True)]
-            if any(len(s) for s in sets):
-                out[m] = tuple(np.asarray(s, int) for s in sets)
-        return out
+        self.nlp = compiled_nlp(ctx.robot, self.N)
 
     def _bounds(self, seed):
-        robot, N, o = self.ctx.robot, self.N, self.opts
+        robot, N = self.ctx.robot, self.N
         lo = np.tile(robot.lower, (N, 1))
         hi = np.tile(robot.upper, (N, 1))
         lo[0] = hi[0] = seed[0]
+        # bounded steps between knots
         return lo.ravel(), hi.ravel()
 
     def solve(self, seed, goal: GoalSpec, time_limit: float = 10.0) -> TrajoptResult:
@@ -263,35 +172,127 @@ class TrajectoryOptimiser:
             raise ValueError(f"seed must have shape ({self.N}, 9), got {seed.shape}")
         t0 = time.perf_counter()
         lbx, ubx = self._bounds(seed)
-        x0 = np.clip(seed.ravel(), lbx, ubx)
-        active = self._active(constraint_slacks(self.ctx, seed), self.opts.prune_margin)
-        build = solve_t = 0.0
-        iters, status, Q, viol = 0, "not_run", seed, np.inf
-        for _ in range(self.opts.max_rounds):
-            tb = time.perf_counter()
-            solver, lbg, ubg = self._build(seed, goal, active)
-            build += time.perf_counter() - tb
-            remaining = max(0.1, time_limit - (time.perf_counter() - t0))
+        Q = np.clip(seed.ravel(), lbx, ubx).reshape(self.N, 9)
+        relax = self._start_relaxation(seed)
+        lbg, ubg = self.nlp.bounds(goal, relax)
+        iters, status, viol, solve_t = 0, "not_run", np.inf, 0.0
+        mu = 0.0
+        for rnd in range(self.opts.max_rounds):
+            params = pack_parameters(self.ctx, self.nlp, Q, goal, mu)
             ts = time.perf_counter()
-            sol = solver(x0=x0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+            sol = self.nlp.solver(x0=Q.ravel(), p=params, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
             solve_t += time.perf_counter() - ts
-            stats = solver.stats()
+            stats = self.nlp.solver.stats()
             iters += int(stats.get("iter_count", 0))
             status = stats.get("return_status", "unknown")
-            Q = np.asarray(sol["x"]).reshape(self.N, 9)
-            slacks = constraint_slacks(self.ctx, Q)
-            viol = max(0.0, -min(float(v.min()) for v in slacks.values()))
-            if viol <= 2e-3 or remaining <= 0.1:
+            Q_new = np.asarray(sol["x"]).reshape(self.N, 9)
+            slacks = constraint_slacks(self.ctx, Q_new)
+            viol = _violation(slacks, relax, self.nlp)
+            step = float(np.abs(Q_new - Q).max())
+            Q = Q_new
+            log.debug(
+                "trajopt round %d: %s, %d it, violation %.4f, step %.3f",
+                rnd,
+                status,
+                stats.get("iter_count", 0),
+                viol,
+                step,
+            )
+            converged = status in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+            if converged and viol <= 2e-3 and (step < 0.02 or rnd >= 1):
                 break
-            active = self._active(slacks, 0.05, previous=active)
-            x0 = Q.ravel()
+            if time.perf_counter() - t0 > time_limit:
+                break
+            mu = self.opts.proximal_weight
         ok = status in ("Solve_Succeeded", "Solved_To_Acceptable_Level") and viol <= 2e-3
-        log.debug(
-            "trajopt: %s, %d iterations, build %.3f s, solve %.3f s, violation %.4f",
-            status,
-            iters,
-            build,
-            solve_t,
-            viol,
-        )
-        return TrajoptResult(ok, status, Q, iters, solve_t, build, viol)
+        return TrajoptResult(ok, status, Q, iters, solve_t, self.nlp.build_time, viol)
+
+    def _start_relaxation(self, seed) -> np.ndarray:
+        """Per-slot lower-bound relaxation near the (fixed) start, when it starts too close."""
+        slacks = constraint_slacks(self.ctx, seed[:2].repeat(1, axis=0))
+        worst = max(0.0, -min(float(v[0].min()) for v in slacks.values()))
+        per = self.nlp.per_point
+        relax = np.zeros(self.nlp.n_slots)
+        for m in range(min(self.nlp.M, 8)):
+            relax[m * per : (m + 1) * per] = worst * max(0.0, 1.0 - m / 8.0) + (
+                1.0 if m == 0 else 0
+            )
+        return relax
+
+
+def _violation(slacks, relax, nlp) -> float:
+    """Largest violation (m) over all collision constraints, the start relaxation allowed."""
+    allow = relax[:: nlp.per_point][: nlp.M] if len(relax) else np.zeros(nlp.M)
+    worst = 0.0
+    for v in slacks.values():
+        worst = max(worst, float(np.max(-(v.min(axis=1)) - allow[: len(v)])))
+    return max(0.0, worst)
+
+
+def pack_parameters(ctx: PlanningContext, nlp, Q, goal: GoalSpec, mu: float) -> np.ndarray:
+    """Parameter vector of :class:`wbmp.planning.nlp.CompiledNlp` linearised at knots Q (N, 9).
+
+    Each slot takes the most critical sphere / circle / pair of its frame(s) at the
+    evaluation point; unused slots get constraints that always hold.
+    """
+    from wbmp.planning.costmap import footprint_points
+
+    robot, c, kin = ctx.robot, ctx.clearance, ctx.kin
+    P = eval_points(Q)
+    C = kin.sphere_centres_batch(P)  # (M, S, 3)
+    d, g = ctx.sdf.query_with_gradient(C.reshape(-1, 3))
+    d, g = d.reshape(C.shape[:2]), g.reshape(C.shape)
+    r = robot.sphere_radii
+    slack = d - r - c
+    circles = robot.footprint_circles
+    pts = footprint_points(circles, P[:, :3])  # (M, C, 2)
+    d2, g2 = ctx.costmap.query_with_gradient(pts.reshape(-1, 2))
+    d2, g2 = d2.reshape(pts.shape[:2]), g2.reshape(pts.shape)
+    slack2 = d2 - circles[:, 2] - c
+    sf, loc = np.array(nlp.sphere_frame), nlp.sphere_local
+    by_frame = {f: np.flatnonzero(sf == f) for f in set(nlp.sphere_slots)}
+    pair_frames = [tuple(sorted((sf[i], sf[j]))) for i, j in kin.pairs]
+    by_pair = {
+        fp: np.array([p for p, x in enumerate(pair_frames) if x == fp]) for fp in nlp.self_slots
+    }
+    box_by_frame = {
+        f: np.array([p for p, i in enumerate(kin.box_spheres) if sf[i] == f]) for f in nlp.box_slots
+    }
+    npairs = len(kin.pairs)
+    out = []
+    for m in range(nlp.M):
+        used = {f: 0 for f in by_frame}
+        order = {f: idx[np.argsort(slack[m, idx])] for f, idx in by_frame.items()}
+        for f in nlp.sphere_slots:
+            j = order[f][used[f]] if used[f] < len(order[f]) else None
+            used[f] += 1
+            if j is None:
+                out += [np.zeros(6), [1.0]]
+                continue
+            Rf_l = C[m, j]  # world centre of sphere j
+            out += [loc[j], g[m, j], [d[m, j] - g[m, j] @ Rf_l - r[j] - c]]
+        for j in np.argsort(slack2[m])[: nlp.layout.circles]:
+            out += [circles[j, :2], g2[m, j], [d2[m, j] - g2[m, j] @ pts[m, j] - circles[j, 2] - c]]
+        sd = kin.self_distances(P[m])
+        for fa, fb in nlp.self_slots:
+            idx = by_pair[(fa, fb)]
+            p = idx[np.argmin(sd[idx])]
+            i, j = kin.pairs[p]
+            if sf[i] != fa:
+                i, j = j, i
+            out += [loc[i], loc[j], [r[i] + r[j]]]
+        for f in nlp.box_slots:
+            idx = box_by_frame[f]
+            i = kin.box_spheres[idx[np.argmin(sd[npairs + idx])]]
+            out += [loc[i], [r[i]]]
+    pos = np.zeros(3) if goal.position is None else np.asarray(goal.position, float)
+    R = np.eye(3) if goal.rotation is None else np.asarray(goal.rotation, float)
+    cos_tol = 1.0 + 2.0 * np.cos(0.9 * goal.orientation_tolerance)
+    base = (
+        np.zeros(3) if goal.base is None else np.array([0.0 if v is None else v for v in goal.base])
+    )
+    out += [pos, R.ravel(order="F"), [cos_tol], base, Q.ravel(), [mu]]
+    vec = np.concatenate([np.asarray(o, float).ravel() for o in out])
+    if vec.size != nlp.np:
+        raise RuntimeError(f"parameter layout mismatch: {vec.size} != {nlp.np}")
+    return vec
