@@ -1,0 +1,263 @@
+"""Pieces every baseline shares with wbmp: start, goal configuration, collision test, finish.
+
+The baselines must be judged on the same ground as wbmp, so they
+
+* plan in the same :class:`wbmp.perception.World` (the map the runner built once);
+* aim at the same goal configuration: the first candidate of
+  :func:`wbmp.planning.goal.find_goal_configurations`, called with the
+  arguments the wbmp pipeline uses;
+* are timed with the same TOPP-RA (:func:`wbmp.planning.timing.time_parameterise`),
+  verified with the same :class:`wbmp.planning.verify.MotionVerifier` and turned
+  into a :class:`wbmp.solution.Solution` by the same
+  :func:`wbmp.planning.outputs.build_solution`.
+
+:class:`CoalChecker` is the fast yes/no collision test used *during* search:
+coal ``collide`` (not ``distance``) of the URDF collision geometry against the
+triangle mesh of the occupied voxels (the verifier's mesh), inflated by a
+security margin, plus pinocchio self-collision.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+
+import coal
+import numpy as np
+import pinocchio as pin
+from scipy import ndimage
+
+from wbmp.solution import Solution, StageTiming, Status
+
+log = logging.getLogger("wbmp")
+
+
+class CoalChecker:
+    """Boolean collision test of configurations against one occupancy mask.
+
+    Parameters
+    ----------
+    robot : wbmp.robot.Robot
+    mask : ndarray of bool (nx, ny, nz)
+        Occupied voxels (the planner's map).
+    origin : ndarray (3,)
+        Lower corner of voxel (0, 0, 0), m.
+    resolution : float
+        Voxel size, m.
+    margin : float
+        Security margin (m): geometry closer than this to the map counts as a collision.
+    """
+
+    def __init__(self, robot, mask, origin, resolution, margin: float = 0.0, verifier=None):
+        from wbmp.planning.verify import _bounding_radius, voxel_mesh
+
+        self.robot, self.margin = robot, float(margin)
+        self.origin, self.res = np.asarray(origin, float), float(resolution)
+        self.mask = np.asarray(mask, bool)
+        if verifier is not None:  # same mask: reuse its mesh and distance transform
+            self.mesh, self.edt = verifier.mesh, verifier.edt
+        else:
+            self.mesh = voxel_mesh(self.mask, self.origin, self.res)
+            self.edt = (
+                ndimage.distance_transform_edt(~self.mask) * self.res
+                if self.mask.any()
+                else np.full(self.mask.shape, np.inf)
+            )
+        self.gm = robot.collision_model
+        self.gd = pin.GeometryData(self.gm)
+        self.radius = np.array([_bounding_radius(g.geometry) for g in self.gm.geometryObjects])
+        self.req = coal.CollisionRequest()
+        self.req.security_margin = self.margin
+        self.req.num_max_contacts = 1
+        self.identity = coal.Transform3s()
+        self.n_checks = 0
+
+    def _cell(self, p):
+        i = np.floor((p - self.origin) / self.res).astype(int)
+        if np.any(i < 0) or np.any(i >= self.mask.shape):
+            return None
+        return tuple(i)
+
+    def valid(self, q) -> bool:
+        """True when configuration ``q`` (9,) is within joint limits and collision-free."""
+        self.n_checks += 1
+        robot = self.robot
+        q = np.asarray(q, float)
+        if np.any(q[3:] < robot.lower[3:]) or np.any(q[3:] > robot.upper[3:]):
+            return False
+        pin.framesForwardKinematics(robot.model, robot.data, q)
+        pin.updateGeometryPlacements(robot.model, robot.data, self.gm, self.gd)
+        if self.mesh is not None:
+            for k, go in enumerate(self.gm.geometryObjects):
+                M = self.gd.oMg[k]
+                c = self._cell(M.translation)
+                if c is None:
+                    if M.translation[2] < 0 or M.translation[2] > 3.0:
+                        return False
+                    continue
+                if self.mask[c]:
+                    return False
+                if self.edt[c] - self.radius[k] - self.res > self.margin:
+                    continue
+                tf = coal.Transform3s(M.rotation, M.translation)
+                res = coal.CollisionResult()
+                if coal.collide(go.geometry, tf, self.mesh, self.identity, self.req, res):
+                    return False
+        return not pin.computeCollisions(self.gm, self.gd, True)
+
+    def motion_valid(self, Q, step: float = 0.03) -> bool:
+        """True when the linear motion through Q (K, 9), densified to ``step`` m, is valid."""
+        from wbmp.planning.verify import densify
+
+        S = densify(self.robot, Q, step)
+        return all(self.valid(q) for q in S)
+
+    def first_invalid(self, Q, step: float = 0.03) -> int:
+        """Index of the first segment of Q (K, 9) containing an invalid configuration, or -1."""
+        for k in range(len(Q) - 1):
+            if not self.motion_valid(Q[k : k + 2], step):
+                return k
+        return -1
+
+
+class Setup:
+    """Start, goal spec, planning context, verifier and goal configuration of one problem."""
+
+    def __init__(self, problem, robot, world, clock: dict):
+        from wbmp.perception.world import sdf_mask
+        from wbmp.planning.context import PlanningContext
+        from wbmp.planning.kin import planner_kinematics
+        from wbmp.planning.planner import _goal_spec, _start_configuration
+        from wbmp.planning.verify import MotionVerifier
+
+        self.problem, self.robot, self.world = problem, robot, world
+        opts = problem.options
+        self.limits = opts.limits.apply(robot.limits)
+        self.mask = sdf_mask(world.grid, world.unknown_as)
+        self.origin, self.res = world.grid.origin, world.grid.resolution
+        kin = planner_kinematics(robot)
+        self.ctx = PlanningContext.build(
+            robot, kin, world.sdf, self.mask, self.origin, self.res, opts.clearance
+        )
+        self.verifier = MotionVerifier(robot, self.mask, self.origin, self.res, world.primitives)
+        self.q_start = _start_configuration(problem, robot)
+        self.goal = _goal_spec(problem)
+        self.clock = clock
+
+    def checker(self, margin: float) -> CoalChecker:
+        """A :class:`CoalChecker` on this problem's map sharing the verifier's mesh."""
+        return CoalChecker(self.robot, self.mask, self.origin, self.res, margin, self.verifier)
+
+    def goal_configuration(self, goal_options=None):
+        """First candidate of :func:`find_goal_configurations` (as wbmp calls it), or None."""
+        from wbmp.planning.goal import GoalOptions, find_goal_configurations
+
+        g = self.goal
+        t0 = time.perf_counter()
+        cands = find_goal_configurations(
+            self.ctx,
+            self.q_start,
+            g.position,
+            g.rotation,
+            g.base,
+            goal_options or GoalOptions(),
+            pos_tol=0.002,
+            ori_tol=g.orientation_tolerance,
+        )
+        self.clock["goal"] = self.clock.get("goal", 0.0) + time.perf_counter() - t0
+        return cands[0].q if cands else None
+
+    def finish(self, Q, t_start: float, verify_step: float = 0.02) -> Solution:
+        """TOPP-RA, verification and Solution for the geometric knots Q (K, 9)."""
+        from wbmp.planning.outputs import build_solution
+        from wbmp.planning.timing import time_parameterise
+
+        t0 = time.perf_counter()
+        timed = time_parameterise(
+            Q,
+            self.limits,
+            half_track=self.robot.half_track,
+            sample_dt=self.problem.options.sample_dt,
+        )
+        self.clock["time_parameterise"] = time.perf_counter() - t0
+        if not timed.ok:
+            return self.fail(Status.INFEASIBLE, f"TOPP-RA: {timed.message}", t_start)
+        t0 = time.perf_counter()
+        report = self.verifier.verify(timed.q, max_step=verify_step)
+        self.clock["verify"] = time.perf_counter() - t0
+        if not report.ok:
+            return self.fail(Status.INFEASIBLE, f"verification failed: {report.message}", t_start)
+        return build_solution(
+            self.problem, self.robot, timed, report, self.goal, self.timing(t_start)
+        )
+
+    def timing(self, t_start: float) -> StageTiming:
+        c = self.clock
+        return StageTiming(
+            map=0.0,
+            seed=c.get("seed", 0.0),
+            optimise=c.get("optimise", 0.0),
+            time_parameterise=c.get("time_parameterise", 0.0),
+            verify=c.get("verify", 0.0),
+            total=time.perf_counter() - t_start,
+            extra={"goal": c.get("goal", 0.0)},
+        )
+
+    def fail(self, status, message, t_start) -> Solution:
+        log.info("%s: %s (%s)", self.problem.name, status, message)
+        return Solution.failure(self.problem.name, status, message, timing=self.timing(t_start))
+
+
+def wrap(a):
+    """Angle(s) wrapped to (-pi, pi]."""
+    return np.angle(np.exp(1j * np.asarray(a, float)))
+
+
+def rotate_drive_rotate(waypoints, final_theta=None, reverse: bool = True) -> np.ndarray:
+    """Knots a differential drive can execute through waypoints (K, 9).
+
+    Each base segment becomes: turn in place to face the next waypoint (or away
+    from it, driving backwards, when ``reverse`` and that needs less turning),
+    drive straight; the arm is interpolated linearly along each segment (by the
+    fraction of its base travel). At the end the base turns to ``final_theta``
+    (default: the last waypoint's heading). Headings are unwrapped (continuous).
+
+    Returns
+    -------
+    ndarray (M, 9)
+        Knots, piecewise straight lines or turns in place between consecutive rows.
+    """
+    W = np.asarray(waypoints, float)
+    th = float(W[0, 2])
+    out = [W[0].copy()]
+    for k in range(len(W) - 1):
+        a, b = W[k], W[k + 1]
+        d = b[:2] - a[:2]
+        dist = float(np.hypot(*d))
+        cur = out[-1]
+        if dist < 1e-6:
+            q = b.copy()
+            q[:2], q[2] = cur[:2], th
+            out.append(q)
+            continue
+        dth = float(wrap(np.arctan2(d[1], d[0]) - th))
+        if reverse and abs(dth) > np.pi / 2:
+            dth = float(wrap(np.arctan2(d[1], d[0]) + np.pi - th))
+        # share the arm motion between the turn and the drive by their lengths (0.3 m per rad)
+        turn_len, total = 0.3 * abs(dth), 0.3 * abs(dth) + dist
+        if abs(dth) > 1e-6:
+            th += dth
+            q = a + (b - a) * (turn_len / total)
+            q[:2], q[2] = cur[:2], th
+            out.append(q)
+        q = b.copy()
+        q[2] = th
+        out.append(q)
+    if final_theta is None:
+        final_theta = W[-1, 2]
+    dth = float(wrap(final_theta - th))
+    if abs(dth) > 1e-6:
+        q = out[-1].copy()
+        q[2] = th + dth
+        out.append(q)
+    return np.array(out)

@@ -1,0 +1,243 @@
+"""``sequential`` baseline: the thesis' approach — drive the base to a parking pose, then reach.
+
+Pipeline (same world, goal configuration, verifier and TOPP-RA as wbmp, see
+:mod:`wbmp.bench.baselines.common`):
+
+1. parking pose = base of the first goal candidate of ``find_goal_configurations``;
+2. base route: navfn-like Dijkstra on the 2-D costmap of the base's height
+   band (8-connected cells whose distance to the nearest obstacle exceeds the
+   inscribed radius plus half the clearance, each step's cost inflated near
+   obstacles up to the circumscribed radius), from the start to the parking pose;
+3. greedy line-of-sight shortening and rotate–drive–rotate conversion, checked
+   with the footprint circles on the costmap (clearance kept) while the arm stays
+   tucked;
+4. arm alone, base parked: joint-space straight line from the tucked arm to the
+   reaching configuration; when it collides, a via posture (the ready posture or
+   a raised one) and, failing that, an OMPL RRTConnect in the 6-D arm space;
+5. TOPP-RA on the concatenation (base first, then arm), coal verification, Solution.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+
+import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from wbmp.bench.baselines.common import Setup, rotate_drive_rotate, wrap
+from wbmp.solution import Solution, Status
+
+log = logging.getLogger("wbmp")
+
+#: half width of the base footprint, m
+INSCRIBED = 0.34
+#: farthest footprint corner from base_link's origin, m
+CIRCUMSCRIBED = float(np.hypot(0.585, 0.34))
+#: extra cost factor of a step at zero inflation distance
+INFLATION_WEIGHT = 3.0
+
+
+def grid_route(costmap, start_xy, goal_xy, radius: float) -> np.ndarray | None:
+    """Cell-centre route (P, 2) from ``start_xy`` to ``goal_xy`` on a costmap, or None.
+
+    8-connected Dijkstra over cells with distance > ``radius`` (m); a step costs
+    its length × (1 + w · max(0, R − d) / R) with R the circumscribed radius.
+    """
+    d = costmap.dist
+    free = d > radius
+    nx, ny = free.shape
+    s = tuple(costmap.cell_of(np.asarray(start_xy, float)[None])[0])
+    g = tuple(costmap.cell_of(np.asarray(goal_xy, float)[None])[0])
+    free[s] = free[g] = True
+    idx = -np.ones((nx, ny), int)
+    idx[free] = np.arange(free.sum())
+    pen = 1.0 + INFLATION_WEIGHT * np.clip(CIRCUMSCRIBED - d, 0, None) / CIRCUMSCRIBED
+    rows, cols, w = [], [], []
+    res = costmap.resolution
+    for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):
+        sa = (slice(max(0, -di), nx - max(0, di)), slice(max(0, -dj), ny - max(0, dj)))
+        sb = (
+            slice(max(0, di), nx - max(0, -di) or None),
+            slice(max(0, dj), ny - max(0, -dj) or None),
+        )
+        ok = free[sa] & free[sb]
+        ia, ib = idx[sa][ok], idx[sb][ok]
+        cost = res * np.hypot(di, dj) * 0.5 * (pen[sa][ok] + pen[sb][ok])
+        rows += [ia, ib]
+        cols += [ib, ia]
+        w += [cost, cost]
+    n = int(free.sum())
+    G = csr_matrix((np.concatenate(w), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
+    dist, pred = dijkstra(G, indices=idx[s], return_predecessors=True)
+    if not np.isfinite(dist[idx[g]]):
+        return None
+    cells = np.argwhere(free)
+    k, out = idx[g], []
+    while k >= 0:
+        out.append(cells[k])
+        k = pred[k]
+    xs, ys = costmap.cell_centres()
+    c = np.array(out[::-1])
+    return np.stack([xs[c[:, 0]], ys[c[:, 1]]], axis=1)
+
+
+def _segment_poses(a, b_xy, step=0.05, turn_step=0.1) -> tuple[np.ndarray, float]:
+    """Poses turning at ``a`` (3,) to face ``b_xy`` (or away, reversing) and driving there."""
+    d = np.asarray(b_xy) - a[:2]
+    dist = float(np.hypot(*d))
+    if dist < 1e-9:
+        return a[None].copy(), float(a[2])
+    head = float(np.arctan2(d[1], d[0]))
+    dth = float(wrap(head - a[2]))
+    if abs(dth) > np.pi / 2:
+        dth = float(wrap(head + np.pi - a[2]))
+    th = a[2] + dth
+    nt = max(1, int(np.ceil(abs(dth) / turn_step)))
+    turn = np.stack(
+        [np.full(nt + 1, a[0]), np.full(nt + 1, a[1]), a[2] + dth * np.linspace(0, 1, nt + 1)], 1
+    )
+    nd = max(1, int(np.ceil(dist / step)))
+    f = np.linspace(0, 1, nd + 1)[:, None]
+    drive = np.concatenate([a[:2] + f * d, np.full((nd + 1, 1), th)], axis=1)
+    return np.concatenate([turn, drive]), th
+
+
+class SequentialPlanner:
+    """Base first, then arm (reusable across problems).
+
+    Parameters
+    ----------
+    robot : wbmp.robot.Robot, optional
+    arm_rrt_time : float
+        Seconds for the arm-space RRTConnect fallback.
+    """
+
+    name = "sequential"
+
+    def __init__(self, robot=None, arm_rrt_time: float = 2.0):
+        self.robot = robot
+        self.arm_rrt_time = float(arm_rrt_time)
+
+    def plan(self, problem, world=None, progress=None) -> Solution:
+        """Plan ``problem`` in ``world`` (built when None); never raises on planning failure."""
+        from wbmp.planning.costmap import footprint_clearance
+        from wbmp.robot import load_robot
+
+        t_start = time.perf_counter()
+        robot = self.robot or load_robot(problem.robot_path)
+        if world is None:
+            from wbmp.perception import build_world
+
+            world = build_world(problem, robot)
+        clock = {}
+        su = Setup(problem, robot, world, clock)
+        checker = su.checker(0.0)
+        if not checker.valid(su.q_start):
+            return su.fail(Status.START_IN_COLLISION, "the start configuration collides", t_start)
+        q_goal = su.goal_configuration()
+        if q_goal is None:
+            return su.fail(Status.UNREACHABLE_GOAL, "no goal configuration found", t_start)
+        clr = problem.options.clearance
+        cm, circles = su.ctx.costmap, robot.footprint_circles
+        t0 = time.perf_counter()
+        route = grid_route(cm, su.q_start[:2], q_goal[:2], INSCRIBED + 0.5 * clr)
+        clock["seed"] = time.perf_counter() - t0
+        if route is None:
+            return su.fail(Status.UNREACHABLE_GOAL, "no base route to the parking pose", t_start)
+        t0 = time.perf_counter()
+        route[0], route[-1] = su.q_start[:2], q_goal[:2]
+
+        def ok(poses):
+            return footprint_clearance(cm, circles, poses).min() >= clr
+
+        # greedy line of sight: from the current pose, drive to the farthest route cell reachable
+        pose, i, way = su.q_start[:3].copy(), 0, [su.q_start[:3].copy()]
+        n = len(route)
+        while i < n - 1:
+            j = i + 1
+            while j + 1 < n and ok(_segment_poses(pose, route[j + 1])[0]):
+                j += 1
+            _, th = _segment_poses(pose, route[j])
+            pose = np.r_[route[j], th]
+            way.append(pose.copy())
+            i = j
+        way = np.array(way)
+        W = np.concatenate([way, np.tile(su.q_start[3:], (len(way), 1))], axis=1)
+        base_knots = rotate_drive_rotate(W, final_theta=q_goal[2])
+        arm_knots = self._arm_motion(su, checker, base_knots[-1], q_goal)
+        clock["optimise"] = time.perf_counter() - t0
+        if arm_knots is None:
+            return su.fail(
+                Status.INFEASIBLE, "no collision-free arm motion at the parking pose", t_start
+            )
+        if not checker.motion_valid(base_knots):
+            return su.fail(Status.INFEASIBLE, "the base route collides (arm tucked)", t_start)
+        return su.finish(np.concatenate([base_knots, arm_knots[1:]]), t_start)
+
+    def _arm_motion(self, su, checker, q_park, q_goal):
+        """Arm-only knots (K, 9) from ``q_park`` (arm tucked) to the reaching arm, or None."""
+        from wbmp.planning.goal import READY_ARM
+
+        qa = q_park.copy()
+        qb = q_park.copy()
+        qb[3:] = q_goal[3:]
+        if checker.motion_valid(np.array([qa, qb])):
+            return np.array([qa, qb])
+        raised = qa.copy()
+        raised[3:] = READY_ARM
+        raised[3] = q_goal[3]
+        for via_arm in (
+            READY_ARM,
+            raised[3:],
+            0.5 * (qa[3:] + qb[3:]) + np.r_[0, -0.3, 0, 0, 0, 0],
+        ):
+            via = qa.copy()
+            via[3:] = via_arm
+            K = np.array([qa, via, qb])
+            if checker.motion_valid(K):
+                return K
+        return self._arm_rrt(su, checker, qa, qb)
+
+    def _arm_rrt(self, su, checker, qa, qb):
+        from wbmp.bench.baselines.ompl_planner import _ompl, _seed_once
+
+        ob, og, ou = _ompl()
+        _seed_once(ou, int(su.problem.options.seed))
+        robot = su.robot
+        space = ob.RealVectorStateSpace(6)
+        b = ob.RealVectorBounds(6)
+        for i in range(6):
+            b.setLow(i, float(robot.lower[3 + i]))
+            b.setHigh(i, float(robot.upper[3 + i]))
+        space.setBounds(b)
+        ss = og.SimpleSetup(space)
+        q = qa.copy()
+
+        def valid(s):
+            for i in range(6):
+                q[3 + i] = s[i]
+            return checker.valid(q)
+
+        ss.setStateValidityChecker(valid)
+        si = ss.getSpaceInformation()
+        si.setStateValidityCheckingResolution(0.005)
+        st, gl = si.allocState(), si.allocState()
+        for i in range(6):
+            st[i], gl[i] = float(qa[3 + i]), float(qb[3 + i])
+        ss.setStartAndGoalStates(st, gl)
+        ss.setPlanner(og.RRTConnect(si))
+        ss.solve(self.arm_rrt_time)
+        if not ss.haveExactSolutionPath():
+            return None
+        ss.simplifySolution(0.5)
+        path = ss.getSolutionPath()
+        out = []
+        for k in range(path.getStateCount()):
+            s = path.getState(k)
+            r = qa.copy()
+            r[3:] = [s[i] for i in range(6)]
+            out.append(r)
+        out[0], out[-1] = qa, qb
+        return np.array(out)

@@ -1,0 +1,99 @@
+"""Arguments and run logic of ``wbmp bench [PATHS…]`` (the planner benchmark) and ``--scaling``.
+
+``wbmp bench [PATHS…] [--planners wbmp,ompl,sequential] [--repeat K] [--workers W]
+[-o results.json] [--csv results.csv] [--scaling]``; PATHS default to
+``problems/bench`` when it exists, else ``problems/``.
+"""
+
+from __future__ import annotations
+
+import logging
+import sys
+from pathlib import Path
+
+
+def add_run_arguments(parser) -> None:
+    """Register the planner-benchmark arguments on ``parser``."""
+    parser.add_argument(
+        "paths", nargs="*", help="problem files or folders (default problems/bench or problems/)"
+    )
+    parser.add_argument(
+        "--planners",
+        default="wbmp,ompl,sequential",
+        help="comma-separated planners (wbmp, ompl, sequential)",
+    )
+    parser.add_argument("--repeat", type=int, default=1, help="timed runs per problem and planner")
+    parser.add_argument("--workers", type=int, default=1, help="parallel worker processes")
+    parser.add_argument("-o", "--output", default=None, help="write the results JSON here")
+    parser.add_argument(
+        "--csv", default=None, help="write one CSV row per (problem, planner, repeat)"
+    )
+    parser.add_argument(
+        "--scaling",
+        action="store_true",
+        help="scaling runs: growing rooms and clutter, time per stage and memory",
+    )
+    parser.add_argument("--no-warmup", action="store_true", help="time the first call as well")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def default_paths() -> list:
+    """``problems/bench`` when it exists, else ``problems/``."""
+    from wbmp.paths import problems_dir
+
+    root = Path(problems_dir())
+    bench = root / "bench"
+    return [bench if bench.is_dir() else root]
+
+
+def run_from_args(args) -> int:
+    """Run the benchmark selected by ``args``; 0 when it ran (whatever the success rates)."""
+    from rich.console import Console
+
+    from wbmp.errors import InputError
+
+    logging.getLogger("wbmp").setLevel(logging.ERROR)
+    console = Console()
+    if args.repeat < 1 or args.workers < 1:
+        raise InputError("--repeat and --workers must be >= 1")
+    if args.scaling:
+        from wbmp.bench.scaling import render_scaling, run_scaling
+
+        rows = run_scaling(progress=not args.quiet)
+        render_scaling(rows, console)
+        if args.output:
+            import json
+
+            from wbmp.bench.report import json_safe, machine_info, package_versions
+
+            doc = {"machine": machine_info(), "versions": package_versions(), "scaling": rows}
+            Path(args.output).write_text(json.dumps(json_safe(doc), indent=2))
+        return 0
+    from wbmp.bench.report import render_tables
+    from wbmp.bench.runner import run_bench
+
+    planners = [p.strip() for p in args.planners.split(",") if p.strip()]
+    paths = args.paths or default_paths()
+    res = run_bench(
+        paths,
+        planners=planners,
+        repeat=args.repeat,
+        workers=args.workers,
+        progress=not args.quiet,
+        warmup=not args.no_warmup,
+    )
+    if not res.records:
+        raise InputError(f"no problem files in {', '.join(map(str, paths))}")
+    m = res.machine
+    console.print(
+        f"{m['cpu_model']} ({m['cpu_count']} cores), Python {m['python']}, "
+        f"workers {res.workers}, wall {res.wall_time_s:.1f} s"
+    )
+    render_tables(res, console)
+    if args.output:
+        res.save_json(args.output)
+        print(f"results: {args.output}", file=sys.stderr)
+    if args.csv:
+        res.save_csv(args.csv)
+        print(f"rows: {args.csv}", file=sys.stderr)
+    return 0
