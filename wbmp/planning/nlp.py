@@ -50,6 +50,12 @@ class SlotLayout:
         ("ulm_link6", 2),
     )
     circles: int = 6
+    #: self slots for frame pairs that need more than one (the arm passing the Kinect)
+    self_pairs: tuple = (
+        (("base_link", "ulm_link2"), 3),
+        (("base_link", "ulm_link3"), 3),
+        (("base_link", "ulm_link6"), 2),
+    )
 
     def __post_init__(self):
         if self.circles < 0 or any(n < 0 for _, n in self.spheres):
@@ -111,7 +117,9 @@ class CompiledNlp:
         self.sphere_frame, self.sphere_local = merged_frames(robot)
         kin = planner_kinematics(robot)
         sf = self.sphere_frame
-        self.self_slots = sorted({tuple(sorted((sf[i], sf[j]))) for i, j in kin.pairs})
+        extra = dict(layout.self_pairs)
+        pairs = sorted({tuple(sorted((sf[i], sf[j]))) for i, j in kin.pairs})
+        self.self_slots = [fp for fp in pairs for _ in range(extra.get(fp, 1))]
         self.box_slots = sorted({sf[i] for i in kin.box_spheres})
         self.sphere_slots = [f for f, n in layout.spheres for _ in range(n)]
         self.per_point = (

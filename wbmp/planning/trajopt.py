@@ -274,9 +274,12 @@ def pack_parameters(ctx: PlanningContext, nlp, Q, goal: GoalSpec, mu: float) -> 
         for j in np.argsort(slack2[m])[: nlp.layout.circles]:
             out += [circles[j, :2], g2[m, j], [d2[m, j] - g2[m, j] @ pts[m, j] - circles[j, 2] - c]]
         sd = kin.self_distances(P[m])
+        used_pairs = {fp: 0 for fp in by_pair}
         for fa, fb in nlp.self_slots:
             idx = by_pair[(fa, fb)]
-            p = idx[np.argmin(sd[idx])]
+            rank = used_pairs[(fa, fb)]
+            used_pairs[(fa, fb)] += 1
+            p = idx[np.argsort(sd[idx])[min(rank, len(idx) - 1)]]
             i, j = kin.pairs[p]
             if sf[i] != fa:
                 i, j = j, i
