@@ -300,7 +300,9 @@ def test_solve_minimal_end_to_end(tmp_path, capsys):
     problem = load_problem(MINIMAL)
     np.testing.assert_allclose(sol.trajectory.q[0, :3], problem.start.base, atol=1e-9)
     dt = np.diff(sol.trajectory.t)
-    np.testing.assert_allclose(dt, problem.options.sample_dt, atol=1e-9)
+    # every sample_dt from t = 0; the last sample is the motion's exact end
+    np.testing.assert_allclose(dt[:-1], problem.options.sample_dt, atol=1e-9)
+    assert 0.0 < dt[-1] <= problem.options.sample_dt + 1e-9
     assert sol.end_effector.position_error_m <= problem.goal.end_effector.position_tolerance
     assert sol.metrics.min_clearance_m >= 0.0
     tr = read_csv(out_csv)

@@ -322,6 +322,7 @@ class Solution:
     metrics: Metrics = field(default_factory=Metrics)
     timing_s: StageTiming = field(default_factory=StageTiming)
     wbmp_version: str = __version__
+    problem_file: str | None = None
     world: object = field(default=None, repr=False, compare=False)
     problem_spec: object = field(default=None, repr=False, compare=False)
 
@@ -377,6 +378,7 @@ class Solution:
             "end_effector": self.end_effector.to_dict(),
             "metrics": self.metrics.to_dict(),
             "timing_s": self.timing_s.to_dict(),
+            **({} if self.problem_file is None else {"problem_file": str(self.problem_file)}),
         }
 
     def to_json(self, indent: int | None = 2) -> str:
@@ -401,6 +403,7 @@ class Solution:
             metrics=Metrics.from_dict(d["metrics"]),
             timing_s=StageTiming.from_dict(d["timing_s"]),
             wbmp_version=d["wbmp_version"],
+            problem_file=d.get("problem_file"),
         )
 
     @classmethod

@@ -111,6 +111,8 @@ class Planner:
                 world = build_world(problem, robot)
         sol = self._plan_in_world(problem, robot, world, clock)
         sol.world, sol.problem_spec = world, problem
+        if getattr(problem, "source", None) is not None:
+            sol.problem_file = str(problem.source)
         return sol
 
     # ------------------------------------------------------------------
