@@ -204,8 +204,12 @@ def footprint(q):
     return c @ R.T + q[:2]
 
 tool = np.array([robot.tool_pose(q)[:3, 3] for q in tr.q[::5]])
+from matplotlib.colors import ListedColormap
+
+states = ListedColormap(["#c8c8c8", "white", "black"])     # unknown, free, occupied
 fig, ax = plt.subplots(figsize=(8, 6))
-ax.imshow(band.T, origin="lower", extent=(x0, x1, y0, y1), cmap="Greys", vmin=-1, vmax=1)
+ax.imshow(band.T, origin="lower", extent=(x0, x1, y0, y1), cmap=states, vmin=-1, vmax=1)
+ax.grid(False)
 ax.plot(tr.q[:, 0], tr.q[:, 1], "b-", lw=2, label="base route")
 for q, c, lab in ((tr.q[0], "g", "start footprint"), (tr.q[-1], "r", "end footprint")):
     f = footprint(q)
@@ -384,6 +388,7 @@ The contours are drawn at the distances the planner cares about (the 5 cm
 default clearance, then 0.25 and 0.5 m).
 """),
     code("""
+from matplotlib.colors import TwoSlopeNorm
 from wbmp.perception import SignedDistanceField
 
 t0 = time.perf_counter()
@@ -397,7 +402,7 @@ fig, ax = plt.subplots(1, 3, figsize=(13, 4.2))
 for a, h in zip(ax, heights):
     P = np.stack([X.ravel(), Y.ravel(), np.full(X.size, h)], axis=1)
     D = sdf.query(P).reshape(X.shape)
-    im = a.imshow(D.T, origin="lower", extent=ext, cmap="RdBu", vmin=-0.5, vmax=1.0)
+    im = a.imshow(D.T, origin="lower", extent=ext, cmap="RdBu", norm=TwoSlopeNorm(vcenter=0.0, vmin=-0.3, vmax=1.0))
     cs = a.contour(X, Y, D, levels=[0.0, 0.05, 0.25, 0.5], colors=["k", "orange", "0.3", "0.6"], linewidths=0.8)
     a.clabel(cs, fmt="%.2f", fontsize=6)
     a.set(title=f"SDF at z = {h} m", xlabel="x (m)", aspect="equal")
@@ -585,8 +590,8 @@ print(f"motion {sol_a.metrics.motion_time_s:.2f} s, planned in {sol_a.timing_s.t
 immutable). The clearance is a hard constraint of the optimiser and is checked
 again by verification: every part of the robot stays at least that far from
 the map along the whole sampled motion. With 0.20 m instead of 0.05 m the route
-past the pillar and the approach over the table change; the motion time can go
-either way, since the optimiser only needs *a* fast motion inside the tighter
+past the pillar and the approach over the table change (the two routes may
+even pass the pillar on different sides); the motion time can go either way, since the optimiser only needs *a* fast motion inside the tighter
 free space. The map does not depend on the clearance, so the first solve's World
 is reused, and the second solve is quicker than the first because the `Planner`
 has its kinematics set up already.
@@ -610,11 +615,15 @@ from wbmp.robot import load_robot
 
 robot = load_robot(problem.robot)
 world = sol_a.world
-band = slice_grid(world.grid, (0.05, 0.45))
+from matplotlib.colors import ListedColormap
+
+band = slice_grid(world.grid, (0.05, 0.45))           # 1 occupied, 0 free, -1 unknown
 (x0, y0, _), (x1, y1, _) = world.bounds
+states = ListedColormap(["#c8c8c8", "white", "black"])
 
 fig, ax = plt.subplots(1, 2, figsize=(13, 4.5), gridspec_kw={"width_ratios": [1.3, 1]})
-ax[0].imshow(band.T, origin="lower", extent=(x0, x1, y0, y1), cmap="Greys", vmin=-1, vmax=1)
+ax[0].imshow(band.T, origin="lower", extent=(x0, x1, y0, y1), cmap=states, vmin=-1, vmax=1)
+ax[0].grid(False)
 for s, c, lab in ((sol_a, "tab:blue", "clearance 0.05 m"), (sol_b, "tab:orange", "clearance 0.20 m")):
     q = s.trajectory.q
     tool = np.array([robot.tool_pose(qi)[:3, 3] for qi in q[::5]])
