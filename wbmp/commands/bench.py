@@ -1,22 +1,51 @@
-"""``wbmp bench``: benchmarks (``--mapping``: occupancy integration and SDF rebuild)."""
+"""``wbmp bench``: benchmarks and benchmark problems.
+
+Modes (one function each):
+
+* ``wbmp bench --mapping``: occupancy integration and SDF rebuild timings;
+* ``wbmp bench generate --rooms N --seed S -o DIR``: write N procedurally generated
+  reaching problems (:mod:`wbmp.bench.generate`), feasible by construction.
+"""
 
 from __future__ import annotations
 
+from wbmp.errors import InputError
+
 NAME = "bench"
-HELP = "run benchmarks (--mapping: Kinect frame integration and SDF rebuild)"
+HELP = "benchmarks (--mapping) and benchmark problems (generate --rooms N --seed S -o DIR)"
 
 
 def add_arguments(parser) -> None:
-    """Register the benchmark selection flags."""
+    """Register the mode selection and the options of every mode."""
+    parser.add_argument(
+        "targets",
+        nargs="*",
+        metavar="MODE",
+        help="'generate' to write generated problems",
+    )
     parser.add_argument("--mapping", action="store_true", help="mapping benchmark")
     parser.add_argument("--repeats", type=int, default=7, help="repeats per figure (median)")
+    g = parser.add_argument_group("generate")
+    g.add_argument("--rooms", type=int, default=30, help="number of problems (default 30)")
+    g.add_argument("--seed", type=int, default=1, help="generator seed (default 1)")
+    g.add_argument("-o", "--output", default="problems/bench", help="output directory")
 
 
 def run(args) -> int:
-    """Run the selected benchmarks and print their figures."""
-    if not args.mapping:
-        print("nothing selected; try: wbmp bench --mapping")
-        return 2
+    """Dispatch to the selected mode."""
+    targets = list(getattr(args, "targets", None) or [])
+    if args.mapping:
+        return run_mapping(args)
+    if targets and targets[0] == "generate":
+        if len(targets) > 1:
+            raise InputError(f"unexpected arguments after 'generate': {' '.join(targets[1:])}")
+        return run_generate(args)
+    print("nothing selected; try: wbmp bench --mapping, or wbmp bench generate --rooms 30 -o DIR")
+    return 2
+
+
+def run_mapping(args) -> int:
+    """Mapping benchmark: render, integrate and SDF timings."""
     from wbmp.bench.mapping import run_mapping_benchmark
 
     r = run_mapping_benchmark(repeats=max(1, args.repeats))
@@ -27,4 +56,23 @@ def run(args) -> int:
         f"  integrate frame {r['integrate_ms']:7.1f} ms (goal <= {r['integrate_goal_ms']:.0f})\n"
         f"  rebuild SDF     {r['sdf_ms']:7.1f} ms (goal <= {r['sdf_goal_ms']:.0f})"
     )
+    return 0
+
+
+def run_generate(args) -> int:
+    """Write ``--rooms`` generated problems of ``--seed`` to ``--output``."""
+    if args.rooms < 1:
+        raise InputError(f"expected --rooms >= 1, got {args.rooms}", field="--rooms")
+    if args.seed < 0:
+        raise InputError(f"expected --seed >= 0, got {args.seed}", field="--seed")
+    from wbmp.bench.generate import generate_problems, write_problems
+
+    problems = generate_problems(args.rooms, args.seed)
+    paths = write_problems(problems, args.output)
+    kinds = {}
+    for gp in problems:
+        key = (gp.kind, gp.data["world"]["sensing"]["mode"])
+        kinds[key] = kinds.get(key, 0) + 1
+    summary = ", ".join(f"{n} {k} ({m})" for (k, m), n in sorted(kinds.items()))
+    print(f"wrote {len(paths)} problems to {args.output}: {summary}")
     return 0
