@@ -236,7 +236,7 @@ class _IkSolver:
                 )
             else:
                 self.prob.update(q=f, l=l, u=u, Px=P.data, Ax=As.data)
-            res = self.prob.solve()
+            res = self.prob.solve(raise_error=False)
             if not _ok(res):
                 break
             q = np.clip(q + res.x[:9], self.robot.lower, self.robot.upper)

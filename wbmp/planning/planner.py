@@ -37,6 +37,9 @@ class PlannerOptions:
     trajopt: TrajoptOptions = field(default_factory=TrajoptOptions)
     max_candidates: int = 3
     verify_step: float = 0.02
+    #: simulate executing the motion (encoder odometry + Kanayama tracking) after planning;
+    #: reported in ``metrics`` (``execution_*``), not counted in the planning time
+    execution_check: bool = True
 
 
 class _Clock:
@@ -235,11 +238,28 @@ class Planner:
             return self._fail(
                 problem, Status.INFEASIBLE, f"verification failed: {report.message}", clock
             )
-        return build_solution(problem, robot, timed, report, goal, _timing(clock))
+        sol = build_solution(problem, robot, timed, report, goal, _timing(clock))
+        if self.options.execution_check:
+            _add_execution_check(sol, timed, robot, problem.options.seed)
+        return sol
 
     def _fail(self, problem, status, message, clock) -> Solution:
         log.info("%s: %s (%s)", problem.name, status, message)
         return Solution.failure(problem.name, status, message, timing=_timing(clock))
+
+
+def _add_execution_check(sol, timed, robot, seed) -> None:
+    from wbmp.planning.execution import simulate_execution
+
+    rep = simulate_execution(timed, robot, seed=int(seed))
+    sol.metrics.extra.update(
+        {
+            "execution_ok": bool(rep.ok),
+            "execution_max_base_error_m": float(rep.max_base_error_m),
+            "execution_rms_base_error_m": float(rep.rms_base_error_m),
+            "execution_final_tool_error_m": float(rep.final_tool_error_m),
+        }
+    )
 
 
 def _replace(obj, **kw):
