@@ -74,13 +74,24 @@ def count_outputs(nb, mime: str) -> int:
     )
 
 
+def committed_notebooks() -> list[Path]:
+    """notebooks/NN_name.ipynb (not the local *.executed.ipynb copies of the build script)."""
+    return sorted(
+        p for p in NOTEBOOKS.glob("*.ipynb") if re.fullmatch(r"\d\d_[a-z0-9_]+\.ipynb", p.name)
+    )
+
+
 def test_notebooks_committed_without_outputs():
-    for path in sorted(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb")):
+    for path in committed_notebooks():
         nb = nbformat.read(path, as_version=4)
         nbformat.validate(nb)
         dirty = [i for i, c in enumerate(nb.cells) if c.cell_type == "code" and c.outputs]
         assert not dirty, f"{path.name}: cells {dirty} carry outputs (clear them before committing)"
-    assert len(list(NOTEBOOKS.glob("[0-9][0-9]_*.ipynb"))) == 3
+    assert [p.name for p in committed_notebooks()] == [
+        "01_quickstart.ipynb",
+        "02_kinect_to_sdf.ipynb",
+        "03_python_api.ipynb",
+    ]
 
 
 def test_01_quickstart():
