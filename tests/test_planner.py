@@ -272,6 +272,18 @@ def test_speed_limits_hold(solved, robot, name):
     assert np.all(arm <= np.asarray(lim.arm_speed) * SPEED_TOL), f"arm {arm.round(4)} rad/s"
 
 
+@pytest.mark.parametrize("name", FAST_PROBLEMS)
+def test_velocities_consistent_with_positions(solved, name):
+    """Reported qd is d(q)/dt (central differences); the motion starts and ends at rest."""
+    _, sol = solved(name)
+    assert sol.success, sol.message
+    tr = sol.trajectory
+    central = np.gradient(tr.q, tr.t, axis=0)[1:-1]
+    worst = np.abs(central - tr.qd[1:-1]).max()
+    assert worst <= 0.05, f"{name}: qd differs from d(q)/dt by {worst:.4f}"
+    assert np.abs(tr.qd[0]).max() <= 1e-9 and np.abs(tr.qd[-1]).max() <= 1e-9
+
+
 # ----------------------------------------------------------------------------
 # a problem whose straight line collides
 # ----------------------------------------------------------------------------
