@@ -53,7 +53,7 @@ def run_from_args(args) -> int:
     from wbmp.errors import InputError
 
     logging.getLogger("wbmp").setLevel(logging.ERROR)
-    console = Console()
+    console = Console(width=None if sys.stdout.isatty() else 200)
     if args.repeat < 1 or args.workers < 1:
         raise InputError("--repeat and --workers must be >= 1")
     if args.scaling:

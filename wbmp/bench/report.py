@@ -6,7 +6,8 @@ Definitions (all per planner):
   check passed, over all records;
 * planning time (median / p95 / max) over **all** records (the time spent to
   get an answer, failures included), wall time of the ``plan`` call, world
-  building excluded; per-stage medians likewise;
+  building excluded; per-stage medians likewise, ``other`` being the time
+  outside the named stages (context, costmap, verifier set-up);
 * motion time, base route length, arm path length, min clearance and tool
   error: medians over the successful records, as measured by the independent
   check (never as claimed by the planner);
@@ -103,6 +104,7 @@ def planner_summary(records) -> dict:
         ),
         "plan_time_s": _stats([r["plan_time_s"] for r in records]),
         "stages_s": {s: _med([r["stages"].get(s) for r in records]) for s in STAGES},
+        "other_s": _med([r["plan_time_s"] - sum(r["stages"].values()) for r in records]),
     }
     for key in (
         "motion_time_s",
@@ -203,10 +205,10 @@ def render_tables(results, console=None) -> None:
     console.print(t)
     st = Table(title="median planning time per stage, s")
     st.add_column("planner")
-    for c in STAGES:
+    for c in (*STAGES, "other"):
         st.add_column(c, justify="right")
     for name, p in s["planners"].items():
-        st.add_row(name, *[_f(p["stages_s"][c]) for c in STAGES])
+        st.add_row(name, *[_f(p["stages_s"][c]) for c in STAGES], _f(p["other_s"]))
     console.print(st)
     if s["ratios"]:
         rt = Table(title="wbmp / other, median of per-problem ratios (problems both solved)")
