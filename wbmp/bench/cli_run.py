@@ -12,11 +12,19 @@ import sys
 from pathlib import Path
 
 
-def add_run_arguments(parser) -> None:
-    """Register the planner-benchmark arguments on ``parser``."""
-    parser.add_argument(
-        "paths", nargs="*", help="problem files or folders (default problems/bench or problems/)"
-    )
+def add_run_arguments(parser, positional: bool = True, output: bool = True) -> None:
+    """Register the planner-benchmark arguments on ``parser``.
+
+    ``positional`` / ``output``: also register ``paths`` and ``-o/--output`` (a
+    parser that already has a positional list or ``-o`` sets ``args.paths``
+    itself and shares its ``-o``).
+    """
+    if positional:
+        parser.add_argument(
+            "paths",
+            nargs="*",
+            help="problem files or folders (default problems/bench or problems/)",
+        )
     parser.add_argument(
         "--planners",
         default="wbmp,ompl,sequential",
@@ -24,7 +32,8 @@ def add_run_arguments(parser) -> None:
     )
     parser.add_argument("--repeat", type=int, default=1, help="timed runs per problem and planner")
     parser.add_argument("--workers", type=int, default=1, help="parallel worker processes")
-    parser.add_argument("-o", "--output", default=None, help="write the results JSON here")
+    if output:
+        parser.add_argument("-o", "--output", default=None, help="write the results JSON here")
     parser.add_argument(
         "--csv", default=None, help="write one CSV row per (problem, planner, repeat)"
     )
@@ -34,7 +43,7 @@ def add_run_arguments(parser) -> None:
         help="scaling runs: growing rooms and clutter, time per stage and memory",
     )
     parser.add_argument("--no-warmup", action="store_true", help="time the first call as well")
-    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
 def default_paths() -> list:
@@ -52,14 +61,15 @@ def run_from_args(args) -> int:
 
     from wbmp.errors import InputError
 
-    logging.getLogger("wbmp").setLevel(logging.ERROR)
+    if not getattr(args, "debug", False):
+        logging.getLogger("wbmp").setLevel(logging.ERROR)
     console = Console(width=None if sys.stdout.isatty() else 200)
     if args.repeat < 1 or args.workers < 1:
         raise InputError("--repeat and --workers must be >= 1")
     if args.scaling:
         from wbmp.bench.scaling import render_scaling, run_scaling
 
-        rows = run_scaling(progress=not args.quiet)
+        rows = run_scaling(progress=not args.no_progress)
         render_scaling(rows, console)
         if args.output:
             import json
@@ -73,13 +83,13 @@ def run_from_args(args) -> int:
     from wbmp.bench.runner import run_bench
 
     planners = [p.strip() for p in args.planners.split(",") if p.strip()]
-    paths = args.paths or default_paths()
+    paths = getattr(args, "paths", None) or default_paths()
     res = run_bench(
         paths,
         planners=planners,
         repeat=args.repeat,
         workers=args.workers,
-        progress=not args.quiet,
+        progress=not args.no_progress,
         warmup=not args.no_warmup,
     )
     if not res.records:

@@ -4,7 +4,10 @@ Modes (one function each):
 
 * ``wbmp bench --mapping``: occupancy integration and SDF rebuild timings;
 * ``wbmp bench generate --rooms N --seed S -o DIR``: write N procedurally generated
-  reaching problems (:mod:`wbmp.bench.generate`), feasible by construction.
+  reaching problems (:mod:`wbmp.bench.generate`), feasible by construction;
+* ``wbmp bench [PATHS…] [--planners wbmp,ompl,sequential] [--repeat K] [--workers W]
+  [-o results.json] [--csv results.csv] [--scaling]``: the planner benchmark
+  (:mod:`wbmp.bench.cli_run`, :mod:`wbmp.bench.runner`).
 """
 
 from __future__ import annotations
@@ -12,7 +15,10 @@ from __future__ import annotations
 from wbmp.errors import InputError
 
 NAME = "bench"
-HELP = "benchmarks (--mapping) and benchmark problems (generate --rooms N --seed S -o DIR)"
+HELP = (
+    "planner benchmark (PATHS, --planners, --scaling), --mapping, "
+    "and benchmark problems (generate --rooms N --seed S -o DIR)"
+)
 
 
 def add_arguments(parser) -> None:
@@ -20,15 +26,25 @@ def add_arguments(parser) -> None:
     parser.add_argument(
         "targets",
         nargs="*",
-        metavar="MODE",
-        help="'generate' to write generated problems",
+        metavar="MODE|PATHS",
+        help="'generate' to write generated problems, else problem files or folders to benchmark",
     )
     parser.add_argument("--mapping", action="store_true", help="mapping benchmark")
     parser.add_argument("--repeats", type=int, default=7, help="repeats per figure (median)")
     g = parser.add_argument_group("generate")
     g.add_argument("--rooms", type=int, default=30, help="number of problems (default 30)")
     g.add_argument("--seed", type=int, default=1, help="generator seed (default 1)")
-    g.add_argument("-o", "--output", default="problems/bench", help="output directory")
+    g.add_argument(
+        "-o",
+        "--output",
+        default=None,
+        help="generate: output directory (default problems/bench); run: results JSON",
+    )
+    from wbmp.bench.cli_run import add_run_arguments
+
+    add_run_arguments(
+        parser.add_argument_group("planner benchmark"), positional=False, output=False
+    )
 
 
 def run(args) -> int:
@@ -40,8 +56,10 @@ def run(args) -> int:
         if len(targets) > 1:
             raise InputError(f"unexpected arguments after 'generate': {' '.join(targets[1:])}")
         return run_generate(args)
-    print("nothing selected; try: wbmp bench --mapping, or wbmp bench generate --rooms 30 -o DIR")
-    return 2
+    from wbmp.bench.cli_run import run_from_args
+
+    args.paths = targets
+    return run_from_args(args)
 
 
 def run_mapping(args) -> int:
@@ -68,11 +86,12 @@ def run_generate(args) -> int:
     from wbmp.bench.generate import generate_problems, write_problems
 
     problems = generate_problems(args.rooms, args.seed)
-    paths = write_problems(problems, args.output)
+    out = args.output or "problems/bench"
+    paths = write_problems(problems, out)
     kinds = {}
     for gp in problems:
         key = (gp.kind, gp.data["world"]["sensing"]["mode"])
         kinds[key] = kinds.get(key, 0) + 1
     summary = ", ".join(f"{n} {k} ({m})" for (k, m), n in sorted(kinds.items()))
-    print(f"wrote {len(paths)} problems to {args.output}: {summary}")
+    print(f"wrote {len(paths)} problems to {out}: {summary}")
     return 0
