@@ -4,7 +4,7 @@
 name: kinect_room_table
 robot: robuter_ulm
 start:
-  base: [2.0, 3.6, 3.14159265]
+  base: [2.0, 3.5, -2.749]
   arm: home
 goal:
   end_effector:
