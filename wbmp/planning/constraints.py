@@ -158,9 +158,22 @@ class BaseArmAccelerationConstraint(LinearConstraint):
         q, qs = _unpack(path, gridpoints)
         qss = np.asarray(path(gridpoints, 2)).reshape(-1, 9)
         a, b = acceleration_rows(q, qs, qss)
+        # rows that stay (near) zero along the whole path (an arm joint that does not move:
+        # below 1e-4 rad/s² per unit of s̈ or ṡ²) can never bind, and toppra's seidel
+        # solver reports instances with such degenerate rows uncontrollable
+        keep = (np.abs(a).max(axis=0) > 1e-4) | (np.abs(b).max(axis=0) > 1e-4)
+        keep[0] = True
+        a, b, amax = a[:, keep], b[:, keep], self.amax[keep]
+        # a row that vanishes at a gridpoint (a joint momentarily still) also trips seidel:
+        # replace it there by the forward-acceleration row rescaled to its bound (equivalent)
+        zero = (np.abs(a) < 1e-12) & (np.abs(b) < 1e-12)
+        if zero.any():
+            scale = amax[None, :] / amax[0]
+            a = np.where(zero, a[:, :1] * scale, a)
+            b = np.where(zero, b[:, :1] * scale, b)
         m = a.shape[1]
         F = np.vstack([np.eye(m), -np.eye(m)])
-        g = np.concatenate([self.amax, self.amax])
+        g = np.concatenate([amax, amax])
         c = np.zeros_like(a)
         if self.discretization_type == DiscretizationType.Collocation:
             return a, b, c, F, g, None, None

@@ -15,6 +15,7 @@ import numpy as np
 from wbmp.planning.context import PlanningContext
 from wbmp.planning.goal import GoalOptions, find_goal_configurations
 from wbmp.planning.kin import planner_kinematics
+from wbmp.planning.nlp import compiled_nlp
 from wbmp.planning.seed import SeedOptions, plan_seed
 from wbmp.planning.trajopt import GoalSpec, TrajectoryOptimiser, TrajoptOptions
 from wbmp.planning.verify import MotionVerifier
@@ -105,8 +106,16 @@ class Planner:
         world : wbmp.perception.World, optional
             A world already built for this problem (skips the map stage).
         """
-        clock = _Clock(progress)
         robot = self._robot_for(problem)
+        # the NLP is built once per robot and knot count (seconds), outside the time budget
+        t_build = time.perf_counter()
+        if progress is not None:
+            progress("build", None, "building the trajectory NLP (once per process)")
+        compiled_nlp(robot, int(problem.options.knots))
+        t_build = time.perf_counter() - t_build
+        clock = _Clock(progress)
+        if t_build > 0.05:
+            clock.times["nlp_build"] = t_build
         if world is None:
             from wbmp.perception import build_world
 
@@ -223,12 +232,11 @@ class Planner:
 
     def _finish(self, problem, ctx, verifier, limits, Q, goal, clock) -> Solution:
         from wbmp.planning.outputs import build_solution
-        from wbmp.planning.timing import time_parameterise
 
         robot = ctx.robot
         with clock.stage("time_parameterise", "TOPP-RA"):
-            timed = time_parameterise(
-                Q, limits, half_track=robot.half_track, sample_dt=problem.options.sample_dt
+            timed = _time_parameterise(
+                _snap_still_joints(Q), limits, robot, problem.options.sample_dt
             )
         if not timed.ok:
             return self._fail(problem, Status.INFEASIBLE, f"TOPP-RA: {timed.message}", clock)
@@ -246,6 +254,32 @@ class Planner:
     def _fail(self, problem, status, message, clock) -> Solution:
         log.info("%s: %s (%s)", problem.name, status, message)
         return Solution.failure(problem.name, status, message, timing=_timing(clock))
+
+
+def _snap_still_joints(Q, tol: float = 1e-5) -> np.ndarray:
+    """Hold joints whose total travel is below ``tol`` (rad or m) exactly at their start value.
+
+    The optimiser leaves ~1e-7 noise on joints that should not move; TOPP-RA's
+    seidel solver can fail on the resulting degenerate constraint rows.
+    """
+    Q = np.array(Q, float)
+    still = np.ptp(Q, axis=0) < tol
+    Q[:, still] = Q[0, still]
+    return Q
+
+
+def _time_parameterise(Q, limits, robot, sample_dt):
+    """TOPP-RA timing; retried on a denser grid when seidel's LPs fail at one gridpoint."""
+    from wbmp.planning.path import build_path
+    from wbmp.planning.timing import default_gridpoints, time_parameterise
+
+    timed = time_parameterise(Q, limits, half_track=robot.half_track, sample_dt=sample_dt)
+    if not timed.ok:
+        n = int(1.37 * default_gridpoints(build_path(Q, robot.half_track)))
+        timed = time_parameterise(
+            Q, limits, half_track=robot.half_track, sample_dt=sample_dt, gridpoints=n
+        )
+    return timed
 
 
 def _add_execution_check(sol, timed, robot, seed) -> None:
@@ -271,6 +305,8 @@ def _replace(obj, **kw):
 def _timing(clock) -> StageTiming:
     t = clock.times
     extra = {"goal": t.get("goal", 0.0)}
+    if "nlp_build" in t:
+        extra["nlp_build"] = t["nlp_build"]
     return StageTiming(
         map=t.get("map", 0.0),
         seed=t.get("seed", 0.0),

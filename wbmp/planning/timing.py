@@ -118,7 +118,10 @@ def make_gridpoints(path: GeometricPath, n: int) -> np.ndarray:
     brk = path.s_dense
     if n < len(brk):
         return np.linspace(0.0, path.s_end, n)
-    eps = 1e-7 * max(1.0, path.s_end)  # left limits: q″ of a C¹ path jumps at breakpoints
+    # near-left limits: q″ of a C¹ path jumps at breakpoints. They sit 5 % of the piece
+    # before each breakpoint: much closer and seidel's LPs on the near-empty stage can
+    # return NaN (an "uncontrollable" instance on a perfectly drivable path).
+    eps = 0.05 * np.diff(brk)
     ss = np.union1d(brk, np.linspace(0.0, path.s_end, max(n - 2 * len(brk), 0) + 2))
     ss = np.union1d(ss, brk[1:] - eps)
     keep = np.concatenate([[True], np.diff(ss) > 1e-9 * max(1.0, path.s_end)])
