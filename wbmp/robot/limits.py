@@ -13,8 +13,9 @@ from wbmp.errors import InputError
 def _arm6(value, name: str) -> tuple[float, ...]:
     arr = np.broadcast_to(np.asarray(value, dtype=float), (6,))
     if not np.all(np.isfinite(arr)) or np.any(arr <= 0):
-        raise InputError(f"expected 6 positive finite numbers, got {np.asarray(value).tolist()}",
-                         field=name)
+        raise InputError(
+            f"expected 6 positive finite numbers, got {np.asarray(value).tolist()}", field=name
+        )
     return tuple(float(v) for v in arr)
 
 
@@ -49,8 +50,13 @@ class RobotLimits:
     arm_accel: tuple = field(default=(2.0,) * 6)
 
     def __post_init__(self):
-        for name in ("base_speed", "base_yaw_rate", "base_accel", "base_yaw_accel",
-                     "wheel_rim_speed"):
+        for name in (
+            "base_speed",
+            "base_yaw_rate",
+            "base_accel",
+            "base_yaw_accel",
+            "wheel_rim_speed",
+        ):
             v = getattr(self, name)
             if not isinstance(v, (int, float)) or not np.isfinite(v) or v <= 0:
                 raise InputError(f"expected a positive number, got {v!r}", field=f"limits.{name}")
@@ -63,8 +69,9 @@ class RobotLimits:
         names = {f.name for f in dataclasses.fields(self)}
         for k in overrides:
             if k not in names:
-                raise InputError(f"unknown limit {k!r}; expected one of {sorted(names)}",
-                                 field=f"limits.{k}")
+                raise InputError(
+                    f"unknown limit {k!r}; expected one of {sorted(names)}", field=f"limits.{k}"
+                )
         return dataclasses.replace(self, **overrides)
 
     def velocity_vector(self) -> np.ndarray:
