@@ -359,15 +359,10 @@ def test_deterministic(solved, robot):
 
 BASE_GOALS = [
     pytest.param((6.0, 1.5, 3.0), id="drive_and_turn"),
-    pytest.param(
-        (3.5, 4.0, 1.2),
-        id="diagonal",
-        marks=pytest.mark.xfail(
-            strict=True,
-            reason="planner bug (notes/planner_bugs.md #1): base-only goal ends 'infeasible', "
-            "TOPP-RA FailUncontrollable near the end of the path",
-        ),
-    ),
+    # these three ended "infeasible" (TOPP-RA uncontrollable) before be38342
+    pytest.param((3.5, 4.0, 1.2), id="diagonal"),
+    pytest.param((4.0, 2.0, 0.0), id="offset_straight"),
+    pytest.param((3.5, 4.0, None), id="free_heading"),
 ]
 
 
@@ -379,8 +374,14 @@ def test_base_only_goal(planner, robot, goal_base):
     assert sol.status == "solved", f"{sol.status} ({sol.message})"
     x, y, th = sol.trajectory.q[-1, :3]
     assert np.hypot(x - goal_base[0], y - goal_base[1]) <= 0.01
-    dth = np.arctan2(np.sin(th - goal_base[2]), np.cos(th - goal_base[2]))
-    assert abs(dth) <= 0.02
+    if goal_base[2] is not None:
+        dth = np.arctan2(np.sin(th - goal_base[2]), np.cos(th - goal_base[2]))
+        assert abs(dth) <= 0.02, f"heading off by {dth:.4f} rad"
     np.testing.assert_array_equal(sol.trajectory.q[0], start_q(robot, problem))
     d, at, which, _ = min_truth_clearance(robot, sol.world.primitives, sol.trajectory.q)
     assert d >= 0.0, f"penetration {d:.4f} m at {at} ({which})"
+    qd, thm, dt = fd_rates(sol.trajectory)
+    slip = float(np.sum(np.abs(-np.sin(thm) * qd[:, 0] + np.cos(thm) * qd[:, 1]) * dt))
+    assert slip <= 0.01, f"base slips {slip * 100:.2f} cm sideways"
+    v = np.cos(thm) * qd[:, 0] + np.sin(thm) * qd[:, 1]
+    assert np.abs(v).max() <= robot.limits.base_speed * SPEED_TOL
