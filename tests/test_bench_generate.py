@@ -114,3 +114,11 @@ def test_cli_generate_reports_and_rejects_bad_counts(tmp_path, capsys):
     assert "wrote 2 problems" in capsys.readouterr().out
     assert len(list(tmp_path.glob("*.yaml"))) == 2
     assert main(["bench", "generate", "--rooms", "0", "-o", str(tmp_path)]) == 2
+
+
+def test_every_generated_primitive_is_at_least_one_voxel_thick():
+    for path in sorted(SHIPPED.glob("*.yaml")):
+        p = load_problem(path)
+        for ob in p.world.obstacles:
+            dims = ob.size if ob.type == "box" else [2 * ob.radius, ob.height]
+            assert min(dims) > p.world.resolution, (path.name, ob)

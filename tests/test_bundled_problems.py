@@ -70,3 +70,12 @@ def test_narrow_door_is_one_metre_and_the_start_faces_away():
     gaps = sorted((o.pose[1] - o.size[1] / 2, o.pose[1] + o.size[1] / 2) for o in walls)
     assert gaps[1][0] - gaps[0][1] == pytest.approx(1.0)
     assert np.cos(problem.start.base[2]) < -0.99  # facing -x, the door is at +x
+
+
+@pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
+def test_every_primitive_is_at_least_one_voxel_thick(path):
+    """Exact sensing occupies voxels whose centre is inside: thinner parts could vanish."""
+    problem = load_problem(path)
+    for ob in problem.world.obstacles:
+        dims = ob.size if ob.type == "box" else [2 * ob.radius] * 2 + [ob.height or 2 * ob.radius]
+        assert min(dims) >= problem.world.resolution, (path.name, ob)

@@ -1,5 +1,5 @@
-# wbmp bench generate --seed 1, index 16: 7.5 x 5 m room, shelf 0.87 m wide, compartment 0.72-1.12 m, target 0.12 m deep; clutter: 2 tables, 0 pillars, 1 box, 0 shelves; sensing exact.
-# Reserved free: approach area 1.4 x 1.1 m centred at (6.41, 1.63), corridor 1.2 m wide from the start.
+# wbmp bench generate --seed 1, index 16: 7.5 x 5 m room, shelf 0.91 m wide, compartment 0.72-1.12 m, target 0.12 m deep; clutter: 2 tables, 0 pillars, 1 box, 0 shelves; sensing exact.
+# Reserved free: approach area 1.4 x 1.1 m centred at (6.41, 1.64), corridor 1.2 m wide from the start.
 name: bench_s1_016
 robot: robuter_ulm
 start:
@@ -7,7 +7,7 @@ start:
   arm: home
 goal:
   end_effector:
-    position: [7.101, 1.627, 0.922]
+    position: [7.101, 1.636, 0.922]
 world:
   bounds:
   - [0.0, 0.0, 0.0]
@@ -27,29 +27,29 @@ world:
     size: [0.1, 5.0, 2.0]
     pose: [7.45, 2.5, 1.0, 1.0, 0.0, 0.0, 0.0]
   - type: box
-    size: [0.407, 0.04, 1.822]
+    size: [0.407, 0.06, 1.822]
     pose: [7.187, 1.181, 0.911, 0.0, 0.0, 0.0, 1.0]
   - type: box
-    size: [0.407, 0.04, 1.822]
-    pose: [7.187, 2.015, 0.911, 0.0, 0.0, 0.0, 1.0]
+    size: [0.407, 0.06, 1.822]
+    pose: [7.187, 2.036, 0.911, 0.0, 0.0, 0.0, 1.0]
   - type: box
-    size: [0.04, 0.874, 1.822]
-    pose: [7.37, 1.598, 0.911, 0.0, 0.0, 0.0, 1.0]
+    size: [0.06, 0.915, 1.822]
+    pose: [7.36, 1.609, 0.911, 0.0, 0.0, 0.0, 1.0]
   - type: box
-    size: [0.407, 0.874, 0.05]
-    pose: [7.187, 1.598, 0.025, 0.0, 0.0, 0.0, 1.0]
+    size: [0.407, 0.915, 0.06]
+    pose: [7.187, 1.609, 0.03, 0.0, 0.0, 0.0, 1.0]
   - type: box
-    size: [0.407, 0.874, 0.03]
-    pose: [7.187, 1.598, 0.707, 0.0, 0.0, 0.0, 1.0]
+    size: [0.407, 0.915, 0.06]
+    pose: [7.187, 1.609, 0.692, 0.0, 0.0, 0.0, 1.0]
   - type: box
-    size: [0.407, 0.874, 0.03]
-    pose: [7.187, 1.598, 1.137, 0.0, 0.0, 0.0, 1.0]
+    size: [0.407, 0.915, 0.06]
+    pose: [7.187, 1.609, 1.152, 0.0, 0.0, 0.0, 1.0]
   - type: box
-    size: [0.407, 0.874, 0.03]
-    pose: [7.187, 1.598, 1.807, 0.0, 0.0, 0.0, 1.0]
+    size: [0.407, 0.915, 0.06]
+    pose: [7.187, 1.609, 1.792, 0.0, 0.0, 0.0, 1.0]
   - type: box
-    size: [0.407, 0.874, 0.03]
-    pose: [7.187, 1.598, 0.386, 0.0, 0.0, 0.0, 1.0]
+    size: [0.407, 0.915, 0.06]
+    pose: [7.187, 1.609, 0.386, 0.0, 0.0, 0.0, 1.0]
   - type: box
     size: [1.049, 0.771, 0.739]
     pose: [1.753, 3.75, 0.37, 1.0, 0.0, 0.0, 0.0]

@@ -1,5 +1,5 @@
-# wbmp bench generate --seed 1, index 22: 6.5 x 6 m room, shelf 0.96 m wide, compartment 0.73-1.13 m, target 0.13 m deep; clutter: 3 tables, 1 pillar, 3 boxes, 0 shelves; sensing kinect with 3 views.
-# Reserved free: approach area 1.4 x 1.1 m centred at (1.09, 1.59), corridor 1.2 m wide from the start.
+# wbmp bench generate --seed 1, index 22: 6.5 x 6 m room, shelf 0.99 m wide, compartment 0.73-1.13 m, target 0.13 m deep; clutter: 3 tables, 1 pillar, 3 boxes, 0 shelves; sensing kinect with 3 views.
+# Reserved free: approach area 1.4 x 1.1 m centred at (1.09, 1.60), corridor 1.2 m wide from the start.
 name: bench_s1_022
 robot: robuter_ulm
 start:
@@ -7,7 +7,7 @@ start:
   arm: home
 goal:
   end_effector:
-    position: [0.39, 1.588, 0.933]
+    position: [0.39, 1.605, 0.933]
 world:
   bounds:
   - [0.0, 0.0, 0.0]
@@ -27,29 +27,29 @@ world:
     size: [0.1, 6.0, 2.0]
     pose: [6.45, 3.0, 1.0, 1.0, 0.0, 0.0, 0.0]
   - type: box
-    size: [0.411, 0.04, 1.729]
-    pose: [0.315, 2.166, 0.864, 1.0, 0.0, 0.0, 0.0]
+    size: [0.411, 0.06, 1.729]
+    pose: [0.315, 2.18, 0.864, 1.0, 0.0, 0.0, 0.0]
   - type: box
-    size: [0.411, 0.04, 1.729]
-    pose: [0.315, 1.247, 0.864, 1.0, 0.0, 0.0, 0.0]
+    size: [0.411, 0.06, 1.729]
+    pose: [0.315, 1.251, 0.864, 1.0, 0.0, 0.0, 0.0]
   - type: box
-    size: [0.04, 0.958, 1.729]
-    pose: [0.13, 1.706, 0.864, 1.0, 0.0, 0.0, 0.0]
+    size: [0.06, 0.989, 1.729]
+    pose: [0.14, 1.716, 0.864, 1.0, 0.0, 0.0, 0.0]
   - type: box
-    size: [0.411, 0.958, 0.05]
-    pose: [0.315, 1.706, 0.025, 1.0, 0.0, 0.0, 0.0]
+    size: [0.411, 0.989, 0.06]
+    pose: [0.315, 1.716, 0.03, 1.0, 0.0, 0.0, 0.0]
   - type: box
-    size: [0.411, 0.958, 0.03]
-    pose: [0.315, 1.706, 0.718, 1.0, 0.0, 0.0, 0.0]
+    size: [0.411, 0.989, 0.06]
+    pose: [0.315, 1.716, 0.703, 1.0, 0.0, 0.0, 0.0]
   - type: box
-    size: [0.411, 0.958, 0.03]
-    pose: [0.315, 1.706, 1.148, 1.0, 0.0, 0.0, 0.0]
+    size: [0.411, 0.989, 0.06]
+    pose: [0.315, 1.716, 1.163, 1.0, 0.0, 0.0, 0.0]
   - type: box
-    size: [0.411, 0.958, 0.03]
-    pose: [0.315, 1.706, 1.714, 1.0, 0.0, 0.0, 0.0]
+    size: [0.411, 0.989, 0.06]
+    pose: [0.315, 1.716, 1.699, 1.0, 0.0, 0.0, 0.0]
   - type: box
-    size: [0.411, 0.958, 0.03]
-    pose: [0.315, 1.706, 0.391, 1.0, 0.0, 0.0, 0.0]
+    size: [0.411, 0.989, 0.06]
+    pose: [0.315, 1.716, 0.391, 1.0, 0.0, 0.0, 0.0]
   - type: box
     size: [1.038, 0.623, 0.723]
     pose: [1.385, 4.796, 0.361, 0.8877676, 0.0, 0.0, 0.4602919]
@@ -75,8 +75,8 @@ world:
   sensing:
     mode: kinect
     views:
-    - [3.961, 2.304, -2.944]
-    - [2.988, 1.588, 3.142]
-    - [2.501, 1.588, 3.142]
+    - [3.961, 2.304, -2.948]
+    - [2.988, 1.605, 3.142]
+    - [2.501, 1.605, 3.142]
   unknown: free
 options: {seed: 22}

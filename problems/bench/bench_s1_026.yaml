@@ -1,5 +1,5 @@
-# wbmp bench generate --seed 1, index 26: 8 x 5.5 m room, shelf 0.97 m wide, compartment 0.86-1.26 m, target 0.13 m deep, tool orientation; clutter: 3 tables, 0 pillars, 2 boxes, 0 shelves; sensing exact.
-# Reserved free: approach area 1.4 x 1.1 m centred at (6.96, 1.11), corridor 1.2 m wide from the start.
+# wbmp bench generate --seed 1, index 26: 8 x 5.5 m room, shelf 1.00 m wide, compartment 0.86-1.26 m, target 0.13 m deep, tool orientation; clutter: 3 tables, 0 pillars, 2 boxes, 0 shelves; sensing exact.
+# Reserved free: approach area 1.4 x 1.1 m centred at (6.96, 1.13), corridor 1.2 m wide from the start.
 name: bench_s1_026
 robot: robuter_ulm
 start:
@@ -7,7 +7,7 @@ start:
   arm: home
 goal:
   end_effector:
-    position: [7.655, 1.113, 1.063]
+    position: [7.655, 1.126, 1.063]
     orientation: [0.7071068, 0.0, 0.7071068, 0.0]
     orientation_tolerance: 0.05
 world:
@@ -29,29 +29,29 @@ world:
     size: [0.1, 5.5, 2.0]
     pose: [7.95, 2.75, 1.0, 1.0, 0.0, 0.0, 0.0]
   - type: box
-    size: [0.362, 0.04, 1.691]
-    pose: [7.709, 0.651, 0.845, 0.0, 0.0, 0.0, 1.0]
+    size: [0.362, 0.06, 1.691]
+    pose: [7.709, 0.659, 0.845, 0.0, 0.0, 0.0, 1.0]
   - type: box
-    size: [0.362, 0.04, 1.691]
-    pose: [7.709, 1.585, 0.845, 0.0, 0.0, 0.0, 1.0]
+    size: [0.362, 0.06, 1.691]
+    pose: [7.709, 1.601, 0.845, 0.0, 0.0, 0.0, 1.0]
   - type: box
-    size: [0.04, 0.974, 1.691]
-    pose: [7.87, 1.118, 0.845, 0.0, 0.0, 0.0, 1.0]
+    size: [0.06, 1.002, 1.691]
+    pose: [7.86, 1.13, 0.845, 0.0, 0.0, 0.0, 1.0]
   - type: box
-    size: [0.362, 0.974, 0.05]
-    pose: [7.709, 1.118, 0.025, 0.0, 0.0, 0.0, 1.0]
+    size: [0.362, 1.002, 0.06]
+    pose: [7.709, 1.13, 0.03, 0.0, 0.0, 0.0, 1.0]
   - type: box
-    size: [0.362, 0.974, 0.03]
-    pose: [7.709, 1.118, 0.848, 0.0, 0.0, 0.0, 1.0]
+    size: [0.362, 1.002, 0.06]
+    pose: [7.709, 1.13, 0.833, 0.0, 0.0, 0.0, 1.0]
   - type: box
-    size: [0.362, 0.974, 0.03]
-    pose: [7.709, 1.118, 1.278, 0.0, 0.0, 0.0, 1.0]
+    size: [0.362, 1.002, 0.06]
+    pose: [7.709, 1.13, 1.293, 0.0, 0.0, 0.0, 1.0]
   - type: box
-    size: [0.362, 0.974, 0.03]
-    pose: [7.709, 1.118, 1.676, 0.0, 0.0, 0.0, 1.0]
+    size: [0.362, 1.002, 0.06]
+    pose: [7.709, 1.13, 1.661, 0.0, 0.0, 0.0, 1.0]
   - type: box
-    size: [0.362, 0.974, 0.03]
-    pose: [7.709, 1.118, 0.456, 0.0, 0.0, 0.0, 1.0]
+    size: [0.362, 1.002, 0.06]
+    pose: [7.709, 1.13, 0.456, 0.0, 0.0, 0.0, 1.0]
   - type: box
     size: [1.226, 0.69, 0.721]
     pose: [1.476, 2.207, 0.361, 0.7071068, 0.0, 0.0, 0.7071068]

@@ -60,6 +60,8 @@ FOOTPRINT = np.array(
 )
 FOOTPRINT_CENTRE_X = 0.0725
 MAX_ATTEMPTS = 200
+#: shelf panel and board thickness, m (> RESOLUTION: a voxel centre always falls inside)
+PANEL = 0.06
 _PLURAL = {"table": "tables", "pillar": "pillars", "box": "boxes", "shelf": "shelves"}
 #: footprint clearance required at a simulated Kinect view, m
 VIEW_CLEARANCE = 0.25
@@ -213,7 +215,7 @@ def _wall_frame(side, W, H, along):
 def _shelf(rng, W, H, side=None, target_height=None):
     """A shelf against a wall: (obstacles, centre, normal, tangent, width, depth, compartment)."""
     side = int(rng.integers(4)) if side is None else side
-    w, dp, hs = rng.uniform(0.8, 1.2), rng.uniform(0.35, 0.45), rng.uniform(1.6, 1.9)
+    w, dp, hs = rng.uniform(0.85, 1.2), rng.uniform(0.35, 0.45), rng.uniform(1.6, 1.9)
     wall_len = W if side < 2 else H
     along = rng.uniform(0.4 + w / 2, wall_len - 0.4 - w / 2)
     p, n = _wall_frame(side, W, H, along)
@@ -222,17 +224,18 @@ def _shelf(rng, W, H, side=None, target_height=None):
     yaw = math.atan2(n[1], n[0])  # local x = inward normal, local y = tangent
     h_t = rng.uniform(0.9, 1.1) if target_height is None else target_height
     lo, hi = h_t - 0.2, h_t + 0.2  # compartment opening
+    T = PANEL  # panels and boards at least one voxel thick, so exact voxelisation keeps them
     obs = [
-        _box((dp, 0.04, hs), (*(c + tng * (w / 2 - 0.02)), hs / 2), yaw),
-        _box((dp, 0.04, hs), (*(c - tng * (w / 2 - 0.02)), hs / 2), yaw),
-        _box((0.04, w, hs), (*(c - n * (dp / 2 - 0.02)), hs / 2), yaw),
-        _box((dp, w, 0.05), (*c, 0.025), yaw),
-        _box((dp, w, 0.03), (*c, lo - 0.015), yaw),
-        _box((dp, w, 0.03), (*c, hi + 0.015), yaw),
-        _box((dp, w, 0.03), (*c, hs - 0.015), yaw),
+        _box((dp, T, hs), (*(c + tng * (w / 2 - T / 2)), hs / 2), yaw),
+        _box((dp, T, hs), (*(c - tng * (w / 2 - T / 2)), hs / 2), yaw),
+        _box((T, w, hs), (*(c - n * (dp / 2 - T / 2)), hs / 2), yaw),
+        _box((dp, w, T), (*c, T / 2), yaw),
+        _box((dp, w, T), (*c, lo - T / 2), yaw),
+        _box((dp, w, T), (*c, hi + T / 2), yaw),
+        _box((dp, w, T), (*c, hs - T / 2), yaw),
     ]
     if lo - 0.05 > 0.6:
-        obs.append(_box((dp, w, 0.03), (*c, (lo + 0.05) / 2), yaw))
+        obs.append(_box((dp, w, T), (*c, (lo + 0.05) / 2), yaw))
     return obs, c, n, tng, w, dp, (lo, hi)
 
 
@@ -278,7 +281,7 @@ def _attempt(rng, seed, index, kind, oriented, kinect):
     else:
         target_obs, c, n, t, w, dp, (lo, hi) = _shelf(rng, W, H)
         m = c + n * dp / 2
-        u = rng.uniform(-(w / 2 - 0.25), w / 2 - 0.25)
+        u = rng.uniform(-(w / 2 - PANEL - 0.22), w / 2 - PANEL - 0.22)
         d_in = rng.uniform(0.10, 0.15)
         xy = m + t * u - n * d_in
         z = 0.5 * (lo + hi)
