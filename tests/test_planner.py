@@ -348,13 +348,15 @@ def test_straight_line_collides_office(solved, robot):
 # ----------------------------------------------------------------------------
 # determinism, base-only goal
 # ----------------------------------------------------------------------------
-def test_deterministic(solved, robot):
+def test_deterministic(solved, planner, robot):
     problem, first = solved("shelf_reach")
     assert first.success, first.message
-    again = Planner(robot).plan(problem)
+    again = Planner(robot).plan(problem)  # fresh planner
     assert again.status == first.status
     assert np.array_equal(again.trajectory.q, first.trajectory.q)
     assert np.array_equal(again.trajectory.t, first.trajectory.t)
+    third = planner.plan(problem)  # the shared planner, after every other problem of the module
+    assert np.array_equal(third.trajectory.q, first.trajectory.q)
 
 
 BASE_GOALS = [

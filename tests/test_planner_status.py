@@ -38,14 +38,14 @@ ROOM = [
 TABLE = box([1.0, 0.8, 0.75], 4.0, 3.5, 0.375)  # x 3.5..4.5, y 3.1..3.9, z 0..0.75
 
 
-def make_problem(goal, obstacles=(), start=START, top=2.0, name="status"):
+def make_problem(goal, obstacles=(), start=START, top=2.0, name="status", xmax=6.0):
     return Problem.from_dict(
         {
             "name": name,
             "start": {"base": list(start), "arm": "home"},
             "goal": goal,
             "world": {
-                "bounds": [[0, 0, 0], [6, 5, top]],
+                "bounds": [[0, 0, 0], [xmax, 5, top]],
                 "resolution": 0.05,
                 "obstacles": ROOM + list(obstacles),
                 "sensing": {"mode": "exact"},
@@ -166,3 +166,11 @@ def test_goal_beyond_reach_returns_a_status(planner):
     assert not sol.success
     assert sol.message
     assert len(sol.trajectory.t) == 0 or sol.success
+
+
+def test_target_in_open_space_outside_the_room_returns_a_status(planner):
+    # the planning volume extends to x = 10 m, the walled room ends at x = 6 m: the target at
+    # x = 9 m is free space 3 m beyond a 2 m wall the base cannot pass
+    problem = make_problem({"end_effector": {"position": [9.0, 2.5, 0.9]}}, [TABLE], xmax=10.0)
+    sol, wall = timed_plan(planner, problem)  # must not raise
+    assert_decided(sol, wall, Status.UNREACHABLE_GOAL)
