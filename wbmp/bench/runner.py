@@ -413,19 +413,30 @@ def run_bench(
     t_all = time.perf_counter()
     records: list = []
     bar = _progress(progress)
+    plain = progress and not bar.console.is_terminal  # no live bar: one line per problem
+
+    def done(f, recs):
+        if plain:
+            st = ", ".join(f"{r['planner']} {'ok' if r['success'] else r['status']}" for r in recs)
+            bar.console.print(f"{Path(f).stem}: {st}")
+
     with bar:
         task = bar.add_task("bench", total=len(files))
         if workers <= 1:
             for f in files:
                 bar.update(task, description=f"{Path(f).stem}")
-                records += run_problem(f, specs, repeat, warmup)
+                recs = run_problem(f, specs, repeat, warmup)
+                records += recs
+                done(f, recs)
                 bar.advance(task)
         else:
             ctx = mp.get_context("spawn")
             with cf.ProcessPoolExecutor(max_workers=int(workers), mp_context=ctx) as ex:
                 futs = {ex.submit(run_problem, str(f), names, repeat, warmup): f for f in files}
                 for fut in cf.as_completed(futs):
-                    records += fut.result()
+                    recs = fut.result()
+                    records += recs
+                    done(futs[fut], recs)
                     bar.advance(task)
     order = {str(f): i for i, f in enumerate(files)}
     records.sort(key=lambda r: (order.get(r["file"], 0), names.index(r["planner"]), r["repeat"]))

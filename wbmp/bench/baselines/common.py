@@ -213,19 +213,20 @@ def wrap(a):
     return np.angle(np.exp(1j * np.asarray(a, float)))
 
 
-def rotate_drive_rotate(waypoints, final_theta=None, reverse: bool = True) -> np.ndarray:
+def rotate_drive_rotate(waypoints, final_theta=None, mode: str = "min_turn") -> np.ndarray:
     """Knots a differential drive can execute through waypoints (K, 9).
 
-    Each base segment becomes: turn in place to face the next waypoint (or away
-    from it, driving backwards, when ``reverse`` and that needs less turning),
-    drive straight; the arm is interpolated linearly along each segment (by the
-    fraction of its base travel). At the end the base turns to ``final_theta``
-    (default: the last waypoint's heading). Headings are unwrapped (continuous).
+    Each base segment becomes: turn in place to face the next waypoint, drive
+    straight; ``mode`` ``"min_turn"`` drives backwards when that needs less
+    turning, ``"forward"`` / ``"backward"`` force the direction. The arm is
+    interpolated linearly along each segment (turn and drive share it by their
+    lengths, 0.3 m per rad of turn). At the end the base turns to
+    ``final_theta`` (None: no final turn). Headings are continuous (unwrapped).
 
     Returns
     -------
     ndarray (M, 9)
-        Knots, piecewise straight lines or turns in place between consecutive rows.
+        Knots, straight lines or turns in place between consecutive rows.
     """
     W = np.asarray(waypoints, float)
     th = float(W[0, 2])
@@ -240,10 +241,9 @@ def rotate_drive_rotate(waypoints, final_theta=None, reverse: bool = True) -> np
             q[:2], q[2] = cur[:2], th
             out.append(q)
             continue
-        dth = float(wrap(np.arctan2(d[1], d[0]) - th))
-        if reverse and abs(dth) > np.pi / 2:
-            dth = float(wrap(np.arctan2(d[1], d[0]) + np.pi - th))
-        # share the arm motion between the turn and the drive by their lengths (0.3 m per rad)
+        head = float(np.arctan2(d[1], d[0]))
+        fwd, bwd = float(wrap(head - th)), float(wrap(head + np.pi - th))
+        dth = {"forward": fwd, "backward": bwd}.get(mode, fwd if abs(fwd) <= abs(bwd) else bwd)
         turn_len, total = 0.3 * abs(dth), 0.3 * abs(dth) + dist
         if abs(dth) > 1e-6:
             th += dth
@@ -253,11 +253,45 @@ def rotate_drive_rotate(waypoints, final_theta=None, reverse: bool = True) -> np
         q = b.copy()
         q[2] = th
         out.append(q)
-    if final_theta is None:
-        final_theta = W[-1, 2]
-    dth = float(wrap(final_theta - th))
-    if abs(dth) > 1e-6:
-        q = out[-1].copy()
-        q[2] = th + dth
-        out.append(q)
+    if final_theta is not None:
+        dth = float(wrap(final_theta - th))
+        if abs(dth) > 1e-6:
+            q = out[-1].copy()
+            q[2] = th + dth
+            out.append(q)
+    return np.array(out)
+
+
+def convert_checked(waypoints, final_theta, checker, step: float = 0.03):
+    """Rotate–drive–rotate knots through ``waypoints`` (K, 9), each piece collision-checked.
+
+    Segment by segment, the least-turning direction is tried first, then
+    forward, then backward; the final turn to ``final_theta`` either way round.
+    Returns the knots (M, 9), or None when some segment has no valid option.
+    """
+    W = np.asarray(waypoints, float)
+    out = [W[0].copy()]
+    for k in range(len(W) - 1):
+        for mode in ("min_turn", "forward", "backward"):
+            seg = rotate_drive_rotate(np.array([out[-1], W[k + 1]]), None, mode)
+            if checker.motion_valid(seg, step):
+                out += list(seg[1:])
+                break
+        else:
+            return None
+    if final_theta is not None:
+        last = out[-1]
+        dth = float(wrap(final_theta - last[2]))
+        for turn in (dth, dth - 2 * np.pi if dth > 0 else dth + 2 * np.pi):
+            q = last.copy()
+            q[2] = last[2] + turn
+            if abs(turn) < 1e-6:
+                break
+            mid = last.copy()
+            mid[2] = last[2] + 0.5 * turn  # keeps every knot step below pi (TOPP-RA unwraps)
+            if checker.motion_valid(np.array([last, mid, q]), step):
+                out += [mid, q]
+                break
+        else:
+            return None
     return np.array(out)

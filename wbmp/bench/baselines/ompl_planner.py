@@ -11,9 +11,10 @@ Pipeline (same world, goal configuration, verifier and TOPP-RA as wbmp, see
 3. ``SimpleSetup.simplifySolution`` (OMPL's PathSimplifier: shortcutting,
    vertex reduction, smoothing);
 4. rotate–drive–rotate conversion of the base (turn to face the next waypoint,
-   drive straight, arm interpolated along) and a dense re-check; when the
-   converted path collides, the path is simplified again once and, failing
-   that, re-planned (with a new seed) until the time limit;
+   drive straight, arm interpolated along), every piece densely re-checked
+   with half the clearance as margin; a colliding piece is retried driving
+   forward or backward (the final turn either way round); when no option is
+   free, the problem is re-planned (new RRT samples) until the time limit;
 5. TOPP-RA, coal verification, Solution.
 
 OMPL's RNG is seeded once per process (OMPL allows one seed) with the first problem's
@@ -27,7 +28,7 @@ import time
 
 import numpy as np
 
-from wbmp.bench.baselines.common import Setup, rotate_drive_rotate
+from wbmp.bench.baselines.common import Setup, convert_checked
 from wbmp.solution import Solution, Status
 
 log = logging.getLogger("wbmp")
@@ -107,6 +108,8 @@ class OmplPlanner:
             return su.fail(Status.UNREACHABLE_GOAL, "no goal configuration found", t_start)
         if not checker.valid(q_goal):
             checker = su.checker(0.0)
+        # the converted path keeps half the clearance (the verifier, the arbiter, keeps none)
+        loose = su.checker(0.5 * checker.margin)
         seed = int(problem.options.seed)
         last = "no path found"
         for attempt in range(self.attempts):
@@ -118,10 +121,9 @@ class OmplPlanner:
                 last = "RRTConnect found no path"
                 continue
             t0 = time.perf_counter()
-            K = rotate_drive_rotate(W, final_theta=q_goal[2])
-            ok = checker.motion_valid(K)
+            K = convert_checked(W, q_goal[2], loose)
             clock["optimise"] = clock.get("optimise", 0.0) + time.perf_counter() - t0
-            if ok:
+            if K is not None:
                 return su.finish(K, t_start)
             last = "the rotate-drive-rotate path collides"
             log.info("%s: ompl attempt %d: %s", problem.name, attempt, last)

@@ -8,10 +8,12 @@ Pipeline (same world, goal configuration, verifier and TOPP-RA as wbmp, see
    band (8-connected cells whose distance to the nearest obstacle exceeds the
    inscribed radius plus half the clearance, each step's cost inflated near
    obstacles up to the circumscribed radius), from the start to the parking pose;
-3. greedy line-of-sight shortening and rotate–drive–rotate conversion, checked
-   with the footprint circles on the costmap (clearance kept) while the arm stays
+3. greedy line-of-sight shortening checked with the footprint circles on the
+   costmap (clearance kept), rotate–drive–rotate conversion with each piece
+   re-checked with coal (forward / backward alternatives) while the arm stays
    tucked;
-4. arm alone, base parked: joint-space straight line from the tucked arm to the
+4. arm alone, base parked, with 0.8 × the clearance as margin when the goal
+   configuration allows it: joint-space straight line from the tucked arm to the
    reaching configuration; when it collides, a via posture (the ready posture or
    a raised one) and, failing that, an OMPL RRTConnect in the 6-D arm space;
 5. TOPP-RA on the concatenation (base first, then arm), coal verification, Solution.
@@ -26,7 +28,7 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from wbmp.bench.baselines.common import Setup, rotate_drive_rotate, wrap
+from wbmp.bench.baselines.common import Setup, convert_checked, wrap
 from wbmp.solution import Solution, Status
 
 log = logging.getLogger("wbmp")
@@ -165,15 +167,22 @@ class SequentialPlanner:
             i = j
         way = np.array(way)
         W = np.concatenate([way, np.tile(su.q_start[3:], (len(way), 1))], axis=1)
-        base_knots = rotate_drive_rotate(W, final_theta=q_goal[2])
-        arm_knots = self._arm_motion(su, checker, base_knots[-1], q_goal)
+        base_knots = convert_checked(W, q_goal[2], checker)
+        if base_knots is None:
+            clock["optimise"] = time.perf_counter() - t0
+            return su.fail(Status.INFEASIBLE, "the base route collides (arm tucked)", t_start)
+        arm_knots = None
+        for margin in (0.8 * clr, 0.0):  # keep a margin for the arm where the goal allows it
+            arm_chk = su.checker(margin)
+            if arm_chk.valid(q_goal) or margin == 0.0:
+                arm_knots = self._arm_motion(su, arm_chk, base_knots[-1], q_goal)
+            if arm_knots is not None:
+                break
         clock["optimise"] = time.perf_counter() - t0
         if arm_knots is None:
             return su.fail(
                 Status.INFEASIBLE, "no collision-free arm motion at the parking pose", t_start
             )
-        if not checker.motion_valid(base_knots):
-            return su.fail(Status.INFEASIBLE, "the base route collides (arm tucked)", t_start)
         return su.finish(np.concatenate([base_knots, arm_knots[1:]]), t_start)
 
     def _arm_motion(self, su, checker, q_park, q_goal):
