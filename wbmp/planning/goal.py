@@ -245,7 +245,7 @@ class _IkSolver:
         return q, e_p, e_o, slack
 
 
-def find_goal_configurations(
+def iter_goal_configurations(
     ctx: PlanningContext,
     start_q,
     target_p,
@@ -255,7 +255,11 @@ def find_goal_configurations(
     pos_tol: float = 0.001,
     ori_tol: float = 0.05,
 ):
-    """Ranked collision-free goal configurations reachable from the start.
+    """Collision-free goal configurations reachable from the start, best-ranked base first.
+
+    A generator: IK runs only when the next candidate is asked for. Base poses
+    close (0.25 m, 0.5 rad) to an earlier candidate's are skipped, so that retries
+    try something different.
 
     Parameters
     ----------
@@ -268,9 +272,9 @@ def find_goal_configurations(
     goal_base : sequence (x, y, theta or None) or None
         Required final base pose.
 
-    Returns
-    -------
-    list of GoalCandidate, best first (empty when none was found).
+    Yields
+    ------
+    GoalCandidate
     """
     opts = opts or GoalOptions()
     robot = ctx.robot
@@ -278,12 +282,17 @@ def find_goal_configurations(
     geo = ctx.geodesic_from(ctx.footprint_centre(start_q[:3]))
     poses = _candidate_poses(ctx, target_p, goal_base, opts, geo)
     if target_p is None:
-        q = robot.home(poses[0])
-        return [GoalCandidate(q, 0.0, None, 0.0, _route(ctx, geo, q))] if len(poses) else []
-    found = []
-    for pose in poses[: opts.max_ik_attempts]:
-        if ctx.component(pose) != start_comp:
+        if len(poses):
+            q = robot.home(poses[0])
+            yield GoalCandidate(q, 0.0, None, 0.0, _route(ctx, geo, q))
+        return
+    found, attempts = [], 0
+    for pose in poses:
+        if attempts >= opts.max_ik_attempts or len(found) >= opts.max_candidates:
+            return
+        if ctx.component(pose) != start_comp or _near_any(pose, found):
             continue
+        attempts += 1
         q0 = np.concatenate([pose, READY_ARM])
         solver = _IkSolver(ctx, target_p, target_R, base_free=goal_base is None)
         q, e_p, e_o, slack = solver.solve(q0, opts.ik_iterations)
@@ -293,14 +302,36 @@ def find_goal_configurations(
         ok = ok and ctx.component(q[:3]) == start_comp
         log.debug("IK from %s: err %.4f m, slack %.3f, ok %s", pose, np.linalg.norm(e_p), slack, ok)
         if ok:
-            found.append(
-                GoalCandidate(
-                    q, float(np.linalg.norm(e_p)), e_o_n, float(slack), _route(ctx, geo, q)
-                )
+            cand = GoalCandidate(
+                q, float(np.linalg.norm(e_p)), e_o_n, float(slack), _route(ctx, geo, q)
             )
-            if len(found) >= opts.max_candidates:
-                break
-    return sorted(found, key=lambda c: c.score)
+            found.append(cand)
+            yield cand
+
+
+def _near_any(pose, found) -> bool:
+    for c in found:
+        dth = abs(np.angle(np.exp(1j * (c.q[2] - pose[2]))))
+        if np.hypot(*(c.q[:2] - pose[:2])) < 0.25 and dth < 0.5:
+            return True
+    return False
+
+
+def find_goal_configurations(
+    ctx,
+    start_q,
+    target_p,
+    target_R=None,
+    goal_base=None,
+    opts: GoalOptions | None = None,
+    pos_tol: float = 0.001,
+    ori_tol: float = 0.05,
+):
+    """All candidates of :func:`iter_goal_configurations` as a list sorted by score."""
+    cands = iter_goal_configurations(
+        ctx, start_q, target_p, target_R, goal_base, opts, pos_tol, ori_tol
+    )
+    return sorted(cands, key=lambda c: c.score)
 
 
 def _route(ctx, geo, q) -> float:

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wbmp.planning.context import PlanningContext
-from wbmp.planning.goal import GoalOptions, find_goal_configurations
+from wbmp.planning.goal import GoalOptions, iter_goal_configurations
 from wbmp.planning.kin import planner_kinematics
 from wbmp.planning.nlp import compiled_nlp
 from wbmp.planning.seed import SeedOptions, plan_seed
@@ -146,24 +146,16 @@ class Planner:
         early = self._early_status(ctx, verifier, q_start, goal)
         if early is not None:
             return self._fail(problem, early[0], early[1], clock)
-        with clock.stage("goal", "searching goal configurations"):
-            cands = find_goal_configurations(
-                ctx,
-                q_start,
-                goal.position,
-                goal.rotation,
-                goal.base,
-                self.options.goal,
-                pos_tol=0.002,
-                ori_tol=goal.orientation_tolerance,
-            )
-        if not cands:
-            return self._fail(
-                problem,
-                Status.UNREACHABLE_GOAL,
-                "no collision-free goal configuration reachable from the start",
-                clock,
-            )
+        cands = iter_goal_configurations(
+            ctx,
+            q_start,
+            goal.position,
+            goal.rotation,
+            goal.base,
+            self.options.goal,
+            pos_tol=0.002,
+            ori_tol=goal.orientation_tolerance,
+        )
         return self._optimise_candidates(
             problem, ctx, verifier, limits, q_start, goal, cands, clock
         )
@@ -204,8 +196,15 @@ class Planner:
     def _optimise_candidates(self, problem, ctx, verifier, limits, q_start, goal, cands, clock):
         opts = problem.options
         N = int(opts.knots)
-        last = (Status.INFEASIBLE, "the optimiser found no feasible motion")
-        for cand in cands[: self.options.max_candidates]:
+        last = (
+            Status.UNREACHABLE_GOAL,
+            "no collision-free goal configuration reachable from the start",
+        )
+        for _ in range(self.options.max_candidates):
+            with clock.stage("goal", "searching goal configurations"):
+                cand = next(cands, None)
+            if cand is None:
+                break
             for unfold in (self.options.seed.unfold_fraction, 0.8):
                 if clock.elapsed() > opts.time_limit:
                     return self._fail(

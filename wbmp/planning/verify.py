@@ -135,6 +135,10 @@ class MotionVerifier:
             else np.full(self.mask.shape, np.inf)
         )
         self.prims = [primitive_geometry(p) for p in primitives]
+        self.prim_spheres = [
+            (np.asarray(p.T, float)[:3, 3], _bounding_radius(g))
+            for p, (g, _) in zip(primitives, self.prims, strict=True)
+        ]
         self.has_truth = len(self.prims) > 0
         self.gm = robot.collision_model
         self.gd = pin.GeometryData(self.gm)
@@ -152,38 +156,87 @@ class MotionVerifier:
         i = np.floor((p - self.origin) / self.res).astype(int)
         return bool(np.all(i >= 0) and np.all(i < self.mask.shape) and self.mask[tuple(i)])
 
-    def clearances(self, q) -> tuple[float, float, float]:
-        """(map, truth, self) clearance in m at configuration q (9,)."""
-        robot = self.robot
+    def geometry_distances(self, q, need_map=None, need_truth=None):
+        """Per-geometry distances (G,) to the map and to the true obstacles, and the self
+        clearance, at configuration q (9,), m.
+
+        ``need_map`` / ``need_truth`` (bool (G,)) select the geometries to measure;
+        the others get ``inf``. Values are capped at ``far``.
+        """
+        robot, G = self.robot, len(self.radius)
+        need_map = np.ones(G, bool) if need_map is None else need_map
+        need_truth = np.ones(G, bool) if need_truth is None else need_truth
         pin.framesForwardKinematics(robot.model, robot.data, q)
         pin.updateGeometryPlacements(robot.model, robot.data, self.gm, self.gd)
-        d_map, d_truth = self.far, self.far
+        dm, dt = np.full(G, np.inf), np.full(G, np.inf)
         req = coal.DistanceRequest()
         for k, go in enumerate(self.gm.geometryObjects):
             M = self.gd.oMg[k]
             tf = coal.Transform3s(M.rotation, M.translation)
-            near = self._near_map(M.translation) - self.radius[k] - self.res
-            if self.mesh is not None and near < self.far:
-                if self._occupied(M.translation):
-                    d_map = min(d_map, -self.res)
-                else:
+            if need_map[k]:
+                dm[k] = self.far
+                near = self._near_map(M.translation) - self.radius[k] - self.res
+                if self.mesh is not None and near < self.far:
+                    if self._occupied(M.translation):
+                        dm[k] = -self.res
+                    else:
+                        res = coal.DistanceResult()
+                        dm[k] = min(
+                            self.far,
+                            coal.distance(go.geometry, tf, self.mesh, coal.Transform3s(), req, res),
+                        )
+            if need_truth[k]:
+                dt[k] = self.far
+                for (shape, ptf), (centre, rad) in zip(self.prims, self.prim_spheres, strict=True):
+                    if np.linalg.norm(M.translation - centre) - self.radius[k] - rad >= dt[k]:
+                        continue
                     res = coal.DistanceResult()
-                    d_map = min(
-                        d_map,
-                        coal.distance(go.geometry, tf, self.mesh, coal.Transform3s(), req, res),
-                    )
-            for shape, ptf in self.prims:
-                res = coal.DistanceResult()
-                d_truth = min(d_truth, coal.distance(go.geometry, tf, shape, ptf, req, res))
+                    dt[k] = min(dt[k], coal.distance(go.geometry, tf, shape, ptf, req, res))
         pin.computeDistances(self.gm, self.gd)
         d_self = min((r.min_distance for r in self.gd.distanceResults), default=self.far)
-        return float(d_map), float(d_truth), float(d_self)
+        return dm, dt, float(d_self)
+
+    def clearances(self, q) -> tuple[float, float, float]:
+        """(map, truth, self) clearance in m at configuration q (9,) (capped at ``far``)."""
+        dm, dt, ds = self.geometry_distances(q)
+        return float(dm.min()), float(dt.min()), ds
+
+    def _sweep(self, S) -> np.ndarray:
+        """(map, truth, self) clearance (M, 3) at samples S (M, 9), exact where it matters.
+
+        A geometry's distance changes by at most the travel of its points, so after
+        an exact query it is skipped while (last distance - travel since) stays above
+        the running minimum: every value below the running minimum, and every
+        penetration, is measured exactly (Lipschitz bound from :func:`point_travel`).
+        """
+        G = len(self.radius)
+        travel = np.r_[0.0, point_travel(self.robot, S)] if len(S) > 1 else np.zeros(len(S))
+        last = {"m": np.full(G, -np.inf), "t": np.full(G, -np.inf)}
+        since = {"m": np.zeros(G), "t": np.zeros(G)}
+        best = {"m": self.far, "t": self.far}
+        vals = np.empty((len(S), 3))
+        for i, q in enumerate(S):
+            need = {}
+            for key in ("m", "t"):
+                since[key] += travel[i]
+                need[key] = last[key] - since[key] < best[key]
+            if not self.has_truth:
+                need["t"][:] = False
+            dm, dt, ds = self.geometry_distances(q, need["m"], need["t"])
+            for key, d in (("m", dm), ("t", dt)):
+                last[key] = np.where(need[key], d, last[key])
+                since[key] = np.where(need[key], 0.0, since[key])
+            bound = {key: float((last[key] - since[key]).min()) for key in ("m", "t")}
+            vals[i] = (bound["m"], bound["t"] if self.has_truth else self.far, ds)
+            for key, col in (("m", 0), ("t", 1)):
+                best[key] = min(best[key], max(vals[i, col], 0.0))
+        return np.minimum(vals, self.far)
 
     def verify(self, Q, max_step: float = 0.02, tolerance: float = 1e-3) -> VerifyReport:
         """Check the motion through configurations Q (M, 9), densely resampled."""
         t0 = time.perf_counter()
-        S = densify(self.robot, Q, max_step)
-        vals = np.array([self.clearances(q) for q in S])
+        S = densify(self.robot, decimate(self.robot, Q, max_step), max_step)
+        vals = self._sweep(S)
         worst = vals.min(axis=1) if self.has_truth else vals[:, [0, 2]].min(axis=1)
         k = int(np.argmin(worst))
         dm, dt, ds = vals[:, 0].min(), vals[:, 1].min(), vals[:, 2].min()
@@ -221,25 +274,47 @@ def _bounding_radius(shape) -> float:
     return 1.0
 
 
-def densify(robot, Q, max_step: float) -> np.ndarray:
-    """Resample Q (M, 9) linearly so no sphere centre moves more than ``max_step`` (m).
+def point_travel(robot, Q) -> np.ndarray:
+    """Upper bound (M - 1,) on how far any point of the robot moves between samples of Q, m.
 
-    The tool tip and every collision sphere centre are the "points of the robot"
-    measured; the base box corners are added for the heading.
+    The largest displacement of a collision-sphere centre (the tool tip is one),
+    or of a base-box corner (base translation + farthest corner × |Δθ|).
     """
-    Q = np.atleast_2d(np.asarray(Q, float))
-    if len(Q) < 2:
-        return Q.copy()
     from wbmp.planning.kin import planner_kinematics
 
-    kin = planner_kinematics(robot)
-    C = kin.sphere_centres_batch(Q)
+    C = planner_kinematics(robot).sphere_centres_batch(Q)
     lo, hi = robot.base_box
     reach = np.hypot(max(abs(lo[0]), hi[0]), hi[1])  # farthest base corner from the origin
     move = np.linalg.norm(np.diff(C, axis=0), axis=2).max(axis=1)
-    move = np.maximum(
+    return np.maximum(
         move, np.hypot(*np.diff(Q[:, :2], axis=0).T) + reach * np.abs(np.diff(Q[:, 2]))
     )
+
+
+def decimate(robot, Q, max_step: float) -> np.ndarray:
+    """Subset of the samples Q (M, 9) (first and last kept) with <= ``max_step`` of travel
+    (summed :func:`point_travel`, so an upper bound for every point) between kept samples."""
+    Q = np.atleast_2d(np.asarray(Q, float))
+    if len(Q) < 3:
+        return Q.copy()
+    cum = np.r_[0.0, np.cumsum(point_travel(robot, Q))]
+    keep, last = [0], 0.0
+    for k in range(1, len(Q)):
+        if cum[k] - last > max_step and keep[-1] != k - 1:
+            keep.append(k - 1)
+            last = cum[k - 1]
+    if keep[-1] != len(Q) - 1:
+        keep.append(len(Q) - 1)
+    return Q[keep]
+
+
+def densify(robot, Q, max_step: float) -> np.ndarray:
+    """Resample Q (M, 9) linearly so no point of the robot moves more than ``max_step`` (m)
+    between samples (see :func:`point_travel`)."""
+    Q = np.atleast_2d(np.asarray(Q, float))
+    if len(Q) < 2:
+        return Q.copy()
+    move = point_travel(robot, Q)
     out = [Q[:1]]
     for k, m in enumerate(move):
         n = max(1, int(np.ceil(m / max_step)))

@@ -167,7 +167,7 @@ def set_camera(vis, bounds, background=(1.0, 1.0, 1.0), show_grid=False, root="w
     centre[2] = min(centre[2], 0.5)
     ext = b[1] - b[0]
     span = max(float(np.linalg.norm(ext[:2])), 1.5)
-    offset = np.array([-0.35 * span, -0.5 * span, 0.42 * span])
+    offset = 0.55 * np.array([-0.35 * span, -0.5 * span, 0.42 * span])
     T = np.eye(4)
     T[:3, 3] = -centre
     vis[root].set_transform(T)
