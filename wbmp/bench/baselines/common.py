@@ -4,8 +4,9 @@ The baselines must be judged on the same ground as wbmp, so they
 
 * plan in the same :class:`wbmp.perception.World` (the map the runner built once);
 * aim at the same goal configuration: the first candidate of
-  :func:`wbmp.planning.goal.find_goal_configurations`, called with the
-  arguments the wbmp pipeline uses;
+  :func:`wbmp.planning.goal.iter_goal_configurations` (the lazy form of
+  ``find_goal_configurations`` the wbmp pipeline now uses), called with the
+  arguments and options of the wbmp pipeline;
 * are timed with the same TOPP-RA (:func:`wbmp.planning.timing.time_parameterise`),
   verified with the same :class:`wbmp.planning.verify.MotionVerifier` and turned
   into a :class:`wbmp.solution.Solution` by the same
@@ -149,23 +150,30 @@ class Setup:
         return CoalChecker(self.robot, self.mask, self.origin, self.res, margin, self.verifier)
 
     def goal_configuration(self, goal_options=None):
-        """First candidate of :func:`find_goal_configurations` (as wbmp calls it), or None."""
-        from wbmp.planning.goal import GoalOptions, find_goal_configurations
+        """The goal configuration wbmp tries first (9,), or None.
+
+        The first candidate of :func:`wbmp.planning.goal.iter_goal_configurations`
+        with the wbmp pipeline's arguments and options (the lazy search wbmp
+        uses: its first candidate is the one wbmp optimises towards first).
+        """
+        from wbmp.planning.goal import iter_goal_configurations
+        from wbmp.planning.planner import PlannerOptions
 
         g = self.goal
         t0 = time.perf_counter()
-        cands = find_goal_configurations(
+        cands = iter_goal_configurations(
             self.ctx,
             self.q_start,
             g.position,
             g.rotation,
             g.base,
-            goal_options or GoalOptions(),
+            goal_options or PlannerOptions().goal,
             pos_tol=0.002,
             ori_tol=g.orientation_tolerance,
         )
+        cand = next(cands, None)
         self.clock["goal"] = self.clock.get("goal", 0.0) + time.perf_counter() - t0
-        return cands[0].q if cands else None
+        return None if cand is None else cand.q
 
     def finish(self, Q, t_start: float, verify_step: float = 0.02) -> Solution:
         """TOPP-RA, verification and Solution for the geometric knots Q (K, 9)."""

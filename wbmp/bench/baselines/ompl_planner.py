@@ -3,7 +3,7 @@
 Pipeline (same world, goal configuration, verifier and TOPP-RA as wbmp, see
 :mod:`wbmp.bench.baselines.common`):
 
-1. goal configuration: first candidate of ``find_goal_configurations``;
+1. goal configuration: first candidate of ``iter_goal_configurations``, as wbmp;
 2. search: OMPL RRTConnect on SE(2) × R⁶ (the base treated as holonomic), state
    validity = :class:`CoalChecker` (coal ``collide`` with the problem clearance as
    security margin, self-collision with pinocchio), OMPL's discrete motion

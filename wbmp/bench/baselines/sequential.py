@@ -3,7 +3,7 @@
 Pipeline (same world, goal configuration, verifier and TOPP-RA as wbmp, see
 :mod:`wbmp.bench.baselines.common`):
 
-1. parking pose = base of the first goal candidate of ``find_goal_configurations``;
+1. parking pose = base of the first goal candidate of ``iter_goal_configurations``, as wbmp;
 2. base route: navfn-like Dijkstra on the 2-D costmap of the base's height
    band (8-connected cells whose distance to the nearest obstacle exceeds the
    inscribed radius plus half the clearance, each step's cost inflated near
