@@ -70,17 +70,22 @@ class BaseCostmap:
         return self.dist.shape
 
     def query(self, xy) -> np.ndarray:
-        """Bilinear distance (M,) at world points ``xy`` (M, 2); outside the map: -1."""
+        """Bilinear distance (M,) at world points ``xy`` (M, 2), m (see
+        :meth:`query_with_gradient`)."""
         v, _ = self.query_with_gradient(xy)
         return v
 
     def query_with_gradient(self, xy):
-        """Bilinear distance (M,) and its gradient (M, 2) at ``xy`` (M, 2), m."""
+        """Bilinear distance (M,) and its gradient (M, 2) at ``xy`` (M, 2), m.
+
+        Outside the band of cell centres the field continues as (value at the
+        nearest centre) − (distance to it), so that it keeps decreasing away from
+        the map with a gradient pointing back in (the map border is a wall).
+        """
         xy = np.atleast_2d(np.asarray(xy, float))
-        g = (xy - self.origin) / self.resolution - 0.5
         nx, ny = self.dist.shape
-        outside = (g[:, 0] < 0) | (g[:, 1] < 0) | (g[:, 0] > nx - 1) | (g[:, 1] > ny - 1)
-        g = np.clip(g, 0, [nx - 1 - 1e-9, ny - 1 - 1e-9])
+        g_raw = (xy - self.origin) / self.resolution - 0.5
+        g = np.clip(g_raw, 0, [nx - 1 - 1e-9, ny - 1 - 1e-9])
         i0 = np.floor(g).astype(int)
         f = g - i0
         i1 = np.minimum(i0 + 1, [nx - 1, ny - 1])
@@ -91,8 +96,14 @@ class BaseCostmap:
         v = d00 * (1 - fx) * (1 - fy) + d10 * fx * (1 - fy) + d01 * (1 - fx) * fy + d11 * fx * fy
         gx = ((d10 - d00) * (1 - fy) + (d11 - d01) * fy) / self.resolution
         gy = ((d01 - d00) * (1 - fx) + (d11 - d10) * fx) / self.resolution
-        v = np.where(outside, -1.0, v)
-        return v, np.stack([gx, gy], axis=1)
+        grad = np.stack([gx, gy], axis=1)
+        off = (g - g_raw) * self.resolution  # from the point back to the clamped point, m
+        dist_out = np.linalg.norm(off, axis=1)
+        out = dist_out > 1e-12
+        if np.any(out):
+            v = np.where(out, v - dist_out, v)
+            grad[out] = off[out] / dist_out[out, None]
+        return v, grad
 
     def cell_of(self, xy) -> np.ndarray:
         """Integer cell indices (M, 2) of world points (M, 2) (clipped into the map)."""

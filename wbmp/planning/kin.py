@@ -12,7 +12,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from wbmp.planning.selfcollision import capsule_clearances, capsule_pairs
 from wbmp.robot import Robot
+from wbmp.robot.casadi_kin import frame_transforms
 
 
 @dataclass(frozen=True)
@@ -38,7 +40,7 @@ class PlannerKinematics:
     tool_pos_jac: ca.Function
     self_dist: ca.Function
     self_dist_jac: ca.Function
-    pairs: np.ndarray
+    pairs: list
     box_spheres: np.ndarray
 
     def sphere_centres_batch(self, Q) -> np.ndarray:
@@ -55,8 +57,14 @@ class PlannerKinematics:
         return J.reshape(3, S, 9).transpose(1, 0, 2)
 
     def self_distances(self, q) -> np.ndarray:
-        """Self-collision clearances (P + B,) at q: sphere pairs, then spheres vs base box, m."""
+        """Self-collision clearances (P + B,) at q, m: capsule pairs (:attr:`pairs`), then
+        the arm spheres :attr:`box_spheres` against the base box."""
         return np.asarray(self.self_dist(q)).ravel()
+
+    def self_distances_batch(self, Q) -> np.ndarray:
+        """:meth:`self_distances` (K, P + B) for configurations Q (K, 9)."""
+        Q = np.atleast_2d(Q)
+        return np.asarray(_mapped(self.self_dist, len(Q))(Q.T)).T
 
     def self_distance_jacobian(self, q) -> np.ndarray:
         """Jacobian (P + B, 9) of :meth:`self_distances`."""
@@ -85,10 +93,10 @@ def planner_kinematics(robot: Robot) -> PlannerKinematics:
     T = ck.tool_pose(q)
     centres_jac = ca.Function("centres_jac", [q], [ca.jacobian(ca.vec(C), q)])
     tool_pos_jac = ca.Function("tool_pos_jac", [q], [ca.jacobian(T[:3, 3], q)])
-    pairs = np.array(robot.self_collision_pairs, int).reshape(-1, 2)
     groups = np.array(robot.sphere_groups)
     box_spheres = np.flatnonzero(np.isin(groups, robot.box_pairs))
-    d = self_distance_expr(robot, ck.base_sphere_local(q), pairs, box_spheres)
+    pairs = capsule_pairs(robot)
+    d = self_distance_expr(robot, q, ck.base_sphere_local(q), pairs, box_spheres)
     self_dist = ca.Function("self_dist", [q], [d])
     self_dist_jac = ca.Function("self_dist_jac", [q], [ca.jacobian(d, q)])
     return PlannerKinematics(
@@ -104,6 +112,13 @@ def planner_kinematics(robot: Robot) -> PlannerKinematics:
     )
 
 
+def joint_transforms(model, q):
+    """Callable ``j -> (R, p)``: world pose (SX) of pinocchio joint ``j`` at symbolic q."""
+    tf = frame_transforms(model, q)
+    fid = {f.name: i for i, f in enumerate(model.frames)}
+    return lambda j: tf[fid[model.names[j]]]
+
+
 def box_signed_distance(p, lo, hi, eps: float = 1e-9):
     """Smooth-ish signed distance (SX) from point ``p`` (3,) to the box [lo, hi], m."""
     c = ca.DM((np.asarray(lo) + np.asarray(hi)) / 2)
@@ -114,18 +129,11 @@ def box_signed_distance(p, lo, hi, eps: float = 1e-9):
     return outside + inside
 
 
-def self_distance_expr(robot: Robot, local_centres, pairs, box_spheres):
-    """Self-collision clearances (SX column): sphere pairs, then spheres vs the base box.
-
-    ``local_centres`` (S x 3) are the sphere centres in base_link; clearance is
-    the surface distance (centre distance minus radii), m.
-    """
+def self_distance_expr(robot: Robot, q, local_centres, pairs, box_spheres):
+    """Self-collision clearances (SX column), m: capsule pairs (exact segment distances),
+    then the arm spheres against the base box (``local_centres`` (S x 3) in base_link)."""
+    d_caps = capsule_clearances(robot, joint_transforms(robot.model, q), pairs)
     r = robot.sphere_radii
-    out = []
-    for i, j in pairs:
-        dv = local_centres[int(i), :] - local_centres[int(j), :]
-        out.append(ca.sqrt(ca.sumsqr(dv) + 1e-12) - r[i] - r[j])
     lo, hi = robot.base_box
-    for i in box_spheres:
-        out.append(box_signed_distance(local_centres[int(i), :].T, lo, hi) - r[i])
-    return ca.vertcat(*out)
+    d_box = [box_signed_distance(local_centres[int(i), :].T, lo, hi) - r[i] for i in box_spheres]
+    return ca.vertcat(d_caps, *d_box)

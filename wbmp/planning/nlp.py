@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from wbmp.planning.selfcollision import capsule_clearances
 from wbmp.robot.casadi_kin import frame_transforms
 
 log = logging.getLogger("wbmp")
@@ -50,12 +51,6 @@ class SlotLayout:
         ("ulm_link6", 2),
     )
     circles: int = 6
-    #: self slots for frame pairs that need more than one (the arm passing the Kinect)
-    self_pairs: tuple = (
-        (("base_link", "ulm_link2"), 3),
-        (("base_link", "ulm_link3"), 3),
-        (("base_link", "ulm_link6"), 2),
-    )
 
     def __post_init__(self):
         if self.circles < 0 or any(n < 0 for _, n in self.spheres):
@@ -96,8 +91,9 @@ class CompiledNlp:
     """IPOPT solver of the trajectory NLP for ``n_knots`` knots (see the module docstring).
 
     Per evaluation point the slots are, in order: sphere slots per frame
-    (``layout.spheres``), ``layout.circles`` footprint slots, one self slot per
-    entry of :attr:`self_slots` and one box slot per entry of :attr:`box_slots`.
+    (``layout.spheres``), ``layout.circles`` footprint slots, one exact capsule
+    clearance per pair of :attr:`self_slots` (no parameters) and one box slot per
+    entry of :attr:`box_slots`.
     """
 
     def __init__(
@@ -117,9 +113,8 @@ class CompiledNlp:
         self.sphere_frame, self.sphere_local = merged_frames(robot)
         kin = planner_kinematics(robot)
         sf = self.sphere_frame
-        extra = dict(layout.self_pairs)
-        pairs = sorted({tuple(sorted((sf[i], sf[j]))) for i, j in kin.pairs})
-        self.self_slots = [fp for fp in pairs for _ in range(extra.get(fp, 1))]
+        #: capsule pairs: one exact clearance expression each (no parameters)
+        self.self_slots = list(kin.pairs)
         self.box_slots = sorted({sf[i] for i in kin.box_spheres})
         self.sphere_slots = [f for f, n in layout.spheres for _ in range(n)]
         self.per_point = (
@@ -135,12 +130,7 @@ class CompiledNlp:
         )
 
     def _param_size(self) -> int:
-        per = (
-            7 * len(self.sphere_slots)
-            + 5 * self.layout.circles
-            + 7 * len(self.self_slots)
-            + 4 * len(self.box_slots)
-        )
+        per = 7 * len(self.sphere_slots) + 5 * self.layout.circles + 4 * len(self.box_slots)
         return self.M * per + 3 + 9 + 1 + 3 + 9 * self.N + 1
 
     # ----------------------------------------------------------------- build
@@ -214,10 +204,11 @@ class CompiledNlp:
             px = q[0] + ca.cos(th) * loc[0] - ca.sin(th) * loc[1]
             py = q[1] + ca.sin(th) * loc[0] + ca.cos(th) * loc[1]
             out.append(gr[0] * px + gr[1] * py + k)
-        for fa, fb in self.self_slots:
-            la, lb, rr = (self._take(P, n) for n in (3, 3, 1))
-            dv = point(fa, la) - point(fb, lb)
-            out.append(ca.sqrt(ca.sumsqr(dv) + 1e-9) - rr)
+        jt = {}
+        fid_joint = {j: fid[robot.model.names[j]] for j in range(robot.model.njoints)}
+        out.append(
+            capsule_clearances(robot, lambda j: jt.setdefault(j, tf[fid_joint[j]]), self.self_slots)
+        )
         lo, hi = robot.base_box
         for f in self.box_slots:
             loc, rr = self._take(P, 3), self._take(P, 1)

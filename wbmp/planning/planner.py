@@ -221,7 +221,11 @@ class Planner:
                         seed, goal, time_limit=max(0.5, opts.time_limit - clock.elapsed())
                     )
                 if not res.ok:
-                    last = (Status.INFEASIBLE, f"IPOPT: {res.status}")
+                    last = (
+                        Status.INFEASIBLE,
+                        f"trajectory optimisation: IPOPT {res.status}, "
+                        f"largest collision-constraint violation {res.max_violation:.3f} m",
+                    )
                     continue
                 sol = self._finish(problem, ctx, verifier, limits, res.Q, goal, clock)
                 if sol.success:

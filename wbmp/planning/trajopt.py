@@ -57,7 +57,14 @@ class TrajoptOptions:
 
     prune_margin: float = 0.30
     self_margin: float = 0.05
-    max_rounds: int = 4
+    max_rounds: int = 6
+    #: trust region per round around the linearisation point (m, rad, rad)
+    trust_base: float = 0.6
+    trust_theta: float = 0.8
+    trust_arm: float = 1.2
+    #: tightening (m) of the linearised distance constraints; the acceptance test uses
+    #: the true fields and the requested clearance
+    linearisation_margin: float = 0.0
     proximal_weight: float = 1.0
     step_base: float = 0.35
     step_theta: float = 0.5
@@ -130,7 +137,7 @@ def constraint_slacks(ctx: PlanningContext, Q) -> dict:
 
     pts = footprint_points(circles, P[:, :3]).reshape(-1, 2)
     d2 = ctx.costmap.query(pts).reshape(len(P), len(circles))
-    selfd = np.stack([ctx.kin.self_distances(p) for p in P])
+    selfd = ctx.kin.self_distances_batch(P)
     return {
         "spheres": d - robot.sphere_radii - c,
         "circles": d2 - circles[:, 2] - c,
@@ -139,6 +146,7 @@ def constraint_slacks(ctx: PlanningContext, Q) -> dict:
 
 
 SELF_MARGIN = 0.01
+_IPOPT_OK = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
 
 @functools.lru_cache(maxsize=16)
@@ -157,13 +165,19 @@ class TrajectoryOptimiser:
         self.opts = opts or TrajoptOptions()
         self.nlp = compiled_nlp(ctx.robot, self.N)
 
-    def _bounds(self, seed):
-        robot, N = self.ctx.robot, self.N
+    def _bounds(self, Q_lin, start):
+        """Variable bounds: joint limits, the map's extent for the base, the start held, and
+        a trust region around the linearisation point ``Q_lin`` (N, 9)."""
+        robot, N, o = self.ctx.robot, self.N, self.opts
+        cm = self.ctx.costmap
         lo = np.tile(robot.lower, (N, 1))
         hi = np.tile(robot.upper, (N, 1))
-        lo[0] = hi[0] = seed[0]
-        # bounded steps between knots
-        return lo.ravel(), hi.ravel()
+        lo[:, :2] = np.maximum(lo[:, :2], cm.origin)
+        hi[:, :2] = np.minimum(hi[:, :2], cm.origin + np.array(cm.shape) * cm.resolution)
+        box = np.r_[o.trust_base, o.trust_base, o.trust_theta, np.full(6, o.trust_arm)]
+        lo, hi = np.maximum(lo, Q_lin - box), np.minimum(hi, Q_lin + box)
+        lo[0] = hi[0] = start
+        return lo.ravel(), np.maximum(hi, lo).ravel()
 
     def solve(self, seed, goal: GoalSpec, time_limit: float = 10.0) -> TrajoptResult:
         """Optimise from ``seed`` (N, 9); Q[0] is held at ``seed[0]``."""
@@ -171,14 +185,14 @@ class TrajectoryOptimiser:
         if seed.shape != (self.N, 9):
             raise ValueError(f"seed must have shape ({self.N}, 9), got {seed.shape}")
         t0 = time.perf_counter()
-        lbx, ubx = self._bounds(seed)
-        Q = np.clip(seed.ravel(), lbx, ubx).reshape(self.N, 9)
+        Q = seed.copy()
         relax = self._start_relaxation(seed)
         lbg, ubg = self.nlp.bounds(goal, relax)
         iters, status, viol, solve_t = 0, "not_run", np.inf, 0.0
-        mu = 0.0
+        mu, margin = 0.0, self.opts.linearisation_margin
         for rnd in range(self.opts.max_rounds):
-            params = pack_parameters(self.ctx, self.nlp, Q, goal, mu)
+            params = pack_parameters(self.ctx, self.nlp, Q, goal, mu, margin)
+            lbx, ubx = self._bounds(Q, seed[0])
             ts = time.perf_counter()
             sol = self.nlp.solver(x0=Q.ravel(), p=params, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
             solve_t += time.perf_counter() - ts
@@ -198,14 +212,41 @@ class TrajectoryOptimiser:
                 viol,
                 step,
             )
-            converged = status in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
-            if converged and viol <= 2e-3 and (step < 0.02 or rnd >= 1):
+            # accepted on its own merits: collision-free on the true fields, goal reached,
+            # no sideways slip (IPOPT may call a nearly-feasible linearisation infeasible)
+            if viol <= 2e-3 and self._goal_and_drive_ok(Q, goal):
+                status = "accepted" if status not in _IPOPT_OK else status
                 break
             if time.perf_counter() - t0 > time_limit:
                 break
             mu = self.opts.proximal_weight
-        ok = status in ("Solve_Succeeded", "Solved_To_Acceptable_Level") and viol <= 2e-3
+            margin = self.opts.linearisation_margin + min(viol, 0.05)
+        ok = viol <= 2e-3 and self._goal_and_drive_ok(Q, goal)
         return TrajoptResult(ok, status, Q, iters, solve_t, self.nlp.build_time, viol)
+
+    def _goal_and_drive_ok(self, Q, goal: GoalSpec) -> bool:
+        """Tool at the target (1e-4 m; orientation within tolerance), base goal met, the
+        midpoint non-holonomic residual below 1e-4 m per segment, joint limits held."""
+        robot = self.ctx.robot
+        T = self.ctx.kin.tool_pose(Q[-1])
+        if goal.position is not None and np.linalg.norm(T[:3, 3] - goal.position) > 1e-4:
+            return False
+        if goal.rotation is not None:
+            from wbmp.transforms import rotation_angle
+
+            if rotation_angle(goal.rotation, T[:3, :3]) > goal.orientation_tolerance:
+                return False
+        if goal.base is not None:
+            for i, v in enumerate(goal.base):
+                if v is not None and abs(Q[-1, i] - v) > 1e-4:
+                    return False
+        d = np.diff(Q, axis=0)
+        thm = 0.5 * (Q[1:, 2] + Q[:-1, 2])
+        lateral = -np.sin(thm) * d[:, 0] + np.cos(thm) * d[:, 1]
+        inside = np.all(Q[:, 3:] >= robot.lower[3:] - 1e-6) and np.all(
+            Q[:, 3:] <= robot.upper[3:] + 1e-6
+        )
+        return bool(np.abs(lateral).max() <= 1e-4 and inside)
 
     def _start_relaxation(self, seed) -> np.ndarray:
         """Per-slot lower-bound relaxation near the (fixed) start, when it starts too close."""
@@ -229,15 +270,19 @@ def _violation(slacks, relax, nlp) -> float:
     return max(0.0, worst)
 
 
-def pack_parameters(ctx: PlanningContext, nlp, Q, goal: GoalSpec, mu: float) -> np.ndarray:
+def pack_parameters(
+    ctx: PlanningContext, nlp, Q, goal: GoalSpec, mu: float, margin: float = 0.0
+) -> np.ndarray:
     """Parameter vector of :class:`wbmp.planning.nlp.CompiledNlp` linearised at knots Q (N, 9).
 
     Each slot takes the most critical sphere / circle / pair of its frame(s) at the
-    evaluation point; unused slots get constraints that always hold.
+    evaluation point; unused slots get constraints that always hold. ``margin`` (m)
+    tightens the linearised distance constraints against linearisation error.
     """
     from wbmp.planning.costmap import footprint_points
 
-    robot, c, kin = ctx.robot, ctx.clearance, ctx.kin
+    robot, kin = ctx.robot, ctx.kin
+    c = ctx.clearance + margin
     P = eval_points(Q)
     C = kin.sphere_centres_batch(P)  # (M, S, 3)
     d, g = ctx.sdf.query_with_gradient(C.reshape(-1, 3))
@@ -251,14 +296,11 @@ def pack_parameters(ctx: PlanningContext, nlp, Q, goal: GoalSpec, mu: float) -> 
     slack2 = d2 - circles[:, 2] - c
     sf, loc = np.array(nlp.sphere_frame), nlp.sphere_local
     by_frame = {f: np.flatnonzero(sf == f) for f in set(nlp.sphere_slots)}
-    pair_frames = [tuple(sorted((sf[i], sf[j]))) for i, j in kin.pairs]
-    by_pair = {
-        fp: np.array([p for p, x in enumerate(pair_frames) if x == fp]) for fp in nlp.self_slots
-    }
     box_by_frame = {
         f: np.array([p for p, i in enumerate(kin.box_spheres) if sf[i] == f]) for f in nlp.box_slots
     }
     npairs = len(kin.pairs)
+    SD = kin.self_distances_batch(P)
     out = []
     for m in range(nlp.M):
         used = {f: 0 for f in by_frame}
@@ -273,17 +315,7 @@ def pack_parameters(ctx: PlanningContext, nlp, Q, goal: GoalSpec, mu: float) -> 
             out += [loc[j], g[m, j], [d[m, j] - g[m, j] @ Rf_l - r[j] - c]]
         for j in np.argsort(slack2[m])[: nlp.layout.circles]:
             out += [circles[j, :2], g2[m, j], [d2[m, j] - g2[m, j] @ pts[m, j] - circles[j, 2] - c]]
-        sd = kin.self_distances(P[m])
-        used_pairs = {fp: 0 for fp in by_pair}
-        for fa, fb in nlp.self_slots:
-            idx = by_pair[(fa, fb)]
-            rank = used_pairs[(fa, fb)]
-            used_pairs[(fa, fb)] += 1
-            p = idx[np.argsort(sd[idx])[min(rank, len(idx) - 1)]]
-            i, j = kin.pairs[p]
-            if sf[i] != fa:
-                i, j = j, i
-            out += [loc[i], loc[j], [r[i] + r[j]]]
+        sd = SD[m]
         for f in nlp.box_slots:
             idx = box_by_frame[f]
             i = kin.box_spheres[idx[np.argmin(sd[npairs + idx])]]
