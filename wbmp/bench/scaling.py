@@ -72,7 +72,7 @@ def room_problem(width, height, n_boxes=0, seed=0, name=None) -> dict:
         if b:
             obs.append(b)
     for _ in range(int(n_boxes)):
-        b = place(tuple(rng.uniform([0.3, 0.3, 0.4], [0.7, 0.7, 1.2])), 0.75)
+        b = place(tuple(rng.uniform([0.3, 0.3, 0.4], [0.6, 0.6, 1.2])), 0.45)
         if b:
             obs.append(b)
     return {
