@@ -27,6 +27,8 @@ log = logging.getLogger("wbmp")
 MAX_TOOL_HEIGHT = 1.75
 #: farthest horizontal distance from the base's footprint centre to a reachable target, m
 MAX_HORIZONTAL_REACH = 1.35
+#: largest integrated sideways slip of the base accepted in a timed motion, m
+MAX_LATERAL_SLIP = 0.01
 
 
 @dataclass(frozen=True)
@@ -243,6 +245,10 @@ class Planner:
             )
         if not timed.ok:
             return self._fail(problem, Status.INFEASIBLE, f"TOPP-RA: {timed.message}", clock)
+        if timed.lateral_slip_m > MAX_LATERAL_SLIP:
+            return self._fail(problem, Status.INFEASIBLE, (
+                f"the timed path slides sideways by {timed.lateral_slip_m:.3f} m "
+                f"(> {MAX_LATERAL_SLIP} m)"), clock)
         with clock.stage("verify", "coal verification"):
             report = verifier.verify(timed.q, max_step=self.options.verify_step)
         if not report.ok:
