@@ -1,0 +1,1 @@
+"""Baseline planners of ``wbmp bench``: ``ompl`` (RRTConnect), ``sequential`` (base, then arm)."""
