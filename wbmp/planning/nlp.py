@@ -117,9 +117,13 @@ class CompiledNlp:
         self.self_slots = list(kin.pairs)
         self.box_slots = sorted({sf[i] for i in kin.box_spheres})
         self.sphere_slots = [f for f, n in layout.spheres for _ in range(n)]
-        self.per_point = (
-            len(self.sphere_slots) + layout.circles + len(self.self_slots) + len(self.box_slots)
-        )
+        # self-collision rows exist at the knots only (the arm moves little between knots,
+        # and the exact verification covers the rest)
+        n_map = len(self.sphere_slots) + layout.circles
+        n_self = len(self.self_slots) + len(self.box_slots)
+        sizes = [n_map + (n_self if m % 2 == 0 else 0) for m in range(self.M)]
+        #: first constraint row of each evaluation point (M + 1,)
+        self.offsets = np.r_[0, np.cumsum(sizes)]
         self._build(weights)
         self.build_time = time.perf_counter() - t0
         log.debug(
@@ -130,8 +134,8 @@ class CompiledNlp:
         )
 
     def _param_size(self) -> int:
-        per = 7 * len(self.sphere_slots) + 5 * self.layout.circles + 4 * len(self.box_slots)
-        return self.M * per + 3 + 9 + 1 + 3 + 9 * self.N + 1
+        per = 7 * len(self.sphere_slots) + 5 * self.layout.circles
+        return self.M * per + self.N * 4 * len(self.box_slots) + 3 + 9 + 1 + 3 + 9 * self.N + 1
 
     # ----------------------------------------------------------------- build
     def _build(self, weights: NlpWeights):
@@ -143,7 +147,7 @@ class CompiledNlp:
         for m in range(M):
             k, half = divmod(m, 2)
             q = X[:, k] if not half else 0.5 * (X[:, k] + X[:, k + 1])
-            g.append(self._slots(q, P))
+            g.append(self._slots(q, P, with_self=not half))
         n_slots = sum(e.shape[0] for e in g)
         target, Rt, cos_tol, base_goal = (self._take(P, n) for n in (3, 9, 1, 3))
         Xprev, mu = self._take(P, 9 * N), self._take(P, 1)
@@ -182,7 +186,7 @@ class CompiledNlp:
         self._off += n
         return out
 
-    def _slots(self, q, P):
+    def _slots(self, q, P, with_self: bool = True):
         from wbmp.planning.kin import box_signed_distance
 
         robot = self.robot
@@ -204,6 +208,8 @@ class CompiledNlp:
             px = q[0] + ca.cos(th) * loc[0] - ca.sin(th) * loc[1]
             py = q[1] + ca.sin(th) * loc[0] + ca.cos(th) * loc[1]
             out.append(gr[0] * px + gr[1] * py + k)
+        if not with_self:
+            return ca.vertcat(*out)
         jt = {}
         fid_joint = {j: fid[robot.model.names[j]] for j in range(robot.model.njoints)}
         out.append(
@@ -220,9 +226,9 @@ class CompiledNlp:
         """Constraint bounds (lbg, ubg) for a goal (position/rotation/base may be None)."""
         lbg = np.zeros(self.ng)
         ubg = np.full(self.ng, np.inf)
-        per, ns = self.per_point, len(self.sphere_slots) + self.layout.circles
-        for m in range(self.M):
-            o = m * per + ns
+        ns = len(self.sphere_slots) + self.layout.circles
+        for m in range(0, self.M, 2):
+            o = self.offsets[m] + ns
             lbg[o : o + len(self.self_slots)] = self.self_margin
         if relax is not None:
             lbg[: self.n_slots] -= relax

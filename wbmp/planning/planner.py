@@ -246,9 +246,15 @@ class Planner:
         if not timed.ok:
             return self._fail(problem, Status.INFEASIBLE, f"TOPP-RA: {timed.message}", clock)
         if timed.lateral_slip_m > MAX_LATERAL_SLIP:
-            return self._fail(problem, Status.INFEASIBLE, (
-                f"the timed path slides sideways by {timed.lateral_slip_m:.3f} m "
-                f"(> {MAX_LATERAL_SLIP} m)"), clock)
+            return self._fail(
+                problem,
+                Status.INFEASIBLE,
+                (
+                    f"the timed path slides sideways by {timed.lateral_slip_m:.3f} m "
+                    f"(> {MAX_LATERAL_SLIP} m)"
+                ),
+                clock,
+            )
         with clock.stage("verify", "coal verification"):
             report = verifier.verify(timed.q, max_step=self.options.verify_step)
         if not report.ok:

@@ -23,6 +23,7 @@ is large are left out and added back when a solution violates them.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import logging
 import time
@@ -138,6 +139,7 @@ def constraint_slacks(ctx: PlanningContext, Q) -> dict:
     pts = footprint_points(circles, P[:, :3]).reshape(-1, 2)
     d2 = ctx.costmap.query(pts).reshape(len(P), len(circles))
     selfd = ctx.kin.self_distances_batch(P)
+    selfd[1::2] = 1.0  # self-collision is constrained at the knots only (see nlp.py)
     return {
         "spheres": d - robot.sphere_radii - c,
         "circles": d2 - circles[:, 2] - c,
@@ -186,6 +188,10 @@ class TrajectoryOptimiser:
             raise ValueError(f"seed must have shape ({self.N}, 9), got {seed.shape}")
         t0 = time.perf_counter()
         Q = seed.copy()
+        if goal.base is not None and goal.base[2] is not None:
+            # the same heading, unwrapped next to where the seed ends (no extra turn of 2π)
+            th = seed[-1, 2] + np.angle(np.exp(1j * (goal.base[2] - seed[-1, 2])))
+            goal = dataclasses.replace(goal, base=(goal.base[0], goal.base[1], float(th)))
         relax = self._start_relaxation(seed)
         lbg, ubg = self.nlp.bounds(goal, relax)
         iters, status, viol, solve_t = 0, "not_run", np.inf, 0.0
@@ -252,18 +258,16 @@ class TrajectoryOptimiser:
         """Per-slot lower-bound relaxation near the (fixed) start, when it starts too close."""
         slacks = constraint_slacks(self.ctx, seed[:2].repeat(1, axis=0))
         worst = max(0.0, -min(float(v[0].min()) for v in slacks.values()))
-        per = self.nlp.per_point
+        off = self.nlp.offsets
         relax = np.zeros(self.nlp.n_slots)
         for m in range(min(self.nlp.M, 8)):
-            relax[m * per : (m + 1) * per] = worst * max(0.0, 1.0 - m / 8.0) + (
-                1.0 if m == 0 else 0
-            )
+            relax[off[m] : off[m + 1]] = worst * max(0.0, 1.0 - m / 8.0) + (1.0 if m == 0 else 0)
         return relax
 
 
 def _violation(slacks, relax, nlp) -> float:
     """Largest violation (m) over all collision constraints, the start relaxation allowed."""
-    allow = relax[:: nlp.per_point][: nlp.M] if len(relax) else np.zeros(nlp.M)
+    allow = relax[nlp.offsets[:-1]] if len(relax) else np.zeros(nlp.M)
     worst = 0.0
     for v in slacks.values():
         worst = max(worst, float(np.max(-(v.min(axis=1)) - allow[: len(v)])))
@@ -315,6 +319,8 @@ def pack_parameters(
             out += [loc[j], g[m, j], [d[m, j] - g[m, j] @ Rf_l - r[j] - c]]
         for j in np.argsort(slack2[m])[: nlp.layout.circles]:
             out += [circles[j, :2], g2[m, j], [d2[m, j] - g2[m, j] @ pts[m, j] - circles[j, 2] - c]]
+        if m % 2:
+            continue  # self-collision rows at the knots only
         sd = SD[m]
         for f in nlp.box_slots:
             idx = box_by_frame[f]
