@@ -131,18 +131,10 @@ class Planner:
 
     # ------------------------------------------------------------------
     def _plan_in_world(self, problem, robot, world, clock) -> Solution:
-        from wbmp.perception.world import sdf_mask
-
         opts = problem.options
         limits = opts.limits.apply(robot.limits)
-        mask = sdf_mask(world.grid, world.unknown_as)
-        kin = planner_kinematics(robot)
-        ctx = PlanningContext.build(
-            robot, kin, world.sdf, mask, world.grid.origin, world.grid.resolution, opts.clearance
-        )
-        verifier = MotionVerifier(
-            robot, mask, world.grid.origin, world.grid.resolution, world.primitives
-        )
+        with clock.stage("map", "indexing the map (costmap, verifier mesh)"):
+            ctx, verifier = world_index(world, robot, opts.clearance)
         q_start = _start_configuration(problem, robot)
         goal = _goal_spec(problem)
         early = self._early_status(ctx, verifier, q_start, goal)
@@ -269,6 +261,30 @@ class Planner:
     def _fail(self, problem, status, message, clock) -> Solution:
         log.info("%s: %s (%s)", problem.name, status, message)
         return Solution.failure(problem.name, status, message, timing=_timing(clock))
+
+
+def world_index(world, robot, clearance: float):
+    """(PlanningContext, MotionVerifier) of a world, built once and kept on the world object.
+
+    They depend only on the map (not on the query), so re-planning in the same
+    world — another goal, another planner — reuses them; their build time is
+    reported in the ``map`` stage.
+    """
+    from wbmp.perception.world import sdf_mask
+
+    cache = world.__dict__.setdefault("_wbmp_index", {})
+    key = (robot.model_yaml, world.unknown_as)
+    g = world.grid
+    if key not in cache:
+        mask = sdf_mask(g, world.unknown_as)
+        cache[key] = (mask, MotionVerifier(robot, mask, g.origin, g.resolution, world.primitives))
+    mask, verifier = cache[key]
+    ckey = (*key, float(clearance))
+    if ckey not in cache:
+        cache[ckey] = PlanningContext.build(
+            robot, planner_kinematics(robot), world.sdf, mask, g.origin, g.resolution, clearance
+        )
+    return cache[ckey], verifier
 
 
 def _snap_still_joints(Q, tol: float = 1e-5) -> np.ndarray:
