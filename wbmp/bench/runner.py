@@ -212,7 +212,7 @@ def independent_check(problem, world, robot, solution, verifier=None) -> CheckRe
     """
     from wbmp.perception.world import sdf_mask
     from wbmp.planning.outputs import motion_metrics
-    from wbmp.planning.planner import _start_configuration
+    from wbmp.planning.planner import start_configuration
     from wbmp.planning.verify import MotionVerifier
     from wbmp.robot.diffdrive import lateral_speed
     from wbmp.transforms import quat_wxyz_to_matrix, rotation_angle
@@ -237,7 +237,7 @@ def independent_check(problem, world, robot, solution, verifier=None) -> CheckRe
     if len(q) < 1 or len(t) != len(q) or len(qd) != len(q):
         return CheckResult(False, ("no trajectory",), fig)
     bad = []
-    q0 = _start_configuration(problem, robot)
+    q0 = start_configuration(problem, robot)
     if np.abs(q[0] - q0).max() > START_TOL:
         bad.append(f"trajectory does not start at the start ({np.abs(q[0] - q0).max():.4f})")
     m = motion_metrics(t, q, qd)

@@ -135,8 +135,8 @@ class Planner:
         limits = opts.limits.apply(robot.limits)
         with clock.stage("map", "indexing the map (costmap, verifier mesh)"):
             ctx, verifier = world_index(world, robot, opts.clearance)
-        q_start = _start_configuration(problem, robot)
-        goal = _goal_spec(problem)
+        q_start = start_configuration(problem, robot)
+        goal = goal_spec(problem)
         early = self._early_status(ctx, verifier, q_start, goal)
         if early is not None:
             return self._fail(problem, early[0], early[1], clock)
@@ -349,7 +349,7 @@ def _timing(clock) -> StageTiming:
     )
 
 
-def _start_configuration(problem, robot) -> np.ndarray:
+def start_configuration(problem, robot) -> np.ndarray:
     arm = problem.start.arm
     base = np.asarray(problem.start.base, float)
     if isinstance(arm, str):
@@ -357,7 +357,7 @@ def _start_configuration(problem, robot) -> np.ndarray:
     return np.concatenate([base, np.asarray(arm, float)])
 
 
-def _goal_spec(problem) -> GoalSpec:
+def goal_spec(problem) -> GoalSpec:
     from wbmp.transforms import quat_wxyz_to_matrix
 
     ee = problem.goal.end_effector

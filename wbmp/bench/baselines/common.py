@@ -128,7 +128,7 @@ class Setup:
         from wbmp.perception.world import sdf_mask
         from wbmp.planning.context import PlanningContext
         from wbmp.planning.kin import planner_kinematics
-        from wbmp.planning.planner import _goal_spec, _start_configuration
+        from wbmp.planning.planner import goal_spec, start_configuration
         from wbmp.planning.verify import MotionVerifier
 
         self.problem, self.robot, self.world = problem, robot, world
@@ -141,8 +141,8 @@ class Setup:
             robot, kin, world.sdf, self.mask, self.origin, self.res, opts.clearance
         )
         self.verifier = MotionVerifier(robot, self.mask, self.origin, self.res, world.primitives)
-        self.q_start = _start_configuration(problem, robot)
-        self.goal = _goal_spec(problem)
+        self.q_start = start_configuration(problem, robot)
+        self.goal = goal_spec(problem)
         self.clock = clock
 
     def checker(self, margin: float) -> CoalChecker:
