@@ -350,6 +350,7 @@ def _timing(clock) -> StageTiming:
 
 
 def start_configuration(problem, robot) -> np.ndarray:
+    """Start configuration (9,) of a problem: its base pose and arm (``home`` or 6 angles)."""
     arm = problem.start.arm
     base = np.asarray(problem.start.base, float)
     if isinstance(arm, str):
@@ -358,6 +359,7 @@ def start_configuration(problem, robot) -> np.ndarray:
 
 
 def goal_spec(problem) -> GoalSpec:
+    """The optimiser's :class:`GoalSpec` of a problem (quaternion wxyz -> rotation matrix)."""
     from wbmp.transforms import quat_wxyz_to_matrix
 
     ee = problem.goal.end_effector
