@@ -48,6 +48,22 @@ class PlanningContext:
         labels = free_components(cm, INSCRIBED_RADIUS + 0.5 * clearance)
         return cls(robot, kin, sdf, cm, labels, float(clearance))
 
+    @property
+    def sphere_clearance(self) -> float:
+        """Clearance demanded of the spheres in the 3-D SDF, m.
+
+        The SDF stores the distance to the nearest occupied voxel centre less half a
+        voxel, which is exact facing a voxel's face but up to (√3 − 1)/2 of a voxel
+        too large towards its corner; the excess is added so that the voxel cubes
+        themselves (what the verification measures) keep the clearance.
+        """
+        return self.clearance + 0.37 * float(self.sdf.resolution)
+
+    @property
+    def circle_clearance(self) -> float:
+        """Clearance of the footprint circles in the 2-D field, m (corner excess (√2 − 1)/2)."""
+        return self.clearance + 0.21 * float(self.costmap.resolution)
+
     def footprint_centre(self, pose) -> np.ndarray:
         """World (x, y) (2,) of the footprint centre at base pose (3,)."""
         x, y, th = pose

@@ -149,7 +149,7 @@ class _IkSolver:
 
     def _rows(self, q):
         """Linearised clearance rows (A (k, 9), lower (k,)) for the nearest spheres/circles."""
-        ctx, c = self.ctx, self.ctx.clearance
+        ctx, c, c2 = self.ctx, self.ctx.sphere_clearance, self.ctx.circle_clearance
         C = ctx.kin.sphere_centres_batch(q[None])[0][self.arm_idx]
         d, g = ctx.sdf.query_with_gradient(C)
         slack = d - self.robot.sphere_radii[self.arm_idx] - c
@@ -159,7 +159,7 @@ class _IkSolver:
         circles = self.robot.footprint_circles
         pts = footprint_points(circles, q[:3])
         d2, g2 = ctx.costmap.query_with_gradient(pts)
-        slack2 = d2 - circles[:, 2] - c
+        slack2 = d2 - circles[:, 2] - c2
         near2 = np.argsort(slack2)[:N_BASE_ROWS]
         th = q[2]
         lx, ly = circles[near2, 0], circles[near2, 1]

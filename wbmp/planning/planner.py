@@ -222,10 +222,32 @@ class Planner:
                     )
                     continue
                 sol = self._finish(problem, ctx, verifier, limits, res.Q, goal, clock)
+                if 0.0 < getattr(sol, "penetration", 0.0) <= 0.03:
+                    sol = self._refine(problem, ctx, verifier, limits, res.Q, goal, clock, sol)
                 if sol.success:
                     return sol
                 last = (sol.status, sol.message)
         return self._fail(problem, last[0], last[1], clock)
+
+    def _refine(self, problem, ctx, verifier, limits, Q, goal, clock, sol) -> Solution:
+        """One more optimisation from ``Q`` with the clearance raised by the contact found
+        between evaluation points by the exact check (spheres are constrained only at knots
+        and midpoints)."""
+        import dataclasses
+
+        ctx = dataclasses.replace(ctx, clearance=ctx.clearance + sol.penetration + 0.02)
+        log.debug(
+            "re-optimising with clearance %.3f m after %.3f m of contact",
+            ctx.clearance,
+            sol.penetration,
+        )
+        with clock.stage("optimise", "trajectory optimisation (IPOPT), more clearance"):
+            res = TrajectoryOptimiser(ctx, int(problem.options.knots), self.options.trajopt).solve(
+                Q, goal, time_limit=max(0.5, problem.options.time_limit - clock.elapsed())
+            )
+        if not res.ok:
+            return sol
+        return self._finish(problem, ctx, verifier, limits, res.Q, goal, clock)
 
     def _finish(self, problem, ctx, verifier, limits, Q, goal, clock) -> Solution:
         from wbmp.planning.outputs import build_solution
@@ -250,9 +272,11 @@ class Planner:
         with clock.stage("verify", "coal verification"):
             report = verifier.verify(timed.q, max_step=self.options.verify_step)
         if not report.ok:
-            return self._fail(
+            sol = self._fail(
                 problem, Status.INFEASIBLE, f"verification failed: {report.message}", clock
             )
+            sol.penetration = -min(report.min_clearance, report.min_clearance_self)
+            return sol
         sol = build_solution(problem, robot, timed, report, goal, _timing(clock))
         if self.options.execution_check:
             _add_execution_check(sol, timed, robot, problem.options.seed)

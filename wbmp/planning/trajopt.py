@@ -129,7 +129,7 @@ def constraint_slacks(ctx: PlanningContext, Q) -> dict:
     Returns a dict of arrays: ``spheres`` (M, S), ``circles`` (M, C), ``self`` (M, P),
     over the M = 2N - 1 evaluation points.
     """
-    robot, c = ctx.robot, ctx.clearance
+    robot, c, c2 = ctx.robot, ctx.sphere_clearance, ctx.circle_clearance
     P = eval_points(Q)
     C = ctx.kin.sphere_centres_batch(P)
     d = ctx.sdf.query(C.reshape(-1, 3)).reshape(C.shape[:2])
@@ -142,7 +142,7 @@ def constraint_slacks(ctx: PlanningContext, Q) -> dict:
     selfd[1::2] = 1.0  # self-collision is constrained at the knots only (see nlp.py)
     return {
         "spheres": d - robot.sphere_radii - c,
-        "circles": d2 - circles[:, 2] - c,
+        "circles": d2 - circles[:, 2] - c2,
         "self": selfd - SELF_MARGIN,
     }
 
@@ -286,7 +286,7 @@ def pack_parameters(
     from wbmp.planning.costmap import footprint_points
 
     robot, kin = ctx.robot, ctx.kin
-    c = ctx.clearance + margin
+    c, c2 = ctx.sphere_clearance + margin, ctx.circle_clearance + margin
     P = eval_points(Q)
     C = kin.sphere_centres_batch(P)  # (M, S, 3)
     d, g = ctx.sdf.query_with_gradient(C.reshape(-1, 3))
@@ -297,7 +297,7 @@ def pack_parameters(
     pts = footprint_points(circles, P[:, :3])  # (M, C, 2)
     d2, g2 = ctx.costmap.query_with_gradient(pts.reshape(-1, 2))
     d2, g2 = d2.reshape(pts.shape[:2]), g2.reshape(pts.shape)
-    slack2 = d2 - circles[:, 2] - c
+    slack2 = d2 - circles[:, 2] - c2
     sf, loc = np.array(nlp.sphere_frame), nlp.sphere_local
     by_frame = {f: np.flatnonzero(sf == f) for f in set(nlp.sphere_slots)}
     box_by_frame = {
@@ -318,7 +318,11 @@ def pack_parameters(
             Rf_l = C[m, j]  # world centre of sphere j
             out += [loc[j], g[m, j], [d[m, j] - g[m, j] @ Rf_l - r[j] - c]]
         for j in np.argsort(slack2[m])[: nlp.layout.circles]:
-            out += [circles[j, :2], g2[m, j], [d2[m, j] - g2[m, j] @ pts[m, j] - circles[j, 2] - c]]
+            out += [
+                circles[j, :2],
+                g2[m, j],
+                [d2[m, j] - g2[m, j] @ pts[m, j] - circles[j, 2] - c2],
+            ]
         if m % 2:
             continue  # self-collision rows at the knots only
         sd = SD[m]
