@@ -53,16 +53,19 @@ class PlanningContext:
         """Clearance demanded of the spheres in the 3-D SDF, m.
 
         The SDF stores the distance to the nearest occupied voxel centre less half a
-        voxel, which is exact facing a voxel's face but up to (√3 − 1)/2 of a voxel
-        too large towards its corner; the excess is added so that the voxel cubes
-        themselves (what the verification measures) keep the clearance.
+        voxel: exact facing a voxel's face, up to (√3 − 1)/2 of a voxel too large
+        towards its corner. Adding that excess everywhere cost more goals than it
+        saved (measured with ``wbmp bench``), so the requested clearance is used and
+        the exact verification catches the rare corner contact; the planner then
+        re-optimises with the clearance raised by the contact found.
         """
-        return self.clearance + 0.37 * float(self.sdf.resolution)
+        return self.clearance
 
     @property
     def circle_clearance(self) -> float:
-        """Clearance of the footprint circles in the 2-D field, m (corner excess (√2 − 1)/2)."""
-        return self.clearance + 0.21 * float(self.costmap.resolution)
+        """Clearance of the footprint circles in the 2-D field, m (see
+        :attr:`sphere_clearance`)."""
+        return self.clearance
 
     def footprint_centre(self, pose) -> np.ndarray:
         """World (x, y) (2,) of the footprint centre at base pose (3,)."""
