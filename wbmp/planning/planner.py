@@ -301,7 +301,10 @@ def world_index(world, robot, clearance: float):
     g = world.grid
     if key not in cache:
         mask = sdf_mask(g, world.unknown_as)
-        cache[key] = (mask, MotionVerifier(robot, mask, g.origin, g.resolution, world.primitives))
+        # the broad phase reuses the SDF (distance to occupied centres − res/2, clipped at 0)
+        edt = np.maximum(world.sdf.values, 0.0) + 0.5 * g.resolution
+        verifier = MotionVerifier(robot, mask, g.origin, g.resolution, world.primitives, edt=edt)
+        cache[key] = (mask, verifier)
     mask, verifier = cache[key]
     ckey = (*key, float(clearance))
     if ckey not in cache:

@@ -123,17 +123,20 @@ def primitive_geometry(prim):
 class MotionVerifier:
     """Reusable verifier for one world (map mesh and primitives built once)."""
 
-    def __init__(self, robot, mask, origin, resolution, primitives=(), far: float = 0.5):
+    def __init__(self, robot, mask, origin, resolution, primitives=(), far: float = 0.5, edt=None):
+        """``edt`` (optional, (nx, ny, nz), m): distance from each voxel centre to the nearest
+        occupied voxel centre, if already known (the broad phase only); computed when None."""
         t0 = time.perf_counter()
         self.robot, self.far = robot, float(far)
         self.origin, self.res = np.asarray(origin, float), float(resolution)
         self.mask = np.asarray(mask, bool)
         self.mesh = voxel_mesh(self.mask, self.origin, self.res)
-        self.edt = (
-            ndimage.distance_transform_edt(~self.mask) * self.res
-            if self.mask.any()
-            else np.full(self.mask.shape, np.inf)
-        )
+        if edt is not None:
+            self.edt = np.asarray(edt, float)
+        elif self.mask.any():
+            self.edt = ndimage.distance_transform_edt(~self.mask) * self.res
+        else:
+            self.edt = np.full(self.mask.shape, np.inf)
         self.prims = [primitive_geometry(p) for p in primitives]
         self.prim_spheres = [
             (np.asarray(p.T, float)[:3, 3], _bounding_radius(g))
