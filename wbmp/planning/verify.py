@@ -67,36 +67,54 @@ class VerifyReport:
         return float(min(vals))
 
 
+def _merged_rectangles(F):
+    """Rectangles covering the True cells of F (A, B, C): (a, b0, b1, c0, c1), ends exclusive.
+
+    Runs along C first, then runs with equal (a, c0, c1) on consecutive b are merged
+    (a two-pass greedy meshing: walls and table tops become a few rectangles).
+    """
+    P = np.zeros(F.shape[:2] + (F.shape[2] + 2,), np.int8)
+    P[:, :, 1:-1] = F
+    d = np.diff(P, axis=2)
+    a, b, c0 = np.nonzero(d == 1)
+    c1 = np.nonzero(d == -1)[2]  # same line order as the starts
+    order = np.lexsort((b, c1, c0, a))
+    a, b, c0, c1 = a[order], b[order], c0[order], c1[order]
+    new = np.ones(len(a), bool)
+    new[1:] = (a[1:] != a[:-1]) | (c0[1:] != c0[:-1]) | (c1[1:] != c1[:-1]) | (b[1:] != b[:-1] + 1)
+    start = np.flatnonzero(new)
+    end = np.r_[start[1:], len(a)] - 1
+    return a[start], b[start], b[end] + 1, c0[start], c1[start]
+
+
 def voxel_mesh(mask, origin, resolution) -> coal.BVHModelOBBRSS | None:
-    """Triangle mesh (BVH) of the faces between occupied and free voxels of ``mask``."""
+    """Triangle mesh (BVH) of the faces between occupied and free voxels of ``mask``.
+
+    Coplanar faces are merged into rectangles (two triangles each), which makes the
+    BVH small (a room's walls and table tops are a few hundred rectangles).
+    """
     mask = np.asarray(mask, bool)
     if not mask.any():
         return None
     pad = np.pad(mask, 1)
-    verts, tris = [], []
-    corner = np.array(
-        [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]
-    )
-    faces = {  # neighbour offset -> the 4 corners of the shared face
-        (-1, 0, 0): [0, 3, 7, 4],
-        (1, 0, 0): [1, 5, 6, 2],
-        (0, -1, 0): [0, 4, 5, 1],
-        (0, 1, 0): [3, 2, 6, 7],
-        (0, 0, -1): [0, 1, 2, 3],
-        (0, 0, 1): [4, 7, 6, 5],
-    }
-    n = 0
-    for off, quad in faces.items():
-        nb = np.roll(pad, shift=tuple(-o for o in off), axis=(0, 1, 2))
-        idx = np.argwhere(pad & ~nb) - 1  # occupied voxels with a free neighbour at ``off``
-        if len(idx) == 0:
-            continue
-        v = (idx[:, None, :] + corner[quad][None]) * resolution + origin  # (F, 4, 3)
-        verts.append(v.reshape(-1, 3))
-        k = n + 4 * np.arange(len(idx))[:, None]
-        tris.append(np.concatenate([k + [0, 1, 2], k + [0, 2, 3]]))
-        n += 4 * len(idx)
-    V, T = np.concatenate(verts), np.concatenate(tris)
+    verts = []
+    for axis in range(3):
+        for side in (-1, 1):
+            nb = np.roll(pad, shift=-side, axis=axis)
+            F = (pad & ~nb)[1:-1, 1:-1, 1:-1]  # occupied with a free neighbour at ``side``
+            if not F.any():
+                continue
+            b_ax, c_ax = [ax for ax in range(3) if ax != axis]
+            A, B0, B1, C0, C1 = _merged_rectangles(np.transpose(F, (axis, b_ax, c_ax)))
+            plane = A + (1 if side > 0 else 0)
+            quad = np.zeros((len(A), 4, 3))
+            quad[:, :, axis] = plane[:, None]
+            quad[:, :, b_ax] = np.stack([B0, B1, B1, B0], axis=1)
+            quad[:, :, c_ax] = np.stack([C0, C0, C1, C1], axis=1)
+            verts.append(quad * resolution + origin)
+    V = np.concatenate(verts).reshape(-1, 3)
+    k = 4 * np.arange(len(V) // 4)[:, None]
+    T = np.concatenate([k + [0, 1, 2], k + [0, 2, 3]])
     m = coal.BVHModelOBBRSS()
     m.beginModel(len(T), len(V))
     m.addVertices(V.astype(float))
