@@ -109,11 +109,14 @@ class Planner:
             A world already built for this problem (skips the map stage).
         """
         robot = self._robot_for(problem)
-        # the NLP is built once per robot and knot count (seconds), outside the time budget
+        # one-off process set-up, outside the time budget: the NLP (built once per robot and
+        # knot count, seconds) and the timing library's import
         t_build = time.perf_counter()
         if progress is not None:
             progress("build", None, "building the trajectory NLP (once per process)")
         compiled_nlp(robot, int(problem.options.knots))
+        import wbmp.planning.timing  # noqa: F401  (toppra's first import is ~0.4 s)
+
         t_build = time.perf_counter() - t_build
         clock = _Clock(progress)
         if t_build > 0.05:
