@@ -169,7 +169,7 @@ class CompiledNlp:
                 "print_level": 0,
                 "mu_strategy": "adaptive",
                 "max_iter": 200,
-                "tol": 1e-6,
+                "tol": 1e-4,
                 "acceptable_tol": 1e-4,
                 "acceptable_iter": 5,
                 "constr_viol_tol": 1e-6,
