@@ -328,8 +328,9 @@ BASE["options"]["limits"] = {"base_speed": 1.0, "arm_speed": [1, 1, 1, 1, 1, 1]}
 
 
 def test_fuzz_base_is_valid(tmp_path):
-    Problem.from_dict(BASE, source=MINIMAL)
-    load_problem(_write(tmp_path, BASE))
+    p = Problem.from_dict(BASE, source=MINIMAL)
+    q = load_problem(_write(tmp_path, BASE))
+    assert p.world.obstacles == q.world.obstacles and p.goal == q.goal
 
 
 @settings(

@@ -184,6 +184,7 @@ def test_schema_accepts_every_status():
         doc = _solution().to_dict()
         doc["status"], doc["success"] = status, status == "solved"
         validate_solution_json(doc)
+        assert Solution.from_dict(doc).status == status
 
 
 def _broken(mutate):
