@@ -121,12 +121,15 @@ def free_robot_volume(grid, robot, q, margin: float = 0.15) -> None:
     sub[inside.reshape(X.shape)] = grid.l_min
 
 
-def simulate_views(grid, prims, robot, views, seed=0, floor_height=FLOOR_HEIGHT, noise=True):
+def simulate_views(
+    grid, prims, robot, views, seed=0, floor_height=FLOOR_HEIGHT, noise=True, progress=None
+):
     """Render and integrate one Kinect frame per base view; returns the world clouds.
 
     The volume of the robot's collision spheres at each view is marked free
     (the robot stood there), so that ``unknown: occupied`` does not put the
-    robot inside an obstacle.
+    robot inside an obstacle. ``progress(stage, fraction, info)`` is told after
+    each frame.
     """
     intr = _intrinsics_for(robot)
     clouds = []
@@ -137,10 +140,12 @@ def simulate_views(grid, prims, robot, views, seed=0, floor_height=FLOOR_HEIGHT,
         grid.integrate_depth(depth, intr, T, floor_height=floor_height)
         free_robot_volume(grid, robot, q)
         clouds.append(backproject(depth, intr, T))
+        if progress is not None:
+            progress("map", (i + 1) / len(views), f"Kinect frame {i + 1}/{len(views)} fused")
     return clouds
 
 
-def integrate_depth_frames(grid, specs, floor_height=FLOOR_HEIGHT) -> list:
+def integrate_depth_frames(grid, specs, floor_height=FLOOR_HEIGHT, progress=None) -> list:
     """Integrate problem ``depth_frames`` (DepthFrameSpec); returns the world clouds."""
     from wbmp.perception.io import read_depth
 
@@ -152,6 +157,9 @@ def integrate_depth_frames(grid, specs, floor_height=FLOOR_HEIGHT) -> list:
         T = pose_wxyz_to_matrix(spec.pose)
         grid.integrate_depth(depth, intr, T, floor_height=floor_height)
         clouds.append(backproject(depth, intr, T))
+        if progress is not None:
+            k = len(clouds)
+            progress("map", k / len(specs), f"depth frame {k}/{len(specs)} fused")
     return clouds
 
 
@@ -168,7 +176,9 @@ def integrate_point_clouds(grid, specs, floor_height=FLOOR_HEIGHT) -> list:
     return clouds
 
 
-def build_world(problem, robot=None, params: OccupancyParams | None = None, noise=True) -> World:
+def build_world(
+    problem, robot=None, params: OccupancyParams | None = None, noise=True, progress=None
+) -> World:
     """Build the occupancy grid and SDF of ``problem`` (see the module docstring).
 
     Parameters
@@ -179,6 +189,8 @@ def build_world(problem, robot=None, params: OccupancyParams | None = None, nois
     params : OccupancyParams, optional
     noise : bool
         Add the Kinect noise model to simulated frames (seeded by ``options.seed``).
+    progress : callable(stage, fraction, info), optional
+        Told after each fused Kinect / depth frame.
 
     Returns
     -------
@@ -207,10 +219,12 @@ def build_world(problem, robot=None, params: OccupancyParams | None = None, nois
             robot = load_robot(problem.robot_path)
         views = w.sensing.views or (np.asarray(problem.start.base, float),)
         seed = int(getattr(problem.options, "seed", 0))
-        clouds += simulate_views(grid, prims, robot, views, seed=seed, noise=noise)
+        clouds += simulate_views(
+            grid, prims, robot, views, seed=seed, noise=noise, progress=progress
+        )
     timings["sensing"] = time.perf_counter() - t
     t = time.perf_counter()
-    clouds += integrate_depth_frames(grid, w.depth_frames)
+    clouds += integrate_depth_frames(grid, w.depth_frames, progress=progress)
     clouds += integrate_point_clouds(grid, w.point_clouds)
     timings["data_files"] = time.perf_counter() - t
     t = time.perf_counter()

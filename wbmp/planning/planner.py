@@ -125,7 +125,7 @@ class Planner:
             from wbmp.perception import build_world
 
             with clock.stage("map", "building the occupancy map and SDF"):
-                world = build_world(problem, robot)
+                world = build_world(problem, robot, progress=progress)
         sol = self._plan_in_world(problem, robot, world, clock)
         sol.world, sol.problem_spec = world, problem
         if getattr(problem, "source", None) is not None:
@@ -215,7 +215,10 @@ class Planner:
                     break
                 with clock.stage("optimise", "trajectory optimisation (IPOPT)"):
                     res = TrajectoryOptimiser(ctx, N, self.options.trajopt).solve(
-                        seed, goal, time_limit=max(0.5, opts.time_limit - clock.elapsed())
+                        seed,
+                        goal,
+                        time_limit=max(0.5, opts.time_limit - clock.elapsed()),
+                        progress=clock.progress,
                     )
                 if not res.ok:
                     last = (

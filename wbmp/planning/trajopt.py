@@ -181,8 +181,11 @@ class TrajectoryOptimiser:
         lo[0] = hi[0] = start
         return lo.ravel(), np.maximum(hi, lo).ravel()
 
-    def solve(self, seed, goal: GoalSpec, time_limit: float = 10.0) -> TrajoptResult:
-        """Optimise from ``seed`` (N, 9); Q[0] is held at ``seed[0]``."""
+    def solve(self, seed, goal: GoalSpec, time_limit: float = 10.0, progress=None) -> TrajoptResult:
+        """Optimise from ``seed`` (N, 9); Q[0] is held at ``seed[0]``.
+
+        ``progress(stage, fraction, info)`` is told after each SCP round.
+        """
         seed = np.asarray(seed, float)
         if seed.shape != (self.N, 9):
             raise ValueError(f"seed must have shape ({self.N}, 9), got {seed.shape}")
@@ -210,6 +213,12 @@ class TrajectoryOptimiser:
             viol = _violation(slacks, relax, self.nlp)
             step = float(np.abs(Q_new - Q).max())
             Q = Q_new
+            if progress is not None:
+                progress(
+                    "optimise",
+                    (rnd + 1) / self.opts.max_rounds,
+                    f"round {rnd + 1}: {iters} IPOPT iterations, violation {viol:.3f} m",
+                )
             log.debug(
                 "trajopt round %d: %s, %d it, violation %.4f, step %.3f",
                 rnd,
