@@ -1,4 +1,4 @@
-"""Whole-body trajectory optimisation with CasADi and IPOPT.
+"""Whole-body trajectory optimisation with CasADi and IPOPT, by sequential convex programming.
 
 Decision variables are the 9-DoF knots Q (N, 9), Q[0] fixed at the start. The
 constraints (Schulman et al. 2014, TrajOpt; Zucker et al. 2013, CHOMP, for the
@@ -7,29 +7,30 @@ distance-field formulation):
 * the differential drive moves along its heading between knots, in the midpoint
   form of eq. 2.10, exact for circular arcs:
   ``-sin(θ_m) Δx + cos(θ_m) Δy = 0``, ``θ_m = (θ_k + θ_{k+1}) / 2``;
-* joint limits (bounds) and bounded steps per knot;
+* joint limits and the map's extent (bounds), a trust region per round;
 * every robot sphere at every knot and at every midpoint between knots keeps
   ``sdf(c) >= r + clearance`` (3-D field), every footprint circle the same in the
-  base band's 2-D field;
-* self-collision: sphere pairs and arm spheres against the base box;
+  base band's 2-D field — both linearised in workspace at the current iterate,
+  with exact kinematics;
+* self-collision: exact capsule–capsule distances and arm spheres against the
+  base box, at the knots;
 * the tool reaches the target (position equality; orientation within tolerance);
   the base ends at ``goal.base`` when given.
 
-The cost is smoothness (squared second differences) plus squared steps.
-The map enters as CasADi linear interpolants over a window around the seed
-(cheap to build: no heavy CasADi object per map); constraints whose seed slack
-is large are left out and added back when a solution violates them.
+The cost is smoothness (squared second differences) plus squared steps, plus a
+proximal term after the first round. The NLP itself (:mod:`wbmp.planning.nlp`)
+has a fixed structure and is built once; each round only packs new parameters
+(:func:`pack_parameters`) and re-solves, until the iterate is feasible on the
+true fields (:func:`constraint_slacks`) and reaches the goal.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import functools
 import logging
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
-import casadi as ca
 import numpy as np
 
 from wbmp.planning.context import PlanningContext
@@ -40,43 +41,37 @@ log = logging.getLogger("wbmp")
 
 @dataclass(frozen=True)
 class TrajoptOptions:
-    """Options of the trajectory optimisation.
+    """Options of the SCP loop (the cost weights live in :class:`wbmp.planning.nlp.NlpWeights`).
 
     Attributes
     ----------
-    prune_margin : float
-        Constraints whose slack at the seed exceeds this (m) start out omitted.
     max_rounds : int
-        Solve rounds adding back violated constraints.
-    step_base, step_theta, step_arm : float
-        Bounds on the change between knots (m, rad, rad).
-    weights : tuple of 3 float
-        Cost weights of base xy, heading and arm coordinates.
-    ipopt : dict
-        Extra IPOPT options.
+        Re-linearise-and-solve rounds at most.
+    trust_base, trust_theta, trust_arm : float
+        Trust region per round around the linearisation point (m, rad, rad).
+    linearisation_margin : float
+        Tightening (m) of the linearised distance constraints in the first round;
+        later rounds add the last round's violation (at most 5 cm). Acceptance
+        always uses the true fields and the requested clearance.
+    proximal_weight : float
+        Weight of ``|Q - Q_prev|²`` from the second round on.
     """
 
-    prune_margin: float = 0.30
-    self_margin: float = 0.05
     max_rounds: int = 6
-    #: trust region per round around the linearisation point (m, rad, rad)
     trust_base: float = 0.6
     trust_theta: float = 0.8
     trust_arm: float = 1.2
-    #: tightening (m) of the linearised distance constraints; the acceptance test uses
-    #: the true fields and the requested clearance
     linearisation_margin: float = 0.0
     proximal_weight: float = 1.0
-    step_base: float = 0.35
-    step_theta: float = 0.5
-    step_arm: float = 0.35
-    weights: tuple = (1.0, 0.2, 0.05)
-    smooth_weight: float = 10.0
-    ipopt: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        if self.prune_margin < 0 or self.max_rounds < 1:
-            raise ValueError("TrajoptOptions: prune_margin >= 0 and max_rounds >= 1 required")
+        if self.max_rounds < 1:
+            raise ValueError(f"TrajoptOptions.max_rounds must be >= 1, got {self.max_rounds}")
+        for name in ("trust_base", "trust_theta", "trust_arm"):
+            if getattr(self, name) <= 0:
+                raise ValueError(f"TrajoptOptions.{name} must be > 0")
+        if self.linearisation_margin < 0 or self.proximal_weight < 0:
+            raise ValueError("TrajoptOptions margins and weights must be >= 0")
 
 
 @dataclass(frozen=True)
@@ -149,13 +144,6 @@ def constraint_slacks(ctx: PlanningContext, Q) -> dict:
 
 SELF_MARGIN = 0.01
 _IPOPT_OK = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
-
-
-@functools.lru_cache(maxsize=16)
-def _called(fn: ca.Function) -> ca.Function:
-    """``fn`` wrapped so that SX graphs call it instead of inlining its expression."""
-    q = ca.SX.sym("q", fn.size1_in(0))
-    return ca.Function(f"{fn.name()}_call", [q], [fn(q)], {"never_inline": True})
 
 
 class TrajectoryOptimiser:
