@@ -5,7 +5,6 @@ from __future__ import annotations
 import functools
 import logging
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
 from pathlib import Path
 
 import coal
@@ -15,6 +14,7 @@ import yaml
 
 from wbmp.errors import InputError
 from wbmp.paths import models_dir
+from wbmp.perception.camera import KinectIntrinsics
 from wbmp.robot.casadi_kin import build_casadi_kinematics
 from wbmp.robot.limits import RobotLimits
 
@@ -33,18 +33,9 @@ JOINT_NAMES = (
 )
 
 
-@dataclass(frozen=True)
-class KinectSpec:
-    """Kinect v1 depth camera (Table 3.1): image size (px), intrinsics (px), range (m)."""
-
-    width: int = 640
-    height: int = 480
-    fx: float = 525.0
-    fy: float = 525.0
-    cx: float = 319.5
-    cy: float = 239.5
-    min_range: float = 0.8
-    max_range: float = 4.0
+#: the Kinect v1 depth camera of the model (Table 3.1): the perception package's validated
+#: intrinsics type, so the robot and the camera model share one definition
+KinectSpec = KinectIntrinsics
 
 
 def _collision_names(urdf_path: Path) -> dict:
