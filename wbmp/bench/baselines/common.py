@@ -125,25 +125,32 @@ class Setup:
     """Start, goal spec, planning context, verifier and goal configuration of one problem."""
 
     def __init__(self, problem, robot, world, clock: dict):
-        from wbmp.perception.world import sdf_mask
-        from wbmp.planning.context import PlanningContext
-        from wbmp.planning.kin import planner_kinematics
-        from wbmp.planning.planner import goal_spec, start_configuration
-        from wbmp.planning.verify import MotionVerifier
+        from wbmp.planning.planner import goal_spec, start_configuration, world_index
 
         self.problem, self.robot, self.world = problem, robot, world
         opts = problem.options
         self.limits = opts.limits.apply(robot.limits)
-        self.mask = sdf_mask(world.grid, world.unknown_as)
+        # the same per-world index (costmap, verifier mesh) as wbmp, built once per world
+        self.ctx, self.verifier = world_index(world, robot, opts.clearance)
+        self.mask = self.verifier.mask
         self.origin, self.res = world.grid.origin, world.grid.resolution
-        kin = planner_kinematics(robot)
-        self.ctx = PlanningContext.build(
-            robot, kin, world.sdf, self.mask, self.origin, self.res, opts.clearance
-        )
-        self.verifier = MotionVerifier(robot, self.mask, self.origin, self.res, world.primitives)
         self.q_start = start_configuration(problem, robot)
         self.goal = goal_spec(problem)
         self.clock = clock
+
+    @classmethod
+    def for_plan(cls, robot, problem, world):
+        """(start time, robot, Setup) at the top of a baseline's ``plan``: the robot loaded
+        and the world built when not given."""
+        from wbmp.robot import load_robot
+
+        t_start = time.perf_counter()
+        robot = robot or load_robot(problem.robot_path)
+        if world is None:
+            from wbmp.perception import build_world
+
+            world = build_world(problem, robot)
+        return t_start, robot, cls(problem, robot, world, {})
 
     def checker(self, margin: float) -> CoalChecker:
         """A :class:`CoalChecker` on this problem's map sharing the verifier's mesh."""

@@ -84,16 +84,8 @@ class OmplPlanner:
 
     def plan(self, problem, world=None, progress=None) -> Solution:
         """Plan ``problem`` in ``world`` (built when None); never raises on planning failure."""
-        from wbmp.robot import load_robot
-
-        t_start = time.perf_counter()
-        robot = self.robot or load_robot(problem.robot_path)
-        if world is None:
-            from wbmp.perception import build_world
-
-            world = build_world(problem, robot)
-        clock = {}
-        su = Setup(problem, robot, world, clock)
+        t_start, robot, su = Setup.for_plan(self.robot, problem, world)
+        clock = su.clock
         limit = self.time_limit if self.time_limit is not None else problem.options.time_limit
         checker = su.checker(problem.options.clearance)
         if not checker.valid(su.q_start):

@@ -125,16 +125,9 @@ class SequentialPlanner:
     def plan(self, problem, world=None, progress=None) -> Solution:
         """Plan ``problem`` in ``world`` (built when None); never raises on planning failure."""
         from wbmp.planning.costmap import footprint_clearance
-        from wbmp.robot import load_robot
 
-        t_start = time.perf_counter()
-        robot = self.robot or load_robot(problem.robot_path)
-        if world is None:
-            from wbmp.perception import build_world
-
-            world = build_world(problem, robot)
-        clock = {}
-        su = Setup(problem, robot, world, clock)
+        t_start, robot, su = Setup.for_plan(self.robot, problem, world)
+        clock = su.clock
         checker = su.checker(0.0)
         if not checker.valid(su.q_start):
             return su.fail(Status.START_IN_COLLISION, "the start configuration collides", t_start)
