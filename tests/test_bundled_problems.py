@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from wbmp.perception.world import build_world, sdf_mask
-from wbmp.planning.costmap import BaseCostmap, footprint_clearance
+from wbmp.planning.core.costmap import BaseCostmap, footprint_clearance
 from wbmp.problem import load_problem
 from wbmp.robot import load_robot
 

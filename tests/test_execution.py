@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from wbmp.planning.execution import (
+from wbmp.planning.execute.tracking import (
     DriveParams,
     ExecutionReport,
     KanayamaGains,
@@ -11,7 +11,7 @@ from wbmp.planning.execution import (
     kanayama_control,
     simulate_execution,
 )
-from wbmp.planning.timing import time_parameterise
+from wbmp.planning.timing.topp import time_parameterise
 from wbmp.robot.diffdrive import arc_pose
 from wbmp.robot.limits import RobotLimits
 

@@ -5,9 +5,9 @@ import pytest
 import toppra
 import toppra.algorithm as algo
 
-from wbmp.planning.constraints import BaseArmAccelerationConstraint
-from wbmp.planning.path import build_path
-from wbmp.planning.timing import sample_trajectory, time_parameterise
+from wbmp.planning.timing.constraints import BaseArmAccelerationConstraint
+from wbmp.planning.timing.path import build_path
+from wbmp.planning.timing.topp import sample_trajectory, time_parameterise
 from wbmp.robot.diffdrive import arc_pose, base_commands, lateral_speed
 from wbmp.robot.limits import RobotLimits
 

@@ -202,7 +202,7 @@ START_TOL = 1e-3
 def independent_check(problem, world, robot, solution, verifier=None) -> CheckResult:
     """Check a solution's trajectory on its own, whatever planner produced it.
 
-    Re-runs :class:`wbmp.planning.verify.MotionVerifier` (a fresh one, unless
+    Re-runs :class:`wbmp.planning.verify.coal_check.MotionVerifier` (a fresh one, unless
     given) on the trajectory samples against the map **and** the ground-truth
     primitives; checks the start, joint position limits, speed limits (forward,
     yaw, wheel rim, arm; 5 % slack), the base's sideways slip
@@ -213,7 +213,7 @@ def independent_check(problem, world, robot, solution, verifier=None) -> CheckRe
     from wbmp.perception.world import sdf_mask
     from wbmp.planning.outputs import motion_metrics
     from wbmp.planning.planner import start_configuration
-    from wbmp.planning.verify import MotionVerifier
+    from wbmp.planning.verify.coal_check import MotionVerifier
     from wbmp.robot.diffdrive import lateral_speed
     from wbmp.transforms import quat_wxyz_to_matrix, rotation_angle
 
@@ -334,7 +334,7 @@ def run_problem(path, planners=("wbmp", "ompl", "sequential"), repeat: int = 1, 
     world = build_world(problem, robot)
     map_time = time.perf_counter() - t0
     from wbmp.perception.world import sdf_mask
-    from wbmp.planning.verify import MotionVerifier
+    from wbmp.planning.verify.coal_check import MotionVerifier
 
     verifier = MotionVerifier(  # the runner's own, shared by the checks of this problem
         robot,

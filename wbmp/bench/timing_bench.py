@@ -12,8 +12,8 @@ import time
 
 import numpy as np
 
-from wbmp.planning.path import build_path
-from wbmp.planning.timing import solve_toppra, time_parameterise
+from wbmp.planning.timing.path import build_path
+from wbmp.planning.timing.topp import solve_toppra, time_parameterise
 from wbmp.robot.diffdrive import arc_pose
 from wbmp.robot.limits import RobotLimits
 

@@ -2,7 +2,7 @@
 
 The robot follows the timed trajectory with a Kanayama posture controller fed
 by quantised wheel-encoder odometry with seeded slip and command noise
-(:mod:`wbmp.planning.execution`); prints the tracking errors and exits 1 when a
+(:mod:`wbmp.planning.execute.tracking`); prints the tracking errors and exits 1 when a
 tolerance is broken.
 """
 
@@ -41,7 +41,7 @@ def add_arguments(parser) -> None:
 
 
 def _noise(args):
-    from wbmp.planning.execution import NoiseModel
+    from wbmp.planning.execute.tracking import NoiseModel
 
     kw = {}
     if args.slip is not None:
@@ -55,7 +55,7 @@ def _noise(args):
 
 def run(args) -> int:
     from wbmp.errors import InputError
-    from wbmp.planning.execution import simulate_execution
+    from wbmp.planning.execute.tracking import simulate_execution
     from wbmp.robot import load_robot
     from wbmp.solution import Solution
 

@@ -12,13 +12,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from wbmp.planning.context import PlanningContext
-from wbmp.planning.goal import GoalOptions, iter_goal_configurations
-from wbmp.planning.kin import planner_kinematics
-from wbmp.planning.nlp import compiled_nlp
-from wbmp.planning.seed import SeedOptions, plan_seed
-from wbmp.planning.trajopt import GoalSpec, TrajectoryOptimiser, TrajoptOptions
-from wbmp.planning.verify import MotionVerifier
+from wbmp.planning.core.context import PlanningContext
+from wbmp.planning.core.kin import planner_kinematics
+from wbmp.planning.goal.ik import GoalOptions, iter_goal_configurations
+from wbmp.planning.optimise.nlp import compiled_nlp
+from wbmp.planning.optimise.trajopt import GoalSpec, TrajectoryOptimiser, TrajoptOptions
+from wbmp.planning.seed.lattice import SeedOptions, plan_seed
+from wbmp.planning.verify.coal_check import MotionVerifier
 from wbmp.solution import Solution, StageTiming, Status
 
 log = logging.getLogger("wbmp")
@@ -115,7 +115,7 @@ class Planner:
         if progress is not None:
             progress("build", None, "building the trajectory NLP (once per process)")
         compiled_nlp(robot, int(problem.options.knots))
-        import wbmp.planning.timing  # noqa: F401  (toppra's first import is ~0.4 s)
+        import wbmp.planning.timing.topp  # noqa: F401  (toppra's first import is ~0.4 s)
 
         t_build = time.perf_counter() - t_build
         clock = _Clock(progress)
@@ -178,7 +178,7 @@ class Planner:
                     "no free base position within reach of the target is connected to the start"
                 )
         if goal.base is not None:
-            from wbmp.planning.costmap import footprint_clearance
+            from wbmp.planning.core.costmap import footprint_clearance
 
             x, y, th = goal.base
             ths = [th] if th is not None else np.linspace(-np.pi, np.pi, 16, endpoint=False)
@@ -334,8 +334,8 @@ def _snap_still_joints(Q, tol: float = 1e-5) -> np.ndarray:
 
 def _time_parameterise(Q, limits, robot, sample_dt):
     """TOPP-RA timing; retried on a denser grid when seidel's LPs fail at one gridpoint."""
-    from wbmp.planning.path import build_path
-    from wbmp.planning.timing import default_gridpoints, time_parameterise
+    from wbmp.planning.timing.path import build_path
+    from wbmp.planning.timing.topp import default_gridpoints, time_parameterise
 
     timed = time_parameterise(Q, limits, half_track=robot.half_track, sample_dt=sample_dt)
     if not timed.ok:
@@ -347,7 +347,7 @@ def _time_parameterise(Q, limits, robot, sample_dt):
 
 
 def _add_execution_check(sol, timed, robot, seed) -> None:
-    from wbmp.planning.execution import simulate_execution
+    from wbmp.planning.execute.tracking import simulate_execution
 
     rep = simulate_execution(timed, robot, seed=int(seed))
     sol.metrics.extra.update(

@@ -4,11 +4,11 @@ The baselines must be judged on the same ground as wbmp, so they
 
 * plan in the same :class:`wbmp.perception.World` (the map the runner built once);
 * aim at the same goal configuration: the first candidate of
-  :func:`wbmp.planning.goal.iter_goal_configurations` (the lazy form of
+  :func:`wbmp.planning.goal.ik.iter_goal_configurations` (the lazy form of
   ``find_goal_configurations`` the wbmp pipeline now uses), called with the
   arguments and options of the wbmp pipeline;
-* are timed with the same TOPP-RA (:func:`wbmp.planning.timing.time_parameterise`),
-  verified with the same :class:`wbmp.planning.verify.MotionVerifier` and turned
+* are timed with the same TOPP-RA (:func:`wbmp.planning.timing.topp.time_parameterise`),
+  verified with the same :class:`wbmp.planning.verify.coal_check.MotionVerifier` and turned
   into a :class:`wbmp.solution.Solution` by the same
   :func:`wbmp.planning.outputs.build_solution`.
 
@@ -50,7 +50,7 @@ class CoalChecker:
     """
 
     def __init__(self, robot, mask, origin, resolution, margin: float = 0.0, verifier=None):
-        from wbmp.planning.verify import _bounding_radius, voxel_mesh
+        from wbmp.planning.verify.coal_check import _bounding_radius, voxel_mesh
 
         self.robot, self.margin = robot, float(margin)
         self.origin, self.res = np.asarray(origin, float), float(resolution)
@@ -108,7 +108,7 @@ class CoalChecker:
 
     def motion_valid(self, Q, step: float = 0.03) -> bool:
         """True when the linear motion through Q (K, 9), densified to ``step`` m, is valid."""
-        from wbmp.planning.verify import densify
+        from wbmp.planning.verify.coal_check import densify
 
         S = densify(self.robot, Q, step)
         return all(self.valid(q) for q in S)
@@ -159,11 +159,11 @@ class Setup:
     def goal_configuration(self, goal_options=None):
         """The goal configuration wbmp tries first (9,), or None.
 
-        The first candidate of :func:`wbmp.planning.goal.iter_goal_configurations`
+        The first candidate of :func:`wbmp.planning.goal.ik.iter_goal_configurations`
         with the wbmp pipeline's arguments and options (the lazy search wbmp
         uses: its first candidate is the one wbmp optimises towards first).
         """
-        from wbmp.planning.goal import iter_goal_configurations
+        from wbmp.planning.goal.ik import iter_goal_configurations
         from wbmp.planning.planner import PlannerOptions
 
         g = self.goal
@@ -185,7 +185,7 @@ class Setup:
     def finish(self, Q, t_start: float, verify_step: float = 0.02) -> Solution:
         """TOPP-RA, verification and Solution for the geometric knots Q (K, 9)."""
         from wbmp.planning.outputs import build_solution
-        from wbmp.planning.timing import time_parameterise
+        from wbmp.planning.timing.topp import time_parameterise
 
         t0 = time.perf_counter()
         timed = time_parameterise(

@@ -124,7 +124,7 @@ class SequentialPlanner:
 
     def plan(self, problem, world=None, progress=None) -> Solution:
         """Plan ``problem`` in ``world`` (built when None); never raises on planning failure."""
-        from wbmp.planning.costmap import footprint_clearance
+        from wbmp.planning.core.costmap import footprint_clearance
 
         t_start, robot, su = Setup.for_plan(self.robot, problem, world)
         clock = su.clock
@@ -180,7 +180,7 @@ class SequentialPlanner:
 
     def _arm_motion(self, su, checker, q_park, q_goal):
         """Arm-only knots (K, 9) from ``q_park`` (arm tucked) to the reaching arm, or None."""
-        from wbmp.planning.goal import READY_ARM
+        from wbmp.planning.goal.ik import READY_ARM
 
         qa = q_park.copy()
         qb = q_park.copy()

@@ -301,7 +301,7 @@ def point_travel(robot, Q) -> np.ndarray:
     The largest displacement of a collision-sphere centre (the tool tip is one),
     or of a base-box corner (base translation + farthest corner × |Δθ|).
     """
-    from wbmp.planning.kin import planner_kinematics
+    from wbmp.planning.core.kin import planner_kinematics
 
     C = planner_kinematics(robot).sphere_centres_batch(Q)
     lo, hi = robot.base_box

@@ -8,8 +8,8 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from wbmp.planning.costmap import BaseCostmap, free_components
-from wbmp.planning.kin import PlannerKinematics
+from wbmp.planning.core.costmap import BaseCostmap, free_components
+from wbmp.planning.core.kin import PlannerKinematics
 from wbmp.robot import Robot
 
 #: radius of the largest circle inside the base footprint (half its width), m

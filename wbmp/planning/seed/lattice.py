@@ -20,8 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wbmp.planning.context import PlanningContext
-from wbmp.planning.costmap import footprint_clearance
+from wbmp.planning.core.context import PlanningContext
+from wbmp.planning.core.costmap import footprint_clearance
 
 log = logging.getLogger("wbmp")
 

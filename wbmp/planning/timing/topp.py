@@ -1,8 +1,8 @@
 """Time-optimal timing of a 9-DoF path with TOPP-RA and sampling of the result.
 
-The path (``wbmp.planning.path.build_path``) is parameterised with toppra's
+The path (``wbmp.planning.timing.path.build_path``) is parameterised with toppra's
 reachability-analysis algorithm (Pham & Pham, IEEE T-RO 2018) under the exact
-base and wheel constraints of ``wbmp.planning.constraints``, rest to rest.
+base and wheel constraints of ``wbmp.planning.timing.constraints``, rest to rest.
 Between gridpoints the path acceleration s̈ is constant (what TOPP-RA's
 discretisation assumes), so the trajectory is sampled in closed form:
 s(t) = s_i + ṡ_i τ + ½ u_i τ², q = q(s), q̇ = q′ ṡ, q̈ = q′ s̈ + q″ ṡ².
@@ -25,14 +25,14 @@ import toppra
 import toppra.algorithm as algo
 
 from wbmp.errors import InputError
-from wbmp.planning.constraints import (
+from wbmp.planning.timing.constraints import (
     BaseArmAccelerationConstraint,
     BaseArmVelocityConstraint,
     acceleration_rows,
     velocity_bounds,
     velocity_rows,
 )
-from wbmp.planning.path import GeometricPath, build_path, unwrap_and_dedup
+from wbmp.planning.timing.path import GeometricPath, build_path, unwrap_and_dedup
 from wbmp.robot.diffdrive import lateral_speed
 
 log = logging.getLogger("wbmp")

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from wbmp.planning.selfcollision import capsule_clearances
+from wbmp.planning.core.selfcollision import capsule_clearances
 from wbmp.robot.casadi_kin import frame_transforms
 
 log = logging.getLogger("wbmp")
@@ -104,7 +104,7 @@ class CompiledNlp:
         weights: NlpWeights,
         self_margin: float = 0.01,
     ):
-        from wbmp.planning.kin import planner_kinematics
+        from wbmp.planning.core.kin import planner_kinematics
 
         t0 = time.perf_counter()
         self.robot, self.N, self.layout = robot, int(n_knots), layout
@@ -187,7 +187,7 @@ class CompiledNlp:
         return out
 
     def _slots(self, q, P, with_self: bool = True):
-        from wbmp.planning.kin import box_signed_distance
+        from wbmp.planning.core.kin import box_signed_distance
 
         robot = self.robot
         tf = frame_transforms(robot.model, q)

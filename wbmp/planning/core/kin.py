@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from wbmp.planning.selfcollision import capsule_clearances, capsule_pairs
+from wbmp.planning.core.selfcollision import capsule_clearances, capsule_pairs
 from wbmp.robot import Robot
 from wbmp.robot.casadi_kin import frame_transforms
 

@@ -244,7 +244,7 @@ def simulate_execution(
 
     Parameters
     ----------
-    timing_result : wbmp.planning.timing.TimingResult
+    timing_result : wbmp.planning.timing.topp.TimingResult
         Needs ``ok``, ``t`` (M,) and ``q`` (M, 9).
     robot_or_params : Robot or DriveParams
         Anything with ``wheel_radius``, ``half_track`` and either

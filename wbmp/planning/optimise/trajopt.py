@@ -18,7 +18,7 @@ distance-field formulation):
   the base ends at ``goal.base`` when given.
 
 The cost is smoothness (squared second differences) plus squared steps, plus a
-proximal term after the first round. The NLP itself (:mod:`wbmp.planning.nlp`)
+proximal term after the first round. The NLP itself (:mod:`wbmp.planning.optimise.nlp`)
 has a fixed structure and is built once; each round only packs new parameters
 (:func:`pack_parameters`) and re-solves, until the iterate is feasible on the
 true fields (:func:`constraint_slacks`) and reaches the goal.
@@ -33,15 +33,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wbmp.planning.context import PlanningContext
-from wbmp.planning.nlp import compiled_nlp
+from wbmp.planning.core.context import PlanningContext
+from wbmp.planning.optimise.nlp import compiled_nlp
 
 log = logging.getLogger("wbmp")
 
 
 @dataclass(frozen=True)
 class TrajoptOptions:
-    """Options of the SCP loop (the cost weights live in :class:`wbmp.planning.nlp.NlpWeights`).
+    """Options of the SCP loop (cost weights: :class:`~wbmp.planning.optimise.nlp.NlpWeights`).
 
     Attributes
     ----------
@@ -129,7 +129,7 @@ def constraint_slacks(ctx: PlanningContext, Q) -> dict:
     C = ctx.kin.sphere_centres_batch(P)
     d = ctx.sdf.query(C.reshape(-1, 3)).reshape(C.shape[:2])
     circles = robot.footprint_circles
-    from wbmp.planning.costmap import footprint_points
+    from wbmp.planning.core.costmap import footprint_points
 
     pts = footprint_points(circles, P[:, :3]).reshape(-1, 2)
     d2 = ctx.costmap.query(pts).reshape(len(P), len(circles))
@@ -148,7 +148,7 @@ _IPOPT_OK = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
 class TrajectoryOptimiser:
     """Sequential convex programming on the distance fields, each step an IPOPT solve of the
-    cached fixed-structure NLP (:mod:`wbmp.planning.nlp`)."""
+    cached fixed-structure NLP (:mod:`wbmp.planning.optimise.nlp`)."""
 
     def __init__(self, ctx: PlanningContext, n_knots: int, opts: TrajoptOptions | None = None):
         self.ctx, self.N = ctx, int(n_knots)
@@ -274,13 +274,13 @@ def _violation(slacks, relax, nlp) -> float:
 def pack_parameters(
     ctx: PlanningContext, nlp, Q, goal: GoalSpec, mu: float, margin: float = 0.0
 ) -> np.ndarray:
-    """Parameter vector of :class:`wbmp.planning.nlp.CompiledNlp` linearised at knots Q (N, 9).
+    """Parameter vector of :class:`~.nlp.CompiledNlp` linearised at knots Q (N, 9).
 
     Each slot takes the most critical sphere / circle / pair of its frame(s) at the
     evaluation point; unused slots get constraints that always hold. ``margin`` (m)
     tightens the linearised distance constraints against linearisation error.
     """
-    from wbmp.planning.costmap import footprint_points
+    from wbmp.planning.core.costmap import footprint_points
 
     robot, kin = ctx.robot, ctx.kin
     c, c2 = ctx.sphere_clearance + margin, ctx.circle_clearance + margin

@@ -22,8 +22,8 @@ import osqp
 import pinocchio as pin
 from scipy import sparse
 
-from wbmp.planning.context import PlanningContext
-from wbmp.planning.costmap import footprint_points
+from wbmp.planning.core.context import PlanningContext
+from wbmp.planning.core.costmap import footprint_points
 
 log = logging.getLogger("wbmp")
 

@@ -1,0 +1,1 @@
+"""Execution check: tracking a timed motion from encoder odometry in simulation."""
