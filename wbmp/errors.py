@@ -36,3 +36,60 @@ class InputError(WbmpError, ValueError):
         parts = [p for p in (self.file, self.field) if p]
         prefix = ": ".join(parts)
         return f"{prefix}: {self.message}" if prefix else self.message
+
+
+#: optional module -> (extra that installs it, what needs it)
+OPTIONAL = {
+    "ompl": ("bench", "the ompl and sequential baselines"),
+    "IPython": ("dev", "notebook views (wbmp.viz.show)"),
+}
+
+
+class MissingDependency(InputError):
+    """An optional package that a requested feature needs is not installed.
+
+    Parameters
+    ----------
+    module : str
+        The module that failed to import, e.g. ``"ompl"``.
+    extra : str
+        The extra of wbmp that installs it, e.g. ``"bench"``.
+    purpose : str, optional
+        What needs it (plural verb), e.g. ``"the ompl and sequential baselines"``.
+    """
+
+    def __init__(self, module: str, extra: str, purpose: str | None = None):
+        self.module, self.extra, self.purpose = str(module), str(extra), purpose
+        why = f" ({purpose} need it)" if purpose else ""
+        super().__init__(
+            f"the optional package '{module}' is not installed{why}; install it with: "
+            f'pip install "wbmp[{extra}]" (from a clone: pip install -e ".[{extra}]")'
+        )
+
+    def __reduce__(self):  # picklable across process and Dask boundaries
+        return (MissingDependency, (self.module, self.extra, self.purpose))
+
+
+def require(module: str, extra: str | None = None, purpose: str | None = None):
+    """Import and return ``module``, or raise :class:`MissingDependency` naming the extra.
+
+    Parameters
+    ----------
+    module : str
+        Dotted module name; its top-level package is looked up in :data:`OPTIONAL`
+        when ``extra`` / ``purpose`` are not given.
+    extra, purpose : str, optional
+
+    Raises
+    ------
+    MissingDependency
+        When the import fails (the package is absent or hidden).
+    """
+    import importlib
+
+    top = module.split(".")[0]
+    known_extra, known_purpose = OPTIONAL.get(top, ("dev", None))
+    try:
+        return importlib.import_module(module)
+    except ImportError as exc:
+        raise MissingDependency(top, extra or known_extra, purpose or known_purpose) from exc

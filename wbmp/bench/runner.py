@@ -68,6 +68,8 @@ def _sequential_factory(robot):
 
 #: planner name -> factory(robot) -> planner with ``plan(problem, world=world)``
 PLANNERS = {"wbmp": _wbmp_factory, "ompl": _ompl_factory, "sequential": _sequential_factory}
+#: planner name -> optional module it needs (checked before any work starts)
+REQUIRES = {"ompl": "ompl.geometric", "sequential": "ompl.geometric"}
 
 
 def register_planner(name: str, factory) -> None:
@@ -87,6 +89,10 @@ def _resolve(planners):
                     f"unknown planner {p!r}; expected one of {', '.join(PLANNERS)}",
                     field="planners",
                 )
+            if p in REQUIRES:
+                from wbmp.errors import require
+
+                require(REQUIRES[p])
             out.append((p, PLANNERS[p]))
         else:
             out.append((str(p[0]), p[1]))

@@ -330,7 +330,9 @@ def show(solution=None, world=None, robot=None, vis=None, height: int = 500, **k
     if vis is not None:
         build_scene(vis, solution, world, robot, **kwargs)
         return vis
-    from IPython.display import HTML
+    from wbmp.errors import require
+
+    HTML = require("IPython.display").HTML
 
     html = scene_html(world, robot=robot, solution=solution, draw_robot=True, **kwargs)
     srcdoc = html.replace("&", "&amp;").replace('"', "&quot;")

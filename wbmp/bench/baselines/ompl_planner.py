@@ -35,9 +35,9 @@ log = logging.getLogger("wbmp")
 
 
 def _ompl():
-    from ompl import base as ob
-    from ompl import geometric as og
-    from ompl import util as ou
+    from wbmp.errors import require
+
+    ob, og, ou = (require(f"ompl.{m}") for m in ("base", "geometric", "util"))
 
     ou.setLogLevel(ou.LOG_ERROR)
     return ob, og, ou
