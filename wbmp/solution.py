@@ -307,6 +307,9 @@ class Solution:
     end_effector : EndEffectorResult
     metrics : Metrics
     timing_s : StageTiming
+    warnings : list of str
+        Things the user must know about a result, e.g. that the motion enters a true
+        obstacle the map missed (:mod:`wbmp.planning.verify.truth`); written only when any.
     world, problem_spec : object
         Runtime only (the World and the Problem), never serialised.
     """
@@ -323,6 +326,7 @@ class Solution:
     timing_s: StageTiming = field(default_factory=StageTiming)
     wbmp_version: str = __version__
     problem_file: str | None = None
+    warnings: list = field(default_factory=list)
     world: object = field(default=None, repr=False, compare=False)
     problem_spec: object = field(default=None, repr=False, compare=False)
 
@@ -379,6 +383,7 @@ class Solution:
             "metrics": self.metrics.to_dict(),
             "timing_s": self.timing_s.to_dict(),
             **({} if self.problem_file is None else {"problem_file": str(self.problem_file)}),
+            **({"warnings": [str(w) for w in self.warnings]} if self.warnings else {}),
         }
 
     def to_json(self, indent: int | None = 2) -> str:
@@ -404,6 +409,7 @@ class Solution:
             timing_s=StageTiming.from_dict(d["timing_s"]),
             wbmp_version=d["wbmp_version"],
             problem_file=d.get("problem_file"),
+            warnings=list(d.get("warnings", [])),
         )
 
     @classmethod

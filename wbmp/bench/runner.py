@@ -243,6 +243,9 @@ def independent_check(problem, world, robot, solution, verifier=None) -> CheckRe
     if len(q) < 1 or len(t) != len(q) or len(qd) != len(q):
         return CheckResult(False, ("no trajectory",), fig)
     bad = []
+    missed = solution.metrics.extra.get("map_missed_obstacle_m")
+    if missed:  # the planner's own after-planning report (wbmp.planning.verify.truth)
+        bad.append(f"the map missed a true obstacle ({missed * 1000:.0f} mm)")
     q0 = start_configuration(problem, robot)
     if np.abs(q[0] - q0).max() > START_TOL:
         bad.append(f"trajectory does not start at the start ({np.abs(q[0] - q0).max():.4f})")
@@ -374,6 +377,7 @@ def run_problem(path, planners=("wbmp", "ompl", "sequential"), repeat: int = 1, 
                 "check_ok": chk.ok,
                 "check_failures": list(chk.failures),
                 "success": bool(sol.success and chk.ok),
+                "warnings": list(sol.warnings),
                 "plan_time_s": dt,
                 "reported_total_s": float(ts.total or 0.0),
                 "map_time_s": map_time,

@@ -56,6 +56,8 @@ def run(args) -> int:
     with StageProgress(enabled=not quiet) as progress:
         solution = plan(problem, progress=progress)
     wall = time.perf_counter() - t0
+    for warning in solution.warnings:  # e.g. a true obstacle the map missed
+        print(f"wbmp: warning: {warning}", file=sys.stderr)
     code = 0 if solution.success else 1
     written = _write_outputs(args, solution)
     if args.json:
@@ -171,6 +173,8 @@ def result_table(solution, wall_s: float | None = None, written=()) -> Table:
     table.add_row("tool position error", _fmt(ee.position_error_m, "mm", 1e3))
     table.add_row("tool orientation error", _fmt(ee.orientation_error_rad, "rad"))
     table.add_row("min clearance", _fmt(m.min_clearance_m, "mm", 1e3))
+    for warning in solution.warnings:
+        table.add_row("[yellow]warning[/yellow]", warning)
     for path in written:
         table.add_row("wrote", path)
     return table

@@ -43,6 +43,10 @@ class PlannerOptions:
     #: simulate executing the motion (encoder odometry + Kanayama tracking) after planning;
     #: reported in ``metrics`` (``execution_*``), not counted in the planning time
     execution_check: bool = True
+    #: after planning, measure the motion against the true primitives (when the problem has
+    #: them) and report it (``metrics.min_clearance_truth_m``, a warning on contact); the
+    #: planner's decisions never use them (:mod:`wbmp.planning.verify.truth`)
+    truth_report: bool = True
 
 
 class _Clock:
@@ -127,6 +131,10 @@ class Planner:
             with clock.stage("map", "building the occupancy map and SDF"):
                 world = build_world(problem, robot, progress=progress)
         sol = self._plan_in_world(problem, robot, world, clock)
+        if self.options.truth_report:
+            from wbmp.planning.verify.truth import add_truth_report
+
+            add_truth_report(sol, world, robot, self.options.verify_step)
         sol.world, sol.problem_spec = world, problem
         if getattr(problem, "source", None) is not None:
             sol.problem_file = str(problem.source)
@@ -160,8 +168,8 @@ class Planner:
     def _early_status(self, ctx, verifier, q_start, goal):
         """(status, message) for problems decided without planning, else None."""
         robot = ctx.robot
-        dm, dt, ds = verifier.clearances(q_start)
-        if dm < -1e-3 or (verifier.has_truth and dt < -1e-3):
+        dm, _, ds = verifier.clearances(q_start)  # the map and the robot only
+        if dm < -1e-3:
             return Status.START_IN_COLLISION, f"the start configuration collides (map {dm:.3f} m)"
         if ds < -1e-3:
             return Status.START_IN_COLLISION, "the start configuration collides with itself"
@@ -298,7 +306,8 @@ def world_index(world, robot, clearance: float):
 
     They depend only on the map (not on the query), so re-planning in the same
     world — another goal, another planner — reuses them; their build time is
-    reported in the ``map`` stage.
+    reported in the ``map`` stage. The verifier checks the map and self-collision
+    only: planning never reads the ground-truth primitives (DESIGN.md §3).
     """
     from wbmp.perception.world import sdf_mask
 
@@ -309,7 +318,7 @@ def world_index(world, robot, clearance: float):
         mask = sdf_mask(g, world.unknown_as)
         # the broad phase reuses the SDF (distance to occupied centres − res/2, clipped at 0)
         edt = np.maximum(world.sdf.values, 0.0) + 0.5 * g.resolution
-        verifier = MotionVerifier(robot, mask, g.origin, g.resolution, world.primitives, edt=edt)
+        verifier = MotionVerifier(robot, mask, g.origin, g.resolution, (), edt=edt)
         cache[key] = (mask, verifier)
     mask, verifier = cache[key]
     ckey = (*key, float(clearance))

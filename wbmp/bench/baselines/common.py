@@ -202,9 +202,13 @@ class Setup:
         self.clock["verify"] = time.perf_counter() - t0
         if not report.ok:
             return self.fail(Status.INFEASIBLE, f"verification failed: {report.message}", t_start)
-        return build_solution(
+        from wbmp.planning.verify.truth import add_truth_report
+
+        sol = build_solution(
             self.problem, self.robot, timed, report, self.goal, self.timing(t_start)
         )
+        add_truth_report(sol, self.world, self.robot, verify_step)
+        return sol
 
     def timing(self, t_start: float) -> StageTiming:
         c = self.clock
