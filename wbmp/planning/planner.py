@@ -118,7 +118,7 @@ class Planner:
         t_build = time.perf_counter()
         if progress is not None:
             progress("build", None, "building the trajectory NLP (once per process)")
-        compiled_nlp(robot, int(problem.options.knots))
+        compiled_nlp(robot, int(problem.options.knots), compiled=self.options.trajopt.compiled)
         import wbmp.planning.timing.topp  # noqa: F401  (toppra's first import is ~0.4 s)
 
         t_build = time.perf_counter() - t_build

@@ -27,8 +27,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from wbmp.planning.core.selfcollision import capsule_clearances
-from wbmp.robot.casadi_kin import frame_transforms
+from wbmp.planning.optimise.pieces import GOAL_PARAMS, PointLayout, load_pieces
 
 log = logging.getLogger("wbmp")
 
@@ -90,10 +89,13 @@ def merged_frames(robot) -> tuple[list, np.ndarray]:
 class CompiledNlp:
     """IPOPT solver of the trajectory NLP for ``n_knots`` knots (see the module docstring).
 
-    Per evaluation point the slots are, in order: sphere slots per frame
-    (``layout.spheres``), ``layout.circles`` footprint slots, one exact capsule
-    clearance per pair of :attr:`self_slots` (no parameters) and one box slot per
-    entry of :attr:`box_slots`.
+    Constraint rows: every knot's rows (sphere slots per frame of ``layout.spheres``,
+    ``layout.circles`` footprint slots, one exact capsule clearance per pair of
+    :attr:`self_slots`, one box slot per entry of :attr:`box_slots`), then every
+    midpoint's (spheres and circles), then the N - 1 non-holonomic rows and the 7 goal
+    rows. :meth:`rows` gives an evaluation point's rows. The per-point pieces are
+    compiled and cached (:mod:`wbmp.planning.optimise.pieces`) unless ``compiled`` is
+    False; the derivatives IPOPT needs are assembled from theirs.
     """
 
     def __init__(
@@ -103,6 +105,7 @@ class CompiledNlp:
         layout: SlotLayout,
         weights: NlpWeights,
         self_margin: float = 0.01,
+        compiled: bool = True,
     ):
         from wbmp.planning.core.kin import planner_kinematics
 
@@ -117,118 +120,90 @@ class CompiledNlp:
         self.self_slots = list(kin.pairs)
         self.box_slots = sorted({sf[i] for i in kin.box_spheres})
         self.sphere_slots = [f for f, n in layout.spheres for _ in range(n)]
-        # self-collision rows exist at the knots only (the arm moves little between knots,
-        # and the exact verification covers the rest)
-        n_map = len(self.sphere_slots) + layout.circles
-        n_self = len(self.self_slots) + len(self.box_slots)
-        sizes = [n_map + (n_self if m % 2 == 0 else 0) for m in range(self.M)]
-        #: first constraint row of each evaluation point (M + 1,)
-        self.offsets = np.r_[0, np.cumsum(sizes)]
-        self._build(weights)
+        self.point = PointLayout(
+            tuple(self.sphere_slots), layout.circles, len(self.self_slots), tuple(self.box_slots)
+        )
+        pieces, self.is_compiled = load_pieces(robot, self.point, self.self_slots, compiled)
+        self._build(weights, pieces)
         self.build_time = time.perf_counter() - t0
         log.debug(
-            "trajopt NLP built in %.2f s (%d knots, %d constraints)",
+            "trajopt NLP set up in %.2f s (%d knots, %d constraints, %s)",
             self.build_time,
             self.N,
             self.ng,
+            "compiled" if self.is_compiled else "virtual machine",
         )
 
-    def _param_size(self) -> int:
-        per = 7 * len(self.sphere_slots) + 5 * self.layout.circles
-        return self.M * per + self.N * 4 * len(self.box_slots) + 3 + 9 + 1 + 3 + 9 * self.N + 1
+    def rows(self, m: int) -> slice:
+        """Constraint rows of evaluation point ``m`` (even: knot m/2, odd: a midpoint)."""
+        k, half = divmod(m, 2)
+        nk, nm = self.point.n_rows("knot"), self.point.n_rows("mid")
+        o = k * nk if not half else self.N * nk + k * nm
+        return slice(o, o + (nm if half else nk))
 
     # ----------------------------------------------------------------- build
-    def _build(self, weights: NlpWeights):
-        robot, N, M = self.robot, self.N, self.M
-        X = ca.SX.sym("Q", 9, N)
-        P = ca.SX.sym("p", self._param_size())
-        self._off = 0
-        g = []
-        for m in range(M):
-            k, half = divmod(m, 2)
-            q = X[:, k] if not half else 0.5 * (X[:, k] + X[:, k + 1])
-            g.append(self._slots(q, P, with_self=not half))
-        n_slots = sum(e.shape[0] for e in g)
-        target, Rt, cos_tol, base_goal = (self._take(P, n) for n in (3, 9, 1, 3))
-        Xprev, mu = self._take(P, 9 * N), self._take(P, 1)
-        dX = X[:, 1:] - X[:, :-1]
-        thm = 0.5 * (X[2, 1:] + X[2, :-1])
-        g.append((-ca.sin(thm) * dX[0, :] + ca.cos(thm) * dX[1, :]).T)
-        qN = X[:, N - 1]
-        T = robot.casadi.tool_pose(qN)
-        Rt = ca.reshape(Rt, 3, 3)
-        g += [T[:3, 3] - target, ca.trace(Rt.T @ T[:3, :3]) - cos_tol, qN[:3] - base_goal]
-        c = weights.coords
-        W = ca.DM([c[0], c[0], c[1], *([c[2]] * 6)])
-        d2 = X[:, 2:] - 2 * X[:, 1:-1] + X[:, :-2]
-        cost = weights.smooth * ca.sum2(ca.sum1(W * d2**2)) + ca.sum2(ca.sum1(W * dX**2))
-        cost += mu * ca.sumsqr(ca.vec(X) - Xprev)
-        nlp = {"x": ca.vec(X), "p": P, "f": cost, "g": ca.vertcat(*g)}
-        opts = {
-            "ipopt": {
-                "print_level": 0,
-                "mu_strategy": "adaptive",
-                "max_iter": 200,
-                "tol": 1e-4,
-                "acceptable_tol": 1e-4,
-                "acceptable_iter": 5,
-                "constr_viol_tol": 1e-6,
-                "sb": "yes",
-            },
-            "print_time": False,
-        }
-        self.solver = ca.nlpsol("wbmp_trajopt", "ipopt", nlp, opts)
-        self.n_slots, self.ng, self.np = n_slots, int(nlp["g"].shape[0]), int(P.shape[0])
-        self.nonholo = (n_slots, n_slots + N - 1)
-
-    def _take(self, P, n):
-        out = P[self._off : self._off + n]
-        self._off += n
-        return out
-
-    def _slots(self, q, P, with_self: bool = True):
-        from wbmp.planning.core.kin import box_signed_distance
-
-        robot = self.robot
-        tf = frame_transforms(robot.model, q)
-        fid = {f.name: i for i, f in enumerate(robot.model.frames)}
-        Rb, pb = tf[fid["base_link"]]
-
-        def point(frame, loc):
-            R, p = tf[fid[frame]]
-            return R @ loc + p
-
-        out = []
-        for f in self.sphere_slots:
-            loc, gr, k = (self._take(P, n) for n in (3, 3, 1))
-            out.append(ca.dot(gr, point(f, loc)) + k)
-        for _ in range(self.layout.circles):
-            loc, gr, k = (self._take(P, n) for n in (2, 2, 1))
-            th = q[2]
-            px = q[0] + ca.cos(th) * loc[0] - ca.sin(th) * loc[1]
-            py = q[1] + ca.sin(th) * loc[0] + ca.cos(th) * loc[1]
-            out.append(gr[0] * px + gr[1] * py + k)
-        if not with_self:
-            return ca.vertcat(*out)
-        jt = {}
-        fid_joint = {j: fid[robot.model.names[j]] for j in range(robot.model.njoints)}
-        out.append(
-            capsule_clearances(robot, lambda j: jt.setdefault(j, tf[fid_joint[j]]), self.self_slots)
+    def _build(self, weights: NlpWeights, pieces: dict):
+        N, pt = self.N, self.point
+        npk, npm = pt.n_params("knot"), pt.n_params("mid")
+        nk, nm = pt.n_rows("knot"), pt.n_rows("mid")
+        self.np = npk * N + npm * (N - 1) + GOAL_PARAMS + 9 * N + 1
+        x, p = ca.MX.sym("x", 9 * N), ca.MX.sym("p", self.np)
+        lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", nk * N + nm * (N - 1) + N - 1 + 7)
+        X = ca.reshape(x, 9, N)
+        Pk = ca.reshape(p[: npk * N], npk, N)
+        Pm = ca.reshape(p[npk * N : npk * N + npm * (N - 1)], npm, N - 1)
+        o = npk * N + npm * (N - 1)
+        Pg, pr = p[o : o + GOAL_PARAMS], p[o + GOAL_PARAMS :]
+        Xm = 0.5 * (X[:, :-1] + X[:, 1:])
+        (fk, hk), (fm, hm), (fg, hg) = (pieces[k] for k in ("knot", "mid", "goal"))
+        gk, Jk = fk.map(N)(X, Pk)
+        gm, Jm = fm.map(N - 1)(Xm, Pm)
+        gg, Jg = fg(X[:, -1], Pg)
+        rest, rest_h = _rest_functions(N, weights)
+        f, gnh, grad_f, Jnh = rest(x, pr)
+        Hr = rest_h(x, pr, lam_f, lam_g[nk * N + nm * (N - 1) : -7])
+        Z9 = ca.MX(9, 9)
+        g = ca.vertcat(ca.vec(gk), ca.vec(gm), gnh, gg)
+        Jk, Dm = _blocks(Jk, 9), _blocks(Jm, 9)
+        Zm = ca.MX(Dm.shape[0], 9)
+        J = ca.vertcat(
+            Jk,
+            0.5 * (ca.horzcat(Dm, Zm) + ca.horzcat(Zm, Dm)),
+            Jnh,
+            ca.horzcat(ca.MX(7, 9 * (N - 1)), Jg),
         )
-        lo, hi = robot.base_box
-        for f in self.box_slots:
-            loc, rr = self._take(P, 3), self._take(P, 1)
-            out.append(box_signed_distance(Rb.T @ (point(f, loc) - pb), lo, hi) - rr)
-        return ca.vertcat(*out)
+        Lk = ca.reshape(lam_g[: nk * N], nk, N)
+        Lm = ca.reshape(lam_g[nk * N : nk * N + nm * (N - 1)], nm, N - 1)
+        Hk = _blocks(hk.map(N)(X, Pk, Lk), 9)
+        Dh = _blocks(hm.map(N - 1)(Xm, Pm, Lm), 9)
+        Zh = ca.MX(9 * (N - 1), 9)
+        C = ca.vertcat(ca.horzcat(Zh, Dh), ca.MX(9, 9 * N))
+        Hm = 0.25 * (ca.diagcat(Dh, Z9) + ca.diagcat(Z9, Dh) + C + C.T)
+        Hg = ca.diagcat(ca.MX(9 * (N - 1), 9 * (N - 1)), hg(X[:, -1], Pg, lam_g[-7:]))
+        H = ca.triu(Hk + Hm + Hg + Hr)
+        opts = {
+            "ipopt": dict(IPOPT_OPTIONS),
+            "print_time": False,
+            "calc_lam_p": False,
+            "no_nlp_grad": True,
+            "grad_f": ca.Function("nlp_grad_f", [x, p], [f, grad_f]),
+            "jac_g": ca.Function("nlp_jac_g", [x, p], [g, J]),
+            "hess_lag": ca.Function("nlp_hess_l", [x, p, lam_f, lam_g], [H]),
+        }
+        nlp = ca.Function("nlp", [x, p], [f, g], ["x", "p"], ["f", "g"])
+        self.solver = ca.nlpsol("wbmp_trajopt", "ipopt", nlp, opts)
+        self.n_slots = nk * N + nm * (N - 1)
+        self.ng = int(g.shape[0])
+        self.nonholo = (self.n_slots, self.n_slots + N - 1)
 
     # ----------------------------------------------------------------- solve
     def bounds(self, goal, relax=None):
         """Constraint bounds (lbg, ubg) for a goal (position/rotation/base may be None)."""
         lbg = np.zeros(self.ng)
         ubg = np.full(self.ng, np.inf)
-        ns = len(self.sphere_slots) + self.layout.circles
+        ns = self.point.n_map
         for m in range(0, self.M, 2):
-            o = self.offsets[m] + ns
+            o = self.rows(m).start + ns
             lbg[o : o + len(self.self_slots)] = self.self_margin
         if relax is not None:
             lbg[: self.n_slots] -= relax
@@ -253,9 +228,56 @@ class CompiledNlp:
         return lbg, ubg
 
 
+def _blocks(M, width: int):
+    """Block-diagonal matrix of the ``width``-column blocks of ``M`` (a ``map`` output)."""
+    return ca.diagcat(*ca.horzsplit(M, width))
+
+
+def _rest_functions(N: int, weights: NlpWeights) -> tuple:
+    """SX functions of the rows and cost over all knots (no kinematics): ``(x (9N), pr) ->
+    (f, g_nh, ∇f, ∂g_nh/∂x)`` with ``pr = (Q_prev (9N), mu)``, the cost (smoothness, steps,
+    proximal term) and the midpoint non-holonomic rows, and ``(x, pr, lam_f, lam_nh) -> H``,
+    the Hessian of ``lam_f f + lam_nhᵀ g_nh``."""
+    x, pr = ca.SX.sym("x", 9 * N), ca.SX.sym("pr", 9 * N + 1)
+    lam_f, lam = ca.SX.sym("lam_f"), ca.SX.sym("lam_nh", N - 1)
+    X = ca.reshape(x, 9, N)
+    Xprev, mu = pr[: 9 * N], pr[9 * N]
+    dX = X[:, 1:] - X[:, :-1]
+    thm = 0.5 * (X[2, 1:] + X[2, :-1])
+    g = (-ca.sin(thm) * dX[0, :] + ca.cos(thm) * dX[1, :]).T
+    c = weights.coords
+    W = ca.DM([c[0], c[0], c[1], *([c[2]] * 6)])
+    d2 = X[:, 2:] - 2 * X[:, 1:-1] + X[:, :-2]
+    f = weights.smooth * ca.sum2(ca.sum1(W * d2**2)) + ca.sum2(ca.sum1(W * dX**2))
+    f += mu * ca.sumsqr(x - Xprev)
+    H = ca.hessian(lam_f * f + ca.dot(lam, g), x)[0]
+    return (
+        ca.Function("nlp_rest", [x, pr], [f, g, ca.gradient(f, x), ca.jacobian(g, x)]),
+        ca.Function("nlp_rest_h", [x, pr, lam_f, lam], [H]),
+    )
+
+
+#: IPOPT options of every solve (warm starts add theirs per call)
+IPOPT_OPTIONS = (
+    ("print_level", 0),
+    ("mu_strategy", "adaptive"),
+    ("max_iter", 200),
+    ("tol", 1e-4),
+    ("acceptable_tol", 1e-4),
+    ("acceptable_iter", 5),
+    ("constr_viol_tol", 1e-6),
+    ("sb", "yes"),
+)
+
+
 @functools.lru_cache(maxsize=8)
 def compiled_nlp(
-    robot, n_knots: int, layout: SlotLayout = SlotLayout(), weights: NlpWeights = NlpWeights()
+    robot,
+    n_knots: int,
+    layout: SlotLayout = SlotLayout(),
+    weights: NlpWeights = NlpWeights(),
+    compiled: bool = True,
 ) -> CompiledNlp:
-    """The cached :class:`CompiledNlp` for a robot and knot count."""
-    return CompiledNlp(robot, n_knots, layout, weights)
+    """The cached :class:`CompiledNlp` for a robot and knot count (``compiled``: per-point
+    pieces from the compiled cache; False: CasADi's virtual machine)."""
+    return CompiledNlp(robot, n_knots, layout, weights, compiled=compiled)

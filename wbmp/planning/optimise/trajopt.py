@@ -55,6 +55,9 @@ class TrajoptOptions:
         always uses the true fields and the requested clearance.
     proximal_weight : float
         Weight of ``|Q - Q_prev|²`` from the second round on.
+    compiled : bool
+        Evaluate the NLP with the compiled, cached pieces
+        (:mod:`wbmp.planning.optimise.pieces`); False: CasADi's virtual machine.
     """
 
     max_rounds: int = 6
@@ -63,6 +66,7 @@ class TrajoptOptions:
     trust_arm: float = 1.2
     linearisation_margin: float = 0.0
     proximal_weight: float = 1.0
+    compiled: bool = True
 
     def __post_init__(self):
         if self.max_rounds < 1:
@@ -153,7 +157,7 @@ class TrajectoryOptimiser:
     def __init__(self, ctx: PlanningContext, n_knots: int, opts: TrajoptOptions | None = None):
         self.ctx, self.N = ctx, int(n_knots)
         self.opts = opts or TrajoptOptions()
-        self.nlp = compiled_nlp(ctx.robot, self.N)
+        self.nlp = compiled_nlp(ctx.robot, self.N, compiled=self.opts.compiled)
 
     def _bounds(self, Q_lin, start):
         """Variable bounds: joint limits, the map's extent for the base, the start held, and
@@ -255,16 +259,16 @@ class TrajectoryOptimiser:
         """Per-slot lower-bound relaxation near the (fixed) start, when it starts too close."""
         slacks = constraint_slacks(self.ctx, seed[:2].repeat(1, axis=0))
         worst = max(0.0, -min(float(v[0].min()) for v in slacks.values()))
-        off = self.nlp.offsets
         relax = np.zeros(self.nlp.n_slots)
         for m in range(min(self.nlp.M, 8)):
-            relax[off[m] : off[m + 1]] = worst * max(0.0, 1.0 - m / 8.0) + (1.0 if m == 0 else 0)
+            relax[self.nlp.rows(m)] = worst * max(0.0, 1.0 - m / 8.0) + (1.0 if m == 0 else 0)
         return relax
 
 
 def _violation(slacks, relax, nlp) -> float:
     """Largest violation (m) over all collision constraints, the start relaxation allowed."""
-    allow = relax[nlp.offsets[:-1]] if len(relax) else np.zeros(nlp.M)
+    first = [nlp.rows(m).start for m in range(nlp.M)]
+    allow = relax[first] if len(relax) else np.zeros(nlp.M)
     worst = 0.0
     for v in slacks.values():
         worst = max(worst, float(np.max(-(v.min(axis=1)) - allow[: len(v)])))
@@ -302,8 +306,9 @@ def pack_parameters(
     }
     npairs = len(kin.pairs)
     SD = kin.self_distances_batch(P)
-    out = []
+    knots, mids = [], []
     for m in range(nlp.M):
+        out = knots if m % 2 == 0 else mids
         used = {f: 0 for f in by_frame}
         order = {f: idx[np.argsort(slack[m, idx])] for f, idx in by_frame.items()}
         for f in nlp.sphere_slots:
@@ -327,6 +332,7 @@ def pack_parameters(
             idx = box_by_frame[f]
             i = kin.box_spheres[idx[np.argmin(sd[npairs + idx])]]
             out += [loc[i], [r[i]]]
+    out = knots + mids
     pos = np.zeros(3) if goal.position is None else np.asarray(goal.position, float)
     R = np.eye(3) if goal.rotation is None else np.asarray(goal.rotation, float)
     cos_tol = 1.0 + 2.0 * np.cos(0.9 * goal.orientation_tolerance)
