@@ -14,6 +14,7 @@ from wbmp.errors import InputError
 from wbmp.schemas import checks as io
 from wbmp.schemas.checks import Spec, choice, existing_file, number, pose7, vector
 from wbmp.schemas.checks import setattr_frozen as _set
+from wbmp.schemas.events import check_event_names, obstacle_name, parse_events
 
 IDENTITY_POSE = (0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
 
@@ -65,6 +66,8 @@ class ObstacleSpec(Spec):
         Box edge lengths in m.
     radius, height : float, optional
         Cylinder / sphere radius and cylinder height in m (axis along local z).
+    name : str, optional
+        Name that ``world.events`` refer to (unique).
     """
 
     type: str
@@ -72,11 +75,14 @@ class ObstacleSpec(Spec):
     size: object = None
     radius: float | None = None
     height: float | None = None
+    name: str | None = None
 
     _PARAMS = {"box": ("size",), "cylinder": ("radius", "height"), "sphere": ("radius",)}
 
     def __post_init__(self):
         kind = choice(self.type, "type", tuple(self._PARAMS))
+        if self.name is not None:
+            obstacle_name(self.name, "name")
         _set(self, "pose", pose7(self.pose, "pose"))
         wanted = self._PARAMS[kind]
         for name in ("size", "radius", "height"):
@@ -96,6 +102,8 @@ class ObstacleSpec(Spec):
     def to_dict(self) -> dict:
         d = {"type": self.type, "pose": io.plain(self.pose)}
         d.update({k: io.plain(getattr(self, k)) for k in self._PARAMS[self.type]})
+        if self.name is not None:
+            d["name"] = self.name
         return d
 
 
@@ -153,13 +161,17 @@ class SensingSpec(Spec):
     views : tuple of ndarray (3,)
         Base poses ``[x, y, theta]`` where frames are taken; empty: the planner chooses
         (the start pose at least).
+    rate : float
+        Hz of the robot's own Kinect frames during ``wbmp run`` (DESIGN.md §3.2).
     """
 
     mode: str = "kinect"
     views: tuple = ()
+    rate: float = 5.0
 
     def __post_init__(self):
         choice(self.mode, "mode", ("kinect", "exact"))
+        _set(self, "rate", number(self.rate, "rate", positive=True))
         views = io.sequence(self.views, "views")
         _set(self, "views", tuple(vector(v, 3, f"views[{i}]") for i, v in enumerate(views)))
 
@@ -183,6 +195,8 @@ class WorldSpec(Spec):
     sensing : SensingSpec
     unknown : str
         ``"free"`` or ``"occupied"``: how unseen voxels count.
+    events : tuple of EventSpec
+        Scene changes during ``wbmp run`` (DESIGN.md §3.2); ignored by ``wbmp solve``.
     """
 
     bounds: object
@@ -194,6 +208,7 @@ class WorldSpec(Spec):
     point_clouds: tuple = ()
     sensing: object = field(default_factory=SensingSpec)
     unknown: str = "free"
+    events: tuple = ()
 
     MAX_VOXELS = 200_000_000
 
@@ -216,6 +231,8 @@ class WorldSpec(Spec):
         _set(self, "wall_height", number(self.wall_height, "wall_height", positive=True))
         _set(self, "sensing", io.spec(self.sensing, "sensing", SensingSpec))
         choice(self.unknown, "unknown", ("free", "occupied"))
+        _set(self, "events", parse_events(self.events, "events"))
+        check_event_names(self.obstacles, self.events)
 
     def _check_bounds(self):
         rows = io.sequence(self.bounds, "bounds", length=2, what="[[x, y, z], [x, y, z]]")

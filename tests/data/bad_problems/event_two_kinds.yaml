@@ -1,0 +1,19 @@
+# Broken on purpose: one event both removes and moves.
+name: minimal
+robot: robuter_ulm
+start:
+  base: [1.0, 1.0, 0.0]
+  arm: home
+goal:
+  end_effector:
+    position: [5.0, 3.0, 0.9]
+world:
+  bounds:
+  - [0, 0, 0]
+  - [8, 6, 2]
+  resolution: 0.05
+  obstacles:
+  - {name: chair, type: box, size: [0.5, 0.5, 0.9], pose: [3, 2, 0.45, 1, 0, 0, 0]}
+  events:
+  - {at: 1.0, remove: chair, move: {name: chair, pose: [5, 1, 0.45, 1, 0, 0, 0]}}
+options: {knots: 40, clearance: 0.05, time_limit: 10.0, sample_dt: 0.01}
