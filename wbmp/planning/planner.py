@@ -140,6 +140,14 @@ class Planner:
             sol.problem_file = str(problem.source)
         return sol
 
+    def replan(self, solution, world, t, q, qd) -> Solution:
+        """A Solution starting at state (``q``, ``qd``) at time ``t`` of ``solution``: a stop
+        along its path, then a new motion in ``world`` warm-started from the rest of the old
+        one (see :mod:`wbmp.run.replan`)."""
+        from wbmp.run.replan import replan
+
+        return replan(self, solution, world, t, q, qd)
+
     # ------------------------------------------------------------------
     def _plan_in_world(self, problem, robot, world, clock) -> Solution:
         opts = problem.options

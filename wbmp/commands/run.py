@@ -1,0 +1,72 @@
+"""``wbmp run PROBLEM.yaml -o run.json``: plan, then execute in simulation while the scene
+changes (DESIGN.md §3.2, §4.1), replanning from the robot's own Kinect frames.
+
+Exit codes as ``wbmp solve``: 0 the goal was reached, 1 not (the status says why),
+2 bad input.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+from wbmp.commands.solve import StageProgress, _load, _write_invalid
+
+NAME = "run"
+HELP = "plan and execute a problem in simulation while its scene changes (world.events)"
+
+
+def add_arguments(parser) -> None:
+    """Register the options of ``wbmp run``."""
+    parser.add_argument("problem", help="problem YAML file (DESIGN.md §3, with world.events)")
+    parser.add_argument("-o", "--output", type=Path, help="write run.json here")
+    parser.add_argument("--html", type=Path, help="write a meshcat HTML animation of the run")
+    parser.add_argument("--json", action="store_true", help="print run.json on stdout (only that)")
+    parser.add_argument("--time-limit", type=float, help="override options.time_limit (s)")
+    parser.add_argument("--seed", type=int, help="override options.seed")
+
+
+def run(args) -> int:
+    """Load, run, write outputs and report; returns the exit code."""
+    from wbmp.errors import InputError
+    from wbmp.run import run as run_problem
+
+    quiet = getattr(args, "quiet", False)
+    try:
+        problem = _load(args)
+    except InputError as exc:
+        if getattr(args, "debug", False):
+            raise
+        _write_invalid(args, exc)
+        print(f"wbmp: error: {exc}", file=sys.stderr)
+        return 2
+    t0 = time.perf_counter()
+    with StageProgress(enabled=not quiet) as progress:
+        result = run_problem(problem, progress=progress)
+    wall = time.perf_counter() - t0
+    text = result.to_json()
+    if args.output:
+        Path(args.output).write_text(text)
+    if args.html:
+        from wbmp.viz.run_anim import save_run_html
+
+        save_run_html(result, args.html)
+    if args.json:
+        sys.stdout.write(text + "\n")
+    elif not quiet:
+        out = sys.stdout
+        print(f"run {problem.name}: {result.status} {result.message}".rstrip(), file=out)
+        for r in json.loads(text)["replans"]:
+            print(
+                f"  replan at t = {r['t']:.2f} s ({r['trigger']}): {r['status']}, "
+                f"latency {r['latency_s']:.2f} s, braking {r['brake_time_s']:.2f} s",
+                file=out,
+            )
+        print(
+            f"  motion {result.trajectory.duration:.2f} s, closest to the true scene "
+            f"{result.min_true_clearance:.3f} m, wall time {wall:.1f} s",
+            file=out,
+        )
+    return 0 if result.success else 1

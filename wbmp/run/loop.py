@@ -1,0 +1,154 @@
+"""``run()``: plan, then execute in simulation while the scene changes, replanning on the way.
+
+Timeline (simulated time ``t``, DESIGN.md §3.2 / §4.1):
+
+1. The world is built from the problem at t = 0 and the first motion planned in it.
+   The planner only ever sees the map: the run hands it a world without ground truth.
+2. Every ``1 / sensing.rate`` s the robot takes a Kinect frame from its own camera
+   pose (the commanded configuration at that time) of the *true* scene at that
+   time (events applied, Kinect noise), fuses it (:meth:`World.integrate_depth`)
+   and checks the rest of the commanded motion against the updated SDF with the
+   optimiser's spheres.
+3. When some sphere comes closer than ``TRIGGER_CLEARANCE`` to the map, it replans
+   from its current state (:func:`wbmp.run.replan.replan`: stop along the path,
+   then a new motion). A failed replan ends the run with the robot at rest and the
+   planner's status (a closed door: ``unreachable_goal``).
+4. The run ends when the commanded motion ends (``solved``) or after a failed replan.
+
+Afterwards the encoder-odometry tracking controller executes the stitched commanded
+motion (``executed``) and coal checks it against the true scene at every sample time.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+import time
+
+import numpy as np
+
+from wbmp.run.result import ReplanRecord, RunResult
+from wbmp.run.scene import TrueScene, robot_frame
+from wbmp.run.stitch import join, sample_index
+
+log = logging.getLogger("wbmp")
+
+#: a sphere deeper than this in the map (m, half a 5 cm voxel: Kinect noise grows a surface
+#: by up to a voxel into the planned 0.05 m clearance) makes the rest of the motion collide
+TRIGGER_CLEARANCE = -0.025
+#: replans allowed in one run
+MAX_REPLANS = 8
+
+
+def motion_clearance(kin, sdf, radii, Q) -> tuple[float, int]:
+    """Smallest sphere clearance (m) to the map over Q (K, 9) and the row where it occurs."""
+    if len(Q) == 0:
+        return np.inf, -1
+    C = kin.sphere_centres_batch(Q)  # (K, S, 3)
+    d = sdf.query(C.reshape(-1, 3)).reshape(C.shape[:2]) - radii[None, :]
+    per = d.min(axis=1)
+    i = int(np.argmin(per))
+    return float(per[i]), i
+
+
+#: sensor model of the robot's frames during a run: one hit marks a voxel occupied,
+#: about seven misses free it again (misses as in OctoMap's default model)
+RUN_P_HIT, RUN_P_MISS = 0.95, 0.4
+
+
+def _hit_dominant(grid) -> None:
+    """Make the run's frames hit-dominant (:data:`RUN_P_HIT`, :data:`RUN_P_MISS`).
+
+    With the mapping model (0.85 / 0.15) a voxel that was known free needs two hits,
+    and a face seen at a grazing angle gets a hit from one pixel and a miss from its
+    neighbour and stays unknown, which ``unknown: free`` counts as free: the robot
+    would drive into a box it saw once. While moving, one hit is enough to avoid.
+    """
+    from wbmp.perception.occupancy import logit
+
+    grid.params = dataclasses.replace(grid.params, p_hit=RUN_P_HIT, p_miss=RUN_P_MISS)
+    grid.l_hit, grid.l_miss = logit(RUN_P_HIT), logit(RUN_P_MISS)
+
+
+def run(problem, planner=None, progress=None, noise: bool = True, check_stride: int = 5):
+    """Plan and execute ``problem`` while its scene changes (see the module docstring).
+
+    Parameters
+    ----------
+    problem : wbmp.problem.Problem or path
+    planner : wbmp.planning.Planner, optional
+    progress : callable(stage, fraction, info), optional
+    noise : bool
+        Kinect noise on the robot's frames (seeded by ``options.seed``).
+    check_stride : int
+        Check every this many samples of the remaining motion (0.05 s at 0.01 s).
+
+    Returns
+    -------
+    RunResult
+    """
+    from wbmp.perception import build_world
+    from wbmp.planning.core.kin import planner_kinematics
+    from wbmp.planning.planner import Planner
+
+    if not hasattr(problem, "world"):
+        from wbmp.problem import load_problem
+
+        problem = load_problem(problem)
+    planner = planner or Planner()
+    robot = planner._robot_for(problem)
+    t_wall = time.perf_counter()
+    world = build_world(problem, robot, progress=progress)
+    world.primitives = []  # the planner decides from the map only
+    _hit_dominant(world.grid)
+    sol = planner.plan(problem, progress=progress, world=world)
+    scene = TrueScene(problem.world)
+    result = RunResult(problem, sol)
+    if not sol.success:
+        result.finish(robot, scene, sol.status, sol.message, time.perf_counter() - t_wall)
+        return result
+    kin = planner_kinematics(robot)
+    radii = np.asarray(robot.sphere_radii, float)
+    period = 1.0 / float(problem.world.sensing.rate)
+    seed = int(problem.options.seed)
+    current = sol
+    traj = sol.trajectory
+    status, message, k = "solved", "", 1
+    while k * period <= traj.duration + 1e-9:
+        tk = k * period
+        i = sample_index(traj, tk)
+        depth, T = robot_frame(scene, robot, traj.q[i], tk, seed=seed + 1000 + k, noise=noise)
+        t0 = time.perf_counter()
+        world.integrate_depth(depth, T)
+        t1 = time.perf_counter()
+        rest = traj.q[i::check_stride]
+        clr, j = motion_clearance(kin, world.sdf, radii, rest)
+        result.timings.append({"fuse_s": t1 - t0, "check_s": time.perf_counter() - t1})
+        k += 1
+        if clr >= TRIGGER_CLEARANCE:
+            continue
+        if len(result.replans) >= MAX_REPLANS:
+            status, message = "infeasible", f"gave up after {MAX_REPLANS} replans"
+            break
+        trigger = (
+            f"remaining motion within {clr:+.3f} m of the map at t = "
+            f"{traj.t[min(i + j * check_stride, len(traj.t) - 1)]:.2f} s"
+        )
+        log.info("t = %.2f s: %s; replanning", tk, trigger)
+        if progress is not None:
+            progress("replan", None, f"t = {tk:.2f} s: {trigger}")
+        q, qd = traj.q[i], traj.qd[i]
+        current = dataclasses.replace(current, trajectory=traj)
+        current.problem_spec = problem
+        new = planner.replan(current, world, float(traj.t[i]), q, qd)
+        lat = float(new.metrics.extra.get("replan_latency_s", np.nan))
+        result.replans.append(ReplanRecord(float(traj.t[i]), trigger, lat, new.status, new))
+        traj = join(traj, i, new.trajectory, robot)
+        if not new.success:
+            status, message = new.status, f"replan at t = {traj.t[i]:.2f} s: {new.message}"
+            break
+        current = new
+    result.trajectory = traj
+    result.world = world
+    result.finish(robot, scene, status, message, time.perf_counter() - t_wall)
+    return result
