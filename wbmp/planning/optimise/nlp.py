@@ -190,11 +190,22 @@ class CompiledNlp:
             "jac_g": ca.Function("nlp_jac_g", [x, p], [g, J]),
             "hess_lag": ca.Function("nlp_hess_l", [x, p, lam_f, lam_g], [H]),
         }
-        nlp = ca.Function("nlp", [x, p], [f, g], ["x", "p"], ["f", "g"])
-        self.solver = ca.nlpsol("wbmp_trajopt", "ipopt", nlp, opts)
+        self._nlp, self._opts = ca.Function("nlp", [x, p], [f, g], ["x", "p"], ["f", "g"]), opts
+        self.solver = ca.nlpsol("wbmp_trajopt", "ipopt", self._nlp, opts)
+        self._warm = None
         self.n_slots = nk * N + nm * (N - 1)
         self.ng = int(g.shape[0])
         self.nonholo = (self.n_slots, self.n_slots + N - 1)
+
+    @property
+    def solver_warm(self) -> ca.Function:
+        """The same NLP, IPOPT started from given primal and dual values (``lam_x0``,
+        ``lam_g0``) with a small barrier parameter: the SCP rounds after the first."""
+        if self._warm is None:
+            opts = dict(self._opts)
+            opts["ipopt"] = {**dict(IPOPT_OPTIONS), **dict(IPOPT_WARM_OPTIONS)}
+            self._warm = ca.nlpsol("wbmp_trajopt_warm", "ipopt", self._nlp, opts)
+        return self._warm
 
     # ----------------------------------------------------------------- solve
     def bounds(self, goal, relax=None):
@@ -267,6 +278,17 @@ IPOPT_OPTIONS = (
     ("acceptable_iter", 5),
     ("constr_viol_tol", 1e-6),
     ("sb", "yes"),
+)
+
+#: IPOPT options added for a warm start (primal and dual values of the previous round)
+IPOPT_WARM_OPTIONS = (
+    ("warm_start_init_point", "yes"),
+    ("mu_init", 1e-4),
+    ("warm_start_bound_push", 1e-6),
+    ("warm_start_bound_frac", 1e-6),
+    ("warm_start_slack_bound_push", 1e-6),
+    ("warm_start_slack_bound_frac", 1e-6),
+    ("warm_start_mult_bound_push", 1e-6),
 )
 
 

@@ -55,6 +55,9 @@ class TrajoptOptions:
         always uses the true fields and the requested clearance.
     proximal_weight : float
         Weight of ``|Q - Q_prev|²`` from the second round on.
+    warm_start : bool
+        Start IPOPT's rounds after the first from the previous round's primal and dual
+        values (:attr:`~wbmp.planning.optimise.nlp.CompiledNlp.solver_warm`).
     compiled : bool
         Evaluate the NLP with the compiled, cached pieces
         (:mod:`wbmp.planning.optimise.pieces`); False: CasADi's virtual machine.
@@ -66,6 +69,7 @@ class TrajoptOptions:
     trust_arm: float = 1.2
     linearisation_margin: float = 0.0
     proximal_weight: float = 1.0
+    warm_start: bool = True
     compiled: bool = True
 
     def __post_init__(self):
@@ -191,13 +195,19 @@ class TrajectoryOptimiser:
         lbg, ubg = self.nlp.bounds(goal, relax)
         iters, status, viol, solve_t = 0, "not_run", np.inf, 0.0
         mu, margin = 0.0, self.opts.linearisation_margin
+        sol = None
         for rnd in range(self.opts.max_rounds):
             params = pack_parameters(self.ctx, self.nlp, Q, goal, mu, margin)
             lbx, ubx = self._bounds(Q, seed[0])
             ts = time.perf_counter()
-            sol = self.nlp.solver(x0=Q.ravel(), p=params, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+            args = dict(x0=Q.ravel(), p=params, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+            solver = self.nlp.solver
+            if sol is not None and self.opts.warm_start:
+                solver = self.nlp.solver_warm
+                args.update(lam_x0=sol["lam_x"], lam_g0=sol["lam_g"])
+            sol = solver(**args)
             solve_t += time.perf_counter() - ts
-            stats = self.nlp.solver.stats()
+            stats = solver.stats()
             iters += int(stats.get("iter_count", 0))
             status = stats.get("return_status", "unknown")
             Q_new = np.asarray(sol["x"]).reshape(self.N, 9)
