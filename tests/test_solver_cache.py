@@ -125,3 +125,14 @@ def test_no_compiler_still_plans(robot, point_layout, tmp_path, monkeypatch, cap
     assert sol.status == "solved"
     assert "no C compiler" in caplog.text
     assert not any(tmp_path.rglob("*.so")), "nothing is compiled without a compiler"
+
+
+def test_model_build_solver_cache_and_clear(point_layout, tmp_path, monkeypatch, capsys):
+    from wbmp.cli import main
+
+    assert main(["model", "build", "--solver-cache"]) == 0  # present: loads in the session
+    assert "trajectory optimiser ready" in capsys.readouterr().out
+    monkeypatch.setenv("WBMP_CACHE_DIR", str(tmp_path / "c"))
+    (tmp_path / "c" / "solver").mkdir(parents=True)
+    assert main(["model", "build", "--clear-cache"]) == 0
+    assert not (tmp_path / "c").exists()

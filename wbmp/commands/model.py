@@ -5,7 +5,10 @@ limits (deg and rad), the link lengths of Table 2.1, the arm's reach and the
 sensors. ``wbmp model build [-o DIR] [--check]`` writes ``robuter_ulm.urdf`` and
 ``robuter_ulm.yaml`` (default: the repository's ``models/``); with ``--check``
 it writes nothing and exits 1 when the files in DIR differ from freshly
-generated ones.
+generated ones. ``wbmp model build --solver-cache [--robot NAME|YAML]`` compiles the
+trajectory optimiser for the model into the user cache (``$WBMP_CACHE_DIR``, else the
+platform's user cache dir) so that the first plan does not wait for it;
+``--clear-cache`` deletes that cache.
 """
 
 from __future__ import annotations
@@ -40,6 +43,17 @@ def add_arguments(parser) -> None:
         action="store_true",
         help="write nothing; exit 1 when the files in the folder are stale",
     )
+    build.add_argument(
+        "--solver-cache",
+        action="store_true",
+        help="compile the trajectory optimiser into the user cache (once per model)",
+    )
+    build.add_argument(
+        "--clear-cache", action="store_true", help="delete the user cache of compiled solvers"
+    )
+    build.add_argument(
+        "--robot", default="robuter_ulm", help="with --solver-cache: model name or YAML path"
+    )
     parser.set_defaults(_model_parser=parser)
 
 
@@ -59,6 +73,8 @@ def _build(args) -> int:
     from wbmp.paths import models_dir
     from wbmp.robot import model_gen
 
+    if args.clear_cache or args.solver_cache:
+        return _solver_cache(args)
     folder = Path(args.output) if args.output is not None else models_dir()
     if args.check:
         stale = model_gen.stale_models(folder)
@@ -72,6 +88,28 @@ def _build(args) -> int:
         return 0
     for p in model_gen.write_models(folder):
         print(f"wrote {p}")
+    return 0
+
+
+def _solver_cache(args) -> int:
+    """``--clear-cache`` and/or ``--solver-cache``: delete, then (re)build the compiled pieces."""
+    import time
+
+    from wbmp import cache
+
+    if args.clear_cache:
+        print(f"removed {cache.clear()}")
+    if not args.solver_cache:
+        return 0
+    from wbmp.planning.optimise.nlp import SlotLayout, compiled_nlp
+    from wbmp.robot import load_robot
+
+    t0 = time.perf_counter()
+    nlp = compiled_nlp(load_robot(args.robot), 3, SlotLayout())
+    if not nlp.is_compiled:
+        print("no C compiler: the optimiser will run in CasADi's virtual machine")
+        return 1
+    print(f"trajectory optimiser ready in {cache.cache_dir()} ({time.perf_counter() - t0:.1f} s)")
     return 0
 
 

@@ -21,8 +21,6 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-import toppra
-import toppra.algorithm as algo
 
 from wbmp.errors import InputError
 from wbmp.planning.timing.constraints import (
@@ -33,6 +31,7 @@ from wbmp.planning.timing.constraints import (
     velocity_rows,
 )
 from wbmp.planning.timing.path import GeometricPath, build_path, unwrap_and_dedup
+from wbmp.planning.timing.toppra_import import algo, toppra
 from wbmp.robot.diffdrive import lateral_speed
 
 log = logging.getLogger("wbmp")
