@@ -1,7 +1,7 @@
 """Arguments and run logic of ``wbmp bench [PATHS…]`` (the planner benchmark) and ``--scaling``.
 
 ``wbmp bench [PATHS…] [--planners wbmp,ompl,sequential] [--repeat K] [--workers W]
-[-o results.json] [--csv results.csv] [--scaling]``; PATHS default to
+[-o results.json] [--csv results.csv] [--scaling] [--profile]``; PATHS default to
 ``problems/bench`` when it exists, else ``problems/``.
 """
 
@@ -44,6 +44,11 @@ def add_run_arguments(parser, positional: bool = True, output: bool = True) -> N
     )
     parser.add_argument("--no-warmup", action="store_true", help="time the first call as well")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument(
+        "--profile",
+        action="store_true",
+        help="print the top functions (cProfile) of each planner stage (use --workers 1)",
+    )
 
 
 def default_paths() -> list:
@@ -84,6 +89,10 @@ def run_from_args(args) -> int:
 
     planners = [p.strip() for p in args.planners.split(",") if p.strip()]
     paths = getattr(args, "paths", None) or default_paths()
+    from wbmp.planning import profiling
+
+    if args.profile:
+        profiling.enable()
     res = run_bench(
         paths,
         planners=planners,
@@ -100,6 +109,13 @@ def run_from_args(args) -> int:
         f"workers {res.workers}, wall {res.wall_time_s:.1f} s"
     )
     render_tables(res, console)
+    if args.profile:
+        console.print(
+            "cProfile per stage, all planners and repeats together (own time, s):",
+            profiling.report(profiling.disable()),
+            markup=False,
+            highlight=False,
+        )
     if args.output:
         res.save_json(args.output)
         print(f"results: {args.output}", file=sys.stderr)

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from wbmp.planning import profiling
 from wbmp.planning.core.context import PlanningContext
 from wbmp.planning.core.kin import planner_kinematics
 from wbmp.planning.goal.ik import GoalOptions, iter_goal_configurations
@@ -71,10 +72,12 @@ class _Stage:
         self.clock, self.name = clock, name
 
     def __enter__(self):
+        self.prof = profiling.start(self.name)
         self.t = time.perf_counter()
         return self
 
     def __exit__(self, *exc):
+        profiling.stop(self.prof)
         self.clock.times[self.name] = self.clock.times.get(self.name, 0.0) + (
             time.perf_counter() - self.t
         )
