@@ -166,16 +166,11 @@ class MotionVerifier:
         self.radius = np.array([_bounding_radius(g.geometry) for g in self.gm.geometryObjects])
         self.build_time = time.perf_counter() - t0
 
-    def _near_map(self, p) -> float:
-        """Distance (m) from point p to the nearest occupied voxel centre (inf off the map)."""
-        i = np.floor((p - self.origin) / self.res).astype(int)
-        if np.any(i < 0) or np.any(i >= self.mask.shape):
-            return np.inf
-        return float(self.edt[tuple(i)])
-
-    def _occupied(self, p) -> bool:
-        i = np.floor((p - self.origin) / self.res).astype(int)
-        return bool(np.all(i >= 0) and np.all(i < self.mask.shape) and self.mask[tuple(i)])
+    def _voxels(self, P):
+        """Voxel indices (G, 3) of points P (G, 3) and whether each lies on the map (G,)."""
+        idx = np.floor((P - self.origin) / self.res).astype(int)
+        inside = np.all((idx >= 0) & (idx < np.array(self.mask.shape)), axis=1)
+        return idx, inside
 
     def geometry_distances(self, q, need_map=None, need_truth=None):
         """Per-geometry distances (G,) to the map and to the true obstacles, and the self
@@ -189,30 +184,40 @@ class MotionVerifier:
         need_truth = np.ones(G, bool) if need_truth is None else need_truth
         pin.framesForwardKinematics(robot.model, robot.data, q)
         pin.updateGeometryPlacements(robot.model, robot.data, self.gm, self.gd)
+        oMg = self.gd.oMg
+        P = np.array([oMg[k].translation for k in range(G)])  # (G, 3) geometry origins
         dm, dt = np.full(G, np.inf), np.full(G, np.inf)
+        dm[need_map] = self.far
         req = coal.DistanceRequest()
-        for k, go in enumerate(self.gm.geometryObjects):
-            M = self.gd.oMg[k]
-            tf = coal.Transform3s(M.rotation, M.translation)
-            if need_map[k]:
-                dm[k] = self.far
-                near = self._near_map(M.translation) - self.radius[k] - self.res
-                if self.mesh is not None and near < self.far:
-                    if self._occupied(M.translation):
-                        dm[k] = -self.res
-                    else:
-                        res = coal.DistanceResult()
-                        dm[k] = min(
-                            self.far,
-                            coal.distance(go.geometry, tf, self.mesh, coal.Transform3s(), req, res),
-                        )
-            if need_truth[k]:
-                dt[k] = self.far
-                for (shape, ptf), (centre, rad) in zip(self.prims, self.prim_spheres, strict=True):
-                    if np.linalg.norm(M.translation - centre) - self.radius[k] - rad >= dt[k]:
-                        continue
+        if self.mesh is not None and need_map.any():
+            # the distance field bounds every distance: exact coal only where it says near
+            idx, inside = self._voxels(P)
+            near = np.full(G, np.inf)
+            near[inside] = self.edt[tuple(idx[inside].T)]
+            for k in map(
+                int, np.flatnonzero(need_map & (near - self.radius - self.res < self.far))
+            ):
+                if self.mask[tuple(idx[k])]:
+                    dm[k] = -self.res
+                    continue
+                tf = coal.Transform3s(oMg[k].rotation, oMg[k].translation)
+                res = coal.DistanceResult()
+                geom = self.gm.geometryObjects[k].geometry
+                dm[k] = min(self.far, coal.distance(geom, tf, self.mesh, _EYE, req, res))
+        if self.has_truth and need_truth.any():
+            dt[need_truth] = self.far
+            C = np.array([c for c, _ in self.prim_spheres])
+            R = np.array([r for _, r in self.prim_spheres])
+            lower = np.linalg.norm(P[:, None] - C[None], axis=2) - self.radius[:, None] - R
+            for k in map(int, np.flatnonzero(need_truth)):
+                tf = coal.Transform3s(oMg[k].rotation, oMg[k].translation)
+                geom = self.gm.geometryObjects[k].geometry
+                for j in np.argsort(lower[k]):
+                    if lower[k, j] >= dt[k]:
+                        break
+                    shape, ptf = self.prims[j]
                     res = coal.DistanceResult()
-                    dt[k] = min(dt[k], coal.distance(go.geometry, tf, shape, ptf, req, res))
+                    dt[k] = min(dt[k], coal.distance(geom, tf, shape, ptf, req, res))
         pin.computeDistances(self.gm, self.gd)
         d_self = min((r.min_distance for r in self.gd.distanceResults), default=self.far)
         return dm, dt, float(d_self)
@@ -281,6 +286,9 @@ class MotionVerifier:
             time.perf_counter() - t0,
             msg,
         )
+
+
+_EYE = coal.Transform3s()
 
 
 def _bounding_radius(shape) -> float:
