@@ -172,11 +172,10 @@ def extrude_into(grid, rmap: RosMap, wall_height: float = 2.0) -> None:
     zc = grid.axis_centres(2)
     lo = grid.logodds
     lo[st == 0] = grid.l_min
-    occ_cols = st == 1
-    zmask = zc < wall_height
-    sub = lo[:, :, zmask]
-    sub[occ_cols] = grid.l_max
-    lo[:, :, zmask] = sub
+    k = np.flatnonzero(zc < wall_height)
+    if k.size:  # the layers below wall_height are a prefix of the grid
+        sel = np.nonzero(st == 1)
+        lo[sel[0], sel[1], : k[-1] + 1] = grid.l_max
 
 
 def slice_grid(grid, z_band=(0.05, 0.45)) -> np.ndarray:

@@ -75,7 +75,12 @@ class SignedDistanceField:
 
     @classmethod
     def from_occupancy(cls, mask, origin, resolution) -> SignedDistanceField:
-        """SDF of a bool occupancy mask (nx, ny, nz) (True = obstacle)."""
+        """SDF of a bool occupancy mask (nx, ny, nz) (True = obstacle).
+
+        Masks whose columns take few distinct z-profiles (extruded 2-D maps, upright
+        boxes) go through :func:`wbmp.perception.column_sdf.column_signed_distance`
+        (exact, 2-D transforms only); others through a 3-D EDT.
+        """
         mask = np.asarray(mask, bool)
         res = float(resolution)
         big = float(np.linalg.norm(np.array(mask.shape) * res))
@@ -83,6 +88,11 @@ class SignedDistanceField:
             return cls(np.full(mask.shape, big), origin, res)
         if mask.all():
             return cls(np.full(mask.shape, -big), origin, res)
+        from wbmp.perception.column_sdf import column_signed_distance
+
+        vals = column_signed_distance(mask, res)  # extruded maps: 2-D transforms only
+        if vals is not None:
+            return cls(vals, origin, res)
         vals = _edt(~mask)
         vals -= _inside_edt(mask)
         vals *= res

@@ -1,0 +1,101 @@
+"""Exact 3-D distance transform of a *column-typed* mask from 2-D transforms.
+
+A 2-D map extruded to a wall height (and upright boxes or cylinders voxelised on
+top of it) gives an occupancy mask whose columns take only a few distinct
+z-profiles: every (x, y) column is one of K types ``t`` with a 1-D profile
+``P_t`` (nz,) bool, ``mask[x, y, z] = P_{T(x, y)}[z]``. The squared Euclidean
+distance from a voxel centre to the nearest occupied voxel centre is separable
+(Felzenszwalb & Huttenlocher 2012, "Distance transforms of sampled functions"):
+
+    D²(x, y, z) = min_t [ E_t(x, y)² + G_t(z)² ],
+
+where ``E_t`` is the 2-D Euclidean distance transform to the cells of type ``t``
+and ``G_t(z)`` the 1-D distance to the nearest occupied layer of ``P_t``. Above an
+extruded wall this is sqrt(d2² + dz²); inside it, applied to the complement, the
+minimum of the 2-D interior depth and the distance to the top. The result equals
+``scipy.ndimage.distance_transform_edt`` of the same voxels (both are exact
+centre-to-centre distances) at the cost of K 2-D transforms and K passes over
+the grid, instead of one 3-D transform.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import ndimage
+
+#: beyond this many distinct column profiles the 3-D transform is cheaper
+MAX_TYPES = 24
+
+
+def column_types(mask, max_types: int = MAX_TYPES):
+    """Column type map and profiles of a mask, or None when it has more than ``max_types``.
+
+    Parameters
+    ----------
+    mask : (nx, ny, nz) bool
+
+    Returns
+    -------
+    (types, profiles) : (nx, ny) int array, (K, nz) bool array, or None
+    """
+    mask = np.asarray(mask, bool)
+    nx, ny, nz = mask.shape
+    packed = np.packbits(mask, axis=2).reshape(nx * ny, -1)
+    nb = packed.shape[1]
+    if nb <= 8:  # one integer key per column (fast unique)
+        wide = np.zeros((nx * ny, 8), np.uint8)
+        wide[:, :nb] = packed
+        keys = wide.view(np.uint64).ravel()
+    else:
+        keys = np.ascontiguousarray(packed).view(np.dtype((np.void, nb))).ravel()
+    uniq, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
+    if len(uniq) > max_types:
+        return None
+    profiles = mask.reshape(nx * ny, nz)[first]
+    return inverse.reshape(nx, ny), profiles
+
+
+def _layer_distance(profile) -> np.ndarray:
+    """Distance (voxels) (nz,) from each layer to the nearest True layer of ``profile``."""
+    idx = np.flatnonzero(profile)
+    z = np.arange(len(profile))
+    if idx.size == 0:
+        return np.full(len(profile), np.inf)
+    return np.abs(z[:, None] - idx[None, :]).min(axis=1).astype(float)
+
+
+def column_signed_distance(mask, resolution: float, max_types: int = MAX_TYPES):
+    """Signed distances (m) (nx, ny, nz) of a column-typed mask, or None when it is not one.
+
+    Same convention as :class:`wbmp.perception.sdf.SignedDistanceField`: free voxels
+    hold the distance to the nearest occupied centre minus half a voxel, occupied
+    voxels minus (the distance to the nearest free centre minus half a voxel).
+    Requires at least one occupied and one free voxel.
+
+    Layers whose per-type distances (G_t(z) to occupied, to free, and the profile
+    bit) are equal have equal fields, so each distinct layer is computed once in
+    2-D and the 3-D array is one gather; under walls that reach the top of the
+    grid every layer above the floor is the same.
+    """
+    ct = column_types(mask, max_types)
+    if ct is None:
+        return None
+    types, profiles = ct
+    g_occ = np.stack([_layer_distance(p) for p in profiles])  # (K, nz)
+    g_free = np.stack([_layer_distance(~p) for p in profiles])
+    sig = np.concatenate([g_occ, g_free, profiles.astype(float)], axis=0).T  # (nz, 3K)
+    sig = np.where(np.isinf(sig), -1.0, sig)
+    _, first, inv = np.unique(sig, axis=0, return_index=True, return_inverse=True)
+    e2 = [ndimage.distance_transform_edt(types != t) ** 2 for t in range(len(profiles))]
+    layers = np.empty(types.shape + (len(first),))
+    for u, z in enumerate(first):
+        out2 = np.full(types.shape, np.inf)
+        in2 = np.full(types.shape, np.inf)
+        for t in range(len(profiles)):
+            if np.isfinite(g_occ[t, z]):
+                np.minimum(out2, e2[t] + g_occ[t, z] ** 2, out=out2)
+            if np.isfinite(g_free[t, z]):
+                np.minimum(in2, e2[t] + g_free[t, z] ** 2, out=in2)
+        occ = profiles[types, z]
+        layers[:, :, u] = np.where(occ, 0.5 - np.sqrt(in2), np.sqrt(out2) - 0.5) * resolution
+    return np.take(layers, np.asarray(inv).ravel(), axis=2)
