@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 from wbmp.cli import main
-from wbmp.perception.occupancy import OccupancyGrid
 from wbmp.perception.rosmap import read_map
 from wbmp.perception.world import build_world
 from wbmp.problem import load_problem
@@ -95,10 +94,12 @@ def test_cli_map_build(tmp_path, capsys):
     assert rc == 0
     text = capsys.readouterr().out
     assert "occupied" in text and "timings" in text
-    g = OccupancyGrid.load(out)
+    from wbmp.perception.mapfile import load_map
+
+    w = load_map(out)
+    g = w.grid
     assert g.shape == (160, 120, 40) and g.counts()["occupied"] > 1000
-    with np.load(out) as f:
-        assert f["sdf"].shape == g.shape
+    assert w.sdf.shape == g.shape
     s = read_map(tmp_path / "slice.yaml")
     assert s.data.shape == (160, 120) and s.counts()["occupied"] > 100
     assert main(["map", "build", str(tmp_path / "missing.yaml")]) == 2

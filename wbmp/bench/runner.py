@@ -2,7 +2,9 @@
 
 For each problem the runner loads the robot, builds the world **once**
 (:func:`wbmp.perception.build_world`; its time is reported as ``map_time_s``,
-never as planning time) and hands the same world to every planner. Each
+never as planning time; problems with the same map source share one world per
+process, :class:`wbmp.perception.world_cache.WorldCache`) and hands the same
+world to every planner. Each
 planner object lives for the whole process; before its first timed call it
 plans the first problem once untimed (warm-up: lazy CasADi builds, imports,
 OMPL's first allocation). Every result then goes through
@@ -304,7 +306,30 @@ def independent_check(problem, world, robot, solution, verifier=None) -> CheckRe
 
 
 # ----------------------------------------------------------------------------
-_CACHE: dict = {"planners": {}, "warm": set(), "robots": {}}
+_CACHE: dict = {"planners": {}, "warm": set(), "robots": {}, "worlds": None}
+
+
+def _world(problem, robot):
+    """(world, build time s, the runner's verifier): one world per map source per process."""
+    from wbmp.perception.world_cache import WorldCache
+
+    if _CACHE["worlds"] is None:
+        _CACHE["worlds"] = WorldCache()
+    t0 = time.perf_counter()
+    world, _ = _CACHE["worlds"].get(problem, robot)
+    map_time = time.perf_counter() - t0
+    if "_bench_verifier" not in world.__dict__:
+        from wbmp.perception.world import sdf_mask
+        from wbmp.planning.verify.coal_check import MotionVerifier
+
+        world._bench_verifier = MotionVerifier(  # the runner's own, shared by its checks
+            robot,
+            sdf_mask(world.grid, world.unknown_as),
+            world.grid.origin,
+            world.grid.resolution,
+            world.primitives,
+        )
+    return world, map_time, world._bench_verifier
 
 
 def _robot(problem):
@@ -334,24 +359,11 @@ def run_problem(path, planners=("wbmp", "ompl", "sequential"), repeat: int = 1, 
     ``arm_path_length_rad``, ``min_clearance_m``, ``tool_error_m``,
     ``orientation_error_rad``, ``lateral_slip_m``, ``max_lateral_speed_mps``).
     """
-    from wbmp.perception import build_world
     from wbmp.problem import load_problem
 
     problem = load_problem(path)
     robot = _robot(problem)
-    t0 = time.perf_counter()
-    world = build_world(problem, robot)
-    map_time = time.perf_counter() - t0
-    from wbmp.perception.world import sdf_mask
-    from wbmp.planning.verify.coal_check import MotionVerifier
-
-    verifier = MotionVerifier(  # the runner's own, shared by the checks of this problem
-        robot,
-        sdf_mask(world.grid, world.unknown_as),
-        world.grid.origin,
-        world.grid.resolution,
-        world.primitives,
-    )
+    world, map_time, verifier = _world(problem, robot)
     out = []
     for name, factory in _resolve(planners):
         planner, key = _planner(name, factory, robot)

@@ -1,9 +1,10 @@
 """``wbmp map build PROBLEM.yaml -o map.npz [--pgm out.yaml] [--html map.html]``.
 
 Builds the occupancy map and SDF a problem implies (:func:`wbmp.perception.build_world`),
-saves them to one ``.npz`` (grid log-odds and states, SDF values), optionally a
-map_saver PGM + YAML slice of the base's height band and an HTML view, and
-prints voxel counts and timings.
+saves them to one versioned ``.npz`` map file (:mod:`wbmp.perception.mapfile`: occupancy,
+SDF, base costmap, bounds, resolution, source hashes) that problems use as
+``world.map``, optionally a map_saver PGM + YAML slice of the base's height band and
+an HTML view, and prints voxel counts and timings.
 """
 
 from __future__ import annotations
@@ -51,6 +52,7 @@ def run(args) -> int:
     """Build the map of ``args.problem`` and write the requested files."""
     if getattr(args, "map_action", None) != "build":
         raise InputError("expected an action: wbmp map build PROBLEM.yaml -o map.npz")
+    from wbmp.perception.mapfile import save_map, source_files
     from wbmp.perception.rosmap import slice_grid, write_map
     from wbmp.perception.world import build_world
     from wbmp.problem import load_problem
@@ -63,10 +65,14 @@ def run(args) -> int:
     world = build_world(problem)
     t = time.perf_counter()
     out = Path(args.output)
-    world.grid.save(out, sdf=world.sdf.values, sdf_origin=world.sdf.origin)
+    sources = source_files(problem.world)
+    if problem.source is not None:
+        sources.append(Path(problem.source))
+    save_map(world, out, sources)
     lines = [
         f"map: {out} ({world.grid.shape[0]}x{world.grid.shape[1]}x{world.grid.shape[2]} "
-        f"voxels at {world.resolution:g} m)"
+        f"voxels at {world.resolution:g} m, {out.stat().st_size / 1e6:.2f} MB; "
+        f"use it as world.map)"
     ]
     if args.pgm:
         y = write_map(

@@ -58,6 +58,11 @@ class World:
     clouds : list of (N, 3) world point arrays (simulated and real)
     timings : dict, s per stage
     unknown_as : str
+    costmap : wbmp.planning.core.costmap.BaseCostmap or None
+        The base costmap, when it came with the world (a map file); else the
+        planner builds it.
+    wall_height : float or None
+        Height of the extruded ROS map walls, m (None without a ROS map).
     """
 
     bounds: np.ndarray
@@ -68,6 +73,8 @@ class World:
     clouds: list = field(default_factory=list)
     timings: dict = field(default_factory=dict)
     unknown_as: str = "free"
+    costmap: object = None
+    wall_height: float | None = None
 
     def integrate_depth(self, frame, pose, intrinsics=None, truncation=None):
         """Fuse a depth frame (H, W) m seen from ``pose`` and update the SDF where it changed.
@@ -214,6 +221,13 @@ def build_world(
     """
     t_all = time.perf_counter()
     w = problem.world
+    if getattr(w, "map", None) is not None:
+        from wbmp.perception.mapfile import load_map
+
+        world = load_map(w.map, primitives_from_problem(problem))
+        world.timings = {"load": time.perf_counter() - t_all}
+        world.timings["total"] = world.timings["load"]
+        return world
     grid = OccupancyGrid.from_bounds(w.bounds, w.resolution, params)
     prims = primitives_from_problem(problem)
     timings, clouds = {}, []
@@ -250,4 +264,7 @@ def build_world(
     timings["sdf"] = time.perf_counter() - t
     timings["total"] = time.perf_counter() - t_all
     log.info("world %s built in %.3f s: %s", grid.shape, timings["total"], grid.counts())
-    return World(grid.bounds, grid.resolution, grid, sdf, prims, clouds, timings, w.unknown)
+    wall = w.wall_height if w.occupancy_map is not None else None
+    return World(
+        grid.bounds, grid.resolution, grid, sdf, prims, clouds, timings, w.unknown, wall_height=wall
+    )

@@ -92,11 +92,20 @@ class Planner:
     robot : wbmp.robot.Robot, optional
         Loaded from the first problem when None.
     options : PlannerOptions, optional
+
+    Attributes
+    ----------
+    worlds : wbmp.perception.world_cache.WorldCache
+        Worlds built by :meth:`plan`, one per map source: problems in the same
+        map reuse the world and its index.
     """
 
     def __init__(self, robot=None, options: PlannerOptions | None = None):
+        from wbmp.perception.world_cache import WorldCache
+
         self.robot = robot
         self.options = options or PlannerOptions()
+        self.worlds = WorldCache()
 
     def _robot_for(self, problem):
         from wbmp.robot import load_robot
@@ -129,10 +138,8 @@ class Planner:
         if t_build > 0.05:
             clock.times["nlp_build"] = t_build
         if world is None:
-            from wbmp.perception import build_world
-
-            with clock.stage("map", "building the occupancy map and SDF"):
-                world = build_world(problem, robot, progress=progress)
+            with clock.stage("map", "building the occupancy map and SDF (once per map)"):
+                world, _ = self.worlds.get(problem, robot, progress=progress)
         sol = self._plan_in_world(problem, robot, world, clock)
         if self.options.truth_report:
             from wbmp.planning.verify.truth import add_truth_report
@@ -335,7 +342,14 @@ def world_index(world, robot, clearance: float):
     ckey = (*key, float(clearance))
     if ckey not in cache:
         cache[ckey] = PlanningContext.build(
-            robot, planner_kinematics(robot), world.sdf, mask, g.origin, g.resolution, clearance
+            robot,
+            planner_kinematics(robot),
+            world.sdf,
+            mask,
+            g.origin,
+            g.resolution,
+            clearance,
+            costmap=getattr(world, "costmap", None),
         )
     return cache[ckey], verifier
 

@@ -254,6 +254,8 @@ def world_from_dict(d, base_dir: Path, cls):
     if isinstance(d, Mapping):
         d = dict(d)
         d["occupancy_map"] = resolve_path(d.get("occupancy_map"), base_dir)
+        if d.get("map") is not None:
+            d["map"] = resolve_path(d["map"], base_dir)
         for key, file_key in (("depth_frames", "depth"), ("point_clouds", "file")):
             if isinstance(d.get(key), _SEQ):
                 d[key] = [_anchor(item, file_key, base_dir) for item in d[key]]

@@ -183,9 +183,10 @@ class WorldSpec(Spec):
     Attributes
     ----------
     bounds : tuple of two ndarray (3,)
-        ``(lo, hi)`` corners of the planning volume in m, ``hi > lo``.
+        ``(lo, hi)`` corners of the planning volume in m, ``hi > lo``; may be left
+        out with ``map`` (taken from the file, which it must equal when given).
     resolution : float
-        Voxel edge in m.
+        Voxel edge in m (default 0.05; with ``map``, the file's).
     obstacles : tuple of ObstacleSpec
     occupancy_map : Path or None
         ROS map_server YAML, extruded to ``wall_height`` m.
@@ -197,10 +198,14 @@ class WorldSpec(Spec):
         ``"free"`` or ``"occupied"``: how unseen voxels count.
     events : tuple of EventSpec
         Scene changes during ``wbmp run`` (DESIGN.md §3.2); ignored by ``wbmp solve``.
+    map : Path or None
+        A prebuilt map file (``wbmp map build``, DESIGN.md §3.1) used instead of
+        ``occupancy_map`` / ``depth_frames`` / ``point_clouds`` / sensed obstacles;
+        ``obstacles`` then only serve as ground truth.
     """
 
-    bounds: object
-    resolution: float = 0.05
+    bounds: object = None
+    resolution: float = None
     obstacles: tuple = ()
     occupancy_map: object = None
     wall_height: float = 2.0
@@ -209,12 +214,18 @@ class WorldSpec(Spec):
     sensing: object = field(default_factory=SensingSpec)
     unknown: str = "free"
     events: tuple = ()
+    map: object = None
 
     MAX_VOXELS = 200_000_000
 
     def __post_init__(self):
+        if self.map is not None:
+            self._take_from_map()
+        if self.bounds is None:
+            raise InputError("missing field (or give a prebuilt `map`)", field="bounds")
         self._check_bounds()
-        res = number(self.resolution, "resolution", positive=True)
+        res = 0.05 if self.resolution is None else self.resolution
+        res = number(res, "resolution", positive=True)
         _set(self, "resolution", res)
         cells = float(np.prod(np.ceil((self.bounds[1] - self.bounds[0]) / res)))
         if cells > self.MAX_VOXELS:
@@ -233,6 +244,37 @@ class WorldSpec(Spec):
         choice(self.unknown, "unknown", ("free", "occupied"))
         _set(self, "events", parse_events(self.events, "events"))
         check_event_names(self.obstacles, self.events)
+
+    def _take_from_map(self):
+        """Bounds and resolution from the ``map`` file; other map sources are refused."""
+        from wbmp.perception.mapfile import read_meta
+
+        path = existing_file(self.map, "map")
+        _set(self, "map", path)
+        for name in ("occupancy_map", "depth_frames", "point_clouds"):
+            if getattr(self, name):
+                raise InputError(f"a prebuilt map replaces {name}; give one of them", field=name)
+        meta = read_meta(path)
+        lo, hi = (np.asarray(b, float) for b in meta["bounds"])
+        if self.bounds is None:
+            _set(self, "bounds", (lo, hi))
+        else:
+            self._check_bounds()
+            if not (np.allclose(self.bounds[0], lo) and np.allclose(self.bounds[1], hi)):
+                raise InputError(
+                    f"bounds {np.asarray(self.bounds[0]).tolist()} .. "
+                    f"{np.asarray(self.bounds[1]).tolist()} differ from the map file's "
+                    f"{lo.tolist()} .. {hi.tolist()} ({path})",
+                    field="bounds",
+                )
+        if self.resolution is None:
+            _set(self, "resolution", float(meta["resolution"]))
+        elif not np.isclose(number(self.resolution, "resolution"), meta["resolution"]):
+            raise InputError(
+                f"resolution {self.resolution} differs from the map file's "
+                f"{meta['resolution']} ({path})",
+                field="resolution",
+            )
 
     def _check_bounds(self):
         rows = io.sequence(self.bounds, "bounds", length=2, what="[[x, y, z], [x, y, z]]")

@@ -43,8 +43,9 @@ class PlanningContext:
     clearance: float
 
     @classmethod
-    def build(cls, robot, kin, sdf, mask3d, origin, resolution, clearance):
-        cm = BaseCostmap.from_mask3d(mask3d, origin, resolution)
+    def build(cls, robot, kin, sdf, mask3d, origin, resolution, clearance, costmap=None):
+        """Context of a map; ``costmap`` (a prebuilt :class:`BaseCostmap`) skips its build."""
+        cm = costmap if costmap is not None else BaseCostmap.from_mask3d(mask3d, origin, resolution)
         labels = free_components(cm, INSCRIBED_RADIUS + 0.5 * clearance)
         return cls(robot, kin, sdf, cm, labels, float(clearance))
 
