@@ -19,6 +19,7 @@ from wbmp.planning.goal.ik import GoalOptions, iter_goal_configurations
 from wbmp.planning.optimise.nlp import compiled_nlp
 from wbmp.planning.optimise.trajopt import GoalSpec, TrajectoryOptimiser, TrajoptOptions
 from wbmp.planning.seed.lattice import SeedOptions, plan_seed
+from wbmp.planning.seed.passage import unreachable_reason
 from wbmp.planning.verify.coal_check import MotionVerifier
 from wbmp.solution import Solution, StageTiming, Status
 
@@ -199,10 +200,9 @@ class Planner:
                 return Status.GOAL_IN_COLLISION, "the target point lies inside an obstacle"
             if p[2] > MAX_TOOL_HEIGHT:
                 return Status.UNREACHABLE_GOAL, f"the target is higher than {MAX_TOOL_HEIGHT} m"
-            if not _base_can_get_near(ctx, p, q_start):
-                return Status.UNREACHABLE_GOAL, (
-                    "no free base position within reach of the target is connected to the start"
-                )
+            why = unreachable_reason(ctx, q_start, p[:2], MAX_HORIZONTAL_REACH)
+            if why is not None:
+                return Status.UNREACHABLE_GOAL, why
         if goal.base is not None:
             from wbmp.planning.core.costmap import footprint_clearance
 
@@ -214,6 +214,9 @@ class Planner:
             )
             if clr < 0:
                 return Status.GOAL_IN_COLLISION, "the goal base pose collides with the map"
+            why = unreachable_reason(ctx, q_start, ctx.footprint_centre([x, y, ths[0]]), 0.5)
+            if why is not None:
+                return Status.UNREACHABLE_GOAL, why
         return None
 
     def _optimise_candidates(self, problem, ctx, verifier, limits, q_start, goal, cands, clock):
@@ -436,16 +439,6 @@ def goal_spec(problem) -> GoalSpec:
         return GoalSpec(None, None, 0.05, base)
     R = None if ee.orientation is None else quat_wxyz_to_matrix(ee.orientation)
     return GoalSpec(np.asarray(ee.position, float), R, float(ee.orientation_tolerance), base)
-
-
-def _base_can_get_near(ctx, p, q_start) -> bool:
-    """True when some free cell of the start's component lies within reach of target ``p``."""
-    comp = ctx.component(q_start[:3])
-    if comp == 0:
-        return True  # the start is tight; let the search decide
-    xs, ys = ctx.costmap.cell_centres()
-    near = (xs[:, None] - p[0]) ** 2 + (ys[None, :] - p[1]) ** 2 <= MAX_HORIZONTAL_REACH**2
-    return bool(np.any(near & (ctx.labels == comp)))
 
 
 def plan(problem, progress=None, planner: Planner | None = None, world=None) -> Solution:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -78,36 +79,86 @@ class PlanningContext:
         i, j = self.costmap.cell_of(self.footprint_centre(pose)[None])[0]
         return int(self.labels[i, j])
 
+    @functools.cached_property
+    def _graph(self):
+        """(cell index map (nx, ny), csr graph of 8-connected free cells with lengths, m)."""
+        return _free_cell_graph(self.labels > 0, self.costmap.resolution)
+
+    @functools.cached_property
+    def _route_graph(self):
+        """Like :attr:`_graph`, each edge's length raised near obstacles (a route guide)."""
+        return _free_cell_graph(
+            self.labels > 0, self.costmap.resolution, self.costmap.dist, ROUTE_COMFORT
+        )
+
     def geodesic_from(self, xy) -> np.ndarray:
         """Obstacle-aware distance (nx, ny) in m from world point ``xy`` over free cells.
 
         8-connected Dijkstra over cells where the inscribed circle fits; np.inf
-        where unreachable.
+        where unreachable. The graph is built once per context.
         """
-        free = self.labels > 0
-        nx, ny = free.shape
-        idx = -np.ones((nx, ny), int)
-        idx[free] = np.arange(free.sum())
-        rows, cols, w = [], [], []
-        res = self.costmap.resolution
-        for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):
-            a = free[max(0, -di) : nx - max(0, di), max(0, -dj) : ny - max(0, dj)]
-            b = free[max(0, di) : nx - max(0, -di) or None, max(0, dj) : ny - max(0, -dj) or None]
-            ok = a & b
-            ia = idx[max(0, -di) : nx - max(0, di), max(0, -dj) : ny - max(0, dj)][ok]
-            ib = idx[max(0, di) : nx - max(0, -di) or None, max(0, dj) : ny - max(0, -dj) or None][
-                ok
-            ]
-            rows += [ia, ib]
-            cols += [ib, ia]
-            w += [np.full(ia.size, res * np.hypot(di, dj))] * 2
-        n = int(free.sum())
-        g = csr_matrix(
-            (np.concatenate(w), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
-        )
+        idx, g = self._graph
         i, j = self.costmap.cell_of(np.asarray(xy, float)[None])[0]
-        out = np.full((nx, ny), np.inf)
+        out = np.full(idx.shape, np.inf)
         if idx[i, j] < 0:
             return out
-        out[free] = dijkstra(g, indices=idx[i, j])
+        out[idx >= 0] = dijkstra(g, indices=idx[i, j])
         return out
+
+    def route(self, a, b):
+        """Cell-centre polyline (K, 2), m, of the 2-D route from ``a`` to ``b`` (world xy), or None.
+
+        Dijkstra over free cells (as :meth:`geodesic_from`) with edges near obstacles
+        made longer (up to ``1 + ROUTE_COMFORT[1]`` times within ``ROUTE_COMFORT[0]`` m
+        of the map), so the route keeps to the middle of passages. None when ``b``
+        cannot be reached from ``a``.
+        """
+        idx, g = self._route_graph
+        ia = tuple(self.costmap.cell_of(np.asarray(a, float)[None])[0])
+        ib = tuple(self.costmap.cell_of(np.asarray(b, float)[None])[0])
+        if idx[ia] < 0 or idx[ib] < 0:
+            return None
+        _, pred = dijkstra(g, indices=idx[ib], return_predecessors=True)
+        cells = np.argwhere(idx >= 0)  # node n -> cell (row order of idx)
+        node, path = idx[ia], []
+        while node >= 0:
+            path.append(node)
+            node = pred[node]
+        if path[-1] != idx[ib]:
+            return None
+        xs, ys = self.costmap.cell_centres()
+        c = cells[np.array(path)]
+        return np.stack([xs[c[:, 0]], ys[c[:, 1]]], axis=1)
+
+
+#: (distance m, extra length factor) of the route guide: edges within the distance of the
+#: map are up to 1 + factor times longer, linearly
+ROUTE_COMFORT = (0.6, 3.0)
+
+
+def _free_cell_graph(free, res, dist=None, comfort=None):
+    """8-connected graph over ``free`` cells (nx, ny): (index map, csr matrix of edge lengths)."""
+    nx, ny = free.shape
+    idx = -np.ones((nx, ny), int)
+    idx[free] = np.arange(free.sum())
+    if dist is not None:
+        d0, k = comfort
+        penalty = 1.0 + k * np.clip((d0 - dist) / d0, 0.0, 1.0)
+    rows, cols, w = [], [], []
+    for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):
+        sa = (slice(max(0, -di), nx - max(0, di)), slice(max(0, -dj), ny - max(0, dj)))
+        sb = (
+            slice(max(0, di), nx - max(0, -di) or None),
+            slice(max(0, dj), ny - max(0, -dj) or None),
+        )
+        ok = free[sa] & free[sb]
+        ia, ib = idx[sa][ok], idx[sb][ok]
+        length = np.full(ia.size, res * np.hypot(di, dj))
+        if dist is not None:
+            length = length * 0.5 * (penalty[sa][ok] + penalty[sb][ok])
+        rows += [ia, ib]
+        cols += [ib, ia]
+        w += [length, length]
+    n = int(free.sum())
+    g = csr_matrix((np.concatenate(w), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
+    return idx, g

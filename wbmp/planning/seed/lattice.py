@@ -1,10 +1,13 @@
-"""Coarse grid-search seed: a lattice search over (x, y, θ) with differential-drive primitives.
+"""Base seed: the 2-D route followed where it fits, a lattice search where it does not.
 
-A hybrid-A* search (Dolgov et al. 2008) on the base costmap: forward and
-backward arcs and straights of fixed length, and turns in place, each checked
-with the footprint circles against the 2-D distance field; the closed set is a
-coarse (x, y, θ) lattice, and the heuristic is the obstacle-aware 2-D distance
-to the goal (Dijkstra on the free cells). The search ends with an analytic
+:func:`base_route` follows the obstacle-aware 2-D route as a turn-and-drive
+polyline (:mod:`wbmp.planning.seed.route`) and repairs the places where the
+footprint does not fit with a local search. The search is a hybrid-A*
+(Dolgov et al. 2008) on the base costmap: forward and backward arcs and
+straights of fixed length, and turns in place, each checked with the footprint
+circles against the 2-D distance field; the closed set is a coarse (x, y, θ)
+lattice, and the heuristic is the obstacle-aware 2-D distance to the goal
+(Dijkstra on the free cells). The search ends with an analytic
 rotate–drive–rotate connection to the exact goal pose.
 
 The resulting base route is resampled at the optimiser's knots; the arm stays
@@ -22,6 +25,7 @@ import numpy as np
 
 from wbmp.planning.core.context import PlanningContext
 from wbmp.planning.core.costmap import footprint_clearance
+from wbmp.planning.seed.route import route_poses
 
 log = logging.getLogger("wbmp")
 
@@ -249,13 +253,55 @@ def build_seed(base_knots, q_start, q_goal, unfold_fraction: float) -> np.ndarra
     return Q
 
 
+def base_route(ctx: PlanningContext, start, goal, opts: SeedOptions, max_repairs: int = 3):
+    """Dense base poses (M, 3) from ``start`` to ``goal``, or None when no route exists.
+
+    Follows the 2-D route (:func:`wbmp.planning.seed.route.route_poses`); where the
+    footprint does not fit a leg or a turn, a hybrid-A* search runs from the last
+    pose that fits to the route vertex after the failure (heading along the next
+    leg), and route following resumes there. A whole-route hybrid-A* search is the
+    last resort.
+    """
+    start, goal = np.asarray(start, float), np.asarray(goal, float)
+    search = LatticeSearch(ctx, opts, clearance=ctx.clearance)
+    pieces, here = [], start
+    for _ in range(max_repairs + 1):
+        poses, verts, failed = route_poses(ctx, here, goal, ctx.clearance)
+        if poses is None:
+            return None
+        if failed is None:
+            pieces.append(poses[1:])
+            return np.vstack([start[None], *pieces])
+        pieces.append(poses[1:])
+        here = poses[-1]
+        k = min(failed + 1, len(verts) - 1)
+        if k == len(verts) - 1:
+            target = goal
+        else:
+            d = verts[min(k + 1, len(verts) - 1)] - verts[k]
+            target = np.r_[verts[k], np.arctan2(d[1], d[0])]
+        target[2] = _unwrap_near(target[2], here[2])
+        local = search.search(here, target)
+        if local is None:
+            break
+        pieces.append(local[1:])
+        here = local[-1]
+        if k == len(verts) - 1:
+            return np.vstack([start[None], *pieces])
+    log.debug("route repair failed; hybrid-A* over the whole route")
+    return search.search(start, goal)
+
+
+def _unwrap_near(th, ref):
+    return ref + np.angle(np.exp(1j * (th - ref)))
+
+
 def plan_seed(ctx: PlanningContext, q_start, q_goal, n_knots: int, opts: SeedOptions | None = None):
     """Seed path (n_knots, 9) from ``q_start`` to ``q_goal``, or None when no route exists."""
     opts = opts or SeedOptions()
     goal_base = q_goal[:3].copy()
     goal_base[2] = q_start[2] + np.angle(np.exp(1j * (goal_base[2] - q_start[2])))
-    search = LatticeSearch(ctx, opts, clearance=ctx.clearance)
-    route = search.search(q_start[:3], goal_base)
+    route = base_route(ctx, q_start[:3], goal_base, opts)
     if route is None:
         return None
     knots, _ = resample_route(route, n_knots)

@@ -1,0 +1,102 @@
+"""Route-guided seed on a real house map; a door the base cannot pass is named quickly."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from wbmp.perception import build_world
+from wbmp.planning import Planner
+from wbmp.planning.planner import world_index
+from wbmp.planning.seed.lattice import SeedOptions, base_route, plan_seed
+from wbmp.problem import Problem, load_problem
+from wbmp.robot import load_robot
+
+ROOT = Path(__file__).parent.parent
+DATA = Path(__file__).parent / "data"
+#: base box in base_link (DESIGN.md §2), m
+BOX_X, BOX_Y = (-0.44, 0.585), (-0.34, 0.34)
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_robot("robuter_ulm")
+
+
+@pytest.fixture(scope="module")
+def house(robot):
+    """Planning context of the whole 25 x 25 m AWS small house (unknown counts as occupied)."""
+    problem = Problem.from_dict(
+        {
+            "start": {"base": [-7.42, -2.72, 0.0]},
+            "goal": {"base": [6.12, -1.32, 1.57]},
+            "world": {
+                "bounds": [[-12.5, -12.5, 0.0], [12.5, 12.5, 2.0]],
+                "occupancy_map": str(ROOT / "problems/maps/aws_small_house/map.yaml"),
+                "sensing": {"mode": "exact"},
+                "unknown": "occupied",
+            },
+        }
+    )
+    world = build_world(problem, robot)
+    ctx, _ = world_index(world, robot, 0.05)
+    return ctx
+
+
+def blocked_cells_under_base(ctx, poses):
+    """Brute force: number of blocked costmap cells whose centre lies inside the base box."""
+    cm = ctx.costmap
+    xs, ys = cm.cell_centres()
+    ij = np.argwhere(cm.blocked)
+    pts = np.stack([xs[ij[:, 0]], ys[ij[:, 1]]], axis=1)
+    hits = 0
+    for x, y, th in poses[:: max(1, len(poses) // 400)]:
+        d = pts - [x, y]
+        c, s = np.cos(th), np.sin(th)
+        lx, ly = c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]
+        hits += int(np.sum((lx > BOX_X[0]) & (lx < BOX_X[1]) & (ly > BOX_Y[0]) & (ly < BOX_Y[1])))
+    return hits
+
+
+def test_long_route_follows_the_2d_route_and_clears_the_map(house):
+    start, goal = np.array([-7.42, -2.72, 0.0]), np.array([6.12, -1.32, 1.57])
+    route = base_route(house, start, goal, SeedOptions())
+    assert route is not None
+    assert np.allclose(route[0], start) and np.allclose(route[-1, :2], goal[:2], atol=1e-6)
+    length = np.sum(np.hypot(*np.diff(route[:, :2], axis=0).T))
+    geo = house.geodesic_from(house.footprint_centre(goal))
+    i, j = house.costmap.cell_of(house.footprint_centre(start)[None])[0]
+    assert geo[i, j] > 12.0  # a long drive across the house
+    assert length < 1.15 * geo[i, j]
+    assert blocked_cells_under_base(house, route) == 0
+    # a differential drive can follow it: each step moves along the heading, or turns in place
+    d = np.diff(route, axis=0)
+    th = route[:-1, 2]
+    lateral = -np.sin(th) * d[:, 0] + np.cos(th) * d[:, 1]
+    assert np.abs(lateral).max() < 1e-6
+
+
+def test_seed_has_the_start_and_the_goal_arm(house, robot):
+    qs, qg = robot.home(np.array([-7.42, -2.72, 0.0])), robot.home(np.array([-3.07, -1.02, 0.0]))
+    qg[3:] += 0.3
+    seed = plan_seed(house, qs, qg, 40)
+    assert seed.shape == (40, 9)
+    assert np.allclose(seed[0], qs) and np.allclose(seed[-1, 3:], qg[3:])
+
+
+def test_no_2d_route_means_no_seed(house, robot):
+    # a free pocket outside the house's walls is not connected to the start
+    qs = robot.home(np.array([-7.42, -2.72, 0.0]))
+    assert base_route(house, qs[:3], np.array([11.5, 11.5, 0.0]), SeedOptions()) is None
+
+
+def test_door_too_narrow_for_the_base_is_named_in_under_a_second(robot):
+    problem = load_problem(DATA / "problems/door_too_narrow.yaml")
+    world = build_world(problem, robot)
+    sol = Planner(robot).plan(problem, world=world)
+    assert sol.status == "unreachable_goal"
+    assert "passage at (4.9" in sol.message or "passage at (5.0" in sol.message
+    width = float(sol.message.split(" is ")[1].split(" m wide")[0])
+    assert 0.5 <= width <= 0.6  # the door is 0.6 m; the base is 0.68 m wide
+    assert "the base needs 0.73 m" in sol.message
+    assert sol.timing_s.total < 1.0
