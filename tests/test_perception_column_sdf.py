@@ -14,7 +14,7 @@ def edt_sdf(mask, res):
     """Reference: scipy's 3-D EDT of the voxels (free: to occupied, occupied: to free)."""
     out = ndimage.distance_transform_edt(~mask)
     inside = ndimage.distance_transform_edt(mask)
-    return np.where(mask, 0.5 - inside, out - 0.5) * res
+    return np.where(mask, -inside * res + 0.5 * res, out * res - 0.5 * res)
 
 
 def tb3_window(shape=(90, 70)):
@@ -44,7 +44,7 @@ def test_extruded_map_equals_3d_edt_within_half_a_voxel():
     ref = edt_sdf(mask, RES)
     assert got is not None
     assert np.abs(got - ref).max() <= 0.5 * RES
-    assert np.abs(got - ref).max() < 1e-9  # in fact exact: both are centre-to-centre distances
+    assert np.array_equal(got, ref)  # in fact exact: both are centre-to-centre distances
 
 
 def test_above_a_wall_and_inside_it_compose_2d_and_height():
@@ -71,7 +71,7 @@ def test_mixed_profiles_and_boxes_equal_3d_edt():
     mask[40:44, 30:33, 8:12] = True  # a floating shelf board
     got = column_signed_distance(mask, RES)
     assert got is not None
-    assert np.abs(got - edt_sdf(mask, RES)).max() < 1e-9
+    assert np.array_equal(got, edt_sdf(mask, RES))
 
 
 def test_irregular_masks_are_left_to_the_3d_transform():
@@ -90,4 +90,4 @@ def test_world_of_a_ros_map_problem_uses_the_exact_field():
     problem = load_problem(Path(__file__).parent / "data/perception_problems/ros_map.yaml")
     world = build_world(problem)
     mask = sdf_mask(world.grid, world.unknown_as)
-    assert np.abs(world.sdf.values - edt_sdf(mask, problem.world.resolution)).max() < 1e-9
+    assert np.array_equal(world.sdf.values, edt_sdf(mask, problem.world.resolution))

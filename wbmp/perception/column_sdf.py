@@ -86,7 +86,9 @@ def column_signed_distance(mask, resolution: float, max_types: int = MAX_TYPES):
     sig = np.concatenate([g_occ, g_free, profiles.astype(float)], axis=0).T  # (nz, 3K)
     sig = np.where(np.isinf(sig), -1.0, sig)
     _, first, inv = np.unique(sig, axis=0, return_index=True, return_inverse=True)
-    e2 = [ndimage.distance_transform_edt(types != t) ** 2 for t in range(len(profiles))]
+    # squared 2-D distances are integers (voxels²): rounded, the sums below are exact and
+    # their square roots equal scipy's 3-D EDT bit for bit
+    e2 = [np.rint(ndimage.distance_transform_edt(types != t) ** 2) for t in range(len(profiles))]
     layers = np.empty(types.shape + (len(first),))
     for u, z in enumerate(first):
         out2 = np.full(types.shape, np.inf)
@@ -97,5 +99,8 @@ def column_signed_distance(mask, resolution: float, max_types: int = MAX_TYPES):
             if np.isfinite(g_free[t, z]):
                 np.minimum(in2, e2[t] + g_free[t, z] ** 2, out=in2)
         occ = profiles[types, z]
-        layers[:, :, u] = np.where(occ, 0.5 - np.sqrt(in2), np.sqrt(out2) - 0.5) * resolution
+        half = 0.5 * resolution  # same operations as SignedDistanceField.from_occupancy
+        layers[:, :, u] = np.where(
+            occ, -np.sqrt(in2) * resolution + half, np.sqrt(out2) * resolution - half
+        )
     return np.take(layers, np.asarray(inv).ravel(), axis=2)
