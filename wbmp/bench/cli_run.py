@@ -27,8 +27,8 @@ def add_run_arguments(parser, positional: bool = True, output: bool = True) -> N
         )
     parser.add_argument(
         "--planners",
-        default="wbmp,ompl,sequential",
-        help="comma-separated planners (wbmp, ompl, sequential)",
+        default="wbmp,ompl,ompl_rs,sequential",
+        help="comma-separated planners (wbmp, ompl, ompl_rs, sequential)",
     )
     parser.add_argument("--repeat", type=int, default=1, help="timed runs per problem and planner")
     parser.add_argument("--workers", type=int, default=1, help="parallel worker processes")

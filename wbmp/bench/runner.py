@@ -12,7 +12,7 @@ OMPL's first allocation). Every result then goes through
 is ``solved`` **and** the check passes.
 
 Planners are looked up by name in :data:`PLANNERS` (``wbmp``, ``ompl``,
-``sequential``); :func:`register_planner` adds more (a factory
+``ompl_rs``, ``sequential``); :func:`register_planner` adds more (a factory
 ``robot -> object with plan(problem, world=...) -> Solution``). A planner
 given as ``(name, factory)`` is used without registering.
 
@@ -43,6 +43,7 @@ from pathlib import Path
 
 import numpy as np
 
+from wbmp.bench.check import CheckResult, check_solution
 from wbmp.bench.report import machine_info, package_versions
 
 log = logging.getLogger("wbmp")
@@ -62,6 +63,12 @@ def _ompl_factory(robot):
     return OmplPlanner(robot)
 
 
+def _ompl_rs_factory(robot):
+    from wbmp.bench.baselines.ompl_planner import OmplReedsSheppPlanner
+
+    return OmplReedsSheppPlanner(robot)
+
+
 def _sequential_factory(robot):
     from wbmp.bench.baselines.sequential import SequentialPlanner
 
@@ -69,9 +76,20 @@ def _sequential_factory(robot):
 
 
 #: planner name -> factory(robot) -> planner with ``plan(problem, world=world)``
-PLANNERS = {"wbmp": _wbmp_factory, "ompl": _ompl_factory, "sequential": _sequential_factory}
+PLANNERS = {
+    "wbmp": _wbmp_factory,
+    "ompl": _ompl_factory,
+    "ompl_rs": _ompl_rs_factory,
+    "sequential": _sequential_factory,
+}
+#: the planners a bench runs unless told otherwise
+DEFAULT_PLANNERS = ("wbmp", "ompl", "ompl_rs", "sequential")
 #: planner name -> optional module it needs (checked before any work starts)
-REQUIRES = {"ompl": "ompl.geometric", "sequential": "ompl.geometric"}
+REQUIRES = {
+    "ompl": "ompl.geometric",
+    "ompl_rs": "ompl.geometric",
+    "sequential": "ompl.geometric",
+}
 
 
 def register_planner(name: str, factory) -> None:
@@ -181,128 +199,22 @@ class BenchResults:
         return path
 
 
-@dataclass(frozen=True)
-class CheckResult:
-    """Outcome of :func:`independent_check`.
-
-    Attributes
-    ----------
-    ok : bool
-        Every check passed (False for any result not claiming ``solved``).
-    failures : tuple of str
-        What failed, in words.
-    figures : dict
-        Measured figures (m, rad, s; None when not measurable).
-    """
-
-    ok: bool
-    failures: tuple
-    figures: dict
-
-
-#: tolerances of the independent check
-SLIP_MAX_M = 0.01
-LATERAL_SPEED_MAX = 0.05
-LIMIT_SLACK = 1.05
-START_TOL = 1e-3
-
-
 def independent_check(problem, world, robot, solution, verifier=None) -> CheckResult:
-    """Check a solution's trajectory on its own, whatever planner produced it.
+    """The bench's verdict on a solution, whatever planner produced it.
 
-    Re-runs :class:`wbmp.planning.verify.coal_check.MotionVerifier` (a fresh one, unless
-    given) on the trajectory samples against the map **and** the ground-truth
-    primitives; checks the start, joint position limits, speed limits (forward,
-    yaw, wheel rim, arm; 5 % slack), the base's sideways slip
-    (∫|−sinθ ẋ + cosθ ẏ| dt ≤ 1 cm and max lateral speed ≤ 5 cm/s), the tool
-    position error ≤ max(position_tolerance, 1 mm) by pinocchio FK
-    (``robot.tool_pose``) and the orientation error when the goal has one.
+    :func:`wbmp.bench.check.check_solution` (code that shares nothing with the
+    planner's verifier: closed-form distances of the URDF collision geometry to the
+    true primitives, or to the map's voxels when there are none, on the densely
+    sampled timed motion; speeds, accelerations, wheel speeds, sideways slip, tool
+    error, start), plus the solution's own report of a true obstacle its map missed
+    (:mod:`wbmp.planning.verify.truth`). ``verifier`` is ignored (kept for callers).
     """
-    from wbmp.perception.world import sdf_mask
-    from wbmp.planning.outputs import motion_metrics
-    from wbmp.planning.planner import start_configuration
-    from wbmp.planning.verify.coal_check import MotionVerifier
-    from wbmp.robot.diffdrive import lateral_speed
-    from wbmp.transforms import quat_wxyz_to_matrix, rotation_angle
-
-    keys = (
-        "motion_time_s",
-        "base_path_length_m",
-        "arm_path_length_rad",
-        "min_clearance_m",
-        "min_clearance_truth_m",
-        "tool_error_m",
-        "orientation_error_rad",
-        "lateral_slip_m",
-        "max_lateral_speed_mps",
-        "limit_ratio",
-    )
-    fig = dict.fromkeys(keys)
-    if solution.status != "solved":
-        return CheckResult(False, (f"status {solution.status}",), fig)
-    tr = solution.trajectory
-    t, q, qd = np.asarray(tr.t, float), np.asarray(tr.q, float), np.asarray(tr.qd, float)
-    if len(q) < 1 or len(t) != len(q) or len(qd) != len(q):
-        return CheckResult(False, ("no trajectory",), fig)
-    bad = []
+    chk = check_solution(problem, world, robot, solution)
     missed = solution.metrics.extra.get("map_missed_obstacle_m")
-    if missed:  # the planner's own after-planning report (wbmp.planning.verify.truth)
-        bad.append(f"the map missed a true obstacle ({missed * 1000:.0f} mm)")
-    q0 = start_configuration(problem, robot)
-    if np.abs(q[0] - q0).max() > START_TOL:
-        bad.append(f"trajectory does not start at the start ({np.abs(q[0] - q0).max():.4f})")
-    m = motion_metrics(t, q, qd)
-    fig.update({k: m[k] for k in ("motion_time_s", "base_path_length_m", "arm_path_length_rad")})
-    if not (
-        np.all(q[:, 3:] >= robot.lower[3:] - 1e-6) and np.all(q[:, 3:] <= robot.upper[3:] + 1e-6)
-    ):
-        bad.append("joint position limits violated")
-    lim = problem.options.limits.apply(robot.limits)
-    v = np.cos(q[:, 2]) * qd[:, 0] + np.sin(q[:, 2]) * qd[:, 1]
-    w = qd[:, 2]
-    ratios = [
-        np.abs(v).max() / lim.base_speed,
-        np.abs(w).max() / lim.base_yaw_rate,
-        (np.abs(v) + robot.half_track * np.abs(w)).max() / lim.wheel_rim_speed,
-        (np.abs(qd[:, 3:]) / np.asarray(lim.arm_speed)).max(),
-    ]
-    fig["limit_ratio"] = float(max(ratios))
-    if fig["limit_ratio"] > LIMIT_SLACK:
-        bad.append(f"speed limits exceeded ({fig['limit_ratio']:.2f} x)")
-    lat = np.abs(lateral_speed(q, qd))
-    slip = float(np.sum(0.5 * (lat[1:] + lat[:-1]) * np.diff(t))) if len(t) > 1 else 0.0
-    fig["lateral_slip_m"], fig["max_lateral_speed_mps"] = slip, float(lat.max())
-    if slip > SLIP_MAX_M or lat.max() > LATERAL_SPEED_MAX:
-        bad.append(f"base slips sideways ({slip:.3f} m, {lat.max():.3f} m/s)")
-    if verifier is None:
-        mask = sdf_mask(world.grid, world.unknown_as)
-        verifier = MotionVerifier(
-            robot, mask, world.grid.origin, world.grid.resolution, world.primitives
-        )
-    rep = verifier.verify(q, max_step=0.02)
-    fig["min_clearance_m"] = rep.min_clearance
-    fig["min_clearance_truth_m"] = rep.min_clearance_truth
-    if not rep.ok:
-        bad.append(f"collision: {rep.message}")
-    ee = problem.goal.end_effector
-    T = robot.tool_pose(q[-1])
-    if ee is not None:
-        err = float(np.linalg.norm(T[:3, 3] - np.asarray(ee.position, float)))
-        fig["tool_error_m"] = err
-        if err > max(float(ee.position_tolerance), 1e-3):
-            bad.append(f"tool position error {err * 1000:.1f} mm")
-        if ee.orientation is not None:
-            ori = float(rotation_angle(quat_wxyz_to_matrix(ee.orientation), T[:3, :3]))
-            fig["orientation_error_rad"] = ori
-            if ori > float(ee.orientation_tolerance):
-                bad.append(f"tool orientation error {ori:.3f} rad")
-    gb = problem.goal.base
-    if gb is not None:
-        if np.hypot(q[-1, 0] - gb[0], q[-1, 1] - gb[1]) > 0.02:
-            bad.append("final base position off the goal base")
-        if gb[2] is not None and abs(np.angle(np.exp(1j * (q[-1, 2] - gb[2])))) > 0.05:
-            bad.append("final base heading off the goal base")
-    return CheckResult(not bad, tuple(bad), fig)
+    if missed:
+        failures = (*chk.failures, f"the map missed a true obstacle ({missed * 1000:.0f} mm)")
+        return CheckResult(False, failures, chk.figures)
+    return chk
 
 
 # ----------------------------------------------------------------------------
@@ -310,7 +222,7 @@ _CACHE: dict = {"planners": {}, "warm": set(), "robots": {}, "worlds": None}
 
 
 def _world(problem, robot):
-    """(world, build time s, the runner's verifier): one world per map source per process."""
+    """(world, build time s): one world per map source per process."""
     from wbmp.perception.world_cache import WorldCache
 
     if _CACHE["worlds"] is None:
@@ -318,18 +230,7 @@ def _world(problem, robot):
     t0 = time.perf_counter()
     world, _ = _CACHE["worlds"].get(problem, robot)
     map_time = time.perf_counter() - t0
-    if "_bench_verifier" not in world.__dict__:
-        from wbmp.perception.world import sdf_mask
-        from wbmp.planning.verify.coal_check import MotionVerifier
-
-        world._bench_verifier = MotionVerifier(  # the runner's own, shared by its checks
-            robot,
-            sdf_mask(world.grid, world.unknown_as),
-            world.grid.origin,
-            world.grid.resolution,
-            world.primitives,
-        )
-    return world, map_time, world._bench_verifier
+    return world, map_time
 
 
 def _robot(problem):
@@ -348,7 +249,7 @@ def _planner(name, factory, robot):
     return _CACHE["planners"][key], key
 
 
-def run_problem(path, planners=("wbmp", "ompl", "sequential"), repeat: int = 1, warmup=True):
+def run_problem(path, planners=DEFAULT_PLANNERS, repeat: int = 1, warmup=True):
     """Run the planners on one problem file; list of records (one per planner × repeat).
 
     Record keys: ``problem``, ``file``, ``planner``, ``repeat``, ``status``,
@@ -357,13 +258,14 @@ def run_problem(path, planners=("wbmp", "ompl", "sequential"), repeat: int = 1, 
     ``reported_total_s``, ``stages`` (dict s), ``map_time_s``, and the
     independent check's figures (``motion_time_s``, ``base_path_length_m``,
     ``arm_path_length_rad``, ``min_clearance_m``, ``tool_error_m``,
-    ``orientation_error_rad``, ``lateral_slip_m``, ``max_lateral_speed_mps``).
+    ``orientation_error_rad``, ``lateral_slip_m``, ``max_lateral_speed_mps``,
+    ``limit_ratio``, ``accel_ratio``), ``warnings`` (the solution's).
     """
     from wbmp.problem import load_problem
 
     problem = load_problem(path)
     robot = _robot(problem)
-    world, map_time, verifier = _world(problem, robot)
+    world, map_time = _world(problem, robot)
     out = []
     for name, factory in _resolve(planners):
         planner, key = _planner(name, factory, robot)
@@ -374,7 +276,7 @@ def run_problem(path, planners=("wbmp", "ompl", "sequential"), repeat: int = 1, 
             t0 = time.perf_counter()
             sol = planner.plan(problem, world=world)
             dt = time.perf_counter() - t0
-            chk = independent_check(problem, world, robot, sol, verifier)
+            chk = independent_check(problem, world, robot, sol)
             ts = sol.timing_s
             stages = {s: float(getattr(ts, s, 0.0) or 0.0) for s in STAGES if s != "goal"}
             stages["goal"] = float((ts.extra or {}).get("goal", 0.0))
@@ -403,7 +305,7 @@ def run_problem(path, planners=("wbmp", "ompl", "sequential"), repeat: int = 1, 
 
 def run_bench(
     paths,
-    planners=("wbmp", "ompl", "sequential"),
+    planners=DEFAULT_PLANNERS,
     repeat: int = 1,
     workers: int = 1,
     progress: bool = True,

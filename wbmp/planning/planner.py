@@ -12,16 +12,24 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from wbmp.planning import profiling
+from wbmp.planning.attempts import (
+    Outcome,
+    StageClock,
+    fail,
+    finish_motion,
+    goal_candidates,
+    stage_timing,
+    try_candidates,
+)
 from wbmp.planning.core.context import PlanningContext
 from wbmp.planning.core.kin import planner_kinematics
-from wbmp.planning.goal.ik import GoalOptions, iter_goal_configurations
+from wbmp.planning.goal.ik import GoalOptions
 from wbmp.planning.optimise.nlp import compiled_nlp
 from wbmp.planning.optimise.trajopt import GoalSpec, TrajectoryOptimiser, TrajoptOptions
 from wbmp.planning.seed.lattice import SeedOptions, plan_seed
 from wbmp.planning.seed.passage import unreachable_reason
 from wbmp.planning.verify.coal_check import MotionVerifier
-from wbmp.solution import Solution, StageTiming, Status
+from wbmp.solution import Solution, Status
 
 log = logging.getLogger("wbmp")
 
@@ -29,8 +37,6 @@ log = logging.getLogger("wbmp")
 MAX_TOOL_HEIGHT = 1.75
 #: farthest horizontal distance from the base's footprint centre to a reachable target, m
 MAX_HORIZONTAL_REACH = 1.35
-#: largest integrated sideways slip of the base accepted in a timed motion, m
-MAX_LATERAL_SLIP = 0.01
 
 
 @dataclass(frozen=True)
@@ -51,38 +57,9 @@ class PlannerOptions:
     truth_report: bool = True
 
 
-class _Clock:
-    """Stage timer that also reports progress."""
-
-    def __init__(self, progress):
-        self.t0 = time.perf_counter()
-        self.times = {}
-        self.progress = progress
-
-    def stage(self, name, info=""):
-        if self.progress is not None:
-            self.progress(name, None, info)
-        return _Stage(self, name)
-
-    def elapsed(self) -> float:
-        return time.perf_counter() - self.t0
-
-
-class _Stage:
-    def __init__(self, clock, name):
-        self.clock, self.name = clock, name
-
-    def __enter__(self):
-        self.prof = profiling.start(self.name)
-        self.t = time.perf_counter()
-        return self
-
-    def __exit__(self, *exc):
-        profiling.stop(self.prof)
-        self.clock.times[self.name] = self.clock.times.get(self.name, 0.0) + (
-            time.perf_counter() - self.t
-        )
-        return False
+#: the stage clock and timings of :mod:`wbmp.planning.attempts` (old names kept for callers)
+_Clock = StageClock
+_timing = stage_timing
 
 
 class Planner:
@@ -135,7 +112,7 @@ class Planner:
         import wbmp.planning.timing.topp  # noqa: F401  (toppra's first import is ~0.4 s)
 
         t_build = time.perf_counter() - t_build
-        clock = _Clock(progress)
+        clock = StageClock(progress)
         if t_build > 0.05:
             clock.times["nlp_build"] = t_build
         if world is None:
@@ -170,18 +147,19 @@ class Planner:
         early = self._early_status(ctx, verifier, q_start, goal)
         if early is not None:
             return self._fail(problem, early[0], early[1], clock)
-        cands = iter_goal_configurations(
-            ctx,
-            q_start,
-            goal.position,
-            goal.rotation,
-            goal.base,
-            self.options.goal,
-            pos_tol=0.002,
-            ori_tol=goal.orientation_tolerance,
-        )
-        return self._optimise_candidates(
-            problem, ctx, verifier, limits, q_start, goal, cands, clock
+        cands = goal_candidates(ctx, q_start, goal, self.options.goal)
+
+        def attempt(cand, unfold):
+            return self._attempt(problem, ctx, verifier, limits, q_start, goal, clock, cand, unfold)
+
+        return try_candidates(
+            problem,
+            cands,
+            clock,
+            attempt,
+            max_candidates=self.options.max_candidates,
+            variants=(self.options.seed.unfold_fraction, 0.8),
+            time_limit=opts.time_limit,
         )
 
     def _early_status(self, ctx, verifier, q_start, goal):
@@ -219,50 +197,33 @@ class Planner:
                 return Status.UNREACHABLE_GOAL, why
         return None
 
-    def _optimise_candidates(self, problem, ctx, verifier, limits, q_start, goal, cands, clock):
+    def _attempt(self, problem, ctx, verifier, limits, q_start, goal, clock, cand, unfold):
+        """One try towards goal candidate ``cand``: seed (arm unfolding over the last
+        ``unfold`` of the route), optimisation, finish, and one refinement on small contact."""
         opts = problem.options
         N = int(opts.knots)
-        last = (
-            Status.UNREACHABLE_GOAL,
-            "no collision-free goal configuration reachable from the start",
-        )
-        for _ in range(self.options.max_candidates):
-            with clock.stage("goal", "searching goal configurations"):
-                cand = next(cands, None)
-            if cand is None:
-                break
-            for unfold in (self.options.seed.unfold_fraction, 0.8):
-                if clock.elapsed() > opts.time_limit:
-                    return self._fail(
-                        problem, Status.TIMEOUT, f"time limit of {opts.time_limit} s reached", clock
-                    )
-                with clock.stage("seed", "lattice search for the base route"):
-                    seed_opts = _replace(self.options.seed, unfold_fraction=unfold)
-                    seed = plan_seed(ctx, q_start, cand.q, N, seed_opts)
-                if seed is None:
-                    last = (Status.UNREACHABLE_GOAL, "no base route to the goal configuration")
-                    break
-                with clock.stage("optimise", "trajectory optimisation (IPOPT)"):
-                    res = TrajectoryOptimiser(ctx, N, self.options.trajopt).solve(
-                        seed,
-                        goal,
-                        time_limit=max(0.5, opts.time_limit - clock.elapsed()),
-                        progress=clock.progress,
-                    )
-                if not res.ok:
-                    last = (
-                        Status.INFEASIBLE,
-                        f"trajectory optimisation: IPOPT {res.status}, "
-                        f"largest collision-constraint violation {res.max_violation:.3f} m",
-                    )
-                    continue
-                sol = self._finish(problem, ctx, verifier, limits, res.Q, goal, clock)
-                if 0.0 < getattr(sol, "penetration", 0.0) <= 0.03:
-                    sol = self._refine(problem, ctx, verifier, limits, res.Q, goal, clock, sol)
-                if sol.success:
-                    return sol
-                last = (sol.status, sol.message)
-        return self._fail(problem, last[0], last[1], clock)
+        with clock.stage("seed", "lattice search for the base route"):
+            seed_opts = _replace(self.options.seed, unfold_fraction=unfold)
+            seed = plan_seed(ctx, q_start, cand.q, N, seed_opts)
+        if seed is None:
+            return Outcome(Status.UNREACHABLE_GOAL, "no base route to the goal configuration", True)
+        with clock.stage("optimise", "trajectory optimisation (IPOPT)"):
+            res = TrajectoryOptimiser(ctx, N, self.options.trajopt).solve(
+                seed,
+                goal,
+                time_limit=max(0.5, opts.time_limit - clock.elapsed()),
+                progress=clock.progress,
+            )
+        if not res.ok:
+            return Outcome(
+                Status.INFEASIBLE,
+                f"trajectory optimisation: IPOPT {res.status}, "
+                f"largest collision-constraint violation {res.max_violation:.3f} m",
+            )
+        sol = self._finish(problem, ctx, verifier, limits, res.Q, goal, clock)
+        if 0.0 < getattr(sol, "penetration", 0.0) <= 0.03:
+            sol = self._refine(problem, ctx, verifier, limits, res.Q, goal, clock, sol)
+        return sol
 
     def _refine(self, problem, ctx, verifier, limits, Q, goal, clock, sol) -> Solution:
         """One more optimisation from ``Q`` with the clearance raised by the contact found
@@ -285,41 +246,22 @@ class Planner:
         return self._finish(problem, ctx, verifier, limits, res.Q, goal, clock)
 
     def _finish(self, problem, ctx, verifier, limits, Q, goal, clock) -> Solution:
-        from wbmp.planning.outputs import build_solution
-
+        """TOPP-RA, slip bound, verification, Solution (:func:`finish_motion`), then the
+        execution check."""
         robot = ctx.robot
-        with clock.stage("time_parameterise", "TOPP-RA"):
-            timed = _time_parameterise(
-                _snap_still_joints(Q), limits, robot, problem.options.sample_dt
-            )
-        if not timed.ok:
-            return self._fail(problem, Status.INFEASIBLE, f"TOPP-RA: {timed.message}", clock)
-        if timed.lateral_slip_m > MAX_LATERAL_SLIP:
-            return self._fail(
-                problem,
-                Status.INFEASIBLE,
-                (
-                    f"the timed path slides sideways by {timed.lateral_slip_m:.3f} m "
-                    f"(> {MAX_LATERAL_SLIP} m)"
-                ),
-                clock,
-            )
-        with clock.stage("verify", "coal verification"):
-            report = verifier.verify(timed.q, max_step=self.options.verify_step)
-        if not report.ok:
-            sol = self._fail(
-                problem, Status.INFEASIBLE, f"verification failed: {report.message}", clock
-            )
-            sol.penetration = -min(report.min_clearance, report.min_clearance_self)
-            return sol
-        sol = build_solution(problem, robot, timed, report, goal, _timing(clock))
-        if self.options.execution_check:
+        sol = finish_motion(
+            problem, robot, verifier, limits, Q, goal, clock, self.options.verify_step
+        )
+        if sol.success and self.options.execution_check:
+            from types import SimpleNamespace
+
+            tr = sol.trajectory
+            timed = SimpleNamespace(ok=True, status="solved", t=tr.t, q=tr.q)
             _add_execution_check(sol, timed, robot, problem.options.seed)
         return sol
 
     def _fail(self, problem, status, message, clock) -> Solution:
-        log.info("%s: %s (%s)", problem.name, status, message)
-        return Solution.failure(problem.name, status, message, timing=_timing(clock))
+        return fail(problem, status, message, clock)
 
 
 def world_index(world, robot, clearance: float):
@@ -357,32 +299,6 @@ def world_index(world, robot, clearance: float):
     return cache[ckey], verifier
 
 
-def _snap_still_joints(Q, tol: float = 1e-5) -> np.ndarray:
-    """Hold joints whose total travel is below ``tol`` (rad or m) exactly at their start value.
-
-    The optimiser leaves ~1e-7 noise on joints that should not move; TOPP-RA's
-    seidel solver can fail on the resulting degenerate constraint rows.
-    """
-    Q = np.array(Q, float)
-    still = np.ptp(Q, axis=0) < tol
-    Q[:, still] = Q[0, still]
-    return Q
-
-
-def _time_parameterise(Q, limits, robot, sample_dt):
-    """TOPP-RA timing; retried on a denser grid when seidel's LPs fail at one gridpoint."""
-    from wbmp.planning.timing.path import build_path
-    from wbmp.planning.timing.topp import default_gridpoints, time_parameterise
-
-    timed = time_parameterise(Q, limits, half_track=robot.half_track, sample_dt=sample_dt)
-    if not timed.ok:
-        n = int(1.37 * default_gridpoints(build_path(Q, robot.half_track)))
-        timed = time_parameterise(
-            Q, limits, half_track=robot.half_track, sample_dt=sample_dt, gridpoints=n
-        )
-    return timed
-
-
 def _add_execution_check(sol, timed, robot, seed) -> None:
     from wbmp.planning.execute.tracking import simulate_execution
 
@@ -401,22 +317,6 @@ def _replace(obj, **kw):
     import dataclasses
 
     return dataclasses.replace(obj, **kw)
-
-
-def _timing(clock) -> StageTiming:
-    t = clock.times
-    extra = {"goal": t.get("goal", 0.0)}
-    if "nlp_build" in t:
-        extra["nlp_build"] = t["nlp_build"]
-    return StageTiming(
-        map=t.get("map", 0.0),
-        seed=t.get("seed", 0.0),
-        optimise=t.get("optimise", 0.0),
-        time_parameterise=t.get("time_parameterise", 0.0),
-        verify=t.get("verify", 0.0),
-        total=clock.elapsed(),
-        extra=extra,
-    )
 
 
 def start_configuration(problem, robot) -> np.ndarray:

@@ -1,16 +1,19 @@
 """Pieces every baseline shares with wbmp: start, goal configuration, collision test, finish.
 
-The baselines must be judged on the same ground as wbmp, so they
+The baselines must be judged on the same ground as wbmp, so they share its code
+(not copies of it):
 
-* plan in the same :class:`wbmp.perception.World` (the map the runner built once);
-* aim at the same goal configuration: the first candidate of
-  :func:`wbmp.planning.goal.ik.iter_goal_configurations` (the lazy form of
-  ``find_goal_configurations`` the wbmp pipeline now uses), called with the
-  arguments and options of the wbmp pipeline;
-* are timed with the same TOPP-RA (:func:`wbmp.planning.timing.topp.time_parameterise`),
-  verified with the same :class:`wbmp.planning.verify.coal_check.MotionVerifier` and turned
-  into a :class:`wbmp.solution.Solution` by the same
-  :func:`wbmp.planning.outputs.build_solution`.
+* the same :class:`wbmp.perception.World` (the map the runner built once) and
+  wbmp's per-world index (costmap, the map verifier: map and self-collision only,
+  never the true primitives);
+* the same goal-candidate policy (:meth:`Setup.run` =
+  :func:`wbmp.planning.attempts.try_candidates`): up to ``max_candidates`` goal
+  configurations of :func:`wbmp.planning.goal.ik.iter_goal_configurations`, in
+  wbmp's order, several search variants each, the problem's time limit;
+* the same finish (:meth:`Setup.finish` = :func:`wbmp.planning.attempts.finish_motion`):
+  TOPP-RA with still joints snapped and one denser retry, the sideways-slip bound,
+  the coal verification, :func:`wbmp.planning.outputs.build_solution`; and the same
+  truth report after planning (:mod:`wbmp.planning.verify.truth`).
 
 :class:`CoalChecker` is the fast yes/no collision test used *during* search:
 coal ``collide`` (not ``distance``) of the URDF collision geometry against the
@@ -21,14 +24,13 @@ security margin, plus pinocchio self-collision.
 from __future__ import annotations
 
 import logging
-import time
 
 import coal
 import numpy as np
 import pinocchio as pin
 from scipy import ndimage
 
-from wbmp.solution import Solution, StageTiming, Status
+from wbmp.solution import Solution
 
 log = logging.getLogger("wbmp")
 
@@ -122,109 +124,92 @@ class CoalChecker:
 
 
 class Setup:
-    """Start, goal spec, planning context, verifier and goal configuration of one problem."""
+    """Start, goal spec, planning context, verifier and stage clock of one problem.
 
-    def __init__(self, problem, robot, world, clock: dict):
+    The planning context and the verifier are wbmp's own per-world index
+    (:func:`wbmp.planning.planner.world_index`: the map and self-collision only).
+    """
+
+    def __init__(self, problem, robot, world, clock=None):
+        from wbmp.planning.attempts import StageClock
         from wbmp.planning.planner import goal_spec, start_configuration, world_index
 
         self.problem, self.robot, self.world = problem, robot, world
+        self.clock = clock if clock is not None else StageClock()
         opts = problem.options
         self.limits = opts.limits.apply(robot.limits)
-        # the same per-world index (costmap, verifier mesh) as wbmp, built once per world
-        self.ctx, self.verifier = world_index(world, robot, opts.clearance)
+        with self.clock.stage("map"):  # built once per world, by whichever planner comes first
+            self.ctx, self.verifier = world_index(world, robot, opts.clearance)
         self.mask = self.verifier.mask
         self.origin, self.res = world.grid.origin, world.grid.resolution
         self.q_start = start_configuration(problem, robot)
         self.goal = goal_spec(problem)
-        self.clock = clock
 
     @classmethod
     def for_plan(cls, robot, problem, world):
-        """(start time, robot, Setup) at the top of a baseline's ``plan``: the robot loaded
-        and the world built when not given."""
+        """(robot, Setup) at the top of a baseline's ``plan``: the robot loaded and the world
+        built when not given (the world's build is not timed)."""
         from wbmp.robot import load_robot
 
-        t_start = time.perf_counter()
         robot = robot or load_robot(problem.robot_path)
         if world is None:
             from wbmp.perception import build_world
 
             world = build_world(problem, robot)
-        return t_start, robot, cls(problem, robot, world, {})
+        return robot, cls(problem, robot, world)
 
     def checker(self, margin: float) -> CoalChecker:
         """A :class:`CoalChecker` on this problem's map sharing the verifier's mesh."""
         return CoalChecker(self.robot, self.mask, self.origin, self.res, margin, self.verifier)
 
-    def goal_configuration(self, goal_options=None):
-        """The goal configuration wbmp tries first (9,), or None.
-
-        The first candidate of :func:`wbmp.planning.goal.ik.iter_goal_configurations`
-        with the wbmp pipeline's arguments and options (the lazy search wbmp
-        uses: its first candidate is the one wbmp optimises towards first).
-        """
-        from wbmp.planning.goal.ik import iter_goal_configurations
+    def run(self, attempt, variants) -> Solution:
+        """wbmp's goal-candidate policy with a baseline's ``attempt(candidate, variant)``
+        (:func:`wbmp.planning.attempts.try_candidates`: the same candidates in the same
+        order, the same count, the problem's time limit), then the truth report."""
+        from wbmp.planning.attempts import goal_candidates, try_candidates
         from wbmp.planning.planner import PlannerOptions
-
-        g = self.goal
-        t0 = time.perf_counter()
-        cands = iter_goal_configurations(
-            self.ctx,
-            self.q_start,
-            g.position,
-            g.rotation,
-            g.base,
-            goal_options or PlannerOptions().goal,
-            pos_tol=0.002,
-            ori_tol=g.orientation_tolerance,
-        )
-        cand = next(cands, None)
-        self.clock["goal"] = self.clock.get("goal", 0.0) + time.perf_counter() - t0
-        return None if cand is None else cand.q
-
-    def finish(self, Q, t_start: float, verify_step: float = 0.02) -> Solution:
-        """TOPP-RA, verification and Solution for the geometric knots Q (K, 9)."""
-        from wbmp.planning.outputs import build_solution
-        from wbmp.planning.timing.topp import time_parameterise
-
-        t0 = time.perf_counter()
-        timed = time_parameterise(
-            Q,
-            self.limits,
-            half_track=self.robot.half_track,
-            sample_dt=self.problem.options.sample_dt,
-        )
-        self.clock["time_parameterise"] = time.perf_counter() - t0
-        if not timed.ok:
-            return self.fail(Status.INFEASIBLE, f"TOPP-RA: {timed.message}", t_start)
-        t0 = time.perf_counter()
-        report = self.verifier.verify(timed.q, max_step=verify_step)
-        self.clock["verify"] = time.perf_counter() - t0
-        if not report.ok:
-            return self.fail(Status.INFEASIBLE, f"verification failed: {report.message}", t_start)
         from wbmp.planning.verify.truth import add_truth_report
 
-        sol = build_solution(
-            self.problem, self.robot, timed, report, self.goal, self.timing(t_start)
+        defaults = PlannerOptions()
+        cands = goal_candidates(self.ctx, self.q_start, self.goal, defaults.goal)
+        sol = try_candidates(
+            self.problem,
+            cands,
+            self.clock,
+            attempt,
+            max_candidates=defaults.max_candidates,
+            variants=variants,
+            time_limit=self.problem.options.time_limit,
         )
-        add_truth_report(sol, self.world, self.robot, verify_step)
+        add_truth_report(sol, self.world, self.robot, defaults.verify_step)
         return sol
 
-    def timing(self, t_start: float) -> StageTiming:
-        c = self.clock
-        return StageTiming(
-            map=0.0,
-            seed=c.get("seed", 0.0),
-            optimise=c.get("optimise", 0.0),
-            time_parameterise=c.get("time_parameterise", 0.0),
-            verify=c.get("verify", 0.0),
-            total=time.perf_counter() - t_start,
-            extra={"goal": c.get("goal", 0.0)},
+    def finish(self, Q) -> Solution:
+        """wbmp's finish for the geometric knots Q (K, 9): TOPP-RA (still joints snapped, a
+        denser retry), the slip bound, verification, Solution
+        (:func:`wbmp.planning.attempts.finish_motion`)."""
+        from wbmp.planning.attempts import finish_motion
+        from wbmp.planning.planner import PlannerOptions
+
+        return finish_motion(
+            self.problem,
+            self.robot,
+            self.verifier,
+            self.limits,
+            Q,
+            self.goal,
+            self.clock,
+            PlannerOptions().verify_step,
         )
 
-    def fail(self, status, message, t_start) -> Solution:
-        log.info("%s: %s (%s)", self.problem.name, status, message)
-        return Solution.failure(self.problem.name, status, message, timing=self.timing(t_start))
+    def fail(self, status, message) -> Solution:
+        from wbmp.planning.attempts import fail
+
+        return fail(self.problem, status, message, self.clock)
+
+    def remaining(self) -> float:
+        """Seconds left of the problem's time limit."""
+        return self.problem.options.time_limit - self.clock.elapsed()
 
 
 def wrap(a):

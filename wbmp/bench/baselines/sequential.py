@@ -1,9 +1,9 @@
 """``sequential`` baseline: the thesis' approach — drive the base to a parking pose, then reach.
 
-Pipeline (same world, goal configuration, verifier and TOPP-RA as wbmp, see
-:mod:`wbmp.bench.baselines.common`):
+Pipeline (wbmp's world, goal-candidate policy, finish and truth report, see
+:mod:`wbmp.bench.baselines.common`), for each goal candidate in wbmp's order:
 
-1. parking pose = base of the first goal candidate of ``iter_goal_configurations``, as wbmp;
+1. parking pose = base of the goal candidate;
 2. base route: navfn-like Dijkstra on the 2-D costmap of the base's height
    band (8-connected cells whose distance to the nearest obstacle exceeds the
    inscribed radius plus half the clearance, each step's cost inflated near
@@ -16,19 +16,20 @@ Pipeline (same world, goal configuration, verifier and TOPP-RA as wbmp, see
    configuration allows it: joint-space straight line from the tucked arm to the
    reaching configuration; when it collides, a via posture (the ready posture or
    a raised one) and, failing that, an OMPL RRTConnect in the 6-D arm space;
-5. TOPP-RA on the concatenation (base first, then arm), coal verification, Solution.
+5. TOPP-RA on the concatenation (base first, then arm), coal verification, Solution
+   (:func:`wbmp.planning.attempts.finish_motion`).
 """
 
 from __future__ import annotations
 
 import logging
-import time
 
 import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from wbmp.bench.baselines.common import Setup, convert_checked, wrap
+from wbmp.planning.attempts import Outcome
 from wbmp.solution import Solution, Status
 
 log = logging.getLogger("wbmp")
@@ -124,59 +125,54 @@ class SequentialPlanner:
 
     def plan(self, problem, world=None, progress=None) -> Solution:
         """Plan ``problem`` in ``world`` (built when None); never raises on planning failure."""
-        from wbmp.planning.core.costmap import footprint_clearance
-
-        t_start, robot, su = Setup.for_plan(self.robot, problem, world)
-        clock = su.clock
+        robot, su = Setup.for_plan(self.robot, problem, world)
         checker = su.checker(0.0)
         if not checker.valid(su.q_start):
-            return su.fail(Status.START_IN_COLLISION, "the start configuration collides", t_start)
-        q_goal = su.goal_configuration()
-        if q_goal is None:
-            return su.fail(Status.UNREACHABLE_GOAL, "no goal configuration found", t_start)
-        clr = problem.options.clearance
+            return su.fail(Status.START_IN_COLLISION, "the start configuration collides")
+        return su.run(lambda cand, _: self._attempt(su, checker, cand.q), (0,))
+
+    def _attempt(self, su, checker, q_goal):
+        """Base route to the parking pose of ``q_goal`` (9,), then the arm; Solution or Outcome."""
+        from wbmp.planning.core.costmap import footprint_clearance
+
+        robot, clr = su.robot, su.problem.options.clearance
         cm, circles = su.ctx.costmap, robot.footprint_circles
-        t0 = time.perf_counter()
-        route = grid_route(cm, su.q_start[:2], q_goal[:2], INSCRIBED + 0.5 * clr)
-        clock["seed"] = time.perf_counter() - t0
+        with su.clock.stage("seed", "grid route of the base"):
+            route = grid_route(cm, su.q_start[:2], q_goal[:2], INSCRIBED + 0.5 * clr)
         if route is None:
-            return su.fail(Status.UNREACHABLE_GOAL, "no base route to the parking pose", t_start)
-        t0 = time.perf_counter()
+            return Outcome(Status.UNREACHABLE_GOAL, "no base route to the parking pose", True)
         route[0], route[-1] = su.q_start[:2], q_goal[:2]
 
         def ok(poses):
             return footprint_clearance(cm, circles, poses).min() >= clr
 
-        # greedy line of sight: from the current pose, drive to the farthest route cell reachable
-        pose, i, way = su.q_start[:3].copy(), 0, [su.q_start[:3].copy()]
-        n = len(route)
-        while i < n - 1:
-            j = i + 1
-            while j + 1 < n and ok(_segment_poses(pose, route[j + 1])[0]):
-                j += 1
-            _, th = _segment_poses(pose, route[j])
-            pose = np.r_[route[j], th]
-            way.append(pose.copy())
-            i = j
-        way = np.array(way)
-        W = np.concatenate([way, np.tile(su.q_start[3:], (len(way), 1))], axis=1)
-        base_knots = convert_checked(W, q_goal[2], checker)
-        if base_knots is None:
-            clock["optimise"] = time.perf_counter() - t0
-            return su.fail(Status.INFEASIBLE, "the base route collides (arm tucked)", t_start)
-        arm_knots = None
-        for margin in (0.8 * clr, 0.0):  # keep a margin for the arm where the goal allows it
-            arm_chk = su.checker(margin)
-            if arm_chk.valid(q_goal) or margin == 0.0:
-                arm_knots = self._arm_motion(su, arm_chk, base_knots[-1], q_goal)
-            if arm_knots is not None:
-                break
-        clock["optimise"] = time.perf_counter() - t0
+        with su.clock.stage("optimise", "line of sight, rotate-drive-rotate, arm"):
+            # greedy line of sight: from the current pose, drive to the farthest route cell
+            pose, i, way = su.q_start[:3].copy(), 0, [su.q_start[:3].copy()]
+            n = len(route)
+            while i < n - 1:
+                j = i + 1
+                while j + 1 < n and ok(_segment_poses(pose, route[j + 1])[0]):
+                    j += 1
+                _, th = _segment_poses(pose, route[j])
+                pose = np.r_[route[j], th]
+                way.append(pose.copy())
+                i = j
+            way = np.array(way)
+            W = np.concatenate([way, np.tile(su.q_start[3:], (len(way), 1))], axis=1)
+            base_knots = convert_checked(W, q_goal[2], checker)
+            if base_knots is None:
+                return Outcome(Status.INFEASIBLE, "the base route collides (arm tucked)")
+            arm_knots = None
+            for margin in (0.8 * clr, 0.0):  # keep a margin for the arm where the goal allows
+                arm_chk = su.checker(margin)
+                if arm_chk.valid(q_goal) or margin == 0.0:
+                    arm_knots = self._arm_motion(su, arm_chk, base_knots[-1], q_goal)
+                if arm_knots is not None:
+                    break
         if arm_knots is None:
-            return su.fail(
-                Status.INFEASIBLE, "no collision-free arm motion at the parking pose", t_start
-            )
-        return su.finish(np.concatenate([base_knots, arm_knots[1:]]), t_start)
+            return Outcome(Status.INFEASIBLE, "no collision-free arm motion at the parking pose")
+        return su.finish(np.concatenate([base_knots, arm_knots[1:]]))
 
     def _arm_motion(self, su, checker, q_park, q_goal):
         """Arm-only knots (K, 9) from ``q_park`` (arm tucked) to the reaching arm, or None."""
@@ -203,7 +199,7 @@ class SequentialPlanner:
         return self._arm_rrt(su, checker, qa, qb)
 
     def _arm_rrt(self, su, checker, qa, qb):
-        from wbmp.bench.baselines.ompl_planner import _ompl, _seed_once
+        from wbmp.bench.baselines.ompl_planner import CHECK_RESOLUTION, _ompl, _seed_once
 
         ob, og, ou = _ompl()
         _seed_once(ou, int(su.problem.options.seed))
@@ -224,7 +220,7 @@ class SequentialPlanner:
 
         ss.setStateValidityChecker(valid)
         si = ss.getSpaceInformation()
-        si.setStateValidityCheckingResolution(0.005)
+        si.setStateValidityCheckingResolution(CHECK_RESOLUTION)
         st, gl = si.allocState(), si.allocState()
         for i in range(6):
             st[i], gl[i] = float(qa[3 + i]), float(qb[3 + i])
