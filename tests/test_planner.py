@@ -4,9 +4,12 @@ Every assertion recomputes its evidence here (pinocchio forward kinematics,
 coal distances against the ground-truth primitives, finite differences of the
 sampled trajectory); nothing is read from ``solution.metrics``.
 
-The bundled problems are planned with a larger ``time_limit`` than the files
-give (``TIME_LIMIT``): these tests check what the planner returns, not how fast
-it is on a busy 2-core machine (``wbmp bench`` measures speed).
+Every bundled problem (``problems/*.yaml``, the perception ones included) is
+planned at the user's settings, with the options its file gives (time limit
+included), and must be solved and pass the bench's independent check
+(:func:`wbmp.bench.check.check_solution`). The synthetic problems built here get
+a larger ``time_limit`` (``TIME_LIMIT``): they test what the planner returns,
+not how fast it is on a busy 2-core machine (``wbmp bench`` measures speed).
 """
 
 from __future__ import annotations
@@ -22,7 +25,8 @@ from wbmp.problem import Problem, load_problem
 from wbmp.robot import load_robot
 
 FAST_PROBLEMS = ("open_room", "office_cluttered", "narrow_door", "shelf_reach")
-TIME_LIMIT = 60.0  # s; generous so that CPU contention cannot turn "solved" into "timeout"
+BUNDLED = tuple(sorted(p.stem for p in problems_dir().glob("*.yaml")))
+TIME_LIMIT = 60.0  # s, synthetic problems only; generous so CPU contention cannot time them out
 MAX_TRAVEL = 0.02  # m a collision sphere may move between two checked configurations
 SPEED_TOL = 1.02  # 2 % on the limits, finite differences
 
@@ -158,9 +162,7 @@ def solved(planner):
 
     def get(name):
         if name not in cache:
-            problem = load_problem(problems_dir() / f"{name}.yaml").with_options(
-                time_limit=TIME_LIMIT
-            )
+            problem = load_problem(problems_dir() / f"{name}.yaml")  # the file's own options
             cache[name] = (problem, planner.plan(problem))
         return cache[name]
 
@@ -177,6 +179,23 @@ def start_q(robot, problem):
 # ----------------------------------------------------------------------------
 # bundled problems
 # ----------------------------------------------------------------------------
+def test_the_bundled_set_includes_the_perception_problems():
+    assert {"sim_kinect_room", "kinect_room_table", "house_counter"} <= set(BUNDLED)
+    assert set(FAST_PROBLEMS) <= set(BUNDLED)
+
+
+@pytest.mark.parametrize("name", BUNDLED)
+def test_bundled_problem_solves_at_its_own_settings(solved, robot, name):
+    from wbmp.bench.check import check_solution
+
+    problem, sol = solved(name)
+    assert problem.options.time_limit <= 10.0  # the user's setting, not a raised one
+    assert sol.status == "solved", f"{name}: {sol.status} ({sol.message})"
+    chk = check_solution(problem, sol.world, robot, sol)
+    assert chk.ok, f"{name}: {chk.failures}"
+    assert not sol.warnings
+
+
 @pytest.mark.parametrize("name", FAST_PROBLEMS)
 def test_bundled_problem_is_solved(solved, name):
     _, sol = solved(name)
