@@ -1,7 +1,7 @@
 """``wbmp bench`` runner: the table's figures come from independently checked results.
 
 Two tiny 5 x 4 m rooms (exact sensing, one box each, easy reaches) are run
-with the three real planners and a planted planner whose "solved" motion
+with the four real planners and a planted planner whose "solved" motion
 drives the base straight through the box.
 """
 
@@ -75,7 +75,7 @@ class PlantedPlanner:
 @pytest.fixture(scope="module")
 def results(tmp_path_factory):
     files = _write(tmp_path_factory.mktemp("bench"))
-    planners = ["wbmp", "ompl", "sequential", ("planted", PlantedPlanner)]
+    planners = ["wbmp", "ompl", "ompl_rs", "sequential", ("planted", PlantedPlanner)]
     return runner.run_bench(files, planners=planners, repeat=1, progress=False, warmup=False)
 
 
@@ -86,7 +86,7 @@ def test_planted_collision_counts_as_failure(results):
         assert r["claimed_success"] and r["status"] == "solved"
         assert not r["check_ok"] and not r["success"]
         assert any("collision" in f for f in r["check_failures"])
-        assert r["min_clearance_m"] < 0  # measured by the runner's own verifier
+        assert r["min_clearance_m"] < 0  # measured by the independent check
     s = summarise(results)["planners"]["planted"]
     assert s["successes"] == 0 and s["claimed_but_failed_check"] == 2
     assert s["motion_time_s"] is None  # figures only from successful results
@@ -109,9 +109,9 @@ def test_figures_come_from_checked_records(results):
             for r in ok:  # what a success means, measured independently
                 assert r["tool_error_m"] <= 0.005 and r["min_clearance_m"] >= -1e-3
                 assert r["lateral_slip_m"] <= 0.01
-    for name in ("wbmp", "ompl", "sequential"):
+    for name in ("wbmp", "ompl", "ompl_rs", "sequential"):
         assert summ["planners"][name]["successes"] >= 1, (name, results.for_planner(name))
-    for other in ("ompl", "sequential"):
+    for other in ("ompl", "ompl_rs", "sequential"):
         ratios = []
         for prob in results.problems:
             a = [r for r in results.records if r["problem"] == prob and r["planner"] == "wbmp"]
@@ -129,6 +129,6 @@ def test_json_and_csv(results, tmp_path):
     doc = json.loads(results.save_json(tmp_path / "r.json").read_text())
     assert doc["machine"]["cpu_count"] >= 1 and doc["machine"]["cpu_model"] is not None
     assert doc["versions"]["coal"] and doc["versions"]["ompl"] and doc["versions"]["numpy"]
-    assert len(doc["records"]) == 8
+    assert len(doc["records"]) == 10
     rows = (results.save_csv(tmp_path / "r.csv")).read_text().strip().splitlines()
-    assert len(rows) == 1 + 8 and rows[0].startswith("problem,")
+    assert len(rows) == 1 + 10 and rows[0].startswith("problem,")
