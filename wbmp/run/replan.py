@@ -10,16 +10,17 @@ clock of the planning. When planning takes longer than braking, a real robot
 waits at rest for the difference; the simulated clock does not add that wait, so
 that the same run gives the same motion (the latency is reported, not replayed).
 
-The new motion is first optimised from a warm start: the rest of the old path
-resampled to the optimiser's knots from the stop configuration (trajectory
-optimisation needs no lattice search then). When that fails (the change blocks
-the old route) the full pipeline plans from the stop configuration.
+The new motion is warm-started from the rest of the old one
+(:func:`warm_start_plan`): the old final configuration is the first goal
+candidate (no goal search) with a new lattice seed, and only then new goal
+configurations are searched.
 """
 
 from __future__ import annotations
 
 import logging
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -44,14 +45,34 @@ def _resample(Q, N: int) -> np.ndarray:
     return np.column_stack([np.interp(u, s, Q[:, j]) for j in range(9)])
 
 
-def warm_start_plan(planner, problem, world, rest_q) -> Solution | None:
-    """Optimise from the remaining old path ``rest_q`` (K, 9).
+@dataclass(frozen=True)
+class _OldGoal:
+    """The old motion's final configuration offered as the first goal candidate."""
 
-    Returns a failed Solution when the planner's early checks decide the problem (e.g.
-    the goal is no longer connected to the robot), None when the optimisation does not
-    solve (then the full pipeline is tried).
+    q: np.ndarray
+
+
+def warm_start_plan(planner, problem, world, rest_q):
+    """Plan from ``rest_q[0]`` (at rest) warm-started from the rest of the old motion.
+
+    1. The planner's early checks (a closed door: ``unreachable_goal`` at once).
+    2. The planner's candidate loop (lattice seed, optimisation, timing,
+       verification) with the old final configuration ``rest_q[-1]`` as the first
+       goal candidate when the new map leaves it free (no goal search), then new
+       candidates.
+
+    The old path itself is not used as the optimiser's seed: it runs through the
+    obstacle that triggered the replan, and IPOPT spent 1.6 s to declare it
+    infeasible on ``problems/dynamic/box_dropped.yaml`` (a lattice seed to the old
+    goal: 0.7 s to a solution).
+
+    Returns
+    -------
+    (Solution, str)
+        The result and which goal produced it (``"old_goal"``, ``"new_goal"`` or
+        ``"early"``).
     """
-    from wbmp.planning.optimise.trajopt import TrajectoryOptimiser
+    from wbmp.planning.goal.ik import iter_goal_configurations
     from wbmp.planning.planner import _Clock, goal_spec, world_index
 
     robot = planner._robot_for(problem)
@@ -63,16 +84,38 @@ def warm_start_plan(planner, problem, world, rest_q) -> Solution | None:
     goal = goal_spec(problem)
     early = planner._early_status(ctx, verifier, seed[0], goal)
     if early is not None:  # decided without optimising (e.g. the door closed)
-        return planner._fail(problem, early[0], early[1], clock)
-    with clock.stage("optimise"):
-        res = TrajectoryOptimiser(ctx, int(opts.knots), planner.options.trajopt).solve(
-            seed, goal, time_limit=opts.time_limit
-        )
-    if not res.ok:
-        return None
+        return planner._fail(problem, early[0], early[1], clock), "early"
     limits = opts.limits.apply(robot.limits)
-    sol = planner._finish(problem, ctx, verifier, limits, res.Q, goal, clock)
-    return sol if sol.success else None
+    q_goal = np.asarray(rest_q[-1], float)
+    first = []
+    dm, _, ds = verifier.clearances(q_goal)
+    if dm > 0.0 and ds > 0.0:
+        first = [_OldGoal(q_goal)]
+    log.debug("replan: old goal clearance %.3f m (map), %.3f m (self)", dm, ds)
+    new = iter_goal_configurations(
+        ctx,
+        seed[0],
+        goal.position,
+        goal.rotation,
+        goal.base,
+        planner.options.goal,
+        pos_tol=0.002,
+        ori_tol=goal.orientation_tolerance,
+    )
+    used = []
+
+    def cands():
+        for c in first:
+            used.append("old_goal")
+            yield c
+        for c in new:
+            used.append("new_goal")
+            yield c
+
+    sol = planner._optimise_candidates(
+        problem, ctx, verifier, limits, seed[0], goal, cands(), clock
+    )
+    return sol, (used[-1] if used else "new_goal")
 
 
 def replan(planner, solution, world, t: float, q, qd, problem=None) -> Solution:
@@ -97,7 +140,7 @@ def replan(planner, solution, world, t: float, q, qd, problem=None) -> Solution:
         ``trajectory`` starts at time 0 at (q, qd): the stop along the old path, then
         the new motion. On failure the status says why and the trajectory is the stop
         alone (the robot ends at rest). ``metrics.extra`` holds ``brake_time_s``,
-        ``replan_latency_s`` and ``warm_start`` (bool).
+        ``replan_latency_s`` and ``warm_start`` (which one, see :func:`warm_start_plan`).
     """
     problem = problem or solution.problem_spec
     robot = planner._robot_for(problem)
@@ -122,15 +165,12 @@ def replan(planner, solution, world, t: float, q, qd, problem=None) -> Solution:
     )
     sub = _problem_from(problem, q_stop)
     t0 = time.perf_counter()
-    new, warm = warm_start_plan(planner, sub, world, rest_q), True
-    if new is None:
-        warm = False
-        new = planner.plan(sub, world=world)
+    new, warm = warm_start_plan(planner, sub, world, rest_q)
     latency = time.perf_counter() - t0
     extra = {
         "brake_time_s": float(brake.duration),
         "replan_latency_s": float(latency),
-        "warm_start": bool(warm and new.success),
+        "warm_start": warm,
     }
     if not new.success:
         out = Solution.failure(problem.name, new.status, new.message, timing=new.timing_s)

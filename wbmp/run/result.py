@@ -29,7 +29,7 @@ class ReplanRecord:
             "latency_s": float(self.latency_s),
             "status": self.status,
             "brake_time_s": float(extra.get("brake_time_s", 0.0)),
-            "warm_start": bool(extra.get("warm_start", False)),
+            "warm_start": str(extra.get("warm_start", "")),
         }
 
 
