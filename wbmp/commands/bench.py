@@ -5,6 +5,9 @@ Modes (one function each):
 * ``wbmp bench --mapping``: occupancy integration and SDF rebuild timings;
 * ``wbmp bench generate --rooms N --seed S -o DIR``: write N procedurally generated
   reaching problems (:mod:`wbmp.bench.generate`), feasible by construction;
+* ``wbmp bench generate --dynamic --rooms N --seed S -o DIR``: generated problems whose
+  scene changes while the robot drives, and ``wbmp bench --dynamic [PATHS…]``: run them
+  with ``wbmp run`` (:mod:`wbmp.bench.dynamic`);
 * ``wbmp bench [PATHS…] [--planners wbmp,ompl,sequential] [--repeat K] [--workers W]
   [-o results.json] [--csv results.csv] [--scaling]``: the planner benchmark
   (:mod:`wbmp.bench.cli_run`, :mod:`wbmp.bench.runner`).
@@ -30,6 +33,11 @@ def add_arguments(parser) -> None:
         help="'generate' to write generated problems, else problem files or folders to benchmark",
     )
     parser.add_argument("--mapping", action="store_true", help="mapping benchmark")
+    parser.add_argument(
+        "--dynamic",
+        action="store_true",
+        help="scene-change benchmark (wbmp run); with 'generate': write dynamic problems",
+    )
     parser.add_argument("--repeats", type=int, default=7, help="repeats per figure (median)")
     g = parser.add_argument_group("generate")
     g.add_argument("--rooms", type=int, default=30, help="number of problems (default 30)")
@@ -56,6 +64,8 @@ def run(args) -> int:
         if len(targets) > 1:
             raise InputError(f"unexpected arguments after 'generate': {' '.join(targets[1:])}")
         return run_generate(args)
+    if getattr(args, "dynamic", False):
+        return run_dynamic(args, targets)
     from wbmp.bench.cli_run import run_from_args
 
     args.paths = targets
@@ -85,6 +95,17 @@ def run_generate(args) -> int:
         raise InputError(f"expected --seed >= 0, got {args.seed}", field="--seed")
     from wbmp.bench.generate import generate_problems, write_problems
 
+    if getattr(args, "dynamic", False):
+        from wbmp.bench.dynamic import generate_dynamic_problems
+
+        def tell(k, n, name):
+            print(f"  {k}/{n} {name}", flush=True)
+
+        problems = generate_dynamic_problems(args.rooms, args.seed, progress=tell)
+        out = args.output or "problems/bench_dynamic"
+        paths = write_problems(problems, out)
+        print(f"wrote {len(paths)} dynamic problems to {out}")
+        return 0
     problems = generate_problems(args.rooms, args.seed)
     out = args.output or "problems/bench"
     paths = write_problems(problems, out)
@@ -94,4 +115,29 @@ def run_generate(args) -> int:
         kinds[key] = kinds.get(key, 0) + 1
     summary = ", ".join(f"{n} {k} ({m})" for (k, m), n in sorted(kinds.items()))
     print(f"wrote {len(paths)} problems to {out}: {summary}")
+    return 0
+
+
+def run_dynamic(args, targets) -> int:
+    """``wbmp bench --dynamic [PATHS]``: run problems with scene events and report."""
+    import json
+
+    from wbmp.bench.dynamic import run_dynamic_bench, summary_text
+    from wbmp.paths import problems_dir
+
+    paths = targets or [str(problems_dir() / "bench_dynamic")]
+
+    def tell(rec):
+        if not getattr(args, "no_progress", False):
+            print(
+                f"  {rec['problem']}: {rec['status']}, {len(rec['replans'])} replans, "
+                f"closest {rec['min_true_clearance_m']:.3f} m, {rec['wall_s']:.1f} s",
+                flush=True,
+            )
+
+    res = run_dynamic_bench(paths, workers=max(1, int(args.workers)), progress=tell)
+    print(summary_text(res["summary"]))
+    if args.output:
+        with open(args.output, "w") as fh:
+            json.dump(res, fh, indent=1, default=float)
     return 0

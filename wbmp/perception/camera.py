@@ -107,7 +107,20 @@ def backproject(depth, intr: KinectIntrinsics, T_world_cam=None, organised=False
     if depth.shape != (intr.height, intr.width):
         raise InputError(f"depth image is {depth.shape}, intrinsics say {intr.height}x{intr.width}")
     valid = valid_mask(depth, intr)
-    P = pixel_rays(intr) * np.where(valid, depth, np.nan)[..., None]
+    if organised:
+        P = pixel_rays(intr) * np.where(valid, depth, np.nan)[..., None]
+    else:
+        # only the valid pixels, rotated component-wise: a (N, 3) @ (3, 3) product goes
+        # through multi-threaded BLAS, 4-8x slower on a busy 2-core machine
+        v, u = np.nonzero(valid)
+        z = depth[v, u]
+        x = (u - intr.cx) / intr.fx * z
+        y = (v - intr.cy) / intr.fy * z
+        if T_world_cam is None:
+            return np.column_stack([x, y, z])
+        T = np.asarray(T_world_cam, dtype=float)
+        R, t = T[:3, :3], T[:3, 3]
+        return np.column_stack([R[i, 0] * x + R[i, 1] * y + R[i, 2] * z + t[i] for i in range(3)])
     if T_world_cam is not None:
         T = np.asarray(T_world_cam, dtype=float)
         P = P @ T[:3, :3].T + T[:3, 3]

@@ -1,0 +1,229 @@
+"""Dynamic benchmark: generated problems whose scene changes, run with ``wbmp run``.
+
+``wbmp bench generate --dynamic`` takes the generated rooms of
+:mod:`wbmp.bench.generate`, plans each one, and puts a box down on the planned
+base route while the robot drives (a ``world.events`` add, DESIGN.md §3.2), far
+enough ahead for the Kinect (≥ ``AHEAD`` m of route). A problem is kept only when
+it is feasible by construction: the same problem with the box present from the
+start is solved (and the solution clears the true obstacles) — the witness.
+
+``wbmp bench --dynamic`` runs each problem (:func:`wbmp.run.run`) and reports the
+frame fusion time (incl. the SDF update), the time to check the rest of the motion,
+the replan latencies, the success rate and the contacts with the true scene (the
+run's coal check against the obstacles present at each sample time).
+"""
+
+from __future__ import annotations
+
+import copy
+import logging
+import time
+from pathlib import Path
+
+import numpy as np
+
+from wbmp.bench.generate import GeneratedProblem, generate_problem
+
+log = logging.getLogger("wbmp")
+
+#: route length (m) kept between the robot at the event time and the box
+AHEAD = 1.8
+#: tries of box placements per room
+TRIES = 4
+
+
+def _problem(data):
+    from wbmp.problem import Problem
+
+    return Problem.from_dict(data)
+
+
+def _box_on_route(rng, traj):
+    """(box obstacle dict, event time s) on the planned base route, or None if too short."""
+    xy = np.asarray(traj.q)[:, :2]
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(xy, axis=0), axis=1))])
+    L = float(s[-1])
+    if L < AHEAD + 1.2:
+        return None
+    sb = float(rng.uniform(AHEAD + 0.4, max(AHEAD + 0.5, L - 0.9)))
+    i = int(np.searchsorted(s, sb))
+    d = xy[min(i + 1, len(xy) - 1)] - xy[max(i - 1, 0)]
+    n = np.array([-d[1], d[0]]) / max(np.linalg.norm(d), 1e-9)
+    p = xy[i] + n * rng.uniform(-0.15, 0.15)
+    size = [
+        float(rng.uniform(0.3, 0.5)),
+        float(rng.uniform(0.3, 0.5)),
+        float(rng.uniform(0.4, 0.8)),
+    ]
+    yaw = float(rng.uniform(-np.pi, np.pi))
+    pose = [
+        float(p[0]),
+        float(p[1]),
+        size[2] / 2,
+        float(np.cos(yaw / 2)),
+        0.0,
+        0.0,
+        float(np.sin(yaw / 2)),
+    ]
+    box = {
+        "name": "dropped_box",
+        "type": "box",
+        "size": [round(v, 3) for v in size],
+        "pose": [round(v, 4) for v in pose],
+    }
+    j = int(np.searchsorted(s, sb - AHEAD))
+    t_event = round(max(float(traj.t[min(j, len(traj.t) - 1)]), 0.2), 2)
+    return box, t_event
+
+
+def generate_dynamic_problem(seed: int, index: int, planner=None, max_rooms: int = 5):
+    """The dynamic problem number ``index`` of ``seed`` (deterministic), or None.
+
+    Tries up to ``max_rooms`` generated rooms (``index * 100 + k``) and ``TRIES`` box
+    placements in each; returns a :class:`GeneratedProblem` whose ``info`` holds the
+    witness (status and time of the plan with the box present from the start).
+    """
+    from wbmp.planning import Planner
+
+    planner = planner or Planner()
+    rng = np.random.default_rng([int(seed), int(index), 7])
+    for k in range(max_rooms):
+        gp = generate_problem(seed, index * 100 + k)
+        data = copy.deepcopy(gp.data)
+        data["name"] = f"dyn_{seed}_{index:03d}"
+        data["world"].setdefault("sensing", {})["rate"] = 5.0
+        first = planner.plan(_problem(data))
+        if not first.success:
+            continue
+        for _ in range(TRIES):
+            placed = _box_on_route(rng, first.trajectory)
+            if placed is None:
+                break
+            box, t_event = placed
+            witness = copy.deepcopy(data)
+            witness["world"]["obstacles"] = [*witness["world"]["obstacles"], box]
+            t0 = time.perf_counter()
+            w = planner.plan(_problem(witness))
+            clear = w.metrics.extra.get("min_clearance_truth_m", 1.0)
+            if not (w.success and (clear is None or clear > 0.0)):
+                continue
+            data["world"]["events"] = [{"at": t_event, "add": box}]
+            header = (
+                f"# Generated dynamic problem (seed {seed}, index {index}): room "
+                f"{gp.name}; at t = {t_event} s a box is put down on the planned base route.\n"
+                f"# Feasible by construction: with the box present from the start it is "
+                f"{w.status} ({time.perf_counter() - t0:.1f} s).\n"
+            )
+            info = {"witness_status": w.status, "room": gp.name, "event_time_s": t_event}
+            return GeneratedProblem(data["name"], data, header, gp.approach, gp.kind, info)
+    return None
+
+
+def generate_dynamic_problems(n: int, seed: int, progress=None) -> list:
+    """``n`` dynamic problems of ``seed`` (indices 0, 1, ... skipping rooms without one)."""
+    from wbmp.planning import Planner
+
+    planner, out, index = Planner(), [], 0
+    while len(out) < n and index < 3 * n + 10:
+        gp = generate_dynamic_problem(seed, index, planner)
+        index += 1
+        if gp is not None:
+            out.append(gp)
+            if progress is not None:
+                progress(len(out), n, gp.name)
+    return out
+
+
+def run_dynamic_problem(path) -> dict:
+    """Run one problem file; plain data for the report (one worker's job)."""
+    from wbmp.run import run
+
+    t0 = time.perf_counter()
+    r = run(Path(path))
+    return {
+        "problem": r.problem.name,
+        "file": str(path),
+        "status": r.status,
+        "success": bool(r.success),
+        "min_true_clearance_m": r.min_true_clearance,
+        "contact": bool(r.min_true_clearance <= 0.0),
+        "replans": [x.to_dict() for x in r.replans],
+        "fuse_s": [x["fuse_s"] for x in r.timings],
+        "check_s": [x["check_s"] for x in r.timings],
+        "motion_time_s": float(r.trajectory.duration),
+        "wall_s": time.perf_counter() - t0,
+    }
+
+
+def run_dynamic_bench(paths, workers: int = 1, progress=None) -> dict:
+    """Run every problem file (``*.yaml`` in folders) and summarise (see the module docstring)."""
+    from wbmp.bench.runner import problem_files
+
+    files = problem_files(paths)
+    records = []
+    if workers <= 1:
+        for f in files:
+            records.append(run_dynamic_problem(f))
+            if progress is not None:
+                progress(records[-1])
+    else:
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(max_workers=workers) as ex:
+            for rec in ex.map(run_dynamic_problem, files):
+                records.append(rec)
+                if progress is not None:
+                    progress(rec)
+    return {"summary": summarise(records), "problems": records}
+
+
+def _pct(values, q) -> float | None:
+    return float(np.percentile(values, q)) if len(values) else None
+
+
+def summarise(records) -> dict:
+    """Medians / p95 of the timings, success rate, contacts."""
+    fuse = [v for r in records for v in r["fuse_s"]]
+    check = [v for r in records for v in r["check_s"]]
+    lat = [x["latency_s"] for r in records for x in r["replans"]]
+    n = len(records)
+    statuses = sorted({r["status"] for r in records})
+    return {
+        "problems": n,
+        "success_rate": sum(r["success"] and not r["contact"] for r in records) / n if n else 0.0,
+        "contacts": sum(r["contact"] for r in records),
+        "frames": len(fuse),
+        "fuse_median_ms": None if not fuse else 1e3 * _pct(fuse, 50),
+        "fuse_p95_ms": None if not fuse else 1e3 * _pct(fuse, 95),
+        "check_median_ms": None if not check else 1e3 * _pct(check, 50),
+        "check_p95_ms": None if not check else 1e3 * _pct(check, 95),
+        "replans": len(lat),
+        "replan_latency_median_s": _pct(lat, 50),
+        "replan_latency_p95_s": _pct(lat, 95),
+        "statuses": {s: sum(r["status"] == s for r in records) for s in statuses},
+    }
+
+
+def summary_text(s: dict) -> str:
+    """The report printed by ``wbmp bench --dynamic``."""
+
+    def f(v, fmt):
+        return "n/a" if v is None else format(v, fmt)
+
+    return "\n".join(
+        [
+            f"dynamic benchmark: {s['problems']} problems, {s['frames']} Kinect frames, "
+            f"{s['replans']} replans",
+            f"  fuse 640x480 frame + SDF update  median {f(s['fuse_median_ms'], '.1f')} ms, "
+            f"p95 {f(s['fuse_p95_ms'], '.1f')} ms (target median <= 30 ms)",
+            f"  check rest of motion             median {f(s['check_median_ms'], '.2f')} ms, "
+            f"p95 {f(s['check_p95_ms'], '.2f')} ms (target <= 10 ms)",
+            f"  replan latency                   median "
+            f"{f(s['replan_latency_median_s'], '.2f')} s, "
+            f"p95 {f(s['replan_latency_p95_s'], '.2f')} s (targets 0.3 s / 1 s)",
+            f"  success {100 * s['success_rate']:.0f} % (goal reached, no contact; "
+            "target >= 95 %), "
+            f"contacts with the true scene: {s['contacts']}",
+            f"  statuses: {s['statuses']}",
+        ]
+    )
