@@ -72,12 +72,12 @@ def warm_start_plan(planner, problem, world, rest_q):
         The result and which goal produced it (``"old_goal"``, ``"new_goal"`` or
         ``"early"``).
     """
-    from wbmp.planning.goal.ik import iter_goal_configurations
-    from wbmp.planning.planner import _Clock, goal_spec, world_index
+    from wbmp.planning.attempts import StageClock, goal_candidates, try_candidates
+    from wbmp.planning.planner import goal_spec, world_index
 
     robot = planner._robot_for(problem)
     opts = problem.options
-    clock = _Clock(None)
+    clock = StageClock(None)
     with clock.stage("map"):
         ctx, verifier = world_index(world, robot, opts.clearance)
     seed = _resample(np.asarray(rest_q, float), int(opts.knots))
@@ -92,16 +92,7 @@ def warm_start_plan(planner, problem, world, rest_q):
     if dm > 0.0 and ds > 0.0:
         first = [_OldGoal(q_goal)]
     log.debug("replan: old goal clearance %.3f m (map), %.3f m (self)", dm, ds)
-    new = iter_goal_configurations(
-        ctx,
-        seed[0],
-        goal.position,
-        goal.rotation,
-        goal.base,
-        planner.options.goal,
-        pos_tol=0.002,
-        ori_tol=goal.orientation_tolerance,
-    )
+    new = goal_candidates(ctx, seed[0], goal, planner.options.goal)
     used = []
 
     def cands():
@@ -112,8 +103,17 @@ def warm_start_plan(planner, problem, world, rest_q):
             used.append("new_goal")
             yield c
 
-    sol = planner._optimise_candidates(
-        problem, ctx, verifier, limits, seed[0], goal, cands(), clock
+    def attempt(cand, unfold):
+        return planner._attempt(problem, ctx, verifier, limits, seed[0], goal, clock, cand, unfold)
+
+    sol = try_candidates(
+        problem,
+        cands(),
+        clock,
+        attempt,
+        max_candidates=planner.options.max_candidates + len(first),
+        variants=(planner.options.seed.unfold_fraction, 0.8),
+        time_limit=opts.time_limit,
     )
     return sol, (used[-1] if used else "new_goal")
 
