@@ -13,8 +13,11 @@ linearised distance field are parameters, filled from numpy before each solve:
 * self slot: ``|c_a(q) - c_b(q)| - r_ab >= margin`` for a chosen sphere pair;
 * box slot: an arm sphere against the base box, in ``base_link``.
 
-An unused slot has all-zero selectors and ``k = 1`` (always satisfied). The
-solver is built once and cached: a new map or goal only changes numbers.
+An unused slot has all-zero selectors and ``k = 1`` (always satisfied). A new map
+or goal only changes numbers. The expressions of one knot, one midpoint and the goal
+are compiled once per robot model and kept in the user cache
+(:mod:`wbmp.planning.optimise.pieces`); this module maps them over the points and
+assembles the Jacobian and the Hessian of the Lagrangian that IPOPT needs from theirs.
 """
 
 from __future__ import annotations
