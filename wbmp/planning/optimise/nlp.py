@@ -271,7 +271,8 @@ def _rest_functions(N: int, weights: NlpWeights) -> tuple:
     )
 
 
-#: IPOPT options of every solve (warm starts add theirs per call)
+#: IPOPT options of every solve (warm starts add theirs). MUMPS without its own scaling:
+#: a third less time per iteration here, same iterations (``wbmp bench`` on problems/bench)
 IPOPT_OPTIONS = (
     ("print_level", 0),
     ("mu_strategy", "adaptive"),
@@ -281,6 +282,8 @@ IPOPT_OPTIONS = (
     ("acceptable_iter", 5),
     ("constr_viol_tol", 1e-6),
     ("sb", "yes"),
+    ("mumps_permuting_scaling", 0),
+    ("mumps_scaling", 0),
 )
 
 #: IPOPT options added for a warm start (primal and dual values of the previous round)
