@@ -154,17 +154,24 @@ CLI_NEEDS = {
         ["bench", str(TINY), "--planners", "ompl", "--no-progress"],
         ["bench", str(TINY), "--planners", "wbmp,sequential", "--no-progress"],
     ],
+    "distributed": [
+        ["bench", str(TINY), "--planners", "wbmp", "--executor", "dask", "--no-progress"],
+        ["solve", str(TINY), "-o", "{tmp}/", "--executor", "dask"],
+    ],
 }
+CLI_NEEDS["dask"] = CLI_NEEDS["distributed"]
 
 
 @pytest.mark.parametrize("module", sorted(CLI_NEEDS))
-def test_cli_names_the_extra_of_a_missing_package(module, monkeypatch, capsys):
+def test_cli_names_the_extra_of_a_missing_package(module, monkeypatch, capsys, tmp_path):
     _hide(monkeypatch, module)
     extra = OPTIONAL[module][0]
     for argv in CLI_NEEDS[module]:
+        argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
         assert main(argv) == 2, argv
         err = _one_line(capsys, extra)
-        assert f"'{module}'" in err
+        assert "is not installed" in err
+    assert not list(tmp_path.iterdir())  # nothing planned, nothing written
 
 
 def test_every_optional_package_has_a_test():

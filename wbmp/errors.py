@@ -41,6 +41,8 @@ class InputError(WbmpError, ValueError):
 #: optional module -> (extra that installs it, what needs it)
 OPTIONAL = {
     "ompl": ("bench", "the ompl and sequential baselines"),
+    "distributed": ("dask", "--executor dask"),
+    "dask": ("dask", "--executor dask"),
     "IPython": ("dev", "notebook views (wbmp.viz.show)"),
 }
 

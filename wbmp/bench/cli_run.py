@@ -1,6 +1,7 @@
 """Arguments and run logic of ``wbmp bench [PATHS…]`` (the planner benchmark) and ``--scaling``.
 
 ``wbmp bench [PATHS…] [--planners wbmp,ompl,sequential] [--repeat K] [--workers W]
+[--executor serial|process|dask] [--scheduler tcp://HOST:PORT]
 [-o results.json] [--csv results.csv] [--scaling] [--profile]``; PATHS default to
 ``problems/bench`` when it exists, else ``problems/``.
 """
@@ -31,7 +32,9 @@ def add_run_arguments(parser, positional: bool = True, output: bool = True) -> N
         help="comma-separated planners (wbmp, ompl, ompl_rs, sequential)",
     )
     parser.add_argument("--repeat", type=int, default=1, help="timed runs per problem and planner")
-    parser.add_argument("--workers", type=int, default=1, help="parallel worker processes")
+    from wbmp.bench.executor import add_executor_arguments
+
+    add_executor_arguments(parser)
     if output:
         parser.add_argument("-o", "--output", default=None, help="write the results JSON here")
     parser.add_argument(
@@ -84,6 +87,7 @@ def run_from_args(args) -> int:
             doc = {"machine": machine_info(), "versions": package_versions(), "scaling": rows}
             Path(args.output).write_text(json.dumps(json_safe(doc), indent=2))
         return 0
+    from wbmp.bench.executor import options_from_args
     from wbmp.bench.report import render_tables
     from wbmp.bench.runner import run_bench
 
@@ -97,16 +101,16 @@ def run_from_args(args) -> int:
         paths,
         planners=planners,
         repeat=args.repeat,
-        workers=args.workers,
         progress=not args.no_progress,
         warmup=not args.no_warmup,
+        executor=options_from_args(args),
     )
     if not res.records:
         raise InputError(f"no problem files in {', '.join(map(str, paths))}")
     m = res.machine
     console.print(
         f"{m['cpu_model']} ({m['cpu_count']} cores), Python {m['python']}, "
-        f"workers {res.workers}, wall {res.wall_time_s:.1f} s"
+        f"{res.executor} executor, workers {res.workers}, wall {res.wall_time_s:.1f} s"
     )
     render_tables(res, console)
     if args.profile:
@@ -115,6 +119,12 @@ def run_from_args(args) -> int:
             profiling.report(profiling.disable()),
             markup=False,
             highlight=False,
+        )
+    retried = {r["problem"]: r["retried"] for r in res.records if r.get("retried")}
+    if retried:
+        console.print(
+            "run again after their worker died: "
+            + ", ".join(f"{p} ({n}x)" for p, n in retried.items())
         )
     if args.output:
         res.save_json(args.output)

@@ -16,27 +16,20 @@ Planners are looked up by name in :data:`PLANNERS` (``wbmp``, ``ompl``,
 ``robot -> object with plan(problem, world=...) -> Solution``). A planner
 given as ``(name, factory)`` is used without registering.
 
-Parallel runs (``workers > 1``): one task per problem in a
-``ProcessPoolExecutor`` with the ``spawn`` context; each worker process loads
-the robot and its planners once (and warms them up on its first problem).
-
-Fanning out over a cluster needs no change in the planners: the unit of work
-is :func:`run_problem` ``(path, planner_names, repeat) -> list[dict]`` — a
-plain function of picklable arguments returning plain records. With Dask,
-``client.map(run_problem, paths, planners=..., repeat=...)`` then
-``client.gather``; with Ray, ``ray.remote(run_problem).remote(path, ...)`` per
-problem (or per (problem, planner) pair, passing a one-name tuple) and
-``ray.get``. The records are merged into :class:`BenchResults` exactly as here
-(``BenchResults(records=..., machine=machine_info(), ...)``). Workers must each
-warm up (the first task per worker is slower) — run one warm-up task per worker,
-or give each task several problems.
+Parallel and distributed runs go through :func:`wbmp.bench.executor.run_tasks`:
+one task per problem, the unit of work being :func:`run_problem`
+``(path, planner_names, repeat, warmup) -> list[dict]`` — a plain function of
+picklable arguments returning plain records — in ``spawn`` processes
+(``workers > 1``) or on Dask (``executor="dask"``, a LocalCluster or the
+cluster at ``scheduler``). Each worker process loads the robot and its planners
+once (and warms them up on its first problem). A task that fails gives
+``status: error`` records for its problem; a task re-run because its worker
+died has ``retried > 0`` in its records.
 """
 
 from __future__ import annotations
 
-import concurrent.futures as cf
 import logging
-import multiprocessing as mp
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -44,6 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from wbmp.bench.check import CheckResult, check_solution
+from wbmp.bench.executor import ExecutorOptions, run_tasks
 from wbmp.bench.report import machine_info, package_versions
 
 log = logging.getLogger("wbmp")
@@ -148,6 +142,8 @@ class BenchResults:
     machine, versions : dict
     wall_time_s : float
     workers : int
+    executor : str
+        ``serial``, ``process`` or ``dask``.
     """
 
     records: list
@@ -157,6 +153,7 @@ class BenchResults:
     versions: dict = field(default_factory=package_versions)
     wall_time_s: float = 0.0
     workers: int = 1
+    executor: str = "serial"
 
     def for_planner(self, name: str) -> list:
         return [r for r in self.records if r["planner"] == name]
@@ -171,6 +168,7 @@ class BenchResults:
             "problems": self.problems,
             "wall_time_s": self.wall_time_s,
             "workers": self.workers,
+            "executor": self.executor,
             "summary": summarise(self),
             "records": self.records,
         }
@@ -310,6 +308,8 @@ def run_bench(
     workers: int = 1,
     progress: bool = True,
     warmup: bool = True,
+    executor=None,
+    scheduler: str | None = None,
 ) -> BenchResults:
     """Run every planner on every problem and check every result.
 
@@ -321,11 +321,17 @@ def run_bench(
     repeat : int
         Timed runs per (problem, planner).
     workers : int
-        Processes (1: this process).
+        Processes (1: this process) or Dask LocalCluster workers.
     progress : bool
         Rich progress bar on stderr.
     warmup : bool
         One untimed plan per planner and process before timing.
+    executor : str or ExecutorOptions, optional
+        ``serial``, ``process`` or ``dask`` (:mod:`wbmp.bench.executor`); default
+        ``process`` when ``workers > 1`` (``dask`` with a ``scheduler``), else serial.
+        A problem whose task fails gets ``status: error`` records; the others go on.
+    scheduler : str, optional
+        Dask scheduler address (``tcp://HOST:PORT``); a LocalCluster when None.
 
     Returns
     -------
@@ -344,24 +350,26 @@ def run_bench(
             st = ", ".join(f"{r['planner']} {'ok' if r['success'] else r['status']}" for r in recs)
             bar.console.print(f"{Path(f).stem}: {st}")
 
+    opts = executor if isinstance(executor, ExecutorOptions) else None
+    opts = opts or ExecutorOptions.from_flags(executor, workers, scheduler)
+    from wbmp.problem import load_problem
+
+    for f in files:  # bad input stops the run before any work, naming the file
+        load_problem(f)
+    what = specs if opts.kind == "serial" else names  # factories only run in this process
+
     with bar:
         task = bar.add_task("bench", total=len(files))
-        if workers <= 1:
-            for f in files:
-                bar.update(task, description=f"{Path(f).stem}")
-                recs = run_problem(f, specs, repeat, warmup)
-                records += recs
-                done(f, recs)
-                bar.advance(task)
-        else:
-            ctx = mp.get_context("spawn")
-            with cf.ProcessPoolExecutor(max_workers=int(workers), mp_context=ctx) as ex:
-                futs = {ex.submit(run_problem, str(f), names, repeat, warmup): f for f in files}
-                for fut in cf.as_completed(futs):
-                    recs = fut.result()
-                    records += recs
-                    done(futs[fut], recs)
-                    bar.advance(task)
+
+        def on_done(o):
+            recs = o.value if o.ok else error_records(files[o.index], names, o.error)
+            for r in recs:
+                r["retried"] = o.retried
+            records.extend(recs)
+            done(files[o.index], recs)
+            bar.advance(task)
+
+        run_tasks(run_problem, [(str(f), what, repeat, warmup) for f in files], opts, on_done)
     order = {str(f): i for i, f in enumerate(files)}
     records.sort(key=lambda r: (order.get(r["file"], 0), names.index(r["planner"]), r["repeat"]))
     seen = []
@@ -373,8 +381,32 @@ def run_bench(
         planners=names,
         problems=seen,
         wall_time_s=time.perf_counter() - t_all,
-        workers=int(workers),
+        workers=int(opts.workers),
+        executor=opts.kind,
     )
+
+
+def error_records(path, planners, error: str) -> list:
+    """Records of a problem whose task failed (raised, or its worker died too often)."""
+    keys = ("motion_time_s", "base_path_length_m", "arm_path_length_rad", "min_clearance_m")
+    rec = {
+        "problem": Path(path).stem,
+        "file": str(path),
+        "repeat": 0,
+        "status": "error",
+        "message": error,
+        "claimed_success": False,
+        "check_ok": False,
+        "check_failures": [],
+        "success": False,
+        "warnings": [],
+        "plan_time_s": float("nan"),
+        "reported_total_s": float("nan"),
+        "map_time_s": float("nan"),
+        "stages": {},
+        **dict.fromkeys(keys),
+    }
+    return [{**rec, "planner": name} for name in planners]
 
 
 def _progress(enabled: bool):

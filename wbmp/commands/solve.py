@@ -3,6 +3,9 @@
 Progress goes to stderr; the result table to stdout (to stderr with ``--json``,
 which keeps stdout for the JSON document alone). Exit codes (DESIGN.md §4):
 0 solved, 1 no solution found (the status says why), 2 bad input.
+
+Several problems (or ``-o`` naming a folder: an existing one or ending in ``/``)
+make a batch, see :mod:`wbmp.commands._solve_batch`.
 """
 
 from __future__ import annotations
@@ -25,8 +28,15 @@ HELP = "plan a whole-body reaching motion for a problem YAML file"
 
 def add_arguments(parser) -> None:
     """Register the options of ``wbmp solve``."""
-    parser.add_argument("problem", help="problem YAML file (DESIGN.md §3)")
-    parser.add_argument("-o", "--output", type=Path, help="write the solution JSON here")
+    parser.add_argument(
+        "problem",
+        nargs="+",
+        metavar="PROBLEM",
+        help="problem YAML file(s) (DESIGN.md §3); several: a batch, -o names a folder",
+    )
+    parser.add_argument(
+        "-o", "--output", help="write the solution JSON here (a batch: into this folder)"
+    )
     parser.add_argument("--csv", type=Path, help="write the sampled trajectory as CSV here")
     parser.add_argument("--html", type=Path, help="write a self-contained meshcat HTML view")
     parser.add_argument("--view", action="store_true", help="open the live meshcat viewer")
@@ -35,10 +45,18 @@ def add_arguments(parser) -> None:
     )
     parser.add_argument("--time-limit", type=float, help="override options.time_limit (s)")
     parser.add_argument("--seed", type=int, help="override options.seed")
+    from wbmp.bench.executor import add_executor_arguments
+
+    add_executor_arguments(parser.add_argument_group("batch (several problems)"))
 
 
 def run(args) -> int:
     """Load, plan, write outputs and report; returns the exit code."""
+    from wbmp.commands._solve_batch import is_batch, run_batch
+
+    if is_batch(args):
+        return run_batch(args)
+    args.problem = args.problem[0]
     quiet = getattr(args, "quiet", False)
     try:
         problem = _load(args)

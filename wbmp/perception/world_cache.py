@@ -40,6 +40,8 @@ def world_key(problem) -> str:
     if w.obstacles and w.sensing.mode == "kinect" and getattr(w, "map", None) is None:
         d["_robot"] = file_sha256(problem.robot_path)
         d["_seed"] = int(problem.options.seed)
+        if not w.sensing.views:  # the one simulated view is taken at the start base
+            d["_start_base"] = [float(v) for v in problem.start.base]
     text = json.dumps(d, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()
 
