@@ -100,3 +100,37 @@ def test_door_too_narrow_for_the_base_is_named_in_under_a_second(robot):
     assert 0.5 <= width <= 0.6  # the door is 0.6 m; the base is 0.68 m wide
     assert "the base needs 0.73 m" in sol.message
     assert sol.timing_s.total < 1.0
+
+
+def test_seed_knots_meet_the_arc_condition_and_grow_with_the_route(house, robot):
+    qs = robot.home(np.array([-7.42, -2.72, 0.0]))
+    long = plan_seed(house, qs, robot.home(np.array([6.12, -1.32, 1.57])), None)
+    short = plan_seed(house, qs, robot.home(np.array([-3.07, -1.02, 0.0])), None)
+    assert len(short) == 40 and len(long) == 80  # ~5 m and ~15 m routes
+    for seed in (short, long):
+        d = np.diff(seed[:, :3], axis=0)
+        mid = seed[:-1, 2] + 0.5 * d[:, 2]
+        # chord of each interval along the mid heading (thesis eq. 2.9): no sideways part
+        lateral = -np.sin(mid) * d[:, 0] + np.cos(mid) * d[:, 1]
+        assert np.abs(lateral).max() < 1e-3
+
+
+def test_long_drive_is_a_base_only_part_then_a_whole_body_window(house, robot):
+    from wbmp.planning.seed.knots import route_length
+    from wbmp.planning.seed.lattice import WINDOW, plan_seed_split
+
+    qs = robot.home(np.array([-7.42, -2.72, 0.0]))
+    qg = robot.home(np.array([6.12, -1.32, 1.57]))
+    qg[3:] += 0.4
+    prefix, seed = plan_seed_split(house, qs, qg, None)
+    assert prefix is not None and np.allclose(prefix[0], qs)
+    assert np.allclose(prefix[-1], seed[0])  # the window starts where the drive ends
+    assert np.allclose(prefix[:, 3:], qs[3:])  # the arm rests while the base drives
+    assert route_length(seed[:, :3]) <= WINDOW + 0.5
+    assert len(seed) == 40 and np.allclose(seed[-1, 3:], qg[3:])
+    d = np.diff(prefix[:, :3], axis=0)
+    mid = prefix[:-1, 2] + 0.5 * d[:, 2]
+    assert np.abs(-np.sin(mid) * d[:, 0] + np.cos(mid) * d[:, 1]).max() < 1e-6
+    # a short drive is one whole-body seed
+    prefix, seed = plan_seed_split(house, qs, robot.home(np.array([-3.07, -1.02, 0.0])), None)
+    assert prefix is None and len(seed) == 40

@@ -125,8 +125,9 @@ class PlanOptions(Spec):
 
     Attributes
     ----------
-    knots : int
-        Trajectory-optimisation knots, >= 4.
+    knots : int or None
+        Trajectory-optimisation knots, >= 4; None (default): 40, 60 or 80 by the
+        route length and arm travel (:mod:`wbmp.planning.seed.knots`).
     clearance : float
         Distance in m kept between robot geometry and the map, >= 0.
     time_limit : float
@@ -139,7 +140,7 @@ class PlanOptions(Spec):
         Seed of every random generator, >= 0.
     """
 
-    knots: int = 40
+    knots: int | None = None
     clearance: float = 0.05
     time_limit: float = 10.0
     sample_dt: float = 0.01
@@ -147,7 +148,8 @@ class PlanOptions(Spec):
     seed: int = 0
 
     def __post_init__(self):
-        _setattr(self, "knots", integer(self.knots, "knots", minimum=4))
+        if self.knots is not None:
+            _setattr(self, "knots", integer(self.knots, "knots", minimum=4))
         _setattr(self, "clearance", number(self.clearance, "clearance", minimum=0.0))
         _setattr(self, "time_limit", number(self.time_limit, "time_limit", positive=True))
         _setattr(self, "sample_dt", number(self.sample_dt, "sample_dt", positive=True))
@@ -452,7 +454,8 @@ def _summary(p: Problem) -> str:
         f"θ={p.start.base[2]:g} rad; arm {start_arm}",
         f"goal      {_goal_text(p.goal)}",
         *_world_text(p.world),
-        f"options   knots {o.knots}, clearance {o.clearance:g} m, time limit {o.time_limit:g} s, "
-        f"sample dt {o.sample_dt:g} s, seed {o.seed}; limits: {limits}",
+        f"options   knots {o.knots or 'auto'}, clearance {o.clearance:g} m, "
+        f"time limit {o.time_limit:g} s, sample dt {o.sample_dt:g} s, seed {o.seed}; "
+        f"limits: {limits}",
     ]
     return "\n".join(lines)

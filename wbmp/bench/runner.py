@@ -225,8 +225,12 @@ def _world(problem, robot):
 
     if _CACHE["worlds"] is None:
         _CACHE["worlds"] = WorldCache()
+    from wbmp.planning.planner import world_index
+
     t0 = time.perf_counter()
     world, _ = _CACHE["worlds"].get(problem, robot)
+    # the planners' per-world index (costmap, verifier mesh) belongs to the world, built once
+    world_index(world, robot, problem.options.clearance)
     map_time = time.perf_counter() - t0
     return world, map_time
 

@@ -6,7 +6,11 @@ the target, the target table near the far wall with the tool target 0.15 m
 inside its near edge at 0.9 m. Two series:
 
 * size: 8 × 6, 12 × 10, 18 × 14 and 25 × 25 m rooms;
-* clutter: a 12 × 10 m room with 0, 10, 20 and 40 extra random boxes.
+* clutter: a 12 × 10 m room with 0, 10, 20 and 40 extra random boxes;
+* route: reaches in the real AWS small house (25 × 25 m ROS map, ``wbmp bench
+  generate --map``) with routes of about 3, 5, 10 and 15 m, same map;
+* area: the 5 m reach of the route series in square windows of 10, 15, 20 and
+  25 m of the same map (route fixed, map area growing).
 
 Per case: world build time, wbmp planning time per stage (after one untimed
 warm-up plan in the process; ``other`` is the planning time outside the named
@@ -18,6 +22,7 @@ untimed plan, while planning, plus the process's peak RSS so far
 
 from __future__ import annotations
 
+import copy
 import logging
 import resource
 import time
@@ -26,10 +31,16 @@ import tracemalloc
 import numpy as np
 
 from wbmp.bench.report import STAGES
+from wbmp.paths import problems_dir
 
 log = logging.getLogger("wbmp")
 
 SIZES = ((8.0, 6.0), (12.0, 10.0), (18.0, 14.0), (25.0, 25.0))
+#: the real house map of the route and area series, and their route-length ranges (m) and
+#: square window sides (m)
+HOUSE_MAP = problems_dir() / "maps/aws_small_house/map.yaml"
+ROUTES = ((2.5, 3.5), (4.5, 5.5), (9.0, 11.0), (14.0, 16.0))
+AREAS = (10.0, 15.0, 20.0, 25.0)
 CLUTTER = (0, 10, 20, 40)
 START = (1.0, 1.0, 0.0)
 
@@ -91,11 +102,43 @@ def room_problem(width, height, n_boxes=0, seed=0, name=None) -> dict:
     }
 
 
+def house_cases() -> list:
+    """[(series, label, problem dict)] of the two real-map series (see the module docstring)."""
+    from wbmp.bench.generate_map import index_map, map_problem
+
+    site = index_map(HOUSE_MAP)
+    out, five = [], None
+    for lo, hi in ROUTES:
+        gp = map_problem(site, 3, int(lo * 10), HOUSE_MAP.parent, route=(lo, hi))
+        if gp is None:
+            continue
+        d = gp.data
+        d["world"]["occupancy_map"] = str(HOUSE_MAP.resolve())
+        route = gp.info["route_m"]
+        out.append(("route", f"house, {route:.1f} m route", d))
+        if five is None and lo >= 4.0:
+            five = d
+    ext = np.asarray(site.world["bounds"], float)
+    for side in AREAS:
+        if five is None:
+            break
+        d = copy.deepcopy(five)
+        s0 = np.asarray(d["start"]["base"][:2], float)
+        t0 = np.asarray(d["goal"]["end_effector"]["position"][:2], float)
+        c = np.clip((s0 + t0) / 2, ext[0, :2] + side / 2, ext[1, :2] - side / 2)
+        lo = np.maximum(c - side / 2, ext[0, :2])
+        hi = np.minimum(c + side / 2, ext[1, :2])
+        d["world"]["bounds"] = [[*map(float, lo), 0.0], [*map(float, hi), ext[1, 2]]]
+        area = float(np.prod(hi - lo))
+        out.append(("area", f"house, {area:.0f} m², same route", d))
+    return out
+
+
 def scaling_cases() -> list:
-    """[(series, label, problem dict)] of both series."""
+    """[(series, label, problem dict)] of every series."""
     out = [("size", f"{w:g} x {h:g} m", room_problem(w, h)) for w, h in SIZES]
     out += [("clutter", f"12 x 10 m, {n} boxes", room_problem(12, 10, n)) for n in CLUTTER]
-    return out
+    return out + house_cases()
 
 
 def run_case(problem_dict, planner) -> dict:

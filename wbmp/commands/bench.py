@@ -5,6 +5,8 @@ Modes (one function each):
 * ``wbmp bench --mapping``: occupancy integration and SDF rebuild timings;
 * ``wbmp bench generate --rooms N --seed S -o DIR``: write N procedurally generated
   reaching problems (:mod:`wbmp.bench.generate`), feasible by construction;
+  with ``--map MAP.yaml`` (repeatable) N problems per real ROS map instead
+  (:mod:`wbmp.bench.generate_map`);
 * ``wbmp bench generate --dynamic --rooms N --seed S -o DIR``: generated problems whose
   scene changes while the robot drives, and ``wbmp bench --dynamic [PATHS…]``: run them
   with ``wbmp run`` (:mod:`wbmp.bench.dynamic`);
@@ -42,6 +44,13 @@ def add_arguments(parser) -> None:
     g = parser.add_argument_group("generate")
     g.add_argument("--rooms", type=int, default=30, help="number of problems (default 30)")
     g.add_argument("--seed", type=int, default=1, help="generator seed (default 1)")
+    g.add_argument(
+        "--map",
+        action="append",
+        metavar="MAP.yaml",
+        help="generate reaching problems on this ROS map instead of rooms (repeatable; "
+        "--rooms problems per map)",
+    )
     g.add_argument(
         "-o",
         "--output",
@@ -95,6 +104,8 @@ def run_generate(args) -> int:
         raise InputError(f"expected --seed >= 0, got {args.seed}", field="--seed")
     from wbmp.bench.generate import generate_problems, write_problems
 
+    if getattr(args, "map", None):
+        return run_generate_maps(args)
     if getattr(args, "dynamic", False):
         from wbmp.bench.dynamic import generate_dynamic_problems
 
@@ -140,4 +151,26 @@ def run_dynamic(args, targets) -> int:
     if args.output:
         with open(args.output, "w") as fh:
             json.dump(res, fh, indent=1, default=float)
+    return 0
+
+
+def run_generate_maps(args) -> int:
+    """Write ``--rooms`` problems on each ``--map`` to ``--output``."""
+    from pathlib import Path
+
+    from wbmp.bench.generate import write_problems
+    from wbmp.bench.generate_map import generate_map_problems, index_map
+
+    out = args.output or "problems/bench_real"
+    total = 0
+    for m in args.map:
+        if not Path(m).is_file():
+            raise InputError("no such ROS map YAML", file=m, field="--map")
+        site = index_map(m)
+        problems = generate_map_problems(m, args.rooms, args.seed, out, site)
+        write_problems(problems, out)
+        total += len(problems)
+        routes = ", ".join(f"{gp.info['route_m']:.1f}" for gp in problems)
+        print(f"{m}: {len(problems)} problems (routes {routes} m)")
+    print(f"wrote {total} problems to {out}")
     return 0

@@ -72,35 +72,51 @@ def column_signed_distance(mask, resolution: float, max_types: int = MAX_TYPES):
     voxels minus (the distance to the nearest free centre minus half a voxel).
     Requires at least one occupied and one free voxel.
 
-    Layers whose per-type distances (G_t(z) to occupied, to free, and the profile
-    bit) are equal have equal fields, so each distinct layer is computed once in
-    2-D and the 3-D array is one gather; under walls that reach the top of the
-    grid every layer above the floor is the same.
+    Columns of one type ``t`` share their profile, so their values are computed
+    together as an (n_t, U_t) array over the type's distinct layers (layers whose
+    per-type distances ``G`` and occupancy bit are equal give equal values), then
+    written as whole columns.
     """
     ct = column_types(mask, max_types)
     if ct is None:
         return None
     types, profiles = ct
+    nx, ny, nz = mask.shape
+    K = len(profiles)
     g_occ = np.stack([_layer_distance(p) for p in profiles])  # (K, nz)
     g_free = np.stack([_layer_distance(~p) for p in profiles])
-    sig = np.concatenate([g_occ, g_free, profiles.astype(float)], axis=0).T  # (nz, 3K)
-    sig = np.where(np.isinf(sig), -1.0, sig)
-    _, first, inv = np.unique(sig, axis=0, return_index=True, return_inverse=True)
+    flat = types.ravel()
     # squared 2-D distances are integers (voxels²): rounded, the sums below are exact and
     # their square roots equal scipy's 3-D EDT bit for bit
-    e2 = [np.rint(ndimage.distance_transform_edt(types != t) ** 2) for t in range(len(profiles))]
-    layers = np.empty(types.shape + (len(first),))
-    for u, z in enumerate(first):
-        out2 = np.full(types.shape, np.inf)
-        in2 = np.full(types.shape, np.inf)
-        for t in range(len(profiles)):
-            if np.isfinite(g_occ[t, z]):
-                np.minimum(out2, e2[t] + g_occ[t, z] ** 2, out=out2)
-            if np.isfinite(g_free[t, z]):
-                np.minimum(in2, e2[t] + g_free[t, z] ** 2, out=in2)
-        occ = profiles[types, z]
-        half = 0.5 * resolution  # same operations as SignedDistanceField.from_occupancy
-        layers[:, :, u] = np.where(
-            occ, -np.sqrt(in2) * resolution + half, np.sqrt(out2) * resolution - half
-        )
-    return np.take(layers, np.asarray(inv).ravel(), axis=2)
+    e2 = [np.rint(ndimage.distance_transform_edt(types != t) ** 2).ravel() for t in range(K)]
+    out = np.empty((nx * ny, nz))
+    for t in range(K):
+        idx = np.flatnonzero(flat == t)
+        occ = profiles[t]
+        g = np.where(occ[None, :], g_free, g_occ)  # (K, nz): distance to the other kind
+        sig = np.vstack([np.where(np.isinf(g), -1.0, g), occ[None, :]])
+        _, first, inv = np.unique(sig, axis=1, return_index=True, return_inverse=True)
+        gu, occ_u = g[:, first], occ[first]
+        inv = np.asarray(inv).ravel()
+        step = max(256, CHUNK // first.size)  # rows per chunk: temporaries stay in cache
+        for c0 in range(0, idx.size, step):
+            rows = idx[c0 : c0 + step]
+            out[rows] = _column_values(rows, e2, gu, occ_u, resolution)[:, inv]
+    return out.reshape(nx, ny, nz)
+
+
+#: elements per temporary array of :func:`_column_values` (cache-sized)
+CHUNK = 1 << 15
+
+
+def _column_values(rows, e2, gu, occ_u, resolution) -> np.ndarray:
+    """Signed values (len(rows), U) of flat cells ``rows`` over a type's distinct layers."""
+    best = np.full((rows.size, gu.shape[1]), np.inf)
+    for t2 in range(gu.shape[0]):
+        fin = np.isfinite(gu[t2])
+        if fin.any():
+            cand = e2[t2][rows][:, None] + gu[t2, fin][None, :] ** 2
+            best[:, fin] = np.minimum(best[:, fin], cand)
+    root = np.sqrt(best)
+    half = 0.5 * resolution  # same operations as SignedDistanceField.from_occupancy
+    return np.where(occ_u[None, :], -root * resolution + half, root * resolution - half)

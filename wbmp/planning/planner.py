@@ -26,7 +26,7 @@ from wbmp.planning.core.kin import planner_kinematics
 from wbmp.planning.goal.ik import GoalOptions
 from wbmp.planning.optimise.nlp import compiled_nlp
 from wbmp.planning.optimise.trajopt import GoalSpec, TrajectoryOptimiser, TrajoptOptions
-from wbmp.planning.seed.lattice import SeedOptions, plan_seed
+from wbmp.planning.seed.lattice import SeedOptions, plan_seed_split
 from wbmp.planning.seed.passage import unreachable_reason
 from wbmp.planning.verify.coal_check import MotionVerifier
 from wbmp.solution import Solution, Status
@@ -108,7 +108,8 @@ class Planner:
         t_build = time.perf_counter()
         if progress is not None:
             progress("build", None, "building the trajectory NLP (once per process)")
-        compiled_nlp(robot, int(problem.options.knots), compiled=self.options.trajopt.compiled)
+        for n in _knot_counts(problem):
+            compiled_nlp(robot, n, compiled=self.options.trajopt.compiled)
         import wbmp.planning.timing.topp  # noqa: F401  (toppra's first import is ~0.4 s)
 
         t_build = time.perf_counter() - t_build
@@ -201,14 +202,15 @@ class Planner:
         """One try towards goal candidate ``cand``: seed (arm unfolding over the last
         ``unfold`` of the route), optimisation, finish, and one refinement on small contact."""
         opts = problem.options
-        N = int(opts.knots)
+        N = None if opts.knots is None else int(opts.knots)  # None: by route length
         with clock.stage("seed", "lattice search for the base route"):
             seed_opts = _replace(self.options.seed, unfold_fraction=unfold)
-            seed = plan_seed(ctx, q_start, cand.q, N, seed_opts)
+            deadline = clock.t0 + opts.time_limit
+            prefix, seed = plan_seed_split(ctx, q_start, cand.q, N, seed_opts, deadline=deadline)
         if seed is None:
             return Outcome(Status.UNREACHABLE_GOAL, "no base route to the goal configuration", True)
         with clock.stage("optimise", "trajectory optimisation (IPOPT)"):
-            res = TrajectoryOptimiser(ctx, N, self.options.trajopt).solve(
+            res = TrajectoryOptimiser(ctx, len(seed), self.options.trajopt).solve(
                 seed,
                 goal,
                 time_limit=max(0.5, opts.time_limit - clock.elapsed()),
@@ -220,8 +222,10 @@ class Planner:
                 f"trajectory optimisation: IPOPT {res.status}, "
                 f"largest collision-constraint violation {res.max_violation:.3f} m",
             )
-        sol = self._finish(problem, ctx, verifier, limits, res.Q, goal, clock)
-        if 0.0 < getattr(sol, "penetration", 0.0) <= 0.03:
+        # a long drive: its base-only part, then the optimised whole-body window
+        Q = res.Q if prefix is None else np.vstack([prefix[:-1], res.Q])
+        sol = self._finish(problem, ctx, verifier, limits, Q, goal, clock)
+        if prefix is None and 0.0 < getattr(sol, "penetration", 0.0) <= 0.03:
             sol = self._refine(problem, ctx, verifier, limits, res.Q, goal, clock, sol)
         return sol
 
@@ -238,7 +242,7 @@ class Planner:
             sol.penetration,
         )
         with clock.stage("optimise", "trajectory optimisation (IPOPT), more clearance"):
-            res = TrajectoryOptimiser(ctx, int(problem.options.knots), self.options.trajopt).solve(
+            res = TrajectoryOptimiser(ctx, len(Q), self.options.trajopt).solve(
                 Q, goal, time_limit=max(0.5, problem.options.time_limit - clock.elapsed())
             )
         if not res.ok:
@@ -297,6 +301,14 @@ def world_index(world, robot, clearance: float):
             costmap=getattr(world, "costmap", None),
         )
     return cache[ckey], verifier
+
+
+def _knot_counts(problem) -> tuple:
+    """Knot counts a problem may use: its ``options.knots``, else the route-length set."""
+    from wbmp.planning.seed.knots import KNOT_COUNTS
+
+    k = problem.options.knots
+    return KNOT_COUNTS if k is None else (int(k),)
 
 
 def _add_execution_check(sol, timed, robot, seed) -> None:

@@ -80,7 +80,7 @@ def warm_start_plan(planner, problem, world, rest_q):
     clock = StageClock(None)
     with clock.stage("map"):
         ctx, verifier = world_index(world, robot, opts.clearance)
-    seed = _resample(np.asarray(rest_q, float), int(opts.knots))
+    seed = _resample(np.asarray(rest_q, float), int(opts.knots or 40))
     goal = goal_spec(problem)
     early = planner._early_status(ctx, verifier, seed[0], goal)
     if early is not None:  # decided without optimising (e.g. the door closed)

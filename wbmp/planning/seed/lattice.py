@@ -19,12 +19,14 @@ from __future__ import annotations
 
 import heapq
 import logging
+import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from wbmp.planning.core.context import PlanningContext
 from wbmp.planning.core.costmap import footprint_clearance
+from wbmp.planning.seed.knots import knots_for, piecewise_knots, route_length
 from wbmp.planning.seed.route import route_poses
 
 log = logging.getLogger("wbmp")
@@ -164,8 +166,12 @@ class LatticeSearch:
             int(np.round(pose[2] / (2 * np.pi / o.n_headings))) % o.n_headings,
         )
 
-    def search(self, start, goal):
-        """Dense base poses (M, 3) from ``start`` to ``goal`` (θ continuous), or None."""
+    def search(self, start, goal, max_expansions=None, deadline=None):
+        """Dense base poses (M, 3) from ``start`` to ``goal`` (θ continuous), or None.
+
+        Stops after ``max_expansions`` (default ``opts.max_expansions``) or at
+        ``deadline`` (a ``time.perf_counter()`` value), whichever comes first.
+        """
         start, goal = np.asarray(start, float), np.asarray(goal, float)
         ctx = self.ctx
         geo = ctx.geodesic_from(ctx.footprint_centre(goal))
@@ -182,8 +188,11 @@ class LatticeSearch:
         nodes = [(start, -1, None)]  # pose, parent index, segment poses
         heap = [(h(start), 0.0, 0)]
         closed = set()
-        for _ in range(self.opts.max_expansions):
-            if not heap:
+        budget = self.opts.max_expansions if max_expansions is None else int(max_expansions)
+        for it in range(budget):
+            if not heap or (
+                deadline is not None and it % 64 == 0 and time.perf_counter() > deadline
+            ):
                 return None
             _, g, k = heapq.heappop(heap)
             pose = nodes[k][0]
@@ -253,14 +262,20 @@ def build_seed(base_knots, q_start, q_goal, unfold_fraction: float) -> np.ndarra
     return Q
 
 
-def base_route(ctx: PlanningContext, start, goal, opts: SeedOptions, max_repairs: int = 3):
+#: expansions of a local repair search (a whole-route search gets ``max_expansions``)
+REPAIR_EXPANSIONS = 4000
+
+
+def base_route(
+    ctx: PlanningContext, start, goal, opts: SeedOptions, max_repairs: int = 3, deadline=None
+):
     """Dense base poses (M, 3) from ``start`` to ``goal``, or None when no route exists.
 
     Follows the 2-D route (:func:`wbmp.planning.seed.route.route_poses`); where the
     footprint does not fit a leg or a turn, a hybrid-A* search runs from the last
     pose that fits to the route vertex after the failure (heading along the next
     leg), and route following resumes there. A whole-route hybrid-A* search is the
-    last resort.
+    last resort. Every search stops at ``deadline`` (``time.perf_counter()``).
     """
     start, goal = np.asarray(start, float), np.asarray(goal, float)
     search = LatticeSearch(ctx, opts, clearance=ctx.clearance)
@@ -281,7 +296,7 @@ def base_route(ctx: PlanningContext, start, goal, opts: SeedOptions, max_repairs
             d = verts[min(k + 1, len(verts) - 1)] - verts[k]
             target = np.r_[verts[k], np.arctan2(d[1], d[0])]
         target[2] = _unwrap_near(target[2], here[2])
-        local = search.search(here, target)
+        local = search.search(here, target, REPAIR_EXPANSIONS, deadline)
         if local is None:
             break
         pieces.append(local[1:])
@@ -289,23 +304,100 @@ def base_route(ctx: PlanningContext, start, goal, opts: SeedOptions, max_repairs
         if k == len(verts) - 1:
             return np.vstack([start[None], *pieces])
     log.debug("route repair failed; hybrid-A* over the whole route")
-    return search.search(start, goal)
+    return search.search(start, goal, deadline=deadline)
 
 
 def _unwrap_near(th, ref):
     return ref + np.angle(np.exp(1j * (th - ref)))
 
 
-def plan_seed(ctx: PlanningContext, q_start, q_goal, n_knots: int, opts: SeedOptions | None = None):
-    """Seed path (n_knots, 9) from ``q_start`` to ``q_goal``, or None when no route exists."""
+#: whole-body window at the end of a long drive (m of route, turns weighted), and the route
+#: length from which a drive is split into a base-only part and that window
+WINDOW = 5.0
+LONG_ROUTE = 8.0
+#: knot spacing of the base-only part of a long drive, m
+PREFIX_SPACING = 0.5
+
+
+def plan_seed(
+    ctx: PlanningContext,
+    q_start,
+    q_goal,
+    n_knots: int | None,
+    opts: SeedOptions | None = None,
+    deadline=None,
+):
+    """Seed path (N, 9) from ``q_start`` to ``q_goal``, or None when no route exists.
+
+    ``n_knots`` None: N from the route length and the arm travel
+    (:func:`wbmp.planning.seed.knots.knots_for`). ``deadline``: a
+    ``time.perf_counter()`` value at which the searches give up.
+    """
+    _, seed = plan_seed_split(ctx, q_start, q_goal, n_knots, opts, deadline, split=False)
+    return seed
+
+
+def plan_seed_split(
+    ctx: PlanningContext,
+    q_start,
+    q_goal,
+    n_knots: int | None,
+    opts: SeedOptions | None = None,
+    deadline=None,
+    split: bool = True,
+):
+    """``(prefix, seed)``: a long drive split into a base-only part and a whole-body window.
+
+    When ``split`` and the route is longer than :data:`LONG_ROUTE` (and ``n_knots`` is
+    None), ``prefix`` (P, 9) holds the route's first part as knots (one at every turn
+    and leg end, legs cut every :data:`PREFIX_SPACING` m; the arm in its start
+    posture) — exact differential-drive motion, already clear of the map for the
+    base footprint — and ``seed`` is the optimiser's seed over the last
+    :data:`WINDOW` m, starting where ``prefix`` ends. Otherwise ``prefix`` is None
+    and ``seed`` covers the whole route. ``(None, None)`` when no route exists.
+    """
     opts = opts or SeedOptions()
     goal_base = q_goal[:3].copy()
     goal_base[2] = q_start[2] + np.angle(np.exp(1j * (goal_base[2] - q_start[2])))
-    route = base_route(ctx, q_start[:3], goal_base, opts)
+    route = base_route(ctx, q_start[:3], goal_base, opts, deadline=deadline)
     if route is None:
-        return None
-    knots, _ = resample_route(route, n_knots)
+        return None, None
+    prefix = None
+    if split and n_knots is None and route_length(route) > LONG_ROUTE:
+        i = _split_index(route, WINDOW)
+        if i is not None:
+            prefix = _prefix_knots(route[: i + 1], q_start)
+            q_start = prefix[-1]
+            route = route[i:]
+    if n_knots is None:
+        n_knots = knots_for(route, np.abs(q_goal[3:] - q_start[3:]).max())
+    knots = piecewise_knots(route, n_knots)
+    if knots is None:
+        knots, _ = resample_route(route, n_knots)
     knots[0] = q_start[:3]
     q_goal = q_goal.copy()
     q_goal[2] = knots[-1, 2]
-    return build_seed(knots, q_start, q_goal, opts.unfold_fraction)
+    return prefix, build_seed(knots, q_start, q_goal, opts.unfold_fraction)
+
+
+def _split_index(route, window):
+    """Index of the route pose ``window`` m (turns weighted) before its end, on a straight
+    leg (the split then joins two straight pieces), or None."""
+    d = np.diff(route, axis=0)
+    seg = np.hypot(d[:, 0], d[:, 1]) + 0.3 * np.abs(d[:, 2])
+    rest = np.cumsum(seg[::-1])[::-1]  # route length from pose i to the end
+    straight = (np.abs(d[:, 2]) < 1e-9) & (np.hypot(d[:, 0], d[:, 1]) > 1e-9)
+    ok = np.flatnonzero(straight[1:] & straight[:-1] & (rest[1:] <= window)) + 1
+    return int(ok[0]) if ok.size else None
+
+
+def _prefix_knots(route, q_start) -> np.ndarray:
+    """Knots (P, 9) of a base-only route with the arm held in its start posture."""
+    from wbmp.planning.seed.knots import _pieces
+
+    n = max(len(_pieces(route)) + 1, int(np.ceil(route_length(route) / PREFIX_SPACING)) + 1)
+    base = piecewise_knots(route, n)
+    if base is None:
+        base, _ = resample_route(route, n)
+    base[0] = q_start[:3]
+    return np.hstack([base, np.repeat(np.asarray(q_start, float)[None, 3:], len(base), axis=0)])

@@ -1,0 +1,90 @@
+"""How many optimiser knots a motion gets: by route length and arm travel, from a small set.
+
+A fixed 40 knots spaces a 12 m drive 0.3 m apart (the optimiser crawls and the
+path between knots cuts corners); too many knots on a short reach only cost time.
+The count is the smallest of :data:`KNOT_COUNTS` that keeps the spacing at most
+:data:`BASE_SPACING` m of base travel (turns weighted by the half-track) and
+:data:`ARM_SPACING` rad of the largest arm joint's travel. The set is small so
+that the compiled optimiser (one NLP per knot count, built once per process) is
+reused across problems.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: knot counts the planner uses (the NLP is built once per count and process)
+KNOT_COUNTS = (40, 60, 80)
+#: base travel (m) and arm joint travel (rad) per knot interval
+BASE_SPACING = 0.2
+ARM_SPACING = 0.1
+#: m of base travel per rad of turning in place
+TURN_WEIGHT = 0.3
+
+
+def route_length(route) -> float:
+    """Arc length plus ``TURN_WEIGHT`` × turning of base poses (M, 3), m."""
+    r = np.asarray(route, float)
+    if len(r) < 2:
+        return 0.0
+    d = np.diff(r, axis=0)
+    th = np.diff(np.unwrap(r[:, 2]))
+    return float(np.sum(np.hypot(d[:, 0], d[:, 1])) + TURN_WEIGHT * np.sum(np.abs(th)))
+
+
+def knots_for(route, arm_travel: float) -> int:
+    """Knot count (one of :data:`KNOT_COUNTS`) for base poses ``route`` (M, 3) and
+    the largest arm joint travel ``arm_travel`` (rad)."""
+    need = max(route_length(route) / BASE_SPACING, float(arm_travel) / ARM_SPACING) + 1
+    for n in KNOT_COUNTS:
+        if n >= need:
+            return n
+    return KNOT_COUNTS[-1]
+
+
+def _pieces(route) -> list:
+    """Index ranges [(i0, i1)] of the route's pieces: turns in place, straights, arcs.
+
+    A new piece starts where the motion changes kind (turning only, driving
+    straight, or an arc), direction (forward / backward) or curvature.
+    """
+    d = np.diff(route, axis=0)
+    ds = np.hypot(d[:, 0], d[:, 1])
+    heading = np.cos(route[:-1, 2]) * d[:, 0] + np.sin(route[:-1, 2]) * d[:, 1]
+    sign = np.sign(np.where(ds < 1e-9, 0.0, heading))
+    kind = np.where(ds < 1e-9, 0, np.where(np.abs(d[:, 2]) < 1e-9, 1, 2))
+    curv = np.where(ds < 1e-9, 0.0, d[:, 2] / np.maximum(ds, 1e-12))
+    change = (kind[1:] != kind[:-1]) | (sign[1:] != sign[:-1])
+    change |= (kind[1:] == 2) & (np.abs(curv[1:] - curv[:-1]) > 1e-3)
+    cuts = np.r_[0, np.flatnonzero(change) + 1, len(d)]
+    return [(int(a), int(b)) for a, b in zip(cuts[:-1], cuts[1:], strict=True) if b > a]
+
+
+def piecewise_knots(route, n_knots: int):
+    """Knots (n_knots, 3) on a base route (M, 3) with a knot at every piece boundary.
+
+    Each interval between knots then lies within one turn, straight or arc, so the
+    seed meets the differential drive's arc condition exactly. Intervals are shared
+    among the pieces in proportion to their length (:func:`route_length`), at least
+    one each (largest remainders). None when the route has more pieces than
+    intervals.
+    """
+    r = np.asarray(route, float).copy()
+    r[:, 2] = np.unwrap(r[:, 2])
+    pieces = _pieces(r)
+    m = n_knots - 1
+    if not pieces or len(pieces) > m:
+        return None
+    w = np.array([max(route_length(r[a : b + 1]), 1e-6) for a, b in pieces])
+    share = w / w.sum() * (m - len(pieces))
+    alloc = 1 + np.floor(share).astype(int)
+    rest = m - alloc.sum()
+    alloc[np.argsort(-(share - np.floor(share)))[:rest]] += 1
+    out = [r[0]]
+    for (a, b), k in zip(pieces, alloc, strict=True):
+        seg = r[a : b + 1]
+        dd = np.diff(seg, axis=0)
+        s = np.r_[0.0, np.cumsum(np.hypot(dd[:, 0], dd[:, 1]) + TURN_WEIGHT * np.abs(dd[:, 2]))]
+        t = np.linspace(0.0, s[-1], k + 1)[1:]
+        out += [np.array([np.interp(ti, s, seg[:, i]) for i in range(3)]) for ti in t]
+    return np.array(out)
