@@ -26,7 +26,7 @@ def test_problems_load_and_share_one_world(generated):
     out, _, problems, paths = generated
     assert len(paths) == 3
     loaded = [load_problem(p) for p in paths]
-    assert {str(p.world.occupancy_map) for p in loaded} == {str(MAP.resolve())}
+    assert {Path(p.world.occupancy_map).resolve() for p in loaded} == {MAP.resolve()}
     assert len({tuple(np.ravel(p.world.bounds)) for p in loaded}) == 1
     assert all(p.world.unknown == "occupied" for p in loaded)
 
@@ -63,3 +63,17 @@ def test_same_seed_same_problems(generated, tmp_path):
     out, site, problems, _ = generated
     again = generate_map_problems(MAP, 3, 7, out, site)
     assert [g.to_yaml() for g in again] == [g.to_yaml() for g in problems]
+
+
+def test_shipped_real_map_benchmark():
+    root = MAP.resolve().parents[2]
+    files = sorted((root / "bench_real").glob("*.yaml"))
+    assert len(files) >= 16
+    problems = [load_problem(f) for f in files]
+    maps = {Path(p.world.occupancy_map).resolve() for p in problems}
+    assert len(maps) >= 4
+    for m in maps:
+        assert m.is_relative_to(root / "maps")  # shipped in the repo, not read from elsewhere
+        assert "Licence:" in (m.parent / "README.md").read_text()
+    sizes = [np.ptp(np.asarray(p.world.bounds), axis=0)[:2] for p in problems]
+    assert max(min(s) for s in sizes) >= 25.0  # at least one map of 25 x 25 m or more
