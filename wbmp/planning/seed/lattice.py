@@ -311,6 +311,9 @@ def _unwrap_near(th, ref):
     return ref + np.angle(np.exp(1j * (th - ref)))
 
 
+#: the last base route computed (key: context, start, goal, clearance)
+_ROUTES: dict = {}
+
 #: whole-body window at the end of a long drive (m of route, turns weighted), and the route
 #: length from which a drive is split into a base-only part and that window
 WINDOW = 5.0
@@ -359,7 +362,12 @@ def plan_seed_split(
     opts = opts or SeedOptions()
     goal_base = q_goal[:3].copy()
     goal_base[2] = q_start[2] + np.angle(np.exp(1j * (goal_base[2] - q_start[2])))
-    route = base_route(ctx, q_start[:3], goal_base, opts, deadline=deadline)
+    key = (id(ctx), q_start[:3].tobytes(), goal_base.tobytes(), ctx.clearance)
+    hit = _ROUTES.get(key)
+    if hit is None or hit[0] is not ctx:  # the same drive, seeded again for another unfolding
+        _ROUTES.clear()
+        _ROUTES[key] = (ctx, base_route(ctx, q_start[:3], goal_base, opts, deadline=deadline))
+    route = _ROUTES[key][1]
     if route is None:
         return None, None
     prefix = None
