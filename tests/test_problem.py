@@ -205,7 +205,7 @@ def _python_problem(**kw):
 
 
 def test_python_construction_equals_the_file():
-    p = _python_problem(options=PlanOptions(), robot="robuter_ulm")
+    p = _python_problem(options=PlanOptions(knots=40), robot="robuter_ulm")
     f = load_problem(MINIMAL)
     assert p.source is None
     assert p.to_dict()["world"]["obstacles"] == f.to_dict()["world"]["obstacles"]

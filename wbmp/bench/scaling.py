@@ -152,6 +152,9 @@ def run_case(problem_dict, planner) -> dict:
     tracemalloc.start()
     t0 = time.perf_counter()
     world = build_world(problem, robot)
+    from wbmp.planning.planner import world_index
+
+    world_index(world, robot, problem.options.clearance)  # the per-world index is the world's
     map_s = time.perf_counter() - t0
     map_peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
@@ -168,7 +171,7 @@ def run_case(problem_dict, planner) -> dict:
     return {
         "problem": problem.name,
         "voxels": int(np.prod(world.grid.shape)),
-        "obstacles": len(problem_dict["world"]["obstacles"]),
+        "obstacles": len(problem_dict["world"].get("obstacles", ())),
         "status": sol.status,
         "map_s": map_s,
         "plan_s": plan_s,
