@@ -103,18 +103,27 @@ def room_problem(width, height, n_boxes=0, seed=0, name=None) -> dict:
 
 
 def house_cases() -> list:
-    """[(series, label, problem dict)] of the two real-map series (see the module docstring)."""
-    from wbmp.bench.generate_map import index_map, map_problem
+    """[(series, label, problem dict)] of the two real-map series (see the module docstring).
+
+    Route series: one target (with its roomy approach) and starts drawn at each route
+    length, so only the drive grows. Area series: the ~5 m case in growing windows.
+    """
+    from wbmp.bench.generate_map import _start, index_map, map_problem
 
     site = index_map(HOUSE_MAP)
+    far = map_problem(site, 3, 0, HOUSE_MAP.parent, route=ROUTES[-1])
+    if far is None:
+        return []
+    approach = np.r_[far.approach[0], far.approach[2]]
     out, five = [], None
-    for lo, hi in ROUTES:
-        gp = map_problem(site, 3, int(lo * 10), HOUSE_MAP.parent, route=(lo, hi))
-        if gp is None:
-            continue
-        d = gp.data
+    for k, (lo, hi) in enumerate(ROUTES):
+        d = copy.deepcopy(far.data)
         d["world"]["occupancy_map"] = str(HOUSE_MAP.resolve())
-        route = gp.info["route_m"]
+        start, route = _start(site, approach, np.random.default_rng([3, k]), (lo, hi))
+        if start is None:
+            continue
+        d["start"]["base"] = [round(float(v), 3) for v in start]
+        d["name"] = f"house_route_{route:.0f}m"
         out.append(("route", f"house, {route:.1f} m route", d))
         if five is None and lo >= 4.0:
             five = d
@@ -130,6 +139,7 @@ def house_cases() -> list:
         hi = np.minimum(c + side / 2, ext[1, :2])
         d["world"]["bounds"] = [[*map(float, lo), 0.0], [*map(float, hi), ext[1, 2]]]
         area = float(np.prod(hi - lo))
+        d["name"] = f"house_area_{area:.0f}"
         out.append(("area", f"house, {area:.0f} m², same route", d))
     return out
 

@@ -300,6 +300,7 @@ def world_index(world, robot, clearance: float):
             clearance,
             costmap=getattr(world, "costmap", None),
         )
+        cache[ckey].route_graphs()  # the Dijkstra graphs of goal ranking and seed, once
     return cache[ckey], verifier
 
 

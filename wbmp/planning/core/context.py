@@ -91,6 +91,10 @@ class PlanningContext:
             self.labels > 0, self.costmap.resolution, self.costmap.dist, ROUTE_COMFORT
         )
 
+    def route_graphs(self) -> None:
+        """Build the Dijkstra graphs of :meth:`geodesic_from` and :meth:`route` now."""
+        self._graph, self._route_graph  # noqa: B018 (cached properties)
+
     def geodesic_from(self, xy) -> np.ndarray:
         """Obstacle-aware distance (nx, ny) in m from world point ``xy`` over free cells.
 
