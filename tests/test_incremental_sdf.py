@@ -61,3 +61,30 @@ def test_world_integrate_depth_sees_a_new_box_and_matches_rebuild():
     assert before > 0.25 and after < 0.03  # the box's seen face is now an obstacle surface
     ref = _full(sdf_mask(world.grid, "free"), world.resolution, 0.3)
     np.testing.assert_array_equal(world.sdf.values, ref)
+
+
+def test_shadow_marks_the_unseen_back_of_a_new_box_until_seen_free():
+    problem = Problem.from_dict(
+        {
+            "start": {"base": [1.0, 2.0, 0.0]},
+            "goal": {"base": [4.0, 2.0, 0.0]},
+            "world": {"bounds": [[0, 0, 0], [5, 4, 2]], "sensing": {"mode": "exact"}},
+        }
+    )
+    from wbmp.robot import load_robot
+
+    robot = load_robot(problem.robot_path)
+    box = ObstacleSpec(type="box", size=[0.4, 0.4, 0.6], pose=[2.5, 2.0, 0.3, 1, 0, 0, 0])
+    prims = [*primitives_from_problem(problem), primitive_from_spec(box)]
+    T = robot.camera_pose(robot.home(base=(1.0, 2.0, 0.0)))
+    depth = render_depth(prims, T, KinectIntrinsics())
+    inside = np.array([[2.55, 2.0, 0.3]])  # 0.25 m behind the seen face, never observed
+    worlds = {}
+    for shadow in (0.0, 0.4):
+        world = build_world(problem)
+        world.integrate_depth(depth, T, shadow=shadow)
+        worlds[shadow] = world
+    assert worlds[0.0].sdf.query(inside)[0] > 0.1  # without: the back of the box is free
+    assert worlds[0.4].sdf.query(inside)[0] < 0.0  # with: it counts as an obstacle
+    ref = _full(sdf_mask(worlds[0.4].grid, "free"), worlds[0.4].resolution, 0.3)
+    np.testing.assert_array_equal(worlds[0.4].sdf.values, ref)

@@ -130,7 +130,44 @@ def update_sdf(values, old_mask, new_mask, res: float, trunc: float):
     return flip, boxes
 
 
-def integrate_frame(world, depth, T_world_cam, intr=None, floor_height=None, truncation=None):
+def shadow_behind_hits(grid, depth, intr, T, depth_m: float, floor_height: float, stride=2):
+    """Mark voxels up to ``depth_m`` behind each return as just occupied (log-odds ``l_occ``
+    + 0.01) where they are not occupied already.
+
+    A Kinect sees only the near faces of an object that appears; the voxels behind them
+    would otherwise keep their earlier (free) state and the robot could swing into the
+    unseen back of a box it has passed. One miss of a later frame clears a shadow
+    voxel again. Every ``stride``-th pixel in u and v is used (5 cm voxels are
+    several pixels wide within the Kinect's range).
+    """
+    from wbmp.perception.camera import backproject
+
+    sub = np.zeros_like(depth)
+    sub[::stride, ::stride] = depth[::stride, ::stride]
+    pts = backproject(sub, intr, T)
+    pts = pts[pts[:, 2] >= floor_height]
+    if not len(pts) or depth_m <= 0:
+        return
+    o = np.asarray(T, float)[:3, 3]
+    u = pts - o
+    u /= np.linalg.norm(u, axis=1)[:, None]
+    step = 0.5 * grid.resolution
+    ks = np.arange(1, int(np.ceil(depth_m / step)) + 1) * step
+    flat = []
+    for k in ks:
+        q = pts + k * u
+        q = q[q[:, 2] >= floor_height]
+        f, _ = grid.flat_index(q)
+        flat.append(f)
+    flat = np.unique(np.concatenate(flat))
+    lo = grid.logodds.reshape(-1)
+    mark = np.float32(grid.l_occ + 0.01)
+    lo[flat] = np.maximum(lo[flat], mark)
+
+
+def integrate_frame(
+    world, depth, T_world_cam, intr=None, floor_height=None, truncation=None, shadow=0.0
+):
     """Fuse one depth frame into ``world`` and update its SDF locally (see the module docstring).
 
     Parameters
@@ -148,6 +185,9 @@ def integrate_frame(world, depth, T_world_cam, intr=None, floor_height=None, tru
         Returns below it are not hits (default: the world's floor rule, 0.05 m).
     truncation : float, optional
         SDF truncation D in m (default :data:`DEFAULT_TRUNCATION`).
+    shadow : float
+        Also mark this depth (m) behind every return as just occupied
+        (:func:`shadow_behind_hits`; 0: no).
 
     Returns
     -------
@@ -167,6 +207,8 @@ def integrate_frame(world, depth, T_world_cam, intr=None, floor_height=None, tru
         state["truncation"] = trunc
         np.clip(sdf.values, -trunc, trunc, out=sdf.values)
     old = state["mask"]
+    if shadow > 0:
+        shadow_behind_hits(grid, depth, intr, np.asarray(T_world_cam, float), shadow, floor_height)
     grid.integrate_depth(depth, intr, np.asarray(T_world_cam, float), floor_height=floor_height)
     new = sdf_mask(grid, world.unknown_as, floor_height)
     flip, boxes = update_sdf(sdf.values, old, new, grid.resolution, trunc)

@@ -76,21 +76,22 @@ class World:
     costmap: object = None
     wall_height: float | None = None
 
-    def integrate_depth(self, frame, pose, intrinsics=None, truncation=None):
+    def integrate_depth(self, frame, pose, intrinsics=None, truncation=None, shadow=0.0):
         """Fuse a depth frame (H, W) m seen from ``pose`` and update the SDF where it changed.
 
         ``pose`` is the optical-frame pose in world, (4, 4) or ``[x, y, z, qw, qx, qy, qz]``.
         From the first call on the SDF is truncated to ``[-D, D]`` (``truncation``, m)
         and updated only near voxels that changed state
         (:mod:`wbmp.perception.incremental`). Returns the
-        :class:`~wbmp.perception.incremental.ChangedRegion`.
+        :class:`~wbmp.perception.incremental.ChangedRegion`. ``shadow`` (m): also
+        count that depth behind each return as (weakly) occupied until seen free.
         """
         from wbmp.perception.incremental import integrate_frame
 
         T = np.asarray(pose, float)
         if T.shape == (7,):
             T = pose_wxyz_to_matrix(T)
-        return integrate_frame(self, frame, T, intrinsics, truncation=truncation)
+        return integrate_frame(self, frame, T, intrinsics, truncation=truncation, shadow=shadow)
 
 
 def voxelise(grid: OccupancyGrid, prims) -> np.ndarray:

@@ -36,6 +36,9 @@ log = logging.getLogger("wbmp")
 #: a sphere deeper than this in the map (m, half a 5 cm voxel: Kinect noise grows a surface
 #: by up to a voxel into the planned 0.05 m clearance) makes the rest of the motion collide
 TRIGGER_CLEARANCE = -0.025
+#: depth (m) behind each Kinect return counted as occupied until seen free (the unseen
+#: back of a box that appeared; ``World.integrate_depth(shadow=...)``)
+SHADOW_DEPTH = 0.4
 #: replans allowed in one run
 MAX_REPLANS = 8
 
@@ -119,7 +122,7 @@ def run(problem, planner=None, progress=None, noise: bool = True, check_stride: 
         i = sample_index(traj, tk)
         depth, T = robot_frame(scene, robot, traj.q[i], tk, seed=seed + 1000 + k, noise=noise)
         t0 = time.perf_counter()
-        world.integrate_depth(depth, T)
+        world.integrate_depth(depth, T, shadow=SHADOW_DEPTH)
         t1 = time.perf_counter()
         rest = traj.q[i::check_stride]
         clr, j = motion_clearance(kin, world.sdf, radii, rest)
@@ -141,7 +144,9 @@ def run(problem, planner=None, progress=None, noise: bool = True, check_stride: 
         current = dataclasses.replace(current, trajectory=traj)
         current.problem_spec = problem
         new = planner.replan(current, world, float(traj.t[i]), q, qd)
-        lat = float(new.metrics.extra.get("replan_latency_s", np.nan))
+        # DESIGN §4.1: from the frame that revealed the change (its fusion and the check
+        # included) to the new motion being ready
+        lat = time.perf_counter() - t0
         result.replans.append(ReplanRecord(float(traj.t[i]), trigger, lat, new.status, new))
         traj = join(traj, i, new.trajectory, robot)
         if not new.success:

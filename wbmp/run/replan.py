@@ -6,7 +6,8 @@ path it was following (:mod:`wbmp.run.braking`), as hard as the acceleration
 limits allow, and the new motion starts from the configuration where it comes to
 rest. That state is known as soon as braking begins, so planning starts at once
 and overlaps the braking time; ``latency_s`` in ``run.json`` is the measured wall
-clock of the planning. When planning takes longer than braking, a real robot
+clock from the frame that revealed the change (its fusion and the motion check) to
+the new motion being ready. When planning takes longer than braking, a real robot
 waits at rest for the difference; the simulated clock does not add that wait, so
 that the same run gives the same motion (the latency is reported, not replayed).
 
