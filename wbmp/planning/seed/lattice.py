@@ -263,11 +263,11 @@ def build_seed(base_knots, q_start, q_goal, unfold_fraction: float) -> np.ndarra
 
 
 #: expansions of a local repair search (a whole-route search gets ``max_expansions``)
-REPAIR_EXPANSIONS = 4000
+REPAIR_EXPANSIONS = 1500
 
 
 def base_route(
-    ctx: PlanningContext, start, goal, opts: SeedOptions, max_repairs: int = 3, deadline=None
+    ctx: PlanningContext, start, goal, opts: SeedOptions, max_repairs: int = 2, deadline=None
 ):
     """Dense base poses (M, 3) from ``start`` to ``goal``, or None when no route exists.
 
