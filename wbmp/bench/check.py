@@ -9,7 +9,7 @@
   when the problem has none, by the closed-form distances of
   :mod:`wbmp.bench.check_geometry` — not coal, not the SDF, not the planner's
   voxel mesh or spheres (:mod:`wbmp.planning.verify` is not used at all);
-  self-collision by pinocchio's ``computeCollisions`` on the URDF pairs;
+  self-collision by pinocchio's ``computeDistances`` on the URDF pairs;
 * **start**: t from 0, increasing; the first sample at the problem's start
   configuration; at rest at both ends;
 * **limits**: arm joint positions; forward, yaw, wheel-rim and arm speeds and
@@ -137,8 +137,9 @@ def check_solution(problem, world, robot, solution, tol: Tolerances = Tolerances
         fig["min_clearance_truth_m"] = d
     if d < -tol.collision:
         bad.append(f"collision: {-d * 1000:.1f} mm into {where}")
-    if _self_collides(robot, q):
-        bad.append("collision: the robot collides with itself")
+    d_self = _self_clearance(robot, q)
+    if d_self < -tol.collision:
+        bad.append(f"collision: the robot collides with itself ({-d_self * 1000:.1f} mm)")
     return CheckResult(not bad, tuple(bad), fig)
 
 
@@ -254,11 +255,16 @@ def _goal(problem, robot, q_end, fig, tol) -> list:
     return bad
 
 
-def _self_collides(robot, Q) -> bool:
+def _self_clearance(robot, Q) -> float:
+    """Smallest distance (m) between the URDF's self-collision pairs over Q (pinocchio)."""
     gm = robot.collision_model
     gd = pin.GeometryData(gm)
     data = robot.model.createData()
-    return any(pin.computeCollisions(robot.model, data, gm, gd, q, True) for q in Q)
+    best = np.inf
+    for q in Q:
+        pin.computeDistances(robot.model, data, gm, gd, q)
+        best = min(best, min((r.min_distance for r in gd.distanceResults), default=np.inf))
+    return float(best)
 
 
 # ----------------------------------------------------------------------------

@@ -10,6 +10,10 @@ import numpy as np
 
 #: factor on the default gridpoint count of the retry
 RETRY_GRID_FACTOR = 1.37
+#: samples per knot segment of the geometric path (``build_path``'s default ``n_sub``)
+N_SUB = 8
+#: the default grid's cap (:func:`wbmp.planning.timing.topp.default_gridpoints`)
+MAX_DEFAULT_GRID = 1000
 
 
 def snap_still_joints(Q, tol: float = 1e-5) -> np.ndarray:
@@ -33,16 +37,30 @@ def snap_still_joints(Q, tol: float = 1e-5) -> np.ndarray:
 
 
 def time_parameterise_robust(Q, limits, robot, sample_dt: float):
-    """TOPP-RA timing of knots Q (K, 9) with still joints snapped; retried once on a
-    denser grid (``RETRY_GRID_FACTOR`` × the default) when seidel's LPs fail at one
-    gridpoint. Returns :class:`wbmp.planning.timing.topp.TimingResult`."""
-    from wbmp.planning.timing.path import build_path
+    """TOPP-RA timing of knots Q (K, 9) with still joints snapped, every breakpoint of the
+    geometric path a gridpoint, and one retry on a denser grid (``RETRY_GRID_FACTOR`` × the
+    default) when seidel's LPs fail at one gridpoint.
+
+    The default grid (:func:`wbmp.planning.timing.topp.default_gridpoints`) is capped at
+    1000 points; a path with more breakpoints than that (a long path of many knots, e.g.
+    a sampled Reeds–Shepp curve) would get a uniform grid that misses the acceleration
+    peaks at its breakpoints (q″ of the C¹ path jumps there), so its grid keeps them all.
+
+    Returns
+    -------
+    wbmp.planning.timing.topp.TimingResult
+    """
+    from wbmp.planning.timing.path import build_path, unwrap_and_dedup
     from wbmp.planning.timing.topp import default_gridpoints, time_parameterise
 
     Q = snap_still_joints(Q)
-    timed = time_parameterise(Q, limits, half_track=robot.half_track, sample_dt=sample_dt)
+    n_brk = N_SUB * (len(unwrap_and_dedup(Q)[0]) - 1) + 1
+    grid = 2 * n_brk if 2 * n_brk > MAX_DEFAULT_GRID else None
+    timed = time_parameterise(
+        Q, limits, half_track=robot.half_track, sample_dt=sample_dt, gridpoints=grid
+    )
     if not timed.ok:
-        n = int(RETRY_GRID_FACTOR * default_gridpoints(build_path(Q, robot.half_track)))
+        n = int(RETRY_GRID_FACTOR * (grid or default_gridpoints(build_path(Q, robot.half_track))))
         timed = time_parameterise(
             Q, limits, half_track=robot.half_track, sample_dt=sample_dt, gridpoints=n
         )
