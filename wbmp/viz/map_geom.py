@@ -64,7 +64,7 @@ def exposed_faces(centres, resolution) -> np.ndarray:
     return out
 
 
-def voxel_mesh(centres, resolution, colours=None) -> g.Mesh:
+def voxel_mesh(centres, resolution, colours=None, opacity: float = 1.0) -> g.Mesh:
     """One merged mesh of axis-aligned cubes (edge ``resolution`` m) at ``centres`` (N, 3).
 
     Only faces exposed to non-occupied space are emitted; ``colours`` (N, 3) in
@@ -93,14 +93,60 @@ def voxel_mesh(centres, resolution, colours=None) -> g.Mesh:
     geom = g.TriangularMeshGeometry(
         np.concatenate(verts), np.concatenate(faces), color=np.concatenate(cols)
     )
-    return g.Mesh(geom, g.MeshBasicMaterial(vertexColors=True))
+    material = g.MeshBasicMaterial(vertexColors=True, opacity=float(opacity))
+    if opacity < 1.0:  # see-through and not hiding what is behind it in the depth buffer
+        material.properties["depthWrite"] = False
+    return g.Mesh(geom, material)
 
 
-def voxel_points(centres, resolution, colours=None) -> g.Points:
+def voxel_points(centres, resolution, colours=None, opacity: float = 1.0) -> g.Points:
     """Voxel centres (N, 3) as coloured points of size ``resolution`` m."""
     c = np.asarray(centres, np.float32).reshape(-1, 3)
     col = height_colours(c[:, 2]) if colours is None else np.asarray(colours)
-    return g.PointCloud(c.T, col.astype(np.float32).T, size=float(resolution))
+    material = _PointsMaterial(size=float(resolution), opacity=float(opacity))
+    return g.Points(g.PointsGeometry(c.T, col.astype(np.float32).T), material)
+
+
+class _PointsMaterial(g.PointsMaterial):
+    """meshcat's PointsMaterial with an opacity (transparent, no depth writes when < 1)."""
+
+    def __init__(self, size=0.001, color=0xFFFFFF, opacity: float = 1.0):
+        super().__init__(size=size, color=color)
+        self.opacity = opacity
+
+    def lower(self, object_data):
+        data = super().lower(object_data)
+        if self.opacity < 1.0:
+            data.update(transparent=True, opacity=self.opacity, depthWrite=False)
+        return data
+
+
+def draw_voxels(
+    vis, voxels, resolution, bounds=None, style="auto", max_cube_faces=60000,
+    cut_height=None, above_opacity=0.12, path="wbmp/map",
+) -> str:  # fmt: skip
+    """Draw occupied voxels (N, 3) under ``path``; returns the style used (cubes / points).
+
+    Voxels with centres above ``cut_height`` (m) go to ``path/above_cut``, drawn
+    with ``above_opacity`` so that tall walls do not hide the robot from above;
+    the rest to ``path/occupied``. Colours follow height over ``bounds`` (2, 3).
+    """
+    v = np.asarray(voxels, float).reshape(-1, 3)
+    if style == "auto":
+        n_faces = int(exposed_faces(v, resolution).sum())
+        style = "cubes" if n_faces <= max_cube_faces else "points"
+    z_range = None if bounds is None else (bounds[0][2], bounds[1][2])
+    colours = height_colours(v[:, 2], z_range)
+    above = np.zeros(len(v), bool) if cut_height is None else v[:, 2] > cut_height
+    for name, sel, alpha in (("occupied", ~above, 1.0), ("above_cut", above, above_opacity)):
+        if not sel.any() or alpha <= 0:
+            continue
+        if style == "cubes":
+            obj = voxel_mesh(v[sel], resolution, colours[sel], opacity=alpha)
+        else:
+            obj = voxel_points(v[sel], resolution, colours[sel], opacity=alpha)
+        vis[f"{path}/{name}"].set_object(obj)
+    return style
 
 
 def primitive_parts(prim) -> list[tuple[object, np.ndarray]]:

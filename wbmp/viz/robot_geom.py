@@ -71,9 +71,13 @@ class RobotGeometry:
         Which pinocchio ``GeometryModel`` to draw.
     opacity : float, optional
         Overrides the URDF alpha of every part.
+    rgba : (4,) floats, optional
+        One colour for every part instead of the URDF colours.
     """
 
-    def __init__(self, robot, prefix: str = "wbmp/robot", which: str = "visual", opacity=None):
+    def __init__(
+        self, robot, prefix: str = "wbmp/robot", which: str = "visual", opacity=None, rgba=None
+    ):
         if which not in ("visual", "collision"):
             raise ValueError(f"which must be 'visual' or 'collision', got {which!r}")
         self.robot = robot
@@ -83,6 +87,7 @@ class RobotGeometry:
         self.data = self.model.createData()
         self.geom_data = pin.GeometryData(self.geom_model)
         self.opacity = opacity
+        self.rgba = None if rgba is None else tuple(float(c) for c in rgba)
         self.names = [obj.name for obj in self.geom_model.geometryObjects]
 
     def node(self, name: str) -> str:
@@ -93,7 +98,8 @@ class RobotGeometry:
         """Create every part under ``prefix``; returns the number of meshcat objects."""
         count = 0
         for obj in self.geom_model.geometryObjects:
-            material = rgba_to_material(obj.meshColor, self.opacity)
+            colour = obj.meshColor if self.rgba is None else self.rgba
+            material = rgba_to_material(colour, self.opacity)
             for part, geom, local in shape_parts(obj.geometry):
                 child = vis[self.node(obj.name)][part]
                 child.set_object(geom, material)

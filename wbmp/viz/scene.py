@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from wbmp.errors import InputError
-from wbmp.viz import map_geom
+from wbmp.viz import framing, map_geom
 from wbmp.viz.animation import robot_animation
 from wbmp.viz.robot_geom import RobotGeometry
 from wbmp.viz.static import static_visualizer
@@ -45,6 +45,16 @@ class SceneOptions:
         Draw sensor clouds; keep meshcat's 10 m floor grid and axes.
     background : (3,) floats
         Plain background colour, RGB in [0, 1].
+    cut_height : float or None
+        Voxels with centres above this height (m) are drawn with ``above_cut_opacity``
+        (walls of house maps stay see-through from above); None: all opaque.
+    above_cut_opacity : float
+    floor : bool
+        A light slab at z = 0 over the world bounds.
+    ghost_opacity : float
+        Alpha of the start and goal robots drawn beside the animated one (0: none).
+    robot_rgba : (4,) floats or None
+        One colour for the animated robot (None: the URDF colours).
     """
 
     fps: float = 25.0
@@ -56,6 +66,11 @@ class SceneOptions:
     show_clouds: bool = True
     show_grid: bool = False
     background: tuple = (1.0, 1.0, 1.0)
+    cut_height: float | None = 1.0
+    above_cut_opacity: float = 0.12
+    floor: bool = True
+    ghost_opacity: float = 0.3
+    robot_rgba: tuple | None = None
 
     def __post_init__(self):
         if self.voxel_style not in ("auto", "cubes", "points"):
@@ -64,6 +79,9 @@ class SceneOptions:
             raise InputError("need fps > 0 and max_frames >= 2")
         if not 0 < self.primitive_opacity <= 1:
             raise InputError(f"primitive_opacity must be in (0, 1], got {self.primitive_opacity}")
+        for name in ("above_cut_opacity", "ghost_opacity"):
+            if not 0 <= getattr(self, name) <= 1:
+                raise InputError(f"{name} must be in [0, 1], got {getattr(self, name)}")
 
 
 @dataclass
@@ -228,15 +246,13 @@ def build_scene(
     vis["wbmp"].delete()
 
     if len(md.voxels):
-        style = opts.voxel_style
-        if style == "auto":
-            n_faces = int(map_geom.exposed_faces(md.voxels, md.resolution).sum())
-            style = "cubes" if n_faces <= opts.max_cube_faces else "points"
-        z_range = None if md.bounds is None else (md.bounds[0, 2], md.bounds[1, 2])
-        colours = map_geom.height_colours(md.voxels[:, 2], z_range)
-        make = map_geom.voxel_mesh if style == "cubes" else map_geom.voxel_points
-        vis["wbmp/map/occupied"].set_object(make(md.voxels, md.resolution, colours))
-        info["voxel_style"] = style
+        info["voxel_style"] = map_geom.draw_voxels(
+            vis, md.voxels, md.resolution, md.bounds, opts.voxel_style, opts.max_cube_faces,
+            opts.cut_height, opts.above_cut_opacity,
+        )  # fmt: skip
+    if opts.floor and (md.bounds is not None or len(md.voxels)):
+        floor = md.bounds if md.bounds is not None else scene_bounds(md)
+        framing.draw_floor(vis, floor)
     info["primitives"] = map_geom.draw_primitives(
         vis, md.primitives, rgba=(0.9, 0.45, 0.1, opts.primitive_opacity)
     )
@@ -258,13 +274,17 @@ def build_scene(
             from wbmp.robot import load_robot
 
             robot = load_robot()
-        rg = RobotGeometry(robot)
+        rg = RobotGeometry(robot, rgba=opts.robot_rgba)
         info["robot_parts"] = rg.draw(vis)
         if q is None:
-            q = motion[1][0] if motion is not None else robot.home()
+            q = motion[1][0] if motion is not None else framing.start_of(solution, robot)
         rg.set_configuration(vis, q)
         extra.append(np.asarray(q, float)[None, :3] * [1, 1, 0])
+        if motion is not None and opts.ghost_opacity > 0:
+            ghosts = {"start": motion[1][0], "goal": motion[1][-1]}
+            framing.draw_ghosts(vis, robot, ghosts, opts.ghost_opacity)
 
+    target = None
     if solution is not None:
         path_q = np.asarray(getattr(getattr(solution, "path", None), "q", np.zeros((0, 9))))
         route_q = motion[1] if motion is not None else path_q
@@ -277,9 +297,13 @@ def build_scene(
                 vis["wbmp/route/tool"].set_object(map_geom.polyline(tool, 0xC02060))
         ee = getattr(solution, "end_effector", None)
         target = getattr(ee, "target", None)
+        if target is None and motion is None:  # no motion: still show where it had to reach
+            target = framing.goal_target(solution)
         if target is not None and len(np.asarray(target).reshape(-1)) >= 3:
             map_geom.target_marker(vis, target)
             extra.append(np.asarray(target, float).reshape(-1)[None, :3])
+        else:
+            target = None
 
     info["frames"] = 0
     if rg is not None and motion is not None:
@@ -288,6 +312,16 @@ def build_scene(
         info["frames"] = ainfo["frames"]
 
     set_camera(vis, scene_bounds(md, extra), opts.background, opts.show_grid)
+    if rg is not None:  # look at the robot, its route and the target, not the whole map
+        route_q = motion[1] if motion is not None else None
+        route = (
+            None if route_q is None else np.column_stack([route_q[:, :2], np.zeros(len(route_q))])
+        )
+        pts = framing.interest_points(robot, route_q, q, route, target)
+        cut = np.inf if opts.cut_height is None else opts.cut_height
+        opaque = md.voxels[md.voxels[:, 2] <= cut] if len(md.voxels) else md.voxels
+        along = None if route_q is None else route_q[-1, :2] - route_q[0, :2]
+        framing.frame_camera(vis, pts, framing.view_direction(pts, opaque, along))
     info["seconds"] = time.perf_counter() - t0
     log.debug("viz: scene built %s", info)
     return info
