@@ -271,6 +271,8 @@ def run_problem(path, planners=DEFAULT_PLANNERS, repeat: int = 1, warmup=True):
     out = []
     for name, factory in _resolve(planners):
         planner, key = _planner(name, factory, robot)
+        if warmup and hasattr(planner, "prepare"):
+            planner.prepare(problem)  # untimed: the NLP of each knot count, once per process
         if warmup and key not in _CACHE["warm"]:
             planner.plan(problem, world=world)  # untimed warm-up
             _CACHE["warm"].add(key)

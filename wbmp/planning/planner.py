@@ -103,14 +103,10 @@ class Planner:
             A world already built for this problem (skips the map stage).
         """
         robot = self._robot_for(problem)
-        # one-off process set-up, outside the time budget: the NLP (built once per robot and
-        # knot count, seconds) and the timing library's import
+        # one-off process set-up, outside the time budget: the timing library's import; the
+        # NLP of each knot count is set up on first use (:func:`_ensure_nlp`, ``nlp_build``)
         t_build = time.perf_counter()
-        if progress is not None:
-            progress("build", None, "building the trajectory NLP (once per process)")
-        for n in _knot_counts(problem):
-            compiled_nlp(robot, n, compiled=self.options.trajopt.compiled)
-        import wbmp.planning.timing.topp  # noqa: F401  (toppra's first import is ~0.4 s)
+        import wbmp.planning.timing.topp  # noqa: F401  (toppra's first import is ~0.3 s)
 
         t_build = time.perf_counter() - t_build
         clock = StageClock(progress)
@@ -128,6 +124,18 @@ class Planner:
         if getattr(problem, "source", None) is not None:
             sol.problem_file = str(problem.source)
         return sol
+
+    def prepare(self, problem) -> float:
+        """Set up the trajectory NLP of every knot count ``problem`` may use (s taken).
+
+        :meth:`plan` sets each up on first use (about 0.25 s per knot count, reported as
+        ``nlp_build``); a benchmark calls this once so that no timed plan pays for it.
+        """
+        t0 = time.perf_counter()
+        robot = self._robot_for(problem)
+        for n in _knot_counts(problem):
+            compiled_nlp(robot, n, compiled=self.options.trajopt.compiled)
+        return time.perf_counter() - t0
 
     def replan(self, solution, world, t, q, qd) -> Solution:
         """A Solution starting at state (``q``, ``qd``) at time ``t`` of ``solution``: a stop
@@ -209,6 +217,7 @@ class Planner:
             prefix, seed = plan_seed_split(ctx, q_start, cand.q, N, seed_opts, deadline=deadline)
         if seed is None:
             return Outcome(Status.UNREACHABLE_GOAL, "no base route to the goal configuration", True)
+        _ensure_nlp(ctx.robot, len(seed), self.options.trajopt.compiled, clock)
         with clock.stage("optimise", "trajectory optimisation (IPOPT)"):
             res = TrajectoryOptimiser(ctx, len(seed), self.options.trajopt).solve(
                 seed,
@@ -302,6 +311,16 @@ def world_index(world, robot, clearance: float):
         )
         cache[ckey].route_graphs()  # the Dijkstra graphs of goal ranking and seed, once
     return cache[ckey], verifier
+
+
+def _ensure_nlp(robot, n_knots: int, compiled: bool, clock) -> None:
+    """Set up the NLP of ``n_knots`` knots on first use (cached by :func:`compiled_nlp`),
+    timed as ``nlp_build``: one-off process set-up, outside the stages."""
+    t0 = time.perf_counter()
+    compiled_nlp(robot, int(n_knots), compiled=compiled)
+    dt = time.perf_counter() - t0
+    if dt > 1e-3:
+        clock.times["nlp_build"] = clock.times.get("nlp_build", 0.0) + dt
 
 
 def _knot_counts(problem) -> tuple:

@@ -1,9 +1,10 @@
 """Import toppra without paying for ``matplotlib.pyplot``.
 
 toppra imports ``matplotlib.pyplot`` at import time for its plotting helpers only (about
-0.6 s of a ``wbmp solve``). When pyplot is not loaded yet, a stand-in module takes its
-place during toppra's import; the stand-in imports the real pyplot the first time any
-attribute of it is used, so toppra's plots still work.
+0.6 s of a ``wbmp solve``, of which ~0.2 s is the ``matplotlib`` package itself). When
+matplotlib is not loaded yet, stand-in modules take the place of ``matplotlib`` and
+``matplotlib.pyplot`` during toppra's import; the pyplot stand-in imports the real
+pyplot the first time any attribute of it is used, so toppra's plots still work.
 """
 
 from __future__ import annotations
@@ -29,13 +30,21 @@ def _import():
 
         return toppra
     stub = _LazyPyplot("matplotlib.pyplot")
-    sys.modules["matplotlib.pyplot"] = stub
+    stubs = {"matplotlib.pyplot": stub}
+    if "matplotlib" not in sys.modules:
+        # ``import matplotlib.pyplot as plt`` imports the package first, then reads its
+        # ``pyplot`` attribute: a bare package stand-in holding the pyplot stand-in
+        parent = types.ModuleType("matplotlib")
+        parent.pyplot = stub
+        stubs["matplotlib"] = parent
+    sys.modules.update(stubs)
     try:
         import toppra
         import toppra.algorithm
     finally:
-        if sys.modules.get("matplotlib.pyplot") is stub:
-            del sys.modules["matplotlib.pyplot"]
+        for name, mod in stubs.items():
+            if sys.modules.get(name) is mod:
+                del sys.modules[name]
     return toppra
 
 
