@@ -20,21 +20,34 @@ from wbmp.errors import InputError
 log = logging.getLogger("wbmp")
 
 
-def _command_modules():
+def _command_names() -> list[str]:
+    """Names of the command modules (each module's ``NAME`` is its file name), no imports."""
     import wbmp.commands as pkg
 
+    names = sorted(info.name for info in pkgutil.iter_modules(pkg.__path__))
+    return [n for n in names if not n.startswith("_")]
+
+
+def _command_modules(only: str | None = None):
+    """The command modules; only the one named ``only`` when given (a command module may
+    import heavy libraries, and a command needs only its own)."""
     mods = []
-    for info in sorted(pkgutil.iter_modules(pkg.__path__), key=lambda i: i.name):
-        if info.name.startswith("_"):
-            continue
-        mod = importlib.import_module(f"wbmp.commands.{info.name}")
+    for name in [only] if only is not None else _command_names():
+        mod = importlib.import_module(f"wbmp.commands.{name}")
         if hasattr(mod, "NAME") and hasattr(mod, "run"):
             mods.append(mod)
     return mods
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """Return the top-level argument parser with every sub-command."""
+def _requested(argv) -> str | None:
+    """The sub-command named by ``argv`` (its first word that is not an option), if any."""
+    words = [a for a in (sys.argv[1:] if argv is None else argv) if not a.startswith("-")]
+    return words[0] if words and words[0] in _command_names() else None
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """Return the top-level argument parser with every sub-command (``only``: just that
+    one, so that ``wbmp solve`` imports the modules of ``solve`` alone)."""
     parser = argparse.ArgumentParser(
         prog="wbmp", description="Whole-body motion planner for the RobuTER/ULM."
     )
@@ -42,7 +55,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--debug", action="store_true", help="show tracebacks and debug logs")
     parser.add_argument("--quiet", "-q", action="store_true", help="print only errors")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for mod in _command_modules():
+    for mod in _command_modules(only):
         p = sub.add_parser(mod.NAME, help=getattr(mod, "HELP", ""))
         p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS)
         p.add_argument("--quiet", "-q", action="store_true", default=argparse.SUPPRESS)
@@ -54,7 +67,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``wbmp`` console script; returns the exit code."""
-    parser = build_parser()
+    parser = build_parser(_requested(argv))
     args = parser.parse_args(argv)
     debug = getattr(args, "debug", False)
     quiet = getattr(args, "quiet", False)

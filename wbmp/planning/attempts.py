@@ -197,4 +197,8 @@ def finish_motion(problem, robot, verifier, limits, Q, goal, clock, verify_step=
         sol = fail(problem, Status.INFEASIBLE, f"verification failed: {report.message}", clock)
         sol.penetration = -min(report.min_clearance, report.min_clearance_self)
         return sol
-    return build_solution(problem, robot, timed, report, goal, stage_timing(clock))
+    sol = build_solution(problem, robot, timed, report, goal, stage_timing(clock))
+    if sol.trajectory is not None:
+        # (motion, step, dense samples) checked, for the truth report of the same motion
+        sol.verified_samples = (sol.trajectory.q, float(verify_step), report.samples)
+    return sol

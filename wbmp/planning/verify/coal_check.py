@@ -141,11 +141,24 @@ def primitive_geometry(prim):
 class MotionVerifier:
     """Reusable verifier for one world (map mesh and primitives built once)."""
 
-    def __init__(self, robot, mask, origin, resolution, primitives=(), far: float = 0.5, edt=None):
+    def __init__(
+        self,
+        robot,
+        mask,
+        origin,
+        resolution,
+        primitives=(),
+        far: float = 0.5,
+        edt=None,
+        check_self: bool = True,
+    ):
         """``edt`` (optional, (nx, ny, nz), m): distance from each voxel centre to the nearest
-        occupied voxel centre, if already known (the broad phase only); computed when None."""
+        occupied voxel centre, if already known (the broad phase only); computed when None.
+        ``check_self`` False: no self-collision distances (reported as ``far``), for a
+        verifier that only measures the true obstacles."""
         t0 = time.perf_counter()
         self.robot, self.far = robot, float(far)
+        self.check_self = bool(check_self)
         self.origin, self.res = np.asarray(origin, float), float(resolution)
         self.mask = np.asarray(mask, bool)
         self.mesh = voxel_mesh(self.mask, self.origin, self.res)
@@ -161,6 +174,8 @@ class MotionVerifier:
             for p, (g, _) in zip(primitives, self.prims, strict=True)
         ]
         self.has_truth = len(self.prims) > 0
+        self._prim_centres = np.array([c for c, _ in self.prim_spheres]).reshape(-1, 3)
+        self._prim_radii = np.array([r for _, r in self.prim_spheres], float)
         self.gm = robot.collision_model
         self.gd = pin.GeometryData(self.gm)
         self.radius = np.array([_bounding_radius(g.geometry) for g in self.gm.geometryObjects])
@@ -206,10 +221,10 @@ class MotionVerifier:
                 dm[k] = min(self.far, coal.distance(geom, tf, self.mesh, _EYE, req, res))
         if self.has_truth and need_truth.any():
             dt[need_truth] = self.far
-            C = np.array([c for c, _ in self.prim_spheres])
-            R = np.array([r for _, r in self.prim_spheres])
+            C, R = self._prim_centres, self._prim_radii
             lower = np.linalg.norm(P[:, None] - C[None], axis=2) - self.radius[:, None] - R
-            for k in map(int, np.flatnonzero(need_truth)):
+            near = need_truth & (lower.min(axis=1) < self.far)  # the others stay at ``far``
+            for k in map(int, np.flatnonzero(near)):
                 tf = coal.Transform3s(oMg[k].rotation, oMg[k].translation)
                 geom = self.gm.geometryObjects[k].geometry
                 for j in np.argsort(lower[k]):
@@ -218,6 +233,8 @@ class MotionVerifier:
                     shape, ptf = self.prims[j]
                     res = coal.DistanceResult()
                     dt[k] = min(dt[k], coal.distance(geom, tf, shape, ptf, req, res))
+        if not self.check_self:
+            return dm, dt, self.far
         pin.computeDistances(self.gm, self.gd)
         d_self = min((r.min_distance for r in self.gd.distanceResults), default=self.far)
         return dm, dt, float(d_self)
@@ -248,7 +265,11 @@ class MotionVerifier:
                 need[key] = last[key] - since[key] < best[key]
             if not self.has_truth:
                 need["t"][:] = False
-            dm, dt, ds = self.geometry_distances(q, need["m"], need["t"])
+            if self.check_self or need["m"].any() or need["t"].any():
+                dm, dt, ds = self.geometry_distances(q, need["m"], need["t"])
+            else:  # every bound holds and nothing else to measure: no kinematics either
+                dm = dt = np.full(G, np.inf)
+                ds = self.far
             for key, d in (("m", dm), ("t", dt)):
                 last[key] = np.where(need[key], d, last[key])
                 since[key] = np.where(need[key], 0.0, since[key])
@@ -258,10 +279,19 @@ class MotionVerifier:
                 best[key] = min(best[key], max(vals[i, col], 0.0))
         return np.minimum(vals, self.far)
 
-    def verify(self, Q, max_step: float = 0.02, tolerance: float = 1e-3) -> VerifyReport:
-        """Check the motion through configurations Q (M, 9), densely resampled."""
+    def verify(
+        self, Q, max_step: float = 0.02, tolerance: float = 1e-3, samples=None
+    ) -> VerifyReport:
+        """Check the motion through configurations Q (M, 9), densely resampled.
+
+        ``samples`` (S, 9), optional: the dense samples of Q at ``max_step`` already made
+        by another verification (its :attr:`VerifyReport.samples`), used as they are.
+        """
         t0 = time.perf_counter()
-        S = densify(self.robot, decimate(self.robot, Q, max_step), max_step)
+        if samples is not None:
+            S = np.asarray(samples, float)
+        else:
+            S = densify(self.robot, decimate(self.robot, Q, max_step), max_step)
         vals = self._sweep(S)
         worst = vals.min(axis=1) if self.has_truth else vals[:, [0, 2]].min(axis=1)
         k = int(np.argmin(worst))

@@ -69,20 +69,24 @@ def truth_verifier(world, robot) -> MotionVerifier | None:
     if key not in cache:
         g = world.grid
         empty = np.zeros((1, 1, 1), bool)  # no map: only the primitives are measured
-        cache[key] = MotionVerifier(robot, empty, g.origin, g.resolution, prims)
+        cache[key] = MotionVerifier(robot, empty, g.origin, g.resolution, prims, check_self=False)
     return cache[key]
 
 
-def truth_report(world, robot, Q, max_step: float = 0.02) -> TruthReport | None:
+def truth_report(world, robot, Q, max_step: float = 0.02, samples=None) -> TruthReport | None:
     """Measure the motion through Q (M, 9) against the true primitives; None without any.
 
-    ``max_step`` (m): largest travel of any robot point between checked samples.
+    ``max_step`` (m): largest travel of any robot point between checked samples;
+    ``samples`` (S, 9), optional: Q already resampled at ``max_step`` (the planner's
+    verification samples), reused instead of resampling again.
     """
     verifier = truth_verifier(world, robot)
     if verifier is None:
         return None
     t0 = time.perf_counter()
-    rep = verifier.verify(np.asarray(Q, float), max_step=max_step, tolerance=TRUTH_TOLERANCE)
+    rep = verifier.verify(
+        np.asarray(Q, float), max_step=max_step, tolerance=TRUTH_TOLERANCE, samples=samples
+    )
     d = float(rep.min_clearance_truth)
     missed = -d if d < -TRUTH_TOLERANCE else 0.0
     return TruthReport(d, missed, rep.n_samples, time.perf_counter() - t0)
@@ -98,7 +102,11 @@ def add_truth_report(solution, world, robot, max_step: float = 0.02) -> TruthRep
     """
     if not solution.success:
         return None
-    rep = truth_report(world, robot, solution.trajectory.q, max_step)
+    Q = solution.trajectory.q
+    # the planner's verification samples of this very motion (see finish_motion)
+    seen = getattr(solution, "verified_samples", None)
+    samples = seen[2] if seen is not None and seen[0] is Q and seen[1] == max_step else None
+    rep = truth_report(world, robot, Q, max_step, samples=samples)
     if rep is None:
         return None
     m = solution.metrics
