@@ -315,12 +315,14 @@ def world_index(world, robot, clearance: float):
 
 def _ensure_nlp(robot, n_knots: int, compiled: bool, clock) -> None:
     """Set up the NLP of ``n_knots`` knots on first use (cached by :func:`compiled_nlp`),
-    timed as ``nlp_build``: one-off process set-up, outside the stages."""
+    timed as ``nlp_build``: one-off process set-up, outside the stages, the total and
+    ``options.time_limit`` (the clock's start moves on by its duration)."""
     t0 = time.perf_counter()
     compiled_nlp(robot, int(n_knots), compiled=compiled)
     dt = time.perf_counter() - t0
     if dt > 1e-3:
         clock.times["nlp_build"] = clock.times.get("nlp_build", 0.0) + dt
+        clock.t0 += dt
 
 
 def _knot_counts(problem) -> tuple:
