@@ -25,11 +25,10 @@ from __future__ import annotations
 import logging
 
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import dijkstra
 
 from wbmp.bench.baselines.common import Setup, convert_checked, wrap
 from wbmp.planning.attempts import Outcome
+from wbmp.planning.core.grid_graph import free_cell_graph, route_cells
 from wbmp.solution import Solution, Status
 
 log = logging.getLogger("wbmp")
@@ -50,39 +49,14 @@ def grid_route(costmap, start_xy, goal_xy, radius: float) -> np.ndarray | None:
     """
     d = costmap.dist
     free = d > radius
-    nx, ny = free.shape
     s = tuple(costmap.cell_of(np.asarray(start_xy, float)[None])[0])
     g = tuple(costmap.cell_of(np.asarray(goal_xy, float)[None])[0])
     free[s] = free[g] = True
-    idx = -np.ones((nx, ny), int)
-    idx[free] = np.arange(free.sum())
     pen = 1.0 + INFLATION_WEIGHT * np.clip(CIRCUMSCRIBED - d, 0, None) / CIRCUMSCRIBED
-    rows, cols, w = [], [], []
-    res = costmap.resolution
-    for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):
-        sa = (slice(max(0, -di), nx - max(0, di)), slice(max(0, -dj), ny - max(0, dj)))
-        sb = (
-            slice(max(0, di), nx - max(0, -di) or None),
-            slice(max(0, dj), ny - max(0, -dj) or None),
-        )
-        ok = free[sa] & free[sb]
-        ia, ib = idx[sa][ok], idx[sb][ok]
-        cost = res * np.hypot(di, dj) * 0.5 * (pen[sa][ok] + pen[sb][ok])
-        rows += [ia, ib]
-        cols += [ib, ia]
-        w += [cost, cost]
-    n = int(free.sum())
-    G = csr_matrix((np.concatenate(w), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
-    dist, pred = dijkstra(G, indices=idx[s], return_predecessors=True)
-    if not np.isfinite(dist[idx[g]]):
+    c = route_cells(*free_cell_graph(free, costmap.resolution, pen), s, g)
+    if c is None:
         return None
-    cells = np.argwhere(free)
-    k, out = idx[g], []
-    while k >= 0:
-        out.append(cells[k])
-        k = pred[k]
     xs, ys = costmap.cell_centres()
-    c = np.array(out[::-1])
     return np.stack([xs[c[:, 0]], ys[c[:, 1]]], axis=1)
 
 

@@ -6,10 +6,10 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from wbmp.planning.core.costmap import BaseCostmap, free_components
+from wbmp.planning.core.grid_graph import free_cell_graph, route_cells
 from wbmp.planning.core.kin import PlannerKinematics
 from wbmp.robot import Robot
 
@@ -82,14 +82,14 @@ class PlanningContext:
     @functools.cached_property
     def _graph(self):
         """(cell index map (nx, ny), csr graph of 8-connected free cells with lengths, m)."""
-        return _free_cell_graph(self.labels > 0, self.costmap.resolution)
+        return free_cell_graph(self.labels > 0, self.costmap.resolution)
 
     @functools.cached_property
     def _route_graph(self):
         """Like :attr:`_graph`, each edge's length raised near obstacles (a route guide)."""
-        return _free_cell_graph(
-            self.labels > 0, self.costmap.resolution, self.costmap.dist, ROUTE_COMFORT
-        )
+        d0, k = ROUTE_COMFORT
+        penalty = 1.0 + k * np.clip((d0 - self.costmap.dist) / d0, 0.0, 1.0)
+        return free_cell_graph(self.labels > 0, self.costmap.resolution, penalty)
 
     def route_graphs(self) -> None:
         """Build the Dijkstra graphs of :meth:`geodesic_from` and :meth:`route` now."""
@@ -120,49 +120,13 @@ class PlanningContext:
         idx, g = self._route_graph
         ia = tuple(self.costmap.cell_of(np.asarray(a, float)[None])[0])
         ib = tuple(self.costmap.cell_of(np.asarray(b, float)[None])[0])
-        if idx[ia] < 0 or idx[ib] < 0:
-            return None
-        _, pred = dijkstra(g, indices=idx[ib], return_predecessors=True)
-        cells = np.argwhere(idx >= 0)  # node n -> cell (row order of idx)
-        node, path = idx[ia], []
-        while node >= 0:
-            path.append(node)
-            node = pred[node]
-        if path[-1] != idx[ib]:
+        c = route_cells(idx, g, ia, ib)
+        if c is None:
             return None
         xs, ys = self.costmap.cell_centres()
-        c = cells[np.array(path)]
         return np.stack([xs[c[:, 0]], ys[c[:, 1]]], axis=1)
 
 
 #: (distance m, extra length factor) of the route guide: edges within the distance of the
 #: map are up to 1 + factor times longer, linearly
 ROUTE_COMFORT = (0.6, 3.0)
-
-
-def _free_cell_graph(free, res, dist=None, comfort=None):
-    """8-connected graph over ``free`` cells (nx, ny): (index map, csr matrix of edge lengths)."""
-    nx, ny = free.shape
-    idx = -np.ones((nx, ny), int)
-    idx[free] = np.arange(free.sum())
-    if dist is not None:
-        d0, k = comfort
-        penalty = 1.0 + k * np.clip((d0 - dist) / d0, 0.0, 1.0)
-    rows, cols, w = [], [], []
-    for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):
-        sa = (slice(max(0, -di), nx - max(0, di)), slice(max(0, -dj), ny - max(0, dj)))
-        sb = (
-            slice(max(0, di), nx - max(0, -di) or None),
-            slice(max(0, dj), ny - max(0, -dj) or None),
-        )
-        ok = free[sa] & free[sb]
-        ia, ib = idx[sa][ok], idx[sb][ok]
-        length = np.full(ia.size, res * np.hypot(di, dj))
-        if dist is not None:
-            length = length * 0.5 * (penalty[sa][ok] + penalty[sb][ok])
-        rows += [ia, ib]
-        cols += [ib, ia]
-        w += [length, length]
-    n = int(free.sum())
-    g = csr_matrix((np.concatenate(w), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
-    return idx, g

@@ -77,18 +77,9 @@ def narrowest_passage(costmap, a_xy, b_xy, radius: float) -> Passage | None:
 
 def _route_cells(free, res, a, b) -> np.ndarray:
     """Cells (K, 2) of the shortest 8-connected route from cell ``a`` to ``b`` over ``free``."""
-    from scipy.sparse.csgraph import dijkstra
+    from wbmp.planning.core.grid_graph import free_cell_graph, route_cells
 
-    from wbmp.planning.core.context import _free_cell_graph
-
-    idx, g = _free_cell_graph(free, res)
-    _, pred = dijkstra(g, indices=idx[b], return_predecessors=True)
-    cells = np.argwhere(idx >= 0)
-    node, out = idx[a], []
-    while node >= 0:
-        out.append(node)
-        node = pred[node]
-    return cells[np.array(out)]
+    return route_cells(*free_cell_graph(free, res), a, b)
 
 
 def unreachable_reason(ctx, q_start, target_xy, reach: float) -> str | None:
