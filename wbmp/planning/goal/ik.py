@@ -130,6 +130,14 @@ def _dense_csc(M, upper: bool = False) -> sparse.csc_matrix:
     return sparse.csc_matrix((M[r, c], (r, c)), shape=M.shape)
 
 
+def _csc_data(M, upper: bool = False) -> np.ndarray:
+    """The ``data`` of :func:`_dense_csc` (column-major order), without building the matrix."""
+    M = np.asarray(M, float)
+    if upper:  # column j holds rows 0..j: row-major lower triangle of M.T
+        return M.T[np.tril_indices(M.shape[0], 0, M.shape[1])]
+    return M.ravel(order="F")
+
+
 class _IkSolver:
     """OSQP whole-body IK for one target (structure fixed, data updated per step)."""
 
@@ -218,8 +226,8 @@ class _IkSolver:
             if err < 1e-3 and slack >= -1e-3 and prev_err - err < 2e-5:
                 break  # stalled on an active constraint, close enough for a goal seed
             prev_err = err
-            P, As = _dense_csc(H, upper=True), _dense_csc(A)
             if self.prob is None:
+                P, As = _dense_csc(H, upper=True), _dense_csc(A)
                 self.prob = osqp.OSQP()
                 self.prob.setup(
                     P,
@@ -235,7 +243,7 @@ class _IkSolver:
                     max_iter=2000,
                 )
             else:
-                self.prob.update(q=f, l=l, u=u, Px=P.data, Ax=As.data)
+                self.prob.update(q=f, l=l, u=u, Px=_csc_data(H, upper=True), Ax=_csc_data(A))
             res = self.prob.solve(raise_error=False)
             if not _ok(res):
                 break
