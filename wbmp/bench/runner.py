@@ -43,6 +43,8 @@ from wbmp.bench.report import machine_info, package_versions
 log = logging.getLogger("wbmp")
 
 STAGES = ("goal", "seed", "optimise", "time_parameterise", "verify")
+#: timed evaluations after planning (``timing_s.extra`` keys), left out of ``plan_time_s``
+EVALUATIONS = ("truth_report", "execution_check")
 
 
 def _wbmp_factory(robot):
@@ -256,7 +258,9 @@ def run_problem(path, planners=DEFAULT_PLANNERS, repeat: int = 1, warmup=True):
 
     Record keys: ``problem``, ``file``, ``planner``, ``repeat``, ``status``,
     ``message``, ``claimed_success``, ``check_ok``, ``check_failures`` (list of
-    str), ``success``, ``plan_time_s`` (wall time of the ``plan`` call),
+    str), ``success``, ``plan_time_s`` (wall time of the ``plan`` call less the post-planning
+    evaluations :data:`EVALUATIONS`, which a robot without ground truth would not run),
+    ``plan_wall_s`` (the whole call),
     ``reported_total_s``, ``stages`` (dict s), ``map_time_s``, and the
     independent check's figures (``motion_time_s``, ``base_path_length_m``,
     ``arm_path_length_rad``, ``min_clearance_m``, ``tool_error_m``,
@@ -279,9 +283,11 @@ def run_problem(path, planners=DEFAULT_PLANNERS, repeat: int = 1, warmup=True):
         for k in range(int(repeat)):
             t0 = time.perf_counter()
             sol = planner.plan(problem, world=world)
-            dt = time.perf_counter() - t0
+            wall = time.perf_counter() - t0
             chk = independent_check(problem, world, robot, sol)
             ts = sol.timing_s
+            # the post-planning evaluations (truth report, execution check) are not planning
+            dt = wall - sum(float((ts.extra or {}).get(k, 0.0)) for k in EVALUATIONS)
             stages = {s: float(getattr(ts, s, 0.0) or 0.0) for s in STAGES if s != "goal"}
             stages["goal"] = float((ts.extra or {}).get("goal", 0.0))
             rec = {
@@ -297,6 +303,7 @@ def run_problem(path, planners=DEFAULT_PLANNERS, repeat: int = 1, warmup=True):
                 "success": bool(sol.success and chk.ok),
                 "warnings": list(sol.warnings),
                 "plan_time_s": dt,
+                "plan_wall_s": wall,
                 "reported_total_s": float(ts.total or 0.0),
                 "map_time_s": map_time,
                 "stages": stages,

@@ -270,7 +270,10 @@ class Planner:
 
             tr = sol.trajectory
             timed = SimpleNamespace(ok=True, status="solved", t=tr.t, q=tr.q)
+            t0 = time.perf_counter()
             _add_execution_check(sol, timed, robot, problem.options.seed)
+            # an evaluation, not planning: timed apart (``timing_s.extra``), as the truth report
+            sol.timing_s.extra["execution_check"] = time.perf_counter() - t0
         return sol
 
     def _fail(self, problem, status, message, clock) -> Solution:
