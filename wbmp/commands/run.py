@@ -12,7 +12,7 @@ import sys
 import time
 from pathlib import Path
 
-from wbmp.commands.solve import StageProgress, _load, _write_invalid
+from wbmp.commands.solve import StageProgress, load_or_report
 
 NAME = "run"
 HELP = "plan and execute a problem in simulation while its scene changes (world.events)"
@@ -30,17 +30,11 @@ def add_arguments(parser) -> None:
 
 def run(args) -> int:
     """Load, run, write outputs and report; returns the exit code."""
-    from wbmp.errors import InputError
     from wbmp.run import run as run_problem
 
     quiet = getattr(args, "quiet", False)
-    try:
-        problem = _load(args)
-    except InputError as exc:
-        if getattr(args, "debug", False):
-            raise
-        _write_invalid(args, exc)
-        print(f"wbmp: error: {exc}", file=sys.stderr)
+    problem = load_or_report(args)
+    if problem is None:
         return 2
     t0 = time.perf_counter()
     with StageProgress(enabled=not quiet) as progress:

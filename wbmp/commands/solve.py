@@ -58,13 +58,8 @@ def run(args) -> int:
         return run_batch(args)
     args.problem = args.problem[0]
     quiet = getattr(args, "quiet", False)
-    try:
-        problem = _load(args)
-    except InputError as exc:
-        if getattr(args, "debug", False):
-            raise
-        _write_invalid(args, exc)
-        print(f"wbmp: error: {exc}", file=sys.stderr)
+    problem = load_or_report(args)
+    if problem is None:
         return 2
     plan = _planner()
     if plan is None:
@@ -87,6 +82,22 @@ def run(args) -> int:
     if args.view and not _serve(solution):
         code = code or 1
     return code
+
+
+def load_or_report(args):
+    """The problem of ``args`` (with its option overrides), or None after reporting bad input.
+
+    Bad input is one line on stderr (``wbmp: error: FILE: FIELD: …``) and, with ``-o`` /
+    ``--json``, a solution whose status is ``invalid_problem``; ``--debug`` re-raises.
+    """
+    try:
+        return _load(args)
+    except InputError as exc:
+        if getattr(args, "debug", False):
+            raise
+        _write_invalid(args, exc)
+        print(f"wbmp: error: {exc}", file=sys.stderr)
+        return None
 
 
 def _load(args):
