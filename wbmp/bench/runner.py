@@ -199,7 +199,7 @@ class BenchResults:
         return path
 
 
-def independent_check(problem, world, robot, solution, verifier=None) -> CheckResult:
+def independent_check(problem, world, robot, solution) -> CheckResult:
     """The bench's verdict on a solution, whatever planner produced it.
 
     :func:`wbmp.bench.check.check_solution` (code that shares nothing with the
@@ -207,7 +207,7 @@ def independent_check(problem, world, robot, solution, verifier=None) -> CheckRe
     true primitives, or to the map's voxels when there are none, on the densely
     sampled timed motion; speeds, accelerations, wheel speeds, sideways slip, tool
     error, start), plus the solution's own report of a true obstacle its map missed
-    (:mod:`wbmp.planning.verify.truth`). ``verifier`` is ignored (kept for callers).
+    (:mod:`wbmp.planning.verify.truth`).
     """
     chk = check_solution(problem, world, robot, solution)
     missed = solution.metrics.extra.get("map_missed_obstacle_m")
