@@ -1,8 +1,8 @@
 """Independent verification of a motion with coal, on the URDF collision geometry.
 
-Nothing here uses the optimiser's spheres or the SDF values: the motion is
+Nothing here relies on the optimiser's spheres or the SDF values: the motion is
 resampled so that no point of the robot travels more than ``max_step`` between
-samples, and at every sample coal measures the exact distance between every
+samples, and over the samples coal finds the smallest exact distance between the
 collision geometry of the URDF (base box, capsules, Kinect) and
 
 * the occupied map, as a triangle mesh of the occupied voxels' outer faces
@@ -11,12 +11,16 @@ collision geometry of the URDF (base box, capsules, Kinect) and
 * the ground-truth primitives, when the problem has them;
 * the robot itself (the URDF's self-collision pairs).
 
-A broad phase skips geometry far from the map (voxel distance transform); the
-clearance reported is capped at ``far`` (m).
+Over a motion, exact coal queries are made only where certified bounds leave the
+minimum open (:mod:`wbmp.planning.verify.sweep`: a broad phase on the voxel
+distance transform or the primitives' bounding spheres, and the travel of each
+geometry between samples); the minima are the exhaustive ones. The clearance
+reported is capped at ``far`` (m).
 """
 
 from __future__ import annotations
 
+import functools
 import logging
 import time
 from dataclasses import dataclass
@@ -25,6 +29,9 @@ import coal
 import numpy as np
 import pinocchio as pin
 from scipy import ndimage
+
+from wbmp.planning.verify import sweep
+from wbmp.planning.verify.batch_fk import BatchKinematics, displacement_bound
 
 log = logging.getLogger("wbmp")
 
@@ -179,6 +186,10 @@ class MotionVerifier:
         self.gm = robot.collision_model
         self.gd = pin.GeometryData(self.gm)
         self.radius = np.array([_bounding_radius(g.geometry) for g in self.gm.geometryObjects])
+        self.kin = BatchKinematics(robot)
+        self._pairs = np.array(
+            [(p.first, p.second) for p in self.gm.collisionPairs], np.int64
+        ).reshape(-1, 2)
         self.build_time = time.perf_counter() - t0
 
     def _voxels(self, P):
@@ -207,12 +218,9 @@ class MotionVerifier:
         if self.mesh is not None and need_map.any():
             # the distance field bounds every distance: exact coal only where it says near
             idx, inside = self._voxels(P)
-            near = np.full(G, np.inf)
-            near[inside] = self.edt[tuple(idx[inside].T)]
-            for k in map(
-                int, np.flatnonzero(need_map & (near - self.radius - self.res < self.far))
-            ):
-                if self.mask[tuple(idx[k])]:
+            lower = sweep.map_lower_bound(P, self.radius, self.edt, self.origin, self.res)
+            for k in map(int, np.flatnonzero(need_map & (lower < self.far))):
+                if inside[k] and self.mask[tuple(idx[k])]:
                     dm[k] = -self.res
                     continue
                 tf = coal.Transform3s(oMg[k].rotation, oMg[k].translation)
@@ -247,37 +255,68 @@ class MotionVerifier:
     def _sweep(self, S) -> np.ndarray:
         """(map, truth, self) clearance (M, 3) at samples S (M, 9), exact where it matters.
 
-        A geometry's distance changes by at most the travel of its points, so after
-        an exact query it is skipped while (last distance - travel since) stays above
-        the running minimum: every value below the running minimum, and every
-        penetration, is measured exactly (Lipschitz bound from :func:`point_travel`).
+        All placements at once, broad-phase lower bounds for every (sample,
+        geometry), and coal only where a bound and the distances already measured
+        (Lipschitz in the travel of the geometry's points) leave the minimum open
+        (:mod:`wbmp.planning.verify.sweep`). The minimum of each column is exact;
+        a sample none of whose distances could hold it reports ``far`` there.
         """
-        G = len(self.radius)
-        travel = np.r_[0.0, point_travel(self.robot, S)] if len(S) > 1 else np.zeros(len(S))
-        last = {"m": np.full(G, -np.inf), "t": np.full(G, -np.inf)}
-        since = {"m": np.zeros(G), "t": np.zeros(G)}
-        best = {"m": self.far, "t": self.far}
-        vals = np.empty((len(S), 3))
-        for i, q in enumerate(S):
-            need = {}
-            for key in ("m", "t"):
-                since[key] += travel[i]
-                need[key] = last[key] - since[key] < best[key]
-            if not self.has_truth:
-                need["t"][:] = False
-            if self.check_self or need["m"].any() or need["t"].any():
-                dm, dt, ds = self.geometry_distances(q, need["m"], need["t"])
-            else:  # every bound holds and nothing else to measure: no kinematics either
-                dm = dt = np.full(G, np.inf)
-                ds = self.far
-            for key, d in (("m", dm), ("t", dt)):
-                last[key] = np.where(need[key], d, last[key])
-                since[key] = np.where(need[key], 0.0, since[key])
-            bound = {key: float((last[key] - since[key]).min()) for key in ("m", "t")}
-            vals[i] = (bound["m"], bound["t"] if self.has_truth else self.far, ds)
-            for key, col in (("m", 0), ("t", 1)):
-                best[key] = min(best[key], max(vals[i, col], 0.0))
-        return np.minimum(vals, self.far)
+        M = len(S)
+        vals = np.full((M, 3), self.far)
+        if M == 0:
+            return vals
+        R, P = self.kin.geometry_placements(S)
+        cum = sweep.cumulative(displacement_bound(R, P, self.radius))
+        req = coal.DistanceRequest()
+        geoms = [g.geometry for g in self.gm.geometryObjects]
+
+        def tf(j, k):
+            return coal.Transform3s(R[j, k], P[j, k])
+
+        if self.mesh is not None:
+            occ = sweep.origin_occupied(P, self.mask, self.origin, self.res)
+            lower = sweep.map_lower_bound(P, self.radius, self.edt, self.origin, self.res)
+            lower[occ] = -self.res
+
+            def exact_map(j, k):
+                if occ[j, k]:
+                    return -self.res
+                d = coal.distance(geoms[k], tf(j, k), self.mesh, _EYE, req, coal.DistanceResult())
+                return min(self.far, d)
+
+            v, _ = sweep.exact_minimum(lower, cum, exact_map, self.far)
+            vals[:, 0] = sweep.per_sample(v, self.far)
+        if self.has_truth:
+            lo = sweep.truth_lower_bound(P, self.radius, self._prim_centres, self._prim_radii)
+
+            def exact_truth(j, k):
+                d = self.far
+                for n in np.argsort(lo[j, k]):
+                    if lo[j, k, n] >= d:
+                        break
+                    shape, ptf = self.prims[n]
+                    res = coal.DistanceResult()
+                    d = min(d, coal.distance(geoms[k], tf(j, k), shape, ptf, req, res))
+                return d
+
+            v, _ = sweep.exact_minimum(lo.min(axis=2), cum, exact_truth, self.far)
+            vals[:, 1] = sweep.per_sample(v, self.far)
+        if self.check_self and len(self._pairs):
+            A, B = self._pairs.T
+            Rb = np.swapaxes(R[:, B], -1, -2)
+            Rr = Rb @ R[:, A]  # body a in the frame of body b: the pair distance moves with it
+            pr = np.einsum("mpij,mpj->mpi", Rb, P[:, A] - P[:, B])
+            cum_self = sweep.cumulative(displacement_bound(Rr, pr, self.radius[A]))
+            lower = np.linalg.norm(pr, axis=-1) - self.radius[A] - self.radius[B]
+
+            def exact_self(j, n):
+                a, b = int(A[n]), int(B[n])
+                res = coal.DistanceResult()
+                return coal.distance(geoms[a], tf(j, a), geoms[b], tf(j, b), req, res)
+
+            v, _ = sweep.exact_minimum(lower, cum_self, exact_self, self.far)
+            vals[:, 2] = sweep.per_sample(v, self.far)
+        return vals
 
     def verify(
         self, Q, max_step: float = 0.02, tolerance: float = 1e-3, samples=None
@@ -333,15 +372,19 @@ def _bounding_radius(shape) -> float:
     return 1.0
 
 
+@functools.lru_cache(maxsize=8)
+def _batch_kinematics(robot) -> BatchKinematics:
+    return BatchKinematics(robot)
+
+
 def point_travel(robot, Q) -> np.ndarray:
     """Upper bound (M - 1,) on how far any point of the robot moves between samples of Q, m.
 
     The largest displacement of a collision-sphere centre (the tool tip is one),
     or of a base-box corner (base translation + farthest corner × |Δθ|).
     """
-    from wbmp.planning.core.kin import planner_kinematics
-
-    C = planner_kinematics(robot).sphere_centres_batch(Q)
+    Q = np.atleast_2d(np.asarray(Q, float))
+    C = _batch_kinematics(robot).sphere_centres(Q)
     lo, hi = robot.base_box
     reach = np.hypot(max(abs(lo[0]), hi[0]), hi[1])  # farthest base corner from the origin
     move = np.linalg.norm(np.diff(C, axis=0), axis=2).max(axis=1)
@@ -352,16 +395,23 @@ def point_travel(robot, Q) -> np.ndarray:
 
 def decimate(robot, Q, max_step: float) -> np.ndarray:
     """Subset of the samples Q (M, 9) (first and last kept) with <= ``max_step`` of travel
-    (summed :func:`point_travel`, so an upper bound for every point) between kept samples."""
+    (summed :func:`point_travel`, so an upper bound for every point) between kept samples.
+
+    Greedy: after a kept sample i the next kept one is the last before the summed
+    travel from i exceeds ``max_step`` (at least i + 1).
+    """
     Q = np.atleast_2d(np.asarray(Q, float))
     if len(Q) < 3:
         return Q.copy()
     cum = np.r_[0.0, np.cumsum(point_travel(robot, Q))]
-    keep, last = [0], 0.0
-    for k in range(1, len(Q)):
-        if cum[k] - last > max_step and keep[-1] != k - 1:
-            keep.append(k - 1)
-            last = cum[k - 1]
+    keep, i = [0], 0
+    while True:
+        # first sample beyond the step (cum - cum[i] is non-decreasing)
+        k = i + int(np.searchsorted(cum[i:] - cum[i], max_step, side="right"))
+        if k >= len(Q):
+            break
+        i = max(k - 1, i + 1)
+        keep.append(i)
     if keep[-1] != len(Q) - 1:
         keep.append(len(Q) - 1)
     return Q[keep]
@@ -373,10 +423,8 @@ def densify(robot, Q, max_step: float) -> np.ndarray:
     Q = np.atleast_2d(np.asarray(Q, float))
     if len(Q) < 2:
         return Q.copy()
-    move = point_travel(robot, Q)
-    out = [Q[:1]]
-    for k, m in enumerate(move):
-        n = max(1, int(np.ceil(m / max_step)))
-        t = np.arange(1, n + 1)[:, None] / n
-        out.append(Q[k] + t * (Q[k + 1] - Q[k]))
-    return np.concatenate(out)
+    n = np.maximum(1, np.ceil(point_travel(robot, Q) / max_step).astype(np.int64))
+    seg = np.repeat(np.arange(len(n)), n)  # segment of each new sample
+    t = (np.arange(len(seg)) - np.repeat(np.cumsum(n) - n, n) + 1) / np.repeat(n, n)
+    dense = Q[seg] + t[:, None] * (Q[seg + 1] - Q[seg])
+    return np.concatenate([Q[:1], dense])
