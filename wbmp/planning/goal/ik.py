@@ -1,4 +1,4 @@
-"""Goal configurations: base poses around the target and whole-body IK solved with OSQP.
+"""Goal configurations: base poses around the target and whole-body IK as QP steps.
 
 Each IK step is the QP (a damped least-squares step with inequality constraints,
 as in task-priority IK with constraints, e.g. Kanoun et al. 2011)
@@ -7,9 +7,14 @@ as in task-priority IK with constraints, e.g. Kanoun et al. 2011)
     s.t. joint limits and a trust region as bounds on dq,
          d_j + ∇d_jᵀ J_j dq >= r_j + clearance   (nearest arm spheres, 3-D SDF)
          d_i + ∇d_iᵀ J_i dq >= r_i + clearance   (nearest footprint circles, 2-D field)
+         s_k + ∇s_kᵀ dq >= margin                 (nearest self-collision pairs)
 
-solved with OSQP (Stellato et al. 2020), set up once per candidate and updated
-in place at each step.
+solved exactly by a dense dual active-set method (:mod:`wbmp.planning.goal.qp`;
+the rows become ℓ1-penalised only when they cannot all hold). The kinematics of
+a step come from one pinocchio pass (:mod:`wbmp.planning.goal.reach`). Steps
+stop once the tool is within half the goal tolerances, or when the error
+stalls; a search stuck against an obstacle far from the target gives up early
+so the next base pose is tried.
 """
 
 from __future__ import annotations
@@ -18,12 +23,13 @@ import logging
 from dataclasses import dataclass
 
 import numpy as np
-import osqp
 import pinocchio as pin
-from scipy import sparse
 
 from wbmp.planning.core.context import PlanningContext
 from wbmp.planning.core.costmap import footprint_points
+from wbmp.planning.goal.poses import candidate_poses, route_lengths
+from wbmp.planning.goal.qp import solve_step
+from wbmp.planning.goal.reach import reach_kinematics
 
 log = logging.getLogger("wbmp")
 
@@ -97,160 +103,136 @@ class GoalCandidate:
         return self.route_length + 0.1 * arm_motion - 0.5 * min(self.clearance, 0.2)
 
 
-def base_pose_candidates(target, opts: GoalOptions) -> tuple[np.ndarray, np.ndarray]:
-    """Base poses (P, 3) putting the shoulder at the given distances from the target.
-
-    Returns the poses and a prior cost (P,) preferring a shoulder distance of
-    0.7 m and a base that faces the target.
-    """
-    out, prior = [], []
-    shoulder_x = 0.30
-    for rho in opts.shoulder_distances:
-        for k in range(opts.n_angles):
-            phi = 2 * np.pi * k / opts.n_angles
-            sx, sy = target[0] - rho * np.cos(phi), target[1] - rho * np.sin(phi)
-            for dh in opts.heading_offsets:
-                th = phi + dh
-                out.append([sx - shoulder_x * np.cos(th), sy - shoulder_x * np.sin(th), th])
-                prior.append(0.5 * abs(rho - 0.7) + 0.3 * abs(dh))
-    return np.array(out), np.array(prior)
-
-
-def _ok(res) -> bool:
-    """True when an OSQP result holds a usable solution."""
-    ok = ("solved", "solved inaccurate", "maximum iterations reached")
-    return res.info.status in ok and res.x is not None and bool(np.all(np.isfinite(res.x)))
-
-
-def _dense_csc(M, upper: bool = False) -> sparse.csc_matrix:
-    """CSC matrix storing every entry (or the upper triangle): a fixed pattern for OSQP."""
-    M = np.asarray(M, float)
-    pattern = np.triu(np.ones_like(M)) if upper else np.ones_like(M)
-    r, c = np.nonzero(pattern)
-    return sparse.csc_matrix((M[r, c], (r, c)), shape=M.shape)
-
-
-def _csc_data(M, upper: bool = False) -> np.ndarray:
-    """The ``data`` of :func:`_dense_csc` (column-major order), without building the matrix."""
-    M = np.asarray(M, float)
-    if upper:  # column j holds rows 0..j: row-major lower triangle of M.T
-        return M.T[np.tril_indices(M.shape[0], 0, M.shape[1])]
-    return M.ravel(order="F")
-
-
 class _IkSolver:
-    """OSQP whole-body IK for one target (structure fixed, data updated per step)."""
+    """Whole-body IK for one target: QP steps (:func:`wbmp.planning.goal.qp.solve_step`).
 
-    def __init__(self, ctx: PlanningContext, target_p, target_R, base_free: bool):
+    Parameters
+    ----------
+    ctx : PlanningContext
+    target_p : ndarray (3,)
+    target_R : ndarray (3, 3) or None
+    base_free : bool
+        False: the base stays where it starts.
+    pos_tol, ori_tol : float
+        Tolerances (m, rad) of an acceptable goal; the steps stop at half of them.
+    """
+
+    def __init__(
+        self, ctx: PlanningContext, target_p, target_R, base_free: bool, pos_tol=1e-3, ori_tol=0.05
+    ):
         self.ctx, self.p, self.R = ctx, np.asarray(target_p, float), target_R
         self.base_free = base_free
         self.robot = ctx.robot
-        self.fid = self.robot.frame_id(self.robot.tool_frame)
-        self.arm_idx = np.flatnonzero(self.robot.arm_sphere_mask)
-        self.prob = None
+        self.kin = reach_kinematics(ctx.robot)
+        self.pos_tol, self.ori_tol = float(pos_tol), float(ori_tol)
+        self.steps = 0
 
     def errors(self, q):
-        T = self.ctx.kin.tool_pose(q)
+        """Tool position error (3,) m and orientation error (3,) rad or None at q (9,)."""
+        return self._errors(self.kin.tool_pose(q))
+
+    def _errors(self, T):
         e_p = self.p - T[:3, 3]
         e_o = None if self.R is None else pin.log3(self.R @ T[:3, :3].T)
         return e_p, e_o
 
-    def _rows(self, q):
-        """Linearised clearance rows (A (k, 9), lower (k,)) for the nearest spheres/circles."""
+    def _rows(self, q, st):
+        """Linearised clearance rows (A (k, 9), lower (k,)) for the nearest spheres/circles,
+        and the smallest clearance slack (m)."""
         ctx, c, c2 = self.ctx, self.ctx.sphere_clearance, self.ctx.circle_clearance
-        C = ctx.kin.sphere_centres_batch(q[None])[0][self.arm_idx]
-        d, g = ctx.sdf.query_with_gradient(C)
-        slack = d - self.robot.sphere_radii[self.arm_idx] - c
-        near = np.argsort(slack)[:N_SDF_ROWS]
-        J = ctx.kin.sphere_jacobians(q)[self.arm_idx[near]]
-        A1 = np.einsum("kj,kjn->kn", g[near], J)
+        d, g = ctx.sdf.query_with_gradient(st.centres)
+        slack = d - self.kin.radii - c
+        near = _nearest(slack, N_SDF_ROWS)
+        A1 = np.einsum("kj,kjn->kn", g[near], st.centres_jac[near])
         circles = self.robot.footprint_circles
         pts = footprint_points(circles, q[:3])
         d2, g2 = ctx.costmap.query_with_gradient(pts)
         slack2 = d2 - circles[:, 2] - c2
-        near2 = np.argsort(slack2)[:N_BASE_ROWS]
+        near2 = _nearest(slack2, N_BASE_ROWS)
         th = q[2]
         lx, ly = circles[near2, 0], circles[near2, 1]
         dth = np.stack([-np.sin(th) * lx - np.cos(th) * ly, np.cos(th) * lx - np.sin(th) * ly], 1)
         A2 = np.zeros((len(near2), 9))
         A2[:, 0], A2[:, 1] = g2[near2, 0], g2[near2, 1]
         A2[:, 2] = (g2[near2] * dth).sum(1)
-        ds = ctx.kin.self_distances(q)
-        near3 = np.argsort(ds)[:N_SELF_ROWS]
-        A3 = ctx.kin.self_distance_jacobian(q)[near3]
-        A = np.vstack([A1, A2, A3])
+        ds = st.self_dist
+        near3 = _nearest(ds, N_SELF_ROWS)
+        A = np.vstack([A1, A2, st.self_jac[near3]])
         low = np.concatenate([-slack[near], -slack2[near2], SELF_MARGIN - ds[near3]])
         return A, low, min(slack.min(), slack2.min(), ds.min() - SELF_MARGIN)
 
-    def _qp(self, q, q_ref, base_ref):
+    def _step(self, q, q_ref, base_ref, st, e_p, e_o, rows):
+        """One damped least-squares step dq (9,) (None when the QP failed)."""
         robot = self.robot
-        e_p, e_o = self.errors(q)
-        J6 = robot.tool_jacobian(q)
+        J6 = st.tool_jac
         H = J6[:3].T @ J6[:3] + 1e-4 * np.eye(9)
         f = -J6[:3].T @ e_p
         if e_o is not None:
             H += 0.3 * J6[3:].T @ J6[3:]
             f += -0.3 * J6[3:].T @ e_o
-        W = np.r_[0.0, 0.0, 0.0, np.full(6, 1e-3)]
-        H += np.diag(W)
-        f += W * (q - q_ref)
-        step = np.r_[0.08, 0.08, 0.15, np.full(6, 0.25)]
-        lo = np.maximum(robot.lower - q, -step)
-        hi = np.minimum(robot.upper - q, step)
+        H += np.diag(_W)
+        f += _W * (q - q_ref)
+        lo = np.maximum(robot.lower - q, -_STEP)
+        hi = np.minimum(robot.upper - q, _STEP)
         if self.base_free:
             lo[:2] = np.maximum(lo[:2], base_ref[:2] - 0.35 - q[:2])
             hi[:2] = np.minimum(hi[:2], base_ref[:2] + 0.35 - q[:2])
         else:
             lo[:3] = hi[:3] = 0.0
-        A_rows, l_rows, slack = self._rows(q)
-        k = len(l_rows)
-        # variables [dq (9), s (k)]: rows dq bounds; A dq + s >= l (l1-penalised slack s >= 0)
-        A = np.block(
-            [[np.eye(9), np.zeros((9, k))], [A_rows, np.eye(k)], [np.zeros((k, 9)), np.eye(k)]]
-        )
-        l = np.concatenate([np.minimum(lo, hi), l_rows, np.zeros(k)])
-        u = np.concatenate([hi, np.full(2 * k, 1e9)])
-        P = np.block([[H, np.zeros((9, k))], [np.zeros((k, 9)), 1e-4 * np.eye(k)]])
-        return P, np.r_[f, np.full(k, PENALTY)], A, l, u, e_p, e_o, slack
+        A, low, _ = rows
+        dq, _ = solve_step(H, f, np.minimum(lo, hi), hi, A, low, PENALTY)
+        return dq
+
+    def _measure(self, q):
+        st = self.kin.state(q)
+        e_p, e_o = self._errors(st.tool)
+        rows = self._rows(q, st)
+        return st, e_p, e_o, rows
 
     def solve(self, q0, iterations: int):
-        """Iterate QP steps from ``q0`` (9,); return (q, e_p, e_o, clearance slack)."""
+        """Iterate QP steps from ``q0`` (9,); return (q, e_p, e_o, clearance slack).
+
+        Stops when the tool is within half the tolerances and the clearance rows
+        hold, when the error stalls close to the target, or when it has stopped
+        shrinking far from it (a local minimum against an obstacle).
+        """
         q = q0.copy()
         base_ref = q0[:3].copy()
-        prev_err = np.inf
+        errs = []
+        st, e_p, e_o, rows = self._measure(q)
         for _ in range(iterations):
-            H, f, A, l, u, e_p, e_o, slack = self._qp(q, q0, base_ref)
-            err = np.linalg.norm(e_p) + (0.0 if e_o is None else 0.1 * np.linalg.norm(e_o))
-            if err < 2e-4 and slack >= -1e-3:
+            err_p = float(np.linalg.norm(e_p))
+            err_o = 0.0 if e_o is None else float(np.linalg.norm(e_o))
+            slack = rows[2]
+            if err_p <= 0.5 * self.pos_tol and err_o <= 0.5 * self.ori_tol and slack >= -1e-3:
                 break
-            if err < 1e-3 and slack >= -1e-3 and prev_err - err < 2e-5:
+            err = err_p + 0.1 * err_o
+            within = err_p <= self.pos_tol and err_o <= self.ori_tol and slack >= -1e-3
+            if within and errs and errs[-1] - err < 2e-5:
                 break  # stalled on an active constraint, close enough for a goal seed
-            prev_err = err
-            if self.prob is None:
-                P, As = _dense_csc(H, upper=True), _dense_csc(A)
-                self.prob = osqp.OSQP()
-                self.prob.setup(
-                    P,
-                    f,
-                    As,
-                    l,
-                    u,
-                    verbose=False,
-                    polishing=False,
-                    warm_starting=True,
-                    eps_abs=1e-4,
-                    eps_rel=1e-4,
-                    max_iter=2000,
-                )
-            else:
-                self.prob.update(q=f, l=l, u=u, Px=_csc_data(H, upper=True), Ax=_csc_data(A))
-            res = self.prob.solve(raise_error=False)
-            if not _ok(res):
-                break
-            q = np.clip(q + res.x[:9], self.robot.lower, self.robot.upper)
-        e_p, e_o = self.errors(q)
-        *_, slack = self._qp(q, q0, base_ref)
-        return q, e_p, e_o, slack
+            if len(errs) >= STUCK_WINDOW and err > 0.9 * errs[-STUCK_WINDOW] and err > 0.05:
+                break  # stuck far from the target
+            errs.append(err)
+            dq = self._step(q, q0, base_ref, st, e_p, e_o, rows)
+            self.steps += 1
+            if dq is None or not np.all(np.isfinite(dq)) or np.abs(dq).max() < 1e-7:
+                break  # no step possible (or none left: a fixed point)
+            q = np.clip(q + dq, self.robot.lower, self.robot.upper)
+            st, e_p, e_o, rows = self._measure(q)
+        return q, e_p, e_o, rows[2]
+
+
+def _nearest(v, n: int) -> np.ndarray:
+    """Indices of the ``n`` smallest entries of ``v`` (all when it has no more), unordered."""
+    return np.arange(len(v)) if len(v) <= n else np.argpartition(v, n)[:n]
+
+
+#: regularisation weights towards the start posture (base free, arm lightly held)
+_W = np.r_[0.0, 0.0, 0.0, np.full(6, 1e-3)]
+#: trust region of one step (m, m, rad, arm rad)
+_STEP = np.r_[0.08, 0.08, 0.15, np.full(6, 0.25)]
+#: steps over which an error shrinking by less than 10 % far from the target means stuck
+STUCK_WINDOW = 6
 
 
 def iter_goal_configurations(
@@ -288,7 +270,7 @@ def iter_goal_configurations(
     robot = ctx.robot
     start_comp = ctx.component(start_q[:3])
     geo = ctx.geodesic_from(ctx.footprint_centre(start_q[:3]))
-    poses = _candidate_poses(ctx, target_p, goal_base, opts, geo)
+    poses = candidate_poses(ctx, target_p, goal_base, opts, geo)
     if target_p is None:
         if len(poses):
             q = robot.home(poses[0])
@@ -302,12 +284,16 @@ def iter_goal_configurations(
             continue
         attempts += 1
         q0 = np.concatenate([pose, READY_ARM])
-        solver = _IkSolver(ctx, target_p, target_R, base_free=goal_base is None)
+        solver = _IkSolver(
+            ctx, target_p, target_R, goal_base is None, pos_tol=pos_tol, ori_tol=ori_tol
+        )
         q, e_p, e_o, slack = solver.solve(q0, opts.ik_iterations)
         e_o_n = None if e_o is None else float(np.linalg.norm(e_o))
         ok = np.linalg.norm(e_p) <= pos_tol and (e_o_n is None or e_o_n <= ori_tol)
         ok = ok and slack >= -2e-3 and robot.within_limits(q) and not robot.self_collision(q)
         ok = ok and ctx.component(q[:3]) == start_comp
+        # the base moves during IK: a start pose far from the earlier ones may still end at one
+        ok = ok and not _near_any(q[:3], found)
         log.debug("IK from %s: err %.4f m, slack %.3f, ok %s", pose, np.linalg.norm(e_p), slack, ok)
         if ok:
             cand = GoalCandidate(
@@ -343,24 +329,4 @@ def find_goal_configurations(
 
 
 def _route(ctx, geo, q) -> float:
-    i, j = ctx.costmap.cell_of(ctx.footprint_centre(q[:3])[None])[0]
-    return float(geo[i, j])
-
-
-def _candidate_poses(ctx, target_p, goal_base, opts, geo) -> np.ndarray:
-    """Base poses to try: free footprints, ranked by route length, prior and margin."""
-    if goal_base is not None:
-        x, y, th = goal_base
-        if th is None:
-            th = 0.0 if target_p is None else float(np.arctan2(target_p[1] - y, target_p[0] - x))
-        return np.array([[x, y, th]])
-    poses, prior = base_pose_candidates(target_p, opts)
-    circles = ctx.robot.footprint_circles
-    pts = np.concatenate([footprint_points(circles, p) for p in poses])
-    d = ctx.costmap.query(pts).reshape(len(poses), -1) - circles[:, 2]
-    margin = d.min(axis=1)
-    route = np.array([_route(ctx, geo, np.r_[p, np.zeros(6)]) for p in poses])
-    ok = (margin >= ctx.clearance + 0.02) & np.isfinite(route)
-    cost = route + prior - np.minimum(margin, 0.3)
-    order = np.argsort(np.where(ok, cost, np.inf), kind="stable")
-    return poses[order[: int(ok.sum())]]
+    return float(route_lengths(ctx, geo, np.asarray(q)[:3])[0])
