@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
-from wbmp.perception.sdf import _edt
+from wbmp.perception.truncated_edt import clipped_signed_box, reach
 
 #: default truncation of the SDF kept during a run, m (largest sphere 0.084 + clearance + margin)
 DEFAULT_TRUNCATION = 0.3
@@ -63,36 +63,59 @@ class ChangedRegion:
         return self.flipped > 0
 
 
-def _boxes(flip):
-    """Index boxes [lo, hi) of connected groups of BLOCK³ blocks holding flipped voxels."""
-    shape = np.array(flip.shape)
+def _boxes(flat, shape):
+    """Index boxes [lo, hi) of connected groups of BLOCK³ blocks holding the voxels ``flat``."""
+    shape = np.array(shape)
+    idx = np.stack(np.unravel_index(flat, tuple(shape)), axis=1)
     nb = -(-shape // BLOCK)
-    padded = np.zeros(nb * BLOCK, bool)
-    padded[: shape[0], : shape[1], : shape[2]] = flip
-    blocks = padded.reshape(nb[0], BLOCK, nb[1], BLOCK, nb[2], BLOCK).any(axis=(1, 3, 5))
-    # blocks whose padded boxes overlap belong together
-    # overlapping boxes are fine (each written box is exact on its own), so only
-    # blocks that touch are grouped
+    blk = idx // BLOCK
+    blocks = np.zeros(tuple(nb), bool)
+    blocks[tuple(blk.T)] = True
+    # blocks that touch (26-neighbours) form one group; overlapping boxes are fine
+    # (each written box is exact on its own)
     labels, _ = ndimage.label(blocks, structure=np.ones((3, 3, 3), bool))
+    lab = labels[tuple(blk.T)]
+    order = np.argsort(lab, kind="stable")
+    lab, idx = lab[order], idx[order]
+    cuts = np.flatnonzero(np.diff(lab)) + 1
     out = []
-    for sl in ndimage.find_objects(labels):
-        lo = np.array([s.start for s in sl]) * BLOCK
-        hi = np.minimum(np.array([s.stop for s in sl]) * BLOCK, shape)
-        # tighten to the flipped voxels inside the group
-        sub = flip[lo[0] : hi[0], lo[1] : hi[1], lo[2] : hi[2]]
-        idx = np.nonzero(sub)
-        if not len(idx[0]):
-            continue
-        out.append((lo + [i.min() for i in idx], lo + [i.max() + 1 for i in idx]))
+    for part in np.split(idx, cuts):
+        out.append((part.min(0), part.max(0) + 1))  # tight box of the group's voxels
     return out
 
 
-def _signed_box(mask, res: float, trunc: float) -> np.ndarray:
-    """Clipped SDF values (m) of ``mask`` computed inside the box alone (sign as in sdf.py)."""
-    big = np.full(mask.shape, trunc + res)
-    outside = _edt(~mask) * res - 0.5 * res if mask.any() else big
-    inside = _edt(mask) * res - 0.5 * res if not mask.all() else big
-    return np.clip(np.where(mask, -inside, outside), -trunc, trunc)
+def update_sdf_at(values, mask, flipped, res: float, trunc: float) -> list:
+    """Update clipped SDF ``values`` in place after the voxels ``flipped`` changed in ``mask``.
+
+    Parameters
+    ----------
+    values : ndarray (nx, ny, nz), m
+        SDF already clipped to ``[-trunc, trunc]``, for the mask before the flips.
+    mask : bool ndarray (nx, ny, nz)
+        Obstacle mask after the flips.
+    flipped : ndarray int (K,)
+        Flat indices of the voxels whose state changed.
+    res, trunc : float
+        Voxel edge and truncation, m.
+
+    Returns
+    -------
+    list of (lo, hi) index boxes (int tuples) whose values were recomputed
+    """
+    if not len(flipped):
+        return []
+    pad = reach(res, trunc)
+    shape = np.array(mask.shape)
+    boxes = []
+    for lo, hi in _boxes(flipped, mask.shape):
+        w_lo, w_hi = np.maximum(lo - pad, 0), np.minimum(hi + pad, shape)
+        e_lo, e_hi = np.maximum(w_lo - pad, 0), np.minimum(w_hi + pad, shape)
+        sub = mask[e_lo[0] : e_hi[0], e_lo[1] : e_hi[1], e_lo[2] : e_hi[2]]
+        values[w_lo[0] : w_hi[0], w_lo[1] : w_hi[1], w_lo[2] : w_hi[2]] = clipped_signed_box(
+            sub, w_lo - e_lo, w_hi - e_lo, res, trunc
+        )
+        boxes.append((tuple(int(v) for v in w_lo), tuple(int(v) for v in w_hi)))
+    return boxes
 
 
 def update_sdf(values, old_mask, new_mask, res: float, trunc: float):
@@ -112,57 +135,16 @@ def update_sdf(values, old_mask, new_mask, res: float, trunc: float):
     boxes : list of (lo, hi) index boxes recomputed
     """
     flip = old_mask != new_mask
-    if not flip.any():
-        return flip, []
-    pad = int(np.ceil(trunc / res)) + 2
-    shape = np.array(flip.shape)
-    boxes = []
-    for lo, hi in _boxes(flip):
-        w_lo, w_hi = np.maximum(lo - pad, 0), np.minimum(hi + pad, shape)
-        e_lo, e_hi = np.maximum(lo - 2 * pad, 0), np.minimum(hi + 2 * pad, shape)
-        sub = new_mask[e_lo[0] : e_hi[0], e_lo[1] : e_hi[1], e_lo[2] : e_hi[2]]
-        vals = _signed_box(sub, res, trunc)
-        a, b = w_lo - e_lo, w_hi - e_lo
-        values[w_lo[0] : w_hi[0], w_lo[1] : w_hi[1], w_lo[2] : w_hi[2]] = vals[
-            a[0] : b[0], a[1] : b[1], a[2] : b[2]
-        ]
-        boxes.append((tuple(int(v) for v in w_lo), tuple(int(v) for v in w_hi)))
-    return flip, boxes
+    return flip, update_sdf_at(values, new_mask, np.flatnonzero(flip), res, trunc)
 
 
-def shadow_behind_hits(grid, depth, intr, T, depth_m: float, floor_height: float, stride=2):
-    """Mark voxels up to ``depth_m`` behind each return as just occupied (log-odds ``l_occ``
-    + 0.01) where they are not occupied already.
-
-    A Kinect sees only the near faces of an object that appears; the voxels behind them
-    would otherwise keep their earlier (free) state and the robot could swing into the
-    unseen back of a box it has passed. One miss of a later frame clears a shadow
-    voxel again. Every ``stride``-th pixel in u and v is used (5 cm voxels are
-    several pixels wide within the Kinect's range).
-    """
-    from wbmp.perception.camera import backproject
-
-    sub = np.zeros_like(depth)
-    sub[::stride, ::stride] = depth[::stride, ::stride]
-    pts = backproject(sub, intr, T)
-    pts = pts[pts[:, 2] >= floor_height]
-    if not len(pts) or depth_m <= 0:
-        return
-    o = np.asarray(T, float)[:3, 3]
-    u = pts - o
-    u /= np.linalg.norm(u, axis=1)[:, None]
-    step = 0.5 * grid.resolution
-    ks = np.arange(1, int(np.ceil(depth_m / step)) + 1) * step
-    flat = []
-    for k in ks:
-        q = pts + k * u
-        q = q[q[:, 2] >= floor_height]
-        f, _ = grid.flat_index(q)
-        flat.append(f)
-    flat = np.unique(np.concatenate(flat))
-    lo = grid.logodds.reshape(-1)
-    mark = np.float32(grid.l_occ + 0.01)
-    lo[flat] = np.maximum(lo[flat], mark)
+def _mask_state(grid, flat, unknown_as, floor_height) -> np.ndarray:
+    """SDF-mask state (bool) of the flat voxel indices ``flat`` (the rule of ``sdf_mask``)."""
+    lo = grid.logodds.reshape(-1)[flat]
+    above = lo > grid.l_occ if unknown_as == "free" else lo >= grid.l_free
+    k = flat % grid.shape[2]
+    low = grid.origin[2] + (k + 0.5) * grid.resolution < floor_height
+    return np.where(low, lo > grid.l_occ, above)
 
 
 def integrate_frame(
@@ -174,7 +156,9 @@ def integrate_frame(
     ----------
     world : wbmp.perception.World
         Modified in place: ``grid.logodds`` and ``sdf.values`` (clipped to
-        ``[-truncation, truncation]`` from the first call on).
+        ``[-truncation, truncation]`` from the first call on). From then on the
+        grid must change only through this function (the obstacle mask is kept
+        up to date from the voxels each frame touches).
     depth : ndarray (H, W), m
         0 where there is no return.
     T_world_cam : ndarray (4, 4)
@@ -186,14 +170,15 @@ def integrate_frame(
     truncation : float, optional
         SDF truncation D in m (default :data:`DEFAULT_TRUNCATION`).
     shadow : float
-        Also mark this depth (m) behind every return as just occupied
-        (:func:`shadow_behind_hits`; 0: no).
+        Also mark this depth (m) behind every return as just occupied (the unseen
+        back of a new object; :mod:`wbmp.perception.projective`; 0: no).
 
     Returns
     -------
     ChangedRegion
     """
     from wbmp.perception.camera import KinectIntrinsics
+    from wbmp.perception.projective import apply_frame, frame_voxels
     from wbmp.perception.world import FLOOR_HEIGHT, sdf_mask
 
     depth = np.asarray(depth, float)
@@ -206,17 +191,19 @@ def integrate_frame(
         state["mask"] = sdf_mask(grid, world.unknown_as, floor_height)
         state["truncation"] = trunc
         np.clip(sdf.values, -trunc, trunc, out=sdf.values)
-    old = state["mask"]
-    if shadow > 0:
-        shadow_behind_hits(grid, depth, intr, np.asarray(T_world_cam, float), shadow, floor_height)
-    grid.integrate_depth(depth, intr, np.asarray(T_world_cam, float), floor_height=floor_height)
-    new = sdf_mask(grid, world.unknown_as, floor_height)
-    flip, boxes = update_sdf(sdf.values, old, new, grid.resolution, trunc)
-    state["mask"] = new
-    n_flip = int(flip.sum())
+    mask = state["mask"]
+    fv = frame_voxels(grid, depth, intr, np.asarray(T_world_cam, float), floor_height, shadow)
+    apply_frame(grid, fv)
+    touched = np.unique(fv.touched)
+    now = _mask_state(grid, touched, world.unknown_as, floor_height)
+    flat_mask = mask.reshape(-1)
+    flipped = touched[now != flat_mask[touched]]
+    flat_mask[flipped] = now[now != flat_mask[touched]]
+    boxes = update_sdf_at(sdf.values, mask, flipped, grid.resolution, trunc)
+    n_flip = len(flipped)
     if n_flip:
         world.__dict__.pop("_wbmp_index", None)  # costmap / verifier mesh are stale
-    added = int((flip & new).sum()) if n_flip else 0
+    added = int(flat_mask[flipped].sum())
     if boxes:
         lo = np.min([b[0] for b in boxes], axis=0)
         hi = np.max([b[1] for b in boxes], axis=0)

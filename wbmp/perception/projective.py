@@ -1,0 +1,313 @@
+"""Projective fusion of one depth frame into a log-odds grid: hits, misses and shadow in one pass.
+
+Rules (the same as :meth:`OccupancyGrid.integrate_depth`, plus the shadow):
+
+* **hit**: the voxel holding the back-projected return of a valid pixel whose world
+  ``z >= floor_height`` (every pixel, or every ``stride``-th in u and v);
+* **miss**: a voxel of the camera frustum whose centre projects onto a pixel with a
+  return (or a beyond-range reading, cleared up to ``max_range``) and lies at least
+  one voxel nearer along the optical axis than the measured depth;
+* **shadow** (optional): a voxel whose centre projects onto a valid return above the
+  floor and lies behind it by at most ``shadow`` m along the ray; its log-odds is
+  raised to ``l_occ + 0.01`` (one miss frees it again), before the misses and hits.
+
+Hits win over misses. Each frustum voxel is projected once (its centre's pixel), as
+in KinectFusion [1] and voxblox's projective TSDF integrator [2]; the frustum is the
+camera's pyramid up to the largest depth (+ ``shadow``) cut to the grid, enumerated
+slab by slab along the grid axis nearest the optical axis, each slab only over the
+bounding box of the pyramid's section. Returns are binned into voxels from the
+organised image with 1-D ray tables (no per-pixel matrix product).
+
+[1] R. A. Newcombe et al., "KinectFusion: Real-time dense surface mapping and
+    tracking", ISMAR 2011.
+[2] H. Oleynikova et al., "Voxblox: Incremental 3D Euclidean Signed Distance Fields
+    for on-board MAV planning", IROS 2017.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+#: log-odds above the occupancy threshold given to shadow voxels
+SHADOW_MARGIN = 0.01
+
+
+@dataclass(frozen=True)
+class FrameVoxels:
+    """Flat voxel indices one frame touches (each array unique; ``hit`` disjoint from ``miss``)."""
+
+    hit: np.ndarray
+    miss: np.ndarray
+    shadow: np.ndarray
+
+    @property
+    def touched(self) -> np.ndarray:
+        """All touched flat indices (may repeat a hit that is also shadow)."""
+        return np.concatenate([self.hit, self.miss, self.shadow])
+
+
+@lru_cache(maxsize=8)
+def _pixel_tables(intr):
+    """Normalised image coordinates ``xu`` (W,), ``yv`` (H,) and ray length at z = 1 (H, W)."""
+    xu = (np.arange(intr.width) - intr.cx) / intr.fx
+    yv = (np.arange(intr.height) - intr.cy) / intr.fy
+    norm = np.sqrt(1.0 + xu[None, :] ** 2 + yv[:, None] ** 2).astype(np.float32)
+    return xu, yv, norm
+
+
+def pixel_voxels(grid, d, valid, intr, T, floor_height):
+    """Voxel of each pixel's return, and which returns lie above the floor.
+
+    The world point of pixel (u, v) at depth ``Z`` is ``t + Z (R [xu, yv, 1])``; per
+    world axis the ray is a column table plus a row table, so each voxel coordinate
+    is ``(t_c - o_c) / res + Z (col_c[u] + row_c[v])`` (float32).
+
+    Parameters
+    ----------
+    grid : OccupancyGrid
+    d : float32 ndarray (H, W), m
+    valid : bool ndarray (H, W)
+    intr : KinectIntrinsics
+    T : ndarray (4, 4), optical frame in world
+    floor_height : float or None, m
+
+    Returns
+    -------
+    flat : int64 ndarray (H, W)
+        Flat voxel index (0 where not ``hit``).
+    hit : bool ndarray (H, W)
+        Valid, above the floor and inside the grid.
+    above : bool ndarray (H, W)
+        Valid and above the floor (may leave the grid).
+    """
+    R, t = T[:3, :3], T[:3, 3]
+    xu, yv, _ = _pixel_tables(intr)
+    res = grid.resolution
+    n = grid.shape
+    above = valid.copy()
+    inside = np.ones(d.shape, bool)
+    flat = np.zeros(d.shape, np.int64)
+    for c in (2, 0, 1):
+        col = ((R[c, 0] * xu + R[c, 2]) / res).astype(np.float32)
+        row = (R[c, 1] * yv / res).astype(np.float32)
+        f = d * (row[:, None] + col[None, :])
+        f += np.float32((t[c] - grid.origin[c]) / res)
+        if c == 2 and floor_height is not None:
+            above &= f >= np.float32((floor_height - grid.origin[2]) / res)
+        inside &= (f >= 0) & (f < n[c])
+        if c == 2:
+            f2 = f
+        elif c == 0:
+            f0 = f
+        else:
+            f1 = f
+    hit = above & inside
+    for c, f in enumerate((f0, f1, f2)):
+        flat = flat * n[c] + np.where(hit, f, 0).astype(np.int64)
+    return flat, hit, above
+
+
+def _unique_flat(flat, size) -> np.ndarray:
+    """Sorted unique values of the int array ``flat`` in ``[0, size)`` (a bool scratch, no sort)."""
+    seen = np.zeros(size, bool)
+    seen[flat] = True
+    return np.flatnonzero(seen)
+
+
+def _slab_axis(R) -> int:
+    """Grid axis most parallel to the optical axis (world direction ``R[:, 2]``)."""
+    return int(np.argmax(np.abs(R[:, 2])))
+
+
+def _pyramid_corners(intr, R, t, zmax):
+    """World corners (5, 3) of the camera pyramid up to depth ``zmax`` (apex last)."""
+    uv = [
+        (u, v)
+        for u in (-intr.cx / intr.fx, (intr.width - intr.cx) / intr.fx)
+        for v in (-intr.cy / intr.fy, (intr.height - intr.cy) / intr.fy)
+    ]
+    far = np.array([[u * zmax, v * zmax, zmax] for u, v in uv])
+    return np.vstack([far @ R.T + t, t])
+
+
+def _section_box(corners, axis, a0, a1):
+    """Bounding box (2, 3) of the pyramid (hull of ``corners``) within ``a0 <= x[axis] <= a1``.
+
+    The section of a convex hull by a slab is the hull of its vertices inside the slab
+    and the crossings of its edges with the slab's planes.
+    """
+    pts = [corners[(corners[:, axis] >= a0) & (corners[:, axis] <= a1)]]
+    for i in range(len(corners)):
+        for j in range(i + 1, len(corners)):
+            p, q = corners[i], corners[j]
+            dq = q[axis] - p[axis]
+            if abs(dq) < 1e-12:
+                continue
+            for plane in (a0, a1):
+                s = (plane - p[axis]) / dq
+                if 0.0 <= s <= 1.0:
+                    pts.append((p + s * (q - p))[None])
+    pts = np.vstack(pts)
+    if not len(pts):
+        return None
+    return np.stack([pts.min(0), pts.max(0)])
+
+
+def frustum_voxels(grid, d, near_lim, intr, T, shadow_far=None, slab: int = 8):
+    """Miss and shadow voxels of one frame by projecting the frustum voxels' centres.
+
+    Parameters
+    ----------
+    grid : OccupancyGrid
+    d : float32 ndarray (H, W)
+        Depth used for misses (0: pixel ignored; beyond-range readings set to
+        ``max_range + res`` clear up to ``max_range``).
+    near_lim : float32 ndarray (H, W)
+        ``d - res``: a voxel centre with optical depth below it is a miss.
+    intr : KinectIntrinsics
+    T : ndarray (4, 4)
+    shadow_far : float32 ndarray (H, W), optional
+        A voxel centre with ``d < z <= shadow_far`` is shadow (``0`` where none).
+    slab : int
+        Slab thickness (voxels) along the axis nearest the optical axis.
+
+    Returns
+    -------
+    miss, shadow : ndarray int64, sorted flat indices
+    """
+    res = grid.resolution
+    R, t = T[:3, :3], T[:3, 3]
+    zmax = float(d.max() if shadow_far is None else max(d.max(), shadow_far.max()))
+    corners = _pyramid_corners(intr, R, t, zmax)
+    n = np.array(grid.shape)
+    axis = _slab_axis(R)
+    lo_all = np.clip(np.floor((corners.min(0) - grid.origin) / res).astype(int), 0, n)
+    hi_all = np.clip(np.ceil((corners.max(0) - grid.origin) / res).astype(int) + 1, 0, n)
+    miss, shad = [], []
+    for s0 in range(lo_all[axis], hi_all[axis], slab):
+        s1 = min(s0 + slab, hi_all[axis])
+        a0 = grid.origin[axis] + s0 * res
+        box = _section_box(corners, axis, a0, a0 + (s1 - s0) * res)
+        if box is None:
+            continue
+        lo = np.clip(np.floor((box[0] - grid.origin) / res).astype(int) - 1, lo_all, hi_all)
+        hi = np.clip(np.ceil((box[1] - grid.origin) / res).astype(int) + 1, lo_all, hi_all)
+        lo[axis], hi[axis] = s0, s1
+        if np.any(hi <= lo):
+            continue
+        m, s = _project_box(grid, d, near_lim, shadow_far, intr, R, t, lo, hi)
+        miss.append(m)
+        if s is not None:
+            shad.append(s)
+    cat = lambda parts: np.sort(np.concatenate(parts)) if parts else np.zeros(0, np.int64)  # noqa: E731
+    return cat(miss), cat(shad)
+
+
+def _project_box(grid, d, near_lim, shadow_far, intr, R, t, lo, hi):
+    """Miss / shadow flat indices among the voxels of the index box ``[lo, hi)``."""
+    res = grid.resolution
+    # camera-frame coordinates of the voxel centres as a sum of three 1-D terms
+    a0 = R.T @ (grid.origin + (lo + 0.5) * res - t)
+    ii = [np.arange(hi[a] - lo[a], dtype=np.float32) for a in range(3)]
+    comp = []
+    for c in range(3):
+        ax = R[:, c] * res  # R.T[c, a]
+        comp.append(
+            (a0[c] + ii[0] * np.float32(ax[0]))[:, None, None]
+            + (ii[1] * np.float32(ax[1]))[None, :, None]
+            + (ii[2] * np.float32(ax[2]))[None, None, :]
+        )
+    x, y, z = (v.astype(np.float32, copy=False).reshape(-1) for v in comp)
+    front = z > np.float32(1e-6)
+    sel = np.flatnonzero(front)
+    x, y, z = x[sel], y[sel], z[sel]
+    inv = np.float32(1.0) / z
+    u = np.rint(x * inv * np.float32(intr.fx) + np.float32(intr.cx))
+    v = np.rint(y * inv * np.float32(intr.fy) + np.float32(intr.cy))
+    inimg = (u >= 0) & (u < intr.width) & (v >= 0) & (v < intr.height)
+    pix = v[inimg].astype(np.int64) * intr.width + u[inimg].astype(np.int64)
+    sel, z = sel[inimg], z[inimg]
+    miss = z < near_lim.reshape(-1)[pix]
+    shape = tuple(int(v) for v in hi - lo)
+    out_m = _to_flat(sel[miss], shape, lo, grid.shape)
+    out_s = None
+    if shadow_far is not None:
+        shad = (z > d.reshape(-1)[pix]) & (z <= shadow_far.reshape(-1)[pix])
+        out_s = _to_flat(sel[shad], shape, lo, grid.shape)
+    return out_m, out_s
+
+
+def _to_flat(local, shape, lo, grid_shape):
+    loc = np.unravel_index(local, shape)
+    return np.ravel_multi_index(tuple(loc[a] + lo[a] for a in range(3)), grid_shape)
+
+
+def frame_voxels(grid, depth, intr, T, floor_height=None, shadow=0.0, stride=1) -> FrameVoxels:
+    """Voxels one depth frame hits, misses and shadows (rules in the module docstring).
+
+    Parameters
+    ----------
+    grid : OccupancyGrid
+    depth : ndarray (H, W), m; 0 / NaN / below ``min_range``: no return
+    intr : KinectIntrinsics
+    T : ndarray (4, 4), optical frame in world
+    floor_height : float, optional
+        Returns below it are not hits and cast no shadow; voxels below it get none.
+    shadow : float
+        Shadow depth behind returns along the ray, m (0: none).
+    stride : int
+        Pixel stride of the hits.
+
+    Returns
+    -------
+    FrameVoxels
+    """
+    T = np.asarray(T, float)
+    res = grid.resolution
+    d = np.asarray(depth, np.float32)
+    with np.errstate(invalid="ignore"):
+        valid = (d >= np.float32(intr.min_range)) & (d <= np.float32(intr.max_range))
+        far = (d > np.float32(intr.max_range)) & np.isfinite(d)
+    d = np.where(valid, d, np.float32(0))
+    flat, hit, above = pixel_voxels(grid, d, valid, intr, T, floor_height)
+    size = int(np.prod(grid.shape))
+    hits = _unique_flat(flat[::stride, ::stride][hit[::stride, ::stride]], size)
+    d[far] = np.float32(intr.max_range + res)
+    empty = np.zeros(0, np.int64)
+    if not (valid | far).any():
+        return FrameVoxels(hits, empty, empty)
+    near_lim = np.where(d > 0, d - np.float32(res), np.float32(0))
+    shadow_far = None
+    if shadow > 0:
+        norm = _pixel_tables(intr)[2]
+        # a voxel holding a point at the shadow depth has its centre up to half a voxel farther
+        far_end = d + np.float32(shadow) / norm + np.float32(0.5 * res)
+        shadow_far = np.where(above, far_end, np.float32(0))
+    miss, shad = frustum_voxels(grid, d, near_lim, intr, T, shadow_far)
+    if floor_height is not None and len(shad):
+        k = shad % grid.shape[2]
+        shad = shad[grid.origin[2] + (k + 0.5) * res >= floor_height]
+    miss = miss[~_member(miss, hits)]
+    return FrameVoxels(hits, miss, shad)
+
+
+def _member(a, b_sorted) -> np.ndarray:
+    """Bool (len(a),): ``a[i]`` in the sorted array ``b_sorted``."""
+    if not len(b_sorted) or not len(a):
+        return np.zeros(len(a), bool)
+    i = np.minimum(np.searchsorted(b_sorted, a), len(b_sorted) - 1)
+    return b_sorted[i] == a
+
+
+def apply_frame(grid, fv: FrameVoxels) -> None:
+    """Update ``grid.logodds`` with one frame's voxels: shadow, then misses, then hits; clamp."""
+    lo = grid.logodds.reshape(-1)
+    if len(fv.shadow):
+        lo[fv.shadow] = np.maximum(lo[fv.shadow], np.float32(grid.l_occ + SHADOW_MARGIN))
+    lo[fv.miss] += np.float32(grid.l_miss)
+    lo[fv.hit] += np.float32(grid.l_hit)
+    idx = fv.touched
+    lo[idx] = np.clip(lo[idx], grid.l_min, grid.l_max)
