@@ -5,15 +5,18 @@ voxel whose (clipped) value changes lies within ``D`` (+ half a voxel) of a voxe
 whose obstacle state flipped: every other voxel keeps the same nearest obstacle /
 free voxel within ``D``. So the update
 
-1. fuses the frame into the log-odds grid (:meth:`OccupancyGrid.integrate_depth`),
-2. finds the voxels whose SDF-mask state flipped and groups them in blocks,
-3. for each connected group of blocks, recomputes the exact EDT on the group's box
-   padded by ``2 (D + res)`` and writes the clipped values into the box padded by
-   ``D + res`` only.
+1. fuses the frame into the log-odds grid by projection
+   (:mod:`wbmp.perception.projective`: hits, misses and the optional shadow in one
+   pass over the frustum voxels), which also says which voxels it touched;
+2. finds, among the touched voxels only, those whose SDF-mask state flipped (the
+   mask is kept from frame to frame) and groups them in ``BLOCK``³ blocks;
+3. for each connected group of blocks, computes the clipped SDF on the group's box
+   padded by ``r = ceil(D / res + 1/2)`` voxels with the truncated separable EDT of
+   :mod:`wbmp.perception.truncated_edt` (features looked up ``r`` voxels further out).
 
 The result equals ``SignedDistanceField.from_occupancy(mask)`` of the whole grid
-clipped to ``[-D, D]`` (tested). Voxblox [1] updates its ESDF incrementally in
-the same spirit (a bounded wavefront from changed voxels).
+clipped to ``[-D, D]`` bit for bit (tested). Voxblox [1] updates its ESDF
+incrementally in the same spirit (a bounded wavefront from changed voxels).
 
 [1] H. Oleynikova et al., "Voxblox: Incremental 3D Euclidean Signed Distance Fields
     for on-board MAV planning", IROS 2017.
@@ -194,7 +197,7 @@ def integrate_frame(
     mask = state["mask"]
     fv = frame_voxels(grid, depth, intr, np.asarray(T_world_cam, float), floor_height, shadow)
     apply_frame(grid, fv)
-    touched = np.unique(fv.touched)
+    touched = fv.touched
     now = _mask_state(grid, touched, world.unknown_as, floor_height)
     flat_mask = mask.reshape(-1)
     flipped = touched[now != flat_mask[touched]]

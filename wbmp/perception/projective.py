@@ -1,22 +1,30 @@
 """Projective fusion of one depth frame into a log-odds grid: hits, misses and shadow in one pass.
 
-Rules (the same as :meth:`OccupancyGrid.integrate_depth`, plus the shadow):
+Rules (those of :meth:`OccupancyGrid.integrate_depth`, plus the shadow):
 
-* **hit**: the voxel holding the back-projected return of a valid pixel whose world
-  ``z >= floor_height`` (every pixel, or every ``stride``-th in u and v);
+* **hit**: the voxel holding the back-projected return of each valid pixel whose world
+  ``z >= floor_height`` (every pixel: every 2nd in u and v loses 11-14 % of the hit
+  voxels of a run's frames, at grazing angles);
 * **miss**: a voxel of the camera frustum whose centre projects onto a pixel with a
   return (or a beyond-range reading, cleared up to ``max_range``) and lies at least
   one voxel nearer along the optical axis than the measured depth;
 * **shadow** (optional): a voxel whose centre projects onto a valid return above the
-  floor and lies behind it by at most ``shadow`` m along the ray; its log-odds is
-  raised to ``l_occ + 0.01`` (one miss frees it again), before the misses and hits.
+  floor and lies behind it by at most ``shadow`` m along the ray (+ half a voxel: the
+  voxel holding a point at that depth); its log-odds is raised to ``l_occ + 0.01``
+  (one miss frees it again), before the misses and hits.
 
 Hits win over misses. Each frustum voxel is projected once (its centre's pixel), as
 in KinectFusion [1] and voxblox's projective TSDF integrator [2]; the frustum is the
 camera's pyramid up to the largest depth (+ ``shadow``) cut to the grid, enumerated
 slab by slab along the grid axis nearest the optical axis, each slab only over the
 bounding box of the pyramid's section. Returns are binned into voxels from the
-organised image with 1-D ray tables (no per-pixel matrix product).
+organised image with 1-D ray tables (no per-pixel matrix product). The geometry is
+float32; the log-odds equal the float64 ray casting of ``OccupancyGrid.integrate_depth``
+except at a few voxels per frame where rounding moves a centre across a pixel border
+(<= 1e-4 of the voxels, tested). Against the earlier ray-marched shadow (every 2nd
+pixel, half-voxel steps along each ray) the projected shadow loses some voxels at
+silhouette edges and at its far end: 1-4 % fewer occupied voxels per frame, states
+agreeing on >= 98 % of the touched voxels (tested).
 
 [1] R. A. Newcombe et al., "KinectFusion: Real-time dense surface mapping and
     tracking", ISMAR 2011.
@@ -37,7 +45,7 @@ SHADOW_MARGIN = 0.01
 
 @dataclass(frozen=True)
 class FrameVoxels:
-    """Flat voxel indices one frame touches (each array unique; ``hit`` disjoint from ``miss``)."""
+    """Flat voxel indices one frame touches (each sorted, unique; ``miss`` disjoint from both)."""
 
     hit: np.ndarray
     miss: np.ndarray
@@ -45,8 +53,8 @@ class FrameVoxels:
 
     @property
     def touched(self) -> np.ndarray:
-        """All touched flat indices (may repeat a hit that is also shadow)."""
-        return np.concatenate([self.hit, self.miss, self.shadow])
+        """All touched flat indices, each once."""
+        return np.concatenate([self.hit, self.miss, self.shadow[~_member(self.shadow, self.hit)]])
 
 
 @lru_cache(maxsize=8)
@@ -76,8 +84,8 @@ def pixel_voxels(grid, d, valid, intr, T, floor_height):
 
     Returns
     -------
-    flat : int64 ndarray (H, W)
-        Flat voxel index (0 where not ``hit``).
+    flat : int32 ndarray (H, W)
+        Flat voxel index (meaningless where not ``hit``).
     hit : bool ndarray (H, W)
         Valid, above the floor and inside the grid.
     above : bool ndarray (H, W)
@@ -88,25 +96,21 @@ def pixel_voxels(grid, d, valid, intr, T, floor_height):
     res = grid.resolution
     n = grid.shape
     above = valid.copy()
-    inside = np.ones(d.shape, bool)
-    flat = np.zeros(d.shape, np.int64)
-    for c in (2, 0, 1):
+    hit = valid.copy()
+    flat = np.zeros(d.shape, np.int32)
+    for c in range(3):
         col = ((R[c, 0] * xu + R[c, 2]) / res).astype(np.float32)
         row = (R[c, 1] * yv / res).astype(np.float32)
-        f = d * (row[:, None] + col[None, :])
+        f = row[:, None] + col[None, :]
+        f *= d
         f += np.float32((t[c] - grid.origin[c]) / res)
         if c == 2 and floor_height is not None:
             above &= f >= np.float32((floor_height - grid.origin[2]) / res)
-        inside &= (f >= 0) & (f < n[c])
-        if c == 2:
-            f2 = f
-        elif c == 0:
-            f0 = f
-        else:
-            f1 = f
-    hit = above & inside
-    for c, f in enumerate((f0, f1, f2)):
-        flat = flat * n[c] + np.where(hit, f, 0).astype(np.int64)
+        fi = np.floor(f, out=f).astype(np.int32)
+        hit &= fi.view(np.uint32) < n[c]  # 0 <= fi < n
+        flat *= n[c]
+        flat += fi
+    hit &= above
     return flat, hit, above
 
 
@@ -202,50 +206,55 @@ def frustum_voxels(grid, d, near_lim, intr, T, shadow_far=None, slab: int = 8):
         miss.append(m)
         if s is not None:
             shad.append(s)
-    cat = lambda parts: np.sort(np.concatenate(parts)) if parts else np.zeros(0, np.int64)  # noqa: E731
+
+    def cat(parts):
+        return np.sort(np.concatenate(parts)).astype(np.int64) if parts else np.zeros(0, np.int64)
+
     return cat(miss), cat(shad)
 
 
 def _project_box(grid, d, near_lim, shadow_far, intr, R, t, lo, hi):
     """Miss / shadow flat indices among the voxels of the index box ``[lo, hi)``."""
     res = grid.resolution
-    # camera-frame coordinates of the voxel centres as a sum of three 1-D terms
+    n = grid.shape
+    # camera-frame coordinates of the voxel centres as a sum of three 1-D terms (float32)
     a0 = R.T @ (grid.origin + (lo + 0.5) * res - t)
-    ii = [np.arange(hi[a] - lo[a], dtype=np.float32) for a in range(3)]
-    comp = []
-    for c in range(3):
-        ax = R[:, c] * res  # R.T[c, a]
-        comp.append(
-            (a0[c] + ii[0] * np.float32(ax[0]))[:, None, None]
-            + (ii[1] * np.float32(ax[1]))[None, :, None]
-            + (ii[2] * np.float32(ax[2]))[None, None, :]
-        )
-    x, y, z = (v.astype(np.float32, copy=False).reshape(-1) for v in comp)
-    front = z > np.float32(1e-6)
-    sel = np.flatnonzero(front)
-    x, y, z = x[sel], y[sel], z[sel]
-    inv = np.float32(1.0) / z
-    u = np.rint(x * inv * np.float32(intr.fx) + np.float32(intr.cx))
-    v = np.rint(y * inv * np.float32(intr.fy) + np.float32(intr.cy))
-    inimg = (u >= 0) & (u < intr.width) & (v >= 0) & (v < intr.height)
-    pix = v[inimg].astype(np.int64) * intr.width + u[inimg].astype(np.int64)
-    sel, z = sel[inimg], z[inimg]
-    miss = z < near_lim.reshape(-1)[pix]
-    shape = tuple(int(v) for v in hi - lo)
-    out_m = _to_flat(sel[miss], shape, lo, grid.shape)
+    ii = [np.arange(hi[a] - lo[a]) for a in range(3)]
+    x, y, z = (
+        (a0[c] + ii[0] * (R[0, c] * res)).astype(np.float32)[:, None, None]
+        + (ii[1] * (R[1, c] * res)).astype(np.float32)[None, :, None]
+        + (ii[2] * (R[2, c] * res)).astype(np.float32)[None, None, :]
+        for c in range(3)
+    )
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        inv = np.float32(1.0) / z
+        ok = z > np.float32(1e-6)
+        u = x * inv
+        u *= np.float32(intr.fx)
+        u += np.float32(intr.cx)
+        np.rint(u, out=u)
+        v = y * inv
+        v *= np.float32(intr.fy)
+        v += np.float32(intr.cy)
+        np.rint(v, out=v)
+        ok &= (u >= 0) & (u < intr.width) & (v >= 0) & (v < intr.height)
+    pix = np.where(ok, v, 0).astype(np.int32)
+    pix *= intr.width
+    pix += np.where(ok, u, 0).astype(np.int32)
+    flat = (
+        ((lo[0] + ii[0]) * (n[1] * n[2])).astype(np.int32)[:, None, None]
+        + ((lo[1] + ii[1]) * n[2]).astype(np.int32)[None, :, None]
+        + (lo[2] + ii[2]).astype(np.int32)[None, None, :]
+    )
+    miss = ok & (z < near_lim.reshape(-1)[pix])
     out_s = None
     if shadow_far is not None:
-        shad = (z > d.reshape(-1)[pix]) & (z <= shadow_far.reshape(-1)[pix])
-        out_s = _to_flat(sel[shad], shape, lo, grid.shape)
-    return out_m, out_s
+        shad = ok & (z > d.reshape(-1)[pix]) & (z <= shadow_far.reshape(-1)[pix])
+        out_s = flat[shad]
+    return flat[miss], out_s
 
 
-def _to_flat(local, shape, lo, grid_shape):
-    loc = np.unravel_index(local, shape)
-    return np.ravel_multi_index(tuple(loc[a] + lo[a] for a in range(3)), grid_shape)
-
-
-def frame_voxels(grid, depth, intr, T, floor_height=None, shadow=0.0, stride=1) -> FrameVoxels:
+def frame_voxels(grid, depth, intr, T, floor_height=None, shadow=0.0) -> FrameVoxels:
     """Voxels one depth frame hits, misses and shadows (rules in the module docstring).
 
     Parameters
@@ -258,8 +267,6 @@ def frame_voxels(grid, depth, intr, T, floor_height=None, shadow=0.0, stride=1) 
         Returns below it are not hits and cast no shadow; voxels below it get none.
     shadow : float
         Shadow depth behind returns along the ray, m (0: none).
-    stride : int
-        Pixel stride of the hits.
 
     Returns
     -------
@@ -274,7 +281,7 @@ def frame_voxels(grid, depth, intr, T, floor_height=None, shadow=0.0, stride=1) 
     d = np.where(valid, d, np.float32(0))
     flat, hit, above = pixel_voxels(grid, d, valid, intr, T, floor_height)
     size = int(np.prod(grid.shape))
-    hits = _unique_flat(flat[::stride, ::stride][hit[::stride, ::stride]], size)
+    hits = _unique_flat(flat[hit], size)
     d[far] = np.float32(intr.max_range + res)
     empty = np.zeros(0, np.int64)
     if not (valid | far).any():
