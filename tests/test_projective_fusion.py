@@ -110,8 +110,8 @@ def test_shadow_marks_the_box_interior_up_to_the_shadow_depth_only():
 def test_misses_and_hits_equal_the_occupancy_grid_ray_casting_and_shadow_agrees():
     """Without shadow the log-odds equal OccupancyGrid.integrate_depth (float64 per-point hits,
     misses on one whole frustum box) except for float32 rounding at pixel borders (<= 1e-4 of
-    the voxels); with shadow the states agree with the ray-marched reference on >= 98 % of
-    the voxels either touches."""
+    the voxels); with shadow the states agree with the ray-marched reference on >= 98.5 % of
+    the voxels either touches (99.1 % when written) and the occupied voxels are within 3 %."""
     rng_T = [CAM, make_transform(R_LOOK_X @ _yaw(0.3), [0.7, 2.6, 1.1])]
     ref, new = _grid(), _grid()
     for k, T in enumerate(rng_T):
@@ -129,8 +129,8 @@ def test_misses_and_hits_equal_the_occupancy_grid_ray_casting_and_shadow_agrees(
     touched = (ref.logodds != 0) | (new.logodds != 0)
     agree = (ref.state() == new.state())[touched].mean()
     occ_ref, occ_new = (ref.state() == 1).sum(), (new.state() == 1).sum()
-    assert agree >= 0.98, agree
-    assert 0.9 * occ_ref <= occ_new <= occ_ref
+    assert agree >= 0.985, agree
+    assert 0.97 * occ_ref <= occ_new <= 1.01 * occ_ref
 
 
 def _yaw(a):

@@ -8,10 +8,10 @@ Rules (those of :meth:`OccupancyGrid.integrate_depth`, plus the shadow):
 * **miss**: a voxel of the camera frustum whose centre projects onto a pixel with a
   return (or a beyond-range reading, cleared up to ``max_range``) and lies at least
   one voxel nearer along the optical axis than the measured depth;
-* **shadow** (optional): a voxel whose centre projects onto a valid return above the
-  floor and lies behind it by at most ``shadow`` m along the ray (+ half a voxel: the
-  voxel holding a point at that depth); its log-odds is raised to ``l_occ + 0.01``
-  (one miss frees it again), before the misses and hits.
+* **shadow** (optional): a voxel not missed by this frame that meets the frame's
+  shadow volume, the space up to ``shadow`` m behind each return above the floor
+  along its ray (:mod:`wbmp.perception.shadow`: centre or a corner inside); its
+  log-odds is raised to ``l_occ + 0.01`` (one miss frees it again), before the hits.
 
 Hits win over misses. Each frustum voxel is projected once (its centre's pixel), as
 in KinectFusion [1] and voxblox's projective TSDF integrator [2]; the frustum is the
@@ -22,14 +22,8 @@ organised image with 1-D ray tables (no per-pixel matrix product). The geometry 
 float32; the log-odds equal the float64 ray casting of ``OccupancyGrid.integrate_depth``
 except at a few voxels per frame where rounding moves a centre across a pixel border
 (<= 1e-4 of the voxels, tested). Against the earlier ray-marched shadow (every 2nd
-pixel, half-voxel steps along each ray) the projected shadow loses some voxels at
-silhouette edges and at its far end: 1-4 % fewer occupied voxels per frame, states
-agreeing on >= 98 % of the touched voxels (tested).
-
-[1] R. A. Newcombe et al., "KinectFusion: Real-time dense surface mapping and
-    tracking", ISMAR 2011.
-[2] H. Oleynikova et al., "Voxblox: Incremental 3D Euclidean Signed Distance Fields
-    for on-board MAV planning", IROS 2017.
+pixel, half-voxel steps along each ray, the voxel of every step marked) the states
+agree on 99 % of the touched voxels of a rendered box scene (tested: >= 98.5 %).
 """
 
 from __future__ import annotations
@@ -38,6 +32,8 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+
+from wbmp.perception.shadow import ShadowVolume
 
 #: log-odds above the occupancy threshold given to shadow voxels
 SHADOW_MARGIN = 0.01
@@ -160,7 +156,7 @@ def _section_box(corners, axis, a0, a1):
     return np.stack([pts.min(0), pts.max(0)])
 
 
-def frustum_voxels(grid, d, near_lim, intr, T, shadow_far=None, slab: int = 8):
+def frustum_voxels(grid, d, near_lim, intr, T, shadow=None, slab: int = 8):
     """Miss and shadow voxels of one frame by projecting the frustum voxels' centres.
 
     Parameters
@@ -173,8 +169,8 @@ def frustum_voxels(grid, d, near_lim, intr, T, shadow_far=None, slab: int = 8):
         ``d - res``: a voxel centre with optical depth below it is a miss.
     intr : KinectIntrinsics
     T : ndarray (4, 4)
-    shadow_far : float32 ndarray (H, W), optional
-        A voxel centre with ``d < z <= shadow_far`` is shadow (``0`` where none).
+    shadow : ShadowVolume, optional
+        Voxels meeting it (and not missed) are shadow.
     slab : int
         Slab thickness (voxels) along the axis nearest the optical axis.
 
@@ -184,7 +180,9 @@ def frustum_voxels(grid, d, near_lim, intr, T, shadow_far=None, slab: int = 8):
     """
     res = grid.resolution
     R, t = T[:3, :3], T[:3, 3]
-    zmax = float(d.max() if shadow_far is None else max(d.max(), shadow_far.max()))
+    zmax = float(d.max())
+    if shadow is not None:
+        zmax = max(zmax, shadow.z_max + shadow.half_diag)
     corners = _pyramid_corners(intr, R, t, zmax)
     n = np.array(grid.shape)
     axis = _slab_axis(R)
@@ -202,7 +200,7 @@ def frustum_voxels(grid, d, near_lim, intr, T, shadow_far=None, slab: int = 8):
         lo[axis], hi[axis] = s0, s1
         if np.any(hi <= lo):
             continue
-        m, s = _project_box(grid, d, near_lim, shadow_far, intr, R, t, lo, hi)
+        m, s = _project_box(grid, near_lim, shadow, intr, R, t, lo, hi)
         miss.append(m)
         if s is not None:
             shad.append(s)
@@ -210,11 +208,15 @@ def frustum_voxels(grid, d, near_lim, intr, T, shadow_far=None, slab: int = 8):
     def cat(parts):
         return np.sort(np.concatenate(parts)).astype(np.int64) if parts else np.zeros(0, np.int64)
 
+    if shad:  # shadow candidates of all slabs: flat index, optical-frame centre
+        flat, x, y, z = (np.concatenate(a) for a in zip(*shad, strict=True))
+        shad = [flat[shadow.voxels_in(x, y, z, R, res)]]
     return cat(miss), cat(shad)
 
 
-def _project_box(grid, d, near_lim, shadow_far, intr, R, t, lo, hi):
-    """Miss / shadow flat indices among the voxels of the index box ``[lo, hi)``."""
+def _project_box(grid, near_lim, shadow, intr, R, t, lo, hi):
+    """Miss flat indices among the voxels of the index box ``[lo, hi)`` and the shadow
+    candidates (flat index, optical-frame centre x, y, z) or None."""
     res = grid.resolution
     n = grid.shape
     # camera-frame coordinates of the voxel centres as a sum of three 1-D terms (float32)
@@ -238,9 +240,10 @@ def _project_box(grid, d, near_lim, shadow_far, intr, R, t, lo, hi):
         v += np.float32(intr.cy)
         np.rint(v, out=v)
         ok &= (u >= 0) & (u < intr.width) & (v >= 0) & (v < intr.height)
-    pix = np.where(ok, v, 0).astype(np.int32)
-    pix *= intr.width
-    pix += np.where(ok, u, 0).astype(np.int32)
+    ui = np.where(ok, u, 0).astype(np.int32)
+    vi = np.where(ok, v, 0).astype(np.int32)
+    pix = vi * np.int32(intr.width)
+    pix += ui
     flat = (
         ((lo[0] + ii[0]) * (n[1] * n[2])).astype(np.int32)[:, None, None]
         + ((lo[1] + ii[1]) * n[2]).astype(np.int32)[None, :, None]
@@ -248,9 +251,12 @@ def _project_box(grid, d, near_lim, shadow_far, intr, R, t, lo, hi):
     )
     miss = ok & (z < near_lim.reshape(-1)[pix])
     out_s = None
-    if shadow_far is not None:
-        shad = ok & (z > d.reshape(-1)[pix]) & (z <= shadow_far.reshape(-1)[pix])
-        out_s = flat[shad]
+    if shadow is not None:
+        rest = np.flatnonzero(ok & ~miss)
+        zr = z.reshape(-1)[rest]
+        keep = shadow.candidates(shadow.block_index(ui.reshape(-1)[rest], vi.reshape(-1)[rest]), zr)
+        cand = rest[keep]
+        out_s = (flat.reshape(-1)[cand], x.reshape(-1)[cand], y.reshape(-1)[cand], zr[keep])
     return flat[miss], out_s
 
 
@@ -287,13 +293,11 @@ def frame_voxels(grid, depth, intr, T, floor_height=None, shadow=0.0) -> FrameVo
     if not (valid | far).any():
         return FrameVoxels(hits, empty, empty)
     near_lim = np.where(d > 0, d - np.float32(res), np.float32(0))
-    shadow_far = None
+    vol = None
     if shadow > 0:
         norm = _pixel_tables(intr)[2]
-        # a voxel holding a point at the shadow depth has its centre up to half a voxel farther
-        far_end = d + np.float32(shadow) / norm + np.float32(0.5 * res)
-        shadow_far = np.where(above, far_end, np.float32(0))
-    miss, shad = frustum_voxels(grid, d, near_lim, intr, T, shadow_far)
+        vol = ShadowVolume.from_frame(d, above, norm, intr, shadow, res)
+    miss, shad = frustum_voxels(grid, d, near_lim, intr, T, vol)
     if floor_height is not None and len(shad):
         k = shad % grid.shape[2]
         shad = shad[grid.origin[2] + (k + 0.5) * res >= floor_height]
