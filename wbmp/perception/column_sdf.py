@@ -72,51 +72,53 @@ def column_signed_distance(mask, resolution: float, max_types: int = MAX_TYPES):
     voxels minus (the distance to the nearest free centre minus half a voxel).
     Requires at least one occupied and one free voxel.
 
-    Columns of one type ``t`` share their profile, so their values are computed
-    together as an (n_t, U_t) array over the type's distinct layers (layers whose
-    per-type distances ``G`` and occupancy bit are equal give equal values), then
-    written as whole columns.
+    Each type contributes ``E_t² + G_t²`` to every voxel at once (a 2-D array
+    broadcast over the layers, in place, float32), for the distances to occupied
+    and to free voxels; the grid is swept 2 K times, with no gathers.
     """
     ct = column_types(mask, max_types)
     if ct is None:
         return None
     types, profiles = ct
     nx, ny, nz = mask.shape
-    K = len(profiles)
-    g_occ = np.stack([_layer_distance(p) for p in profiles])  # (K, nz)
-    g_free = np.stack([_layer_distance(~p) for p in profiles])
-    flat = types.ravel()
-    # squared 2-D distances are integers (voxels²): rounded, the sums below are exact and
-    # their square roots equal scipy's 3-D EDT bit for bit
-    e2 = [np.rint(ndimage.distance_transform_edt(types != t) ** 2).ravel() for t in range(K)]
-    out = np.empty((nx * ny, nz))
-    for t in range(K):
-        idx = np.flatnonzero(flat == t)
-        occ = profiles[t]
-        g = np.where(occ[None, :], g_free, g_occ)  # (K, nz): distance to the other kind
-        sig = np.vstack([np.where(np.isinf(g), -1.0, g), occ[None, :]])
-        _, first, inv = np.unique(sig, axis=1, return_index=True, return_inverse=True)
-        gu, occ_u = g[:, first], occ[first]
-        inv = np.asarray(inv).ravel()
-        step = max(256, CHUNK // first.size)  # rows per chunk: temporaries stay in cache
-        for c0 in range(0, idx.size, step):
-            rows = idx[c0 : c0 + step]
-            out[rows] = _column_values(rows, e2, gu, occ_u, resolution)[:, inv]
-    return out.reshape(nx, ny, nz)
+    # squared distances in voxels² are integers: exact in float32 (< 2**24), so the sums
+    # and minima below are exact and their float64 square roots equal scipy's 3-D EDT
+    e2 = [
+        np.rint(ndimage.distance_transform_edt(types != t) ** 2).astype(np.float32)
+        for t in range(len(profiles))
+    ]
+    g2 = {}  # (type, kind) -> squared layer distances (nz,) to that type's occupied / free layers
+    for t, occ in enumerate(profiles):
+        for kind, prof in ((0, occ), (1, ~occ)):
+            if prof.any():
+                g2[t, kind] = (_layer_distance(prof) ** 2).astype(np.float32)
+    out = np.empty(mask.shape)
+    step = max(1, CHUNK // (ny * nz))  # x rows per block: the temporaries stay in cache
+    d2 = np.empty((step, ny, nz), np.float32)
+    tmp = np.empty((step, ny, nz), np.float32)
+    for x0 in range(0, nx, step):  # free voxels: distance to the nearest occupied centre
+        sl = slice(x0, min(x0 + step, nx))
+        n = sl.stop - x0
+        d2[:n] = np.inf
+        for (t, kind), g in g2.items():
+            if kind == 0:
+                np.add(e2[t][sl, :, None], g, out=tmp[:n])
+                np.minimum(d2[:n], tmp[:n], out=d2[:n])
+        np.sqrt(d2[:n], out=out[sl], dtype=np.float64)
+    # occupied voxels (few): distance to the nearest free centre, at their indices only
+    occ = np.flatnonzero(mask)
+    cell, z = np.divmod(occ, nz)
+    inner = np.full(occ.size, np.inf, np.float32)
+    for (t, kind), g in g2.items():
+        if kind == 1:
+            np.minimum(inner, e2[t].ravel()[cell] + g[z], out=inner)
+    flat = out.reshape(-1)
+    flat[occ] = np.sqrt(inner, dtype=np.float64)
+    out *= resolution  # same operations as SignedDistanceField.from_occupancy
+    out -= 0.5 * resolution
+    flat[occ] = -flat[occ]
+    return out
 
 
-#: elements per temporary array of :func:`_column_values` (cache-sized)
+#: voxels per block of :func:`column_signed_distance` (its temporaries stay in cache)
 CHUNK = 1 << 15
-
-
-def _column_values(rows, e2, gu, occ_u, resolution) -> np.ndarray:
-    """Signed values (len(rows), U) of flat cells ``rows`` over a type's distinct layers."""
-    best = np.full((rows.size, gu.shape[1]), np.inf)
-    for t2 in range(gu.shape[0]):
-        fin = np.isfinite(gu[t2])
-        if fin.any():
-            cand = e2[t2][rows][:, None] + gu[t2, fin][None, :] ** 2
-            best[:, fin] = np.minimum(best[:, fin], cand)
-    root = np.sqrt(best)
-    half = 0.5 * resolution  # same operations as SignedDistanceField.from_occupancy
-    return np.where(occ_u[None, :], -root * resolution + half, root * resolution - half)

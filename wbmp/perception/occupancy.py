@@ -136,12 +136,9 @@ class OccupancyGrid:
 
     def counts(self) -> dict:
         """Number of occupied / free / unknown voxels."""
-        s = self.state()
-        return {
-            "occupied": int((s == 1).sum()),
-            "free": int((s == 0).sum()),
-            "unknown": int((s == -1).sum()),
-        }
+        occ = int(np.count_nonzero(self.logodds > self.l_occ))
+        free = int(np.count_nonzero(self.logodds < self.l_free))
+        return {"occupied": occ, "free": free, "unknown": int(self.logodds.size) - occ - free}
 
     def probability(self) -> np.ndarray:
         """Occupancy probability (nx, ny, nz)."""

@@ -95,7 +95,12 @@ class World:
 
 
 def voxelise(grid: OccupancyGrid, prims) -> np.ndarray:
-    """Bool (nx, ny, nz): voxels whose centre lies inside a primitive."""
+    """Bool (nx, ny, nz): voxels whose centre lies inside a primitive.
+
+    An upright box or cylinder (local z along world ±z, any yaw) is a 2-D
+    footprint extruded over a z range: its footprint is tested on one layer of
+    centres and its z range on one column, instead of every voxel of its box.
+    """
     mask = np.zeros(grid.shape, bool)
     res, n = grid.resolution, np.array(grid.shape)
     for prim in prims:
@@ -105,12 +110,27 @@ def voxelise(grid: OccupancyGrid, prims) -> np.ndarray:
         if np.any(i1 <= i0):
             continue
         axes = [grid.axis_centres(a)[i0[a] : i1[a]] for a in range(3)]
+        R, p = prim.T[:3, :3], prim.T[:3, 3]
+        sub = mask[i0[0] : i1[0], i0[1] : i1[1], i0[2] : i1[2]]
+        if _upright(prim):
+            X, Y = np.meshgrid(axes[0], axes[1], indexing="ij")
+            layer = np.stack([X, Y, np.full(X.shape, p[2])], axis=-1)  # at the centre height
+            foot = prim.local_inside((layer - p) @ R)  # (x, y) inside the footprint
+            hz = prim.half_extents[2]
+            span = np.abs((axes[2] - p[2]) * R[2, 2]) <= hz
+            sub |= foot[:, :, None] & span[None, None, :]
+            continue
         X, Y, Z = np.meshgrid(*axes, indexing="ij")
         pts = np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
-        R, p = prim.T[:3, :3], prim.T[:3, 3]
-        inside = prim.local_inside((pts - p) @ R).reshape(X.shape)
-        mask[i0[0] : i1[0], i0[1] : i1[1], i0[2] : i1[2]] |= inside
+        sub |= prim.local_inside((pts - p) @ R).reshape(X.shape)
     return mask
+
+
+def _upright(prim) -> bool:
+    """A box or cylinder whose local z axis is the world's ±z (rotated about z only)."""
+    R = prim.T[:3, :3]
+    kind = type(prim).__name__
+    return kind in ("Box", "Cylinder") and R[2, 0] == R[2, 1] == R[0, 2] == R[1, 2] == 0.0
 
 
 def sdf_mask(grid: OccupancyGrid, unknown_as="free", floor_height=FLOOR_HEIGHT) -> np.ndarray:
@@ -240,8 +260,8 @@ def build_world(
         timings["occupancy_map"] = time.perf_counter() - t
     t = time.perf_counter()
     if w.sensing.mode == "exact":
-        if w.occupancy_map is None:
-            grid.logodds[grid.logodds == 0] = grid.l_min
+        if w.occupancy_map is None:  # nothing wrote the grid yet: every voxel is known free
+            grid.logodds.fill(grid.l_min)
         grid.set_occupied(voxelise(grid, prims))
     elif prims:
         if robot is None:
@@ -264,7 +284,8 @@ def build_world(
     )
     timings["sdf"] = time.perf_counter() - t
     timings["total"] = time.perf_counter() - t_all
-    log.info("world %s built in %.3f s: %s", grid.shape, timings["total"], grid.counts())
+    if log.isEnabledFor(logging.INFO):
+        log.info("world %s built in %.3f s: %s", grid.shape, timings["total"], grid.counts())
     wall = w.wall_height if w.occupancy_map is not None else None
     return World(
         grid.bounds, grid.resolution, grid, sdf, prims, clouds, timings, w.unknown, wall_height=wall

@@ -74,17 +74,18 @@ class VerifyReport:
         return float(min(vals))
 
 
-def _merged_rectangles(F):
-    """Rectangles covering the True cells of F (A, B, C): (a, b0, b1, c0, c1), ends exclusive.
+def _merged_rectangles(a, b, c):
+    """Rectangles covering face cells (a, b, c) sorted lexicographically: (a, b0, b1, c0, c1).
 
-    Runs along C first, then runs with equal (a, c0, c1) on consecutive b are merged
-    (a two-pass greedy meshing: walls and table tops become a few rectangles).
+    Runs along c first, then runs with equal (a, c0, c1) on consecutive b are merged
+    (a two-pass greedy meshing: walls and table tops become a few rectangles). Ends
+    are exclusive.
     """
-    P = np.zeros(F.shape[:2] + (F.shape[2] + 2,), np.int8)
-    P[:, :, 1:-1] = F
-    d = np.diff(P, axis=2)
-    a, b, c0 = np.nonzero(d == 1)
-    c1 = np.nonzero(d == -1)[2]  # same line order as the starts
+    run = np.ones(len(a), bool)  # a run along c starts here
+    run[1:] = (a[1:] != a[:-1]) | (b[1:] != b[:-1]) | (c[1:] != c[:-1] + 1)
+    first = np.flatnonzero(run)
+    last = np.r_[first[1:], len(a)] - 1
+    a, b, c0, c1 = a[first], b[first], c[first], c[last] + 1
     order = np.lexsort((b, c1, c0, a))
     a, b, c0, c1 = a[order], b[order], c0[order], c1[order]
     new = np.ones(len(a), bool)
@@ -98,21 +99,27 @@ def voxel_mesh(mask, origin, resolution) -> coal.BVHModelOBBRSS | None:
     """Triangle mesh (BVH) of the faces between occupied and free voxels of ``mask``.
 
     Coplanar faces are merged into rectangles (two triangles each), which makes the
-    BVH small (a room's walls and table tops are a few hundred rectangles).
+    BVH small (a room's walls and table tops are a few hundred rectangles). Per
+    axis, one difference of the mask along it gives both sides' faces (+1: free to
+    occupied, -1: occupied to free); only the face cells are handled after that.
     """
     mask = np.asarray(mask, bool)
     if not mask.any():
         return None
-    pad = np.pad(mask, 1)
     verts = []
     for axis in range(3):
-        for side in (-1, 1):
-            nb = np.roll(pad, shift=-side, axis=axis)
-            F = (pad & ~nb)[1:-1, 1:-1, 1:-1]  # occupied with a free neighbour at ``side``
-            if not F.any():
+        b_ax, c_ax = [ax for ax in range(3) if ax != axis]
+        P = np.zeros((mask.shape[axis] + 2, mask.shape[b_ax], mask.shape[c_ax]), np.int8)
+        P[1:-1] = np.transpose(mask, (axis, b_ax, c_ax))
+        d = np.diff(P, axis=0)  # d[i] on the plane between voxels i - 1 and i
+        faces = np.flatnonzero(d)  # one scan for both sides, in (plane, b, c) order
+        sign = d.ravel()[faces]
+        for side, value in ((-1, 1), (1, -1)):
+            pl, B, C = np.unravel_index(faces[sign == value], d.shape)
+            if not len(pl):
                 continue
-            b_ax, c_ax = [ax for ax in range(3) if ax != axis]
-            A, B0, B1, C0, C1 = _merged_rectangles(np.transpose(F, (axis, b_ax, c_ax)))
+            A = pl if side < 0 else pl - 1  # the occupied voxel owning the face
+            A, B0, B1, C0, C1 = _merged_rectangles(A, B, C)
             plane = A + (1 if side > 0 else 0)
             quad = np.zeros((len(A), 4, 3))
             quad[:, :, axis] = plane[:, None]
