@@ -104,9 +104,13 @@ class BatchKinematics:
     def sphere_centres(self, Q) -> np.ndarray:
         """World centres (M, S, 3) of the robot's collision spheres (``robot.sphere_centres``)."""
         Rj, pj = self.joint_placements(Q)
+        out = np.empty((len(Rj), len(self.spheres), 3))
         J = np.array([j for j, _ in self.spheres], np.int64)
         C = np.array([c for _, c in self.spheres]).reshape(-1, 3)
-        return np.einsum("msij,sj->msi", Rj[:, J], C) + pj[:, J]
+        for j in np.unique(J):  # the spheres of one joint in one product
+            sel = np.flatnonzero(J == j)
+            out[:, sel] = np.swapaxes(Rj[:, j] @ C[sel].T, 1, 2) + pj[:, j, None]
+        return out
 
 
 def displacement_bound(R, p, radius) -> np.ndarray:
