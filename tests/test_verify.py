@@ -217,3 +217,19 @@ def test_broad_phase_bounds_never_exceed_coal(robot):
                 assert lower[j, k] <= d + 1e-12
                 gaps.append(d - lower[j, k])
     assert np.min(gaps) < 0.1  # the bound is close for some parts
+
+
+def test_broad_phase_from_the_sdf_equals_the_distance_transform(robot):
+    """Given the map's SDF instead of a distance transform, the verifier finds the same minima."""
+    from wbmp.perception.sdf import SignedDistanceField
+
+    mask = box_mask([(30, 46, 30, 42, 0, 15), (10, 12, 0, 80, 0, 40)])
+    sdf = SignedDistanceField.from_occupancy(mask, ORIGIN, RES)
+    a = MotionVerifier(robot, mask, ORIGIN, RES)  # scipy EDT of the mask
+    b = MotionVerifier(robot, mask, ORIGIN, RES, sdf=sdf.values)
+    np.testing.assert_allclose(b.edt[~mask], a.edt[~mask], atol=1e-12)  # free voxels
+    rng = np.random.default_rng(8)
+    W = [robot.random_configuration(rng, base_bounds=[[1.2, 0.9], [3.0, 3.2]]) for _ in range(3)]
+    ra, rb = a.verify(motion(robot, W, 40)), b.verify(motion(robot, W, 40))
+    assert rb.min_clearance_map == ra.min_clearance_map
+    assert rb.min_clearance_self == ra.min_clearance_self

@@ -295,9 +295,8 @@ def world_index(world, robot, clearance: float):
     g = world.grid
     if key not in cache:
         mask = sdf_mask(g, world.unknown_as)
-        # the broad phase reuses the SDF (distance to occupied centres − res/2, clipped at 0)
-        edt = np.maximum(world.sdf.values, 0.0) + 0.5 * g.resolution
-        verifier = MotionVerifier(robot, mask, g.origin, g.resolution, (), edt=edt)
+        # the broad phase reads the SDF (distance to occupied centres − res/2) where it looks
+        verifier = MotionVerifier(robot, mask, g.origin, g.resolution, (), sdf=world.sdf.values)
         cache[key] = (mask, verifier)
     mask, verifier = cache[key]
     ckey = (*key, float(clearance))

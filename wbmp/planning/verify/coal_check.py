@@ -165,23 +165,25 @@ class MotionVerifier:
         far: float = 0.5,
         edt=None,
         check_self: bool = True,
+        sdf=None,
     ):
         """``edt`` (optional, (nx, ny, nz), m): distance from each voxel centre to the nearest
         occupied voxel centre, if already known (the broad phase only); computed when None.
-        ``check_self`` False: no self-collision distances (reported as ``far``), for a
-        verifier that only measures the true obstacles."""
+        ``sdf`` (optional, (nx, ny, nz), m): instead, the signed distance field of the same
+        mask (:class:`~wbmp.perception.sdf.SignedDistanceField` values, possibly truncated):
+        the broad phase reads ``max(sdf, 0) + res / 2`` where it looks (a lower bound of
+        ``edt``), so no array is made. ``check_self`` False: no self-collision distances
+        (reported as ``far``), for a verifier that only measures the true obstacles."""
         t0 = time.perf_counter()
         self.robot, self.far = robot, float(far)
         self.check_self = bool(check_self)
         self.origin, self.res = np.asarray(origin, float), float(resolution)
         self.mask = np.asarray(mask, bool)
         self.mesh = voxel_mesh(self.mask, self.origin, self.res)
-        if edt is not None:
-            self.edt = np.asarray(edt, float)
-        elif self.mask.any():
-            self.edt = ndimage.distance_transform_edt(~self.mask) * self.res
-        else:
-            self.edt = np.full(self.mask.shape, np.inf)
+        self._sdf = None if sdf is None else np.asarray(sdf, float)
+        self._edt = None if edt is None else np.asarray(edt, float)
+        if self._sdf is None and self._edt is None:
+            self._edt = self.edt
         self.prims = [primitive_geometry(p) for p in primitives]
         self.prim_spheres = [
             (np.asarray(p.T, float)[:3, 3], _bounding_radius(g))
@@ -198,6 +200,25 @@ class MotionVerifier:
             [(p.first, p.second) for p in self.gm.collisionPairs], np.int64
         ).reshape(-1, 2)
         self.build_time = time.perf_counter() - t0
+
+    @property
+    def edt(self) -> np.ndarray:
+        """Distance (nx, ny, nz) m from each voxel centre to the nearest occupied centre
+        (a lower bound of it when the verifier was given a truncated ``sdf``)."""
+        if self._edt is None:
+            if self._sdf is not None:
+                self._edt = np.maximum(self._sdf, 0.0) + 0.5 * self.res
+            elif self.mask.any():
+                self._edt = ndimage.distance_transform_edt(~self.mask) * self.res
+            else:
+                self._edt = np.full(self.mask.shape, np.inf)
+        return self._edt
+
+    def _lower_map(self, P) -> np.ndarray:
+        """Broad-phase lower bounds (..., G) m of the geometries at origins P (..., G, 3)."""
+        if self._edt is None:
+            return sweep.map_lower_bound(P, self.radius, self._sdf, self.origin, self.res, True)
+        return sweep.map_lower_bound(P, self.radius, self._edt, self.origin, self.res)
 
     def _voxels(self, P):
         """Voxel indices (G, 3) of points P (G, 3) and whether each lies on the map (G,)."""
@@ -225,7 +246,7 @@ class MotionVerifier:
         if self.mesh is not None and need_map.any():
             # the distance field bounds every distance: exact coal only where it says near
             idx, inside = self._voxels(P)
-            lower = sweep.map_lower_bound(P, self.radius, self.edt, self.origin, self.res)
+            lower = self._lower_map(P)
             for k in map(int, np.flatnonzero(need_map & (lower < self.far))):
                 if inside[k] and self.mask[tuple(idx[k])]:
                     dm[k] = -self.res
@@ -282,7 +303,7 @@ class MotionVerifier:
 
         if self.mesh is not None:
             occ = sweep.origin_occupied(P, self.mask, self.origin, self.res)
-            lower = sweep.map_lower_bound(P, self.radius, self.edt, self.origin, self.res)
+            lower = self._lower_map(P)
             lower[occ] = -self.res
 
             def exact_map(j, k):

@@ -41,11 +41,13 @@ def cumulative(step) -> np.ndarray:
     return np.concatenate([np.zeros((1,) + step.shape[1:]), np.cumsum(step, axis=0)])
 
 
-def map_lower_bound(P, radius, edt, origin, res) -> np.ndarray:
+def map_lower_bound(P, radius, edt, origin, res, signed: bool = False) -> np.ndarray:
     """Lower bound (M, G) on each geometry's distance to the occupied voxels, m.
 
     ``P`` (M, G, 3) geometry origins, ``radius`` (G,) bounding radii, ``edt``
-    (nx, ny, nz) distance between voxel centres and the nearest occupied centre.
+    (nx, ny, nz) distance between voxel centres and the nearest occupied centre
+    (``signed``: the signed distance field instead, read as ``max(sdf, 0) + res/2``,
+    which is that distance for free voxels and at most it for a truncated field).
     Rigorous: the occupied cubes lie within ``√3/2 res`` of their centres, and the
     distance to them is 1-Lipschitz, so from the (clamped) voxel centre ``c`` of
     an origin ``p``: ``d(p) >= edt(c) - √3/2 res - |p - c|``.
@@ -54,6 +56,8 @@ def map_lower_bound(P, radius, edt, origin, res) -> np.ndarray:
     idx = np.clip(np.floor((P - origin) / res).astype(np.int64), 0, n - 1)
     c = origin + (idx + 0.5) * res
     e = edt[idx[..., 0], idx[..., 1], idx[..., 2]]
+    if signed:
+        e = np.maximum(e, 0.0) + 0.5 * res
     return e - _HALF_DIAGONAL * res - np.linalg.norm(P - c, axis=-1) - radius
 
 
