@@ -10,7 +10,8 @@ linearised distance field are parameters, filled from numpy before each solve:
   linearisation point (sequential convex programming on the distance field, as in
   TrajOpt, Schulman et al. 2014, but with exact kinematics);
 * footprint slot: the same in the 2-D base-band field for a footprint circle;
-* self slot: ``|c_a(q) - c_b(q)| - r_ab >= margin`` for a chosen sphere pair;
+* self slot: the exact clearance of a capsule pair ``>= margin``, one row per pair or a
+  pool of rows each picking a pair by a one-hot parameter (the closest pairs);
 * box slot: an arm sphere against the base box, in ``base_link``.
 
 An unused slot has all-zero selectors and ``k = 1`` (always satisfied). A new map
@@ -40,23 +41,35 @@ class SlotLayout:
     """Constraint slots per evaluation point.
 
     ``spheres`` maps a frame to its number of sphere slots (frames rigidly fixed to
-    ``base_link`` are merged into it); one self slot exists per pair of merged
-    frames that has self-collision sphere pairs, one box slot per arm frame.
+    ``base_link`` are merged into it); ``circles`` footprint slots; one box slot per arm
+    frame. ``self_pool``: self-collision rows per knot, each the pair with the next
+    smallest clearance at the linearisation point (None: one row per capsule pair).
+
+    Every row enters IPOPT's KKT system whether or not its sphere is near anything, and
+    the SCP loop accepts an iterate only on the full constraint set, so a small layout
+    costs at most another round. The default (one sphere slot per frame, three
+    footprint circles, three self-collision rows: 1 037 rows at 40 knots instead of
+    2 030 with two slots on four frames, six circles and all 14 pairs) solves the same
+    benchmark problems with the same motions at about half the optimiser's time
+    (``wbmp bench problems/bench``; README, "Trajectory optimisation").
     """
 
     spheres: tuple = (
-        ("base_link", 2),
+        ("base_link", 1),
         ("ulm_link1", 1),
-        ("ulm_link2", 2),
-        ("ulm_link3", 2),
+        ("ulm_link2", 1),
+        ("ulm_link3", 1),
         ("ulm_link4", 1),
-        ("ulm_link6", 2),
+        ("ulm_link6", 1),
     )
-    circles: int = 6
+    circles: int = 3
+    self_pool: int | None = 3
 
     def __post_init__(self):
         if self.circles < 0 or any(n < 0 for _, n in self.spheres):
             raise ValueError("SlotLayout counts must be >= 0")
+        if self.self_pool is not None and self.self_pool < 1:
+            raise ValueError(f"SlotLayout.self_pool must be None or >= 1, got {self.self_pool}")
 
 
 @dataclass(frozen=True)
@@ -93,8 +106,9 @@ class CompiledNlp:
     """IPOPT solver of the trajectory NLP for ``n_knots`` knots (see the module docstring).
 
     Constraint rows: every knot's rows (sphere slots per frame of ``layout.spheres``,
-    ``layout.circles`` footprint slots, one exact capsule clearance per pair of
-    :attr:`self_slots`, one box slot per entry of :attr:`box_slots`), then every
+    ``layout.circles`` footprint slots, the capsule clearances of :attr:`self_slots`
+    (one row per pair, or ``layout.self_pool`` selected ones), one box slot per entry
+    of :attr:`box_slots`), then every
     midpoint's (spheres and circles), then the N - 1 non-holonomic rows and the 7 goal
     rows. :meth:`rows` gives an evaluation point's rows. The per-point pieces are
     compiled and cached (:mod:`wbmp.planning.optimise.pieces`) unless ``compiled`` is
@@ -124,7 +138,11 @@ class CompiledNlp:
         self.box_slots = sorted({sf[i] for i in kin.box_spheres})
         self.sphere_slots = [f for f, n in layout.spheres for _ in range(n)]
         self.point = PointLayout(
-            tuple(self.sphere_slots), layout.circles, len(self.self_slots), tuple(self.box_slots)
+            tuple(self.sphere_slots),
+            layout.circles,
+            len(self.self_slots),
+            tuple(self.box_slots),
+            layout.self_pool,
         )
         pieces, self.is_compiled = load_pieces(robot, self.point, self.self_slots, compiled)
         self._build(weights, pieces)
@@ -218,7 +236,7 @@ class CompiledNlp:
         ns = self.point.n_map
         for m in range(0, self.M, 2):
             o = self.rows(m).start + ns
-            lbg[o : o + len(self.self_slots)] = self.self_margin
+            lbg[o : o + self.point.n_self] = self.self_margin
         if relax is not None:
             lbg[: self.n_slots] -= relax
         a, b = self.nonholo

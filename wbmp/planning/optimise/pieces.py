@@ -48,19 +48,32 @@ _SOURCES = (
 @dataclass(frozen=True)
 class PointLayout:
     """Sizes of one point's slots: sphere slots (their frames), footprint circles,
-    capsule pairs and base-box slots (the last two at knots only)."""
+    capsule pairs, base-box slots (the last two at knots only) and ``self_pool``: the
+    number of self-collision rows, each the clearance of a pair chosen by a one-hot
+    parameter (None: one row per pair, no parameters)."""
 
     sphere_slots: tuple
     circles: int
     n_pairs: int
     box_slots: tuple
+    self_pool: int | None = None
+
+    @property
+    def n_self(self) -> int:
+        """Self-collision rows at a knot."""
+        return self.n_pairs if self.self_pool is None else min(self.self_pool, self.n_pairs)
+
+    @property
+    def n_self_params(self) -> int:
+        """Parameters of the self-collision rows at a knot (one-hot (pairs) + offset each)."""
+        return 0 if self.self_pool is None else self.n_self * (self.n_pairs + 1)
 
     def n_params(self, kind: str) -> int:
         """Parameters of a point of ``kind`` (knot / mid / goal)."""
         if kind == "goal":
             return GOAL_PARAMS
         n = 7 * len(self.sphere_slots) + 5 * self.circles
-        return n + (4 * len(self.box_slots) if kind == "knot" else 0)
+        return n + (4 * len(self.box_slots) + self.n_self_params if kind == "knot" else 0)
 
     @property
     def n_map(self) -> int:
@@ -71,7 +84,7 @@ class PointLayout:
         """Constraint rows of a point of ``kind``."""
         if kind == "goal":
             return GOAL_ROWS
-        return self.n_map + (self.n_pairs + len(self.box_slots) if kind == "knot" else 0)
+        return self.n_map + (self.n_self + len(self.box_slots) if kind == "knot" else 0)
 
 
 def point_expressions(robot, layout: PointLayout, pairs, kind: str):
@@ -114,11 +127,16 @@ def point_expressions(robot, layout: PointLayout, pairs, kind: str):
     if kind == "knot":
         jt = {}
         fid_joint = {j: fid[robot.model.names[j]] for j in range(robot.model.njoints)}
-        out.append(capsule_clearances(robot, lambda j: jt.setdefault(j, tf[fid_joint[j]]), pairs))
+        clr = capsule_clearances(robot, lambda j: jt.setdefault(j, tf[fid_joint[j]]), pairs)
         lo, hi = robot.base_box
         for f in layout.box_slots:
             loc, rr = take(3), take(1)
             out.append(box_signed_distance(Rb.T @ (point(f, loc) - pb), lo, hi) - rr)
+        if layout.self_pool is None:
+            out.insert(len(out) - len(layout.box_slots), clr)
+        else:  # a pool: each row the pair its one-hot selects, plus an offset (1: unused)
+            rows = [ca.dot(take(layout.n_pairs), clr) + take(1) for _ in range(layout.n_self)]
+            out.insert(len(out) - len(layout.box_slots), ca.vertcat(*rows))
     return q, p, ca.vertcat(*out)
 
 

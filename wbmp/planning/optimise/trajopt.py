@@ -34,6 +34,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from wbmp.planning.core.context import PlanningContext
+from wbmp.planning.optimise.linearise import (  # noqa: F401 (re-exported)
+    SELF_MARGIN,
+    FieldData,
+    constraint_slacks,
+    eval_points,
+    pack_parameters,
+)
 from wbmp.planning.optimise.nlp import compiled_nlp
 
 log = logging.getLogger("wbmp")
@@ -118,39 +125,6 @@ class GoalSpec:
     base: tuple | None = None
 
 
-def eval_points(Q) -> np.ndarray:
-    """Knots and midpoints (2N - 1, 9) where collisions are checked."""
-    mid = 0.5 * (Q[1:] + Q[:-1])
-    out = np.empty((2 * len(Q) - 1, Q.shape[1]))
-    out[0::2], out[1::2] = Q, mid
-    return out
-
-
-def constraint_slacks(ctx: PlanningContext, Q) -> dict:
-    """Slack (m, >= 0 when satisfied) of every collision constraint at knots Q (N, 9).
-
-    Returns a dict of arrays: ``spheres`` (M, S), ``circles`` (M, C), ``self`` (M, P),
-    over the M = 2N - 1 evaluation points.
-    """
-    robot, c, c2 = ctx.robot, ctx.sphere_clearance, ctx.circle_clearance
-    P = eval_points(Q)
-    C = ctx.kin.sphere_centres_batch(P)
-    d = ctx.sdf.query(C.reshape(-1, 3)).reshape(C.shape[:2])
-    circles = robot.footprint_circles
-    from wbmp.planning.core.costmap import footprint_points
-
-    pts = footprint_points(circles, P[:, :3]).reshape(-1, 2)
-    d2 = ctx.costmap.query(pts).reshape(len(P), len(circles))
-    selfd = ctx.kin.self_distances_batch(P)
-    selfd[1::2] = 1.0  # self-collision is constrained at the knots only (see nlp.py)
-    return {
-        "spheres": d - robot.sphere_radii - c,
-        "circles": d2 - circles[:, 2] - c2,
-        "self": selfd - SELF_MARGIN,
-    }
-
-
-SELF_MARGIN = 0.01
 _IPOPT_OK = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
 
@@ -195,9 +169,9 @@ class TrajectoryOptimiser:
         lbg, ubg = self.nlp.bounds(goal, relax)
         iters, status, viol, solve_t = 0, "not_run", np.inf, 0.0
         mu, margin = 0.0, self.opts.linearisation_margin
-        sol = None
+        sol, fields = None, FieldData.at(self.ctx, Q)
         for rnd in range(self.opts.max_rounds):
-            params = pack_parameters(self.ctx, self.nlp, Q, goal, mu, margin)
+            params = pack_parameters(self.ctx, self.nlp, Q, goal, mu, margin, fields=fields)
             lbx, ubx = self._bounds(Q, seed[0])
             ts = time.perf_counter()
             args = dict(x0=Q.ravel(), p=params, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
@@ -211,8 +185,8 @@ class TrajectoryOptimiser:
             iters += int(stats.get("iter_count", 0))
             status = stats.get("return_status", "unknown")
             Q_new = np.asarray(sol["x"]).reshape(self.N, 9)
-            slacks = constraint_slacks(self.ctx, Q_new)
-            viol = _violation(slacks, relax, self.nlp)
+            fields = FieldData.at(self.ctx, Q_new)
+            viol = _violation(fields.slacks(self.ctx), relax, self.nlp)
             step = float(np.abs(Q_new - Q).max())
             Q = Q_new
             if progress is not None:
@@ -283,74 +257,3 @@ def _violation(slacks, relax, nlp) -> float:
     for v in slacks.values():
         worst = max(worst, float(np.max(-(v.min(axis=1)) - allow[: len(v)])))
     return max(0.0, worst)
-
-
-def pack_parameters(
-    ctx: PlanningContext, nlp, Q, goal: GoalSpec, mu: float, margin: float = 0.0
-) -> np.ndarray:
-    """Parameter vector of :class:`~.nlp.CompiledNlp` linearised at knots Q (N, 9).
-
-    Each slot takes the most critical sphere / circle / pair of its frame(s) at the
-    evaluation point; unused slots get constraints that always hold. ``margin`` (m)
-    tightens the linearised distance constraints against linearisation error.
-    """
-    from wbmp.planning.core.costmap import footprint_points
-
-    robot, kin = ctx.robot, ctx.kin
-    c, c2 = ctx.sphere_clearance + margin, ctx.circle_clearance + margin
-    P = eval_points(Q)
-    C = kin.sphere_centres_batch(P)  # (M, S, 3)
-    d, g = ctx.sdf.query_with_gradient(C.reshape(-1, 3))
-    d, g = d.reshape(C.shape[:2]), g.reshape(C.shape)
-    r = robot.sphere_radii
-    slack = d - r - c
-    circles = robot.footprint_circles
-    pts = footprint_points(circles, P[:, :3])  # (M, C, 2)
-    d2, g2 = ctx.costmap.query_with_gradient(pts.reshape(-1, 2))
-    d2, g2 = d2.reshape(pts.shape[:2]), g2.reshape(pts.shape)
-    slack2 = d2 - circles[:, 2] - c2
-    sf, loc = np.array(nlp.sphere_frame), nlp.sphere_local
-    by_frame = {f: np.flatnonzero(sf == f) for f in set(nlp.sphere_slots)}
-    box_by_frame = {
-        f: np.array([p for p, i in enumerate(kin.box_spheres) if sf[i] == f]) for f in nlp.box_slots
-    }
-    npairs = len(kin.pairs)
-    SD = kin.self_distances_batch(P)
-    knots, mids = [], []
-    for m in range(nlp.M):
-        out = knots if m % 2 == 0 else mids
-        used = {f: 0 for f in by_frame}
-        order = {f: idx[np.argsort(slack[m, idx])] for f, idx in by_frame.items()}
-        for f in nlp.sphere_slots:
-            j = order[f][used[f]] if used[f] < len(order[f]) else None
-            used[f] += 1
-            if j is None:
-                out += [np.zeros(6), [1.0]]
-                continue
-            Rf_l = C[m, j]  # world centre of sphere j
-            out += [loc[j], g[m, j], [d[m, j] - g[m, j] @ Rf_l - r[j] - c]]
-        for j in np.argsort(slack2[m])[: nlp.layout.circles]:
-            out += [
-                circles[j, :2],
-                g2[m, j],
-                [d2[m, j] - g2[m, j] @ pts[m, j] - circles[j, 2] - c2],
-            ]
-        if m % 2:
-            continue  # self-collision rows at the knots only
-        sd = SD[m]
-        for f in nlp.box_slots:
-            idx = box_by_frame[f]
-            i = kin.box_spheres[idx[np.argmin(sd[npairs + idx])]]
-            out += [loc[i], [r[i]]]
-    out = knots + mids
-    pos = np.zeros(3) if goal.position is None else np.asarray(goal.position, float)
-    R = np.eye(3) if goal.rotation is None else np.asarray(goal.rotation, float)
-    cos_tol = 1.0 + 2.0 * np.cos(0.9 * goal.orientation_tolerance)
-    base = (
-        np.zeros(3) if goal.base is None else np.array([0.0 if v is None else v for v in goal.base])
-    )
-    out += [pos, R.ravel(order="F"), [cos_tol], base, Q.ravel(), [mu]]
-    vec = np.concatenate([np.asarray(o, float).ravel() for o in out])
-    if vec.size != nlp.np:
-        raise RuntimeError(f"parameter layout mismatch: {vec.size} != {nlp.np}")
-    return vec
