@@ -141,3 +141,36 @@ def test_goal_search_is_deterministic(robot):
     a = next(goal_candidates(ctx, q0, goal, GoalOptions())).q
     b = next(goal_candidates(ctx, q0, goal, GoalOptions())).q
     assert np.array_equal(a, b)
+
+
+def test_shelf_target_is_reached_from_the_first_base_pose_tried(robot, monkeypatch):
+    """A target 0.13 m deep in a shelf compartment (bench_s1_022): the tool enters the
+    compartment through the pre-reach point instead of stalling on the board above, so
+    the first base pose tried gives the goal; checked by pinocchio FK and the
+    brute-force voxel distance."""
+    from wbmp.planning.goal import ik
+
+    problem = load_problem(problems_dir() / "bench" / "bench_s1_022.yaml")
+    world, _ = Planner().worlds.get(problem, robot)
+    ctx, _ = world_index(world, robot, problem.options.clearance)
+    goal = goal_spec(problem)
+    assert (
+        ik.pre_reach_point(ctx, start_configuration(problem, robot)[:3], goal.position) is not None
+    )
+    assert ik.pre_reach_point(ctx, [0.0, 0.0, 0.0], [3.0, 3.0, 1.0]) is None  # open space
+    calls = []
+    solve = ik._IkSolver.solve
+
+    def counted(self, *a, **k):
+        calls.append(1)
+        return solve(self, *a, **k)
+
+    monkeypatch.setattr(ik._IkSolver, "solve", counted)
+    c = next(goal_candidates(ctx, start_configuration(problem, robot), goal, GoalOptions()))
+    assert len(calls) == 1
+    T = robot.tool_pose(c.q)
+    assert np.linalg.norm(T[:3, 3] - goal.position) <= GOAL_POS_TOL
+    rk = reach_kinematics(robot)
+    centres = robot.sphere_centres(c.q)[rk.arm_idx]
+    d = _brute_force_clearance(centres, rk.radii, _occupied_centres(world), world.grid.resolution)
+    assert d.min() >= problem.options.clearance - 0.01

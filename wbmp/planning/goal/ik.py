@@ -30,6 +30,7 @@ from wbmp.planning.core.costmap import footprint_points
 from wbmp.planning.goal.poses import candidate_poses, route_lengths
 from wbmp.planning.goal.qp import solve_step
 from wbmp.planning.goal.reach import reach_kinematics
+from wbmp.planning.goal.start import VIA_TOL, pre_reach_point, wrist_seed
 
 log = logging.getLogger("wbmp")
 
@@ -189,15 +190,27 @@ class _IkSolver:
         rows = self._rows(q, st)
         return st, e_p, e_o, rows
 
-    def solve(self, q0, iterations: int):
+    def solve(self, q0, iterations: int, via=None):
         """Iterate QP steps from ``q0`` (9,); return (q, e_p, e_o, clearance slack).
 
         Stops when the tool is within half the tolerances and the clearance rows
         hold, when the error stalls close to the target, or when it has stopped
-        shrinking far from it (a local minimum against an obstacle).
+        shrinking far from it (a local minimum against an obstacle). With ``via``
+        (3,), the tool first goes to that point (within ``VIA_TOL``, no orientation):
+        a pre-reach in front of a target in a compartment, so that the tool enters
+        it instead of coming down on the board above.
         """
-        q = q0.copy()
-        base_ref = q0[:3].copy()
+        q, base_ref = q0.copy(), q0[:3].copy()
+        if via is not None:
+            target = self.p, self.R, self.pos_tol, self.ori_tol
+            self.p, self.R, self.pos_tol = np.asarray(via, float), None, 2 * VIA_TOL
+            try:
+                q, *_ = self._iterate(q, q0, base_ref, iterations)
+            finally:
+                self.p, self.R, self.pos_tol, self.ori_tol = target
+        return self._iterate(q, q0, base_ref, iterations)
+
+    def _iterate(self, q, q0, base_ref, iterations: int):
         errs = []
         st, e_p, e_o, rows = self._measure(q)
         for _ in range(iterations):
@@ -283,24 +296,44 @@ def iter_goal_configurations(
         if ctx.component(pose) != start_comp or _near_any(pose, found):
             continue
         attempts += 1
-        q0 = np.concatenate([pose, READY_ARM])
-        solver = _IkSolver(
-            ctx, target_p, target_R, goal_base is None, pos_tol=pos_tol, ori_tol=ori_tol
-        )
-        q, e_p, e_o, slack = solver.solve(q0, opts.ik_iterations)
-        e_o_n = None if e_o is None else float(np.linalg.norm(e_o))
-        ok = np.linalg.norm(e_p) <= pos_tol and (e_o_n is None or e_o_n <= ori_tol)
-        ok = ok and slack >= -2e-3 and robot.within_limits(q) and not robot.self_collision(q)
+        res = _ik_at(ctx, pose, target_p, target_R, goal_base is None, opts, pos_tol, ori_tol)
+        q, e_p, e_o, slack, ok = res
         ok = ok and ctx.component(q[:3]) == start_comp
         # the base moves during IK: a start pose far from the earlier ones may still end at one
         ok = ok and not _near_any(q[:3], found)
-        log.debug("IK from %s: err %.4f m, slack %.3f, ok %s", pose, np.linalg.norm(e_p), slack, ok)
+        log.debug("IK from %s: err %.4f m, slack %.3f, ok %s", pose, e_p, slack, ok)
         if ok:
-            cand = GoalCandidate(
-                q, float(np.linalg.norm(e_p)), e_o_n, float(slack), _route(ctx, geo, q)
-            )
+            cand = GoalCandidate(q, e_p, e_o, float(slack), _route(ctx, geo, q))
             found.append(cand)
             yield cand
+
+
+def _ik_at(ctx, pose, target_p, target_R, base_free, opts, pos_tol, ori_tol):
+    """IK from base pose ``pose`` (3,): (q (9,), |e_p| m, |e_o| rad or None, slack m, ok).
+
+    Starts from :data:`READY_ARM` (through :func:`pre_reach_point` for a target
+    under a board); for an oriented target with the wrist angles of
+    :func:`wrist_seed` (from the ready wrist the search often stalls against a
+    wrist joint limit), and once more from the ready wrist when that misses.
+    """
+    robot = ctx.robot
+    via = pre_reach_point(ctx, pose, target_p, target_R)
+    q0 = np.concatenate([pose, READY_ARM])
+    starts = [q0]
+    if target_R is not None:
+        q1 = q0.copy()
+        q1[6:] = wrist_seed(reach_kinematics(robot), q0, target_R)
+        starts.insert(0, q1)
+    for q_init in starts:
+        solver = _IkSolver(ctx, target_p, target_R, base_free, pos_tol=pos_tol, ori_tol=ori_tol)
+        q, e_p, e_o, slack = solver.solve(q_init, opts.ik_iterations, via=via)
+        e_p = float(np.linalg.norm(e_p))
+        e_o = None if e_o is None else float(np.linalg.norm(e_o))
+        ok = e_p <= pos_tol and (e_o is None or e_o <= ori_tol)
+        ok = ok and slack >= -2e-3 and robot.within_limits(q) and not robot.self_collision(q)
+        if ok:
+            break
+    return q, e_p, e_o, slack, ok
 
 
 def _near_any(pose, found) -> bool:

@@ -9,6 +9,15 @@ from wbmp.planning.core.costmap import footprint_clearance
 
 #: shoulder (arm mount) ahead of base_link, m
 SHOULDER_X = 0.30
+#: height of the shoulder (arm mount 0.44 m + column 0.29 m), m
+SHOULDER_Z = 0.73
+#: samples on the shoulder-to-target segment, and the part next to the target left out, m
+LINE_SAMPLES = 12
+LINE_END_GAP = 0.12
+#: a segment passing closer than this to the map counts as blocked, m
+LINE_BLOCKED = 0.02
+#: extra cost of a blocked segment (m of route): tried after every unblocked pose
+BLOCKED_COST = 100.0
 
 
 def base_pose_candidates(target, opts) -> tuple[np.ndarray, np.ndarray]:
@@ -41,8 +50,35 @@ def route_lengths(ctx, geo, poses) -> np.ndarray:
     return geo[ij[:, 0], ij[:, 1]]
 
 
+def reach_line_clearance(ctx, poses, target) -> np.ndarray:
+    """Smallest SDF value (P,) on the segment from each pose's shoulder to the target, m.
+
+    A cheap proxy of whether the arm can get to the target from a base pose: a wall,
+    a shelf side or a table top between shoulder and target makes the IK stall
+    against it. The last ``LINE_END_GAP`` m next to the target (which may lie
+    close to a surface) are left out.
+    """
+    poses = np.atleast_2d(poses)
+    th = poses[:, 2]
+    sh = np.stack(
+        [
+            poses[:, 0] + SHOULDER_X * np.cos(th),
+            poses[:, 1] + SHOULDER_X * np.sin(th),
+            np.full(len(poses), SHOULDER_Z),
+        ],
+        axis=1,
+    )
+    seg = np.asarray(target, float)[None] - sh  # (P, 3)
+    length = np.linalg.norm(seg, axis=1)
+    t_end = np.clip(1.0 - LINE_END_GAP / np.maximum(length, 1e-9), 0.0, 1.0)
+    t = np.linspace(0.0, 1.0, LINE_SAMPLES)[None, :] * t_end[:, None]  # (P, K)
+    pts = sh[:, None, :] + t[..., None] * seg[:, None, :]
+    return ctx.sdf.query(pts.reshape(-1, 3)).reshape(len(poses), LINE_SAMPLES).min(axis=1)
+
+
 def candidate_poses(ctx, target_p, goal_base, opts, geo) -> np.ndarray:
-    """Base poses (P, 3) to try: free footprints, ranked by route length, prior and margin.
+    """Base poses (P, 3) to try: free footprints, ranked by route length, prior and margin,
+    those whose shoulder-to-target segment is blocked (:func:`reach_line_clearance`) last.
 
     With a required ``goal_base`` (x, y, θ or None) that pose alone (θ facing
     the target when None).
@@ -57,5 +93,6 @@ def candidate_poses(ctx, target_p, goal_base, opts, geo) -> np.ndarray:
     route = route_lengths(ctx, geo, poses)
     ok = (margin >= ctx.clearance + 0.02) & np.isfinite(route)
     cost = route + prior - np.minimum(margin, 0.3)
+    cost = cost + BLOCKED_COST * (reach_line_clearance(ctx, poses, target_p) < LINE_BLOCKED)
     order = np.argsort(np.where(ok, cost, np.inf), kind="stable")
     return poses[order[: int(ok.sum())]]
