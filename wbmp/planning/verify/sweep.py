@@ -9,7 +9,9 @@ with as few exact (coal) queries as the bounds allow:
    moved (:func:`~wbmp.planning.verify.batch_fk.displacement_bound`);
 2. a broad-phase lower bound for every (sample, geometry) in one array query:
    the voxel distance transform at the geometry origin (map) or the primitives'
-   bounding spheres (truth), less the geometry's bounding radius;
+   bounding spheres (truth), less the geometry's bounding radius; for the self
+   pairs the "geometry" is a pair, its bound the gap between the two bounding
+   spheres and its travel that of one body in the frame of the other;
 3. per geometry, samples in order: a sample whose lower bound is at least the
    smallest exact distance found so far (``best``) cannot hold the minimum and
    is skipped; otherwise coal measures it and the samples that follow are skipped
