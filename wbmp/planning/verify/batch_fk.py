@@ -71,45 +71,49 @@ class BatchKinematics:
             f = model.frames[model.getFrameId(name)]
             self.spheres.append((int(f.parentJoint), f.placement.act(c)))
 
+    def _chain(self, Q):
+        """Lists of world rotations (M, 3, 3) and translations (M, 3) per joint (0: universe)."""
+        Q = np.atleast_2d(np.asarray(Q, float))
+        M = len(Q)
+        Rs, ps = [np.broadcast_to(np.eye(3), (M, 3, 3))], [np.zeros((M, 3))]
+        for parent, iq, kind, axis, Rpl, ppl in self.joints:
+            Rp, pp = Rs[parent], ps[parent]
+            base = pp + Rp @ ppl  # the joint frame's origin
+            if kind == "R":
+                Rs.append(Rp @ (Rpl @ _rodrigues(axis, Q[:, iq])))
+                ps.append(base)
+            else:
+                Rs.append(Rp @ Rpl)
+                ps.append(base + Q[:, iq, None] * (Rp @ (Rpl @ axis)))
+        return Rs, ps
+
     def joint_placements(self, Q):
         """World rotations (M, J, 3, 3) and translations (M, J, 3) of the joints, J = njoints."""
-        Q = np.atleast_2d(np.asarray(Q, float))
-        M, J = len(Q), len(self.joints) + 1
-        R = np.empty((M, J, 3, 3))
-        p = np.empty((M, J, 3))
-        R[:, 0], p[:, 0] = np.eye(3), 0.0
-        for i, (parent, iq, kind, axis, Rpl, ppl) in enumerate(self.joints, start=1):
-            Rp, pp = R[:, parent], p[:, parent]
-            if kind == "R":
-                Rl = Rpl @ _rodrigues(axis, Q[:, iq])  # (M, 3, 3)
-                pl = np.broadcast_to(ppl, (M, 3))
-            else:
-                Rl = np.broadcast_to(Rpl, (M, 3, 3))
-                pl = ppl + Q[:, iq, None] * (Rpl @ axis)
-            R[:, i] = Rp @ Rl
-            p[:, i] = np.einsum("mij,mj->mi", Rp, pl) + pp
-        return R, p
+        Rs, ps = self._chain(Q)
+        return np.stack(Rs, axis=1), np.stack(ps, axis=1)
 
     def geometry_placements(self, Q):
         """World rotations (M, G, 3, 3) and origins (M, G, 3) of the collision geometries."""
-        Rj, pj = self.joint_placements(Q)
-        G = len(self.geoms)
-        R = np.empty((len(Rj), G, 3, 3))
-        p = np.empty((len(Rj), G, 3))
+        Rj, pj = self._chain(Q)
+        G, M = len(self.geoms), len(pj[0])
+        R = np.empty((M, G, 3, 3))
+        p = np.empty((M, G, 3))
         for k, (j, Rg, pg) in enumerate(self.geoms):
-            R[:, k] = Rj[:, j] @ Rg
-            p[:, k] = Rj[:, j] @ pg + pj[:, j]
+            R[:, k] = Rj[j] @ Rg
+            p[:, k] = Rj[j] @ pg + pj[j]
         return R, p
 
-    def sphere_centres(self, Q) -> np.ndarray:
-        """World centres (M, S, 3) of the robot's collision spheres (``robot.sphere_centres``)."""
-        Rj, pj = self.joint_placements(Q)
-        out = np.empty((len(Rj), len(self.spheres), 3))
-        J = np.array([j for j, _ in self.spheres], np.int64)
-        C = np.array([c for _, c in self.spheres]).reshape(-1, 3)
+    def sphere_centres(self, Q, which=None) -> np.ndarray:
+        """World centres (M, S, 3) of the robot's collision spheres (``robot.sphere_centres``),
+        or of the spheres ``which`` (indices) only."""
+        which = np.arange(len(self.spheres)) if which is None else np.asarray(which, np.int64)
+        Rj, pj = self._chain(Q)
+        J = np.array([self.spheres[i][0] for i in which], np.int64)
+        C = np.array([self.spheres[i][1] for i in which]).reshape(-1, 3)
+        out = np.empty((len(pj[0]), len(which), 3))
         for j in np.unique(J):  # the spheres of one joint in one product
             sel = np.flatnonzero(J == j)
-            out[:, sel] = np.swapaxes(Rj[:, j] @ C[sel].T, 1, 2) + pj[:, j, None]
+            out[:, sel] = np.swapaxes(Rj[j] @ C[sel].T, 1, 2) + pj[j][:, None]
         return out
 
 

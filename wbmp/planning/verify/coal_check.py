@@ -401,8 +401,29 @@ def _bounding_radius(shape) -> float:
 
 
 @functools.lru_cache(maxsize=8)
-def _batch_kinematics(robot) -> BatchKinematics:
-    return BatchKinematics(robot)
+def _travel_kinematics(robot):
+    """(BatchKinematics, indices of the spheres whose motion :func:`point_travel` must compute,
+    base-corner reach m).
+
+    A sphere fixed to the base within ``reach`` of its vertical axis moves by at most
+    ``|Δ(x, y)| + reach |Δθ|`` (the base term of :func:`point_travel`), so it is left
+    out when the base is the planar chain x, y, θ (prismatic x, y, revolute z, identity
+    placements, q[:3]).
+    """
+    kin = BatchKinematics(robot)
+    lo, hi = robot.base_box
+    reach = float(np.hypot(max(abs(lo[0]), hi[0]), hi[1]))  # farthest base corner
+    planar = [(kind, tuple(axis), iq) for _, iq, kind, axis, *_ in kin.joints[:3]] == [
+        ("P", (1.0, 0.0, 0.0), 0),
+        ("P", (0.0, 1.0, 0.0), 1),
+        ("R", (0.0, 0.0, 1.0), 2),
+    ] and all(np.array_equal(R, np.eye(3)) and not np.any(p) for *_, R, p in kin.joints[:3])
+    keep = [
+        i
+        for i, (j, c) in enumerate(kin.spheres)
+        if not (planar and j == 3 and np.hypot(c[0], c[1]) <= reach)
+    ]
+    return kin, np.array(keep, np.int64), reach
 
 
 def point_travel(robot, Q) -> np.ndarray:
@@ -412,10 +433,9 @@ def point_travel(robot, Q) -> np.ndarray:
     or of a base-box corner (base translation + farthest corner × |Δθ|).
     """
     Q = np.atleast_2d(np.asarray(Q, float))
-    C = _batch_kinematics(robot).sphere_centres(Q)
-    lo, hi = robot.base_box
-    reach = np.hypot(max(abs(lo[0]), hi[0]), hi[1])  # farthest base corner from the origin
-    move = np.linalg.norm(np.diff(C, axis=0), axis=2).max(axis=1)
+    kin, keep, reach = _travel_kinematics(robot)
+    C = kin.sphere_centres(Q, keep)
+    move = np.linalg.norm(np.diff(C, axis=0), axis=2).max(axis=1, initial=0.0)
     return np.maximum(
         move, np.hypot(*np.diff(Q[:, :2], axis=0).T) + reach * np.abs(np.diff(Q[:, 2]))
     )
