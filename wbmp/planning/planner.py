@@ -57,6 +57,31 @@ class PlannerOptions:
     truth_report: bool = True
 
 
+@dataclass(frozen=True)
+class WarmStart:
+    """What a replan reuses from the motion it replaces (:meth:`Planner.plan_warm`).
+
+    Attributes
+    ----------
+    goal : ndarray (9,) or None
+        The old motion's final configuration, tried before any goal search.
+    seed : callable(PlanningContext) -> ndarray (N, 9) or None, optional
+        The optimiser's seed from the start towards ``goal`` (e.g. the rest of the old
+        motion repaired around the change, :func:`wbmp.run.warmstart.seed_from_rest`);
+        returning None skips it.
+    """
+
+    goal: np.ndarray | None = None
+    seed: object = None
+
+
+@dataclass(frozen=True)
+class _GoalConfiguration:
+    """A goal candidate given as a configuration (9,)."""
+
+    q: np.ndarray
+
+
 #: the stage clock and timings of :mod:`wbmp.planning.attempts` (old names kept for callers)
 _Clock = StageClock
 _timing = stage_timing
@@ -145,6 +170,79 @@ class Planner:
 
         return replan(self, solution, world, t, q, qd)
 
+    def plan_warm(self, problem, world, warm: WarmStart) -> Solution:
+        """Plan ``problem`` (its start: a state at rest) in ``world``, reusing an old motion.
+
+        The replan's planning step (:mod:`wbmp.run.replan`). In order: the early checks
+        (a closed door: ``unreachable_goal`` at once); the optimiser from ``warm.seed``
+        (no route search, no goal search); a lattice seed to ``warm.goal`` when the map
+        leaves it clear (no goal search); then new goal candidates as :meth:`plan`. No
+        execution check or truth report (they are evaluations, and a replan is timed).
+        ``metrics.extra["warm_start"]`` says which step gave the result: ``"seed"``,
+        ``"old_goal"``, ``"new_goal"`` or ``"early"``.
+        """
+        import copy
+
+        fast = copy.copy(self)
+        fast.options = _replace(self.options, execution_check=False)
+        robot = self._robot_for(problem)
+        opts = problem.options
+        clock = StageClock(None)
+        with clock.stage("map", "indexing the map (costmap, verifier mesh)"):
+            ctx, verifier = world_index(world, robot, opts.clearance)
+        limits = opts.limits.apply(robot.limits)
+        q_start = start_configuration(problem, robot)
+        goal = goal_spec(problem)
+        early = self._early_status(ctx, verifier, q_start, goal)
+        if early is not None:
+            sol, used = self._fail(problem, early[0], early[1], clock), "early"
+        else:
+            args = (problem, ctx, verifier, limits, q_start, goal, clock)
+            sol, used = fast._warm_attempts(warm, *args)
+        sol.metrics.extra["warm_start"] = used
+        sol.world, sol.problem_spec = world, problem
+        return sol
+
+    def _warm_attempts(self, warm, problem, ctx, verifier, limits, q_start, goal, clock):
+        """(Solution, step) of :meth:`plan_warm` after its early checks."""
+        if warm.seed is not None:
+            with clock.stage("seed", "the old motion repaired around the change"):
+                seed = warm.seed(ctx)
+            if seed is not None:
+                out = self._optimise(problem, ctx, verifier, limits, None, seed, goal, clock)
+                if isinstance(out, Solution) and out.success:
+                    return out, "seed"
+                log.debug("replan: the warm seed gave %s (%s)", out.status, out.message)
+        first = []
+        if warm.goal is not None:
+            q_old = np.asarray(warm.goal, float)
+            dm, _, ds = verifier.clearances(q_old)
+            first = [_GoalConfiguration(q_old)] if min(dm, ds) > 0 else []
+        new = goal_candidates(ctx, q_start, goal, self.options.goal)
+        tried = []
+
+        def cands():
+            for c in first:
+                tried.append("old_goal")
+                yield c
+            for c in new:
+                tried.append("new_goal")
+                yield c
+
+        def attempt(cand, unfold):
+            return self._attempt(problem, ctx, verifier, limits, q_start, goal, clock, cand, unfold)
+
+        sol = try_candidates(
+            problem,
+            cands(),
+            clock,
+            attempt,
+            max_candidates=self.options.max_candidates + len(first),
+            variants=(self.options.seed.unfold_fraction, 0.8),
+            time_limit=problem.options.time_limit,
+        )
+        return sol, (tried[-1] if tried else "new_goal")
+
     # ------------------------------------------------------------------
     def _plan_in_world(self, problem, robot, world, clock) -> Solution:
         opts = problem.options
@@ -217,6 +315,12 @@ class Planner:
             prefix, seed = plan_seed_split(ctx, q_start, cand.q, N, seed_opts, deadline=deadline)
         if seed is None:
             return Outcome(Status.UNREACHABLE_GOAL, "no base route to the goal configuration", True)
+        return self._optimise(problem, ctx, verifier, limits, prefix, seed, goal, clock)
+
+    def _optimise(self, problem, ctx, verifier, limits, prefix, seed, goal, clock):
+        """Optimisation from ``seed`` (N, 9), finish, and one refinement on small contact;
+        ``prefix`` (P, 9) or None: a base-only drive before the seed."""
+        opts = problem.options
         _ensure_nlp(ctx.robot, len(seed), self.options.trajopt.compiled, clock)
         with clock.stage("optimise", "trajectory optimisation (IPOPT)"):
             res = TrajectoryOptimiser(ctx, len(seed), self.options.trajopt).solve(

@@ -7,9 +7,10 @@ Timeline (simulated time ``t``, DESIGN.md §3.2 / §4.1):
 2. Every ``1 / sensing.rate`` s the robot takes a Kinect frame from its own camera
    pose (the commanded configuration at that time) of the *true* scene at that
    time (events applied, Kinect noise), fuses it (:meth:`World.integrate_depth`)
-   and checks the rest of the commanded motion against the updated SDF with the
-   optimiser's spheres.
-3. When some sphere comes closer than ``TRIGGER_CLEARANCE`` to the map, it replans
+   and checks the rest of the commanded motion against the updated map with the
+   optimiser's geometry (:class:`wbmp.run.check.MotionCheck`: spheres in the SDF,
+   the base's footprint in the costmap of its height band).
+3. When some part comes closer than ``TRIGGER_CLEARANCE`` to the map, it replans
    from its current state (:func:`wbmp.run.replan.replan`: stop along the path,
    then a new motion). A failed replan ends the run with the robot at rest and the
    planner's status (a closed door: ``unreachable_goal``).
@@ -25,8 +26,7 @@ import dataclasses
 import logging
 import time
 
-import numpy as np
-
+from wbmp.run.check import MotionCheck
 from wbmp.run.result import ReplanRecord, RunResult
 from wbmp.run.scene import TrueScene, robot_frame
 from wbmp.run.stitch import join, sample_index
@@ -41,17 +41,6 @@ TRIGGER_CLEARANCE = -0.025
 SHADOW_DEPTH = 0.4
 #: replans allowed in one run
 MAX_REPLANS = 8
-
-
-def motion_clearance(kin, sdf, radii, Q) -> tuple[float, int]:
-    """Smallest sphere clearance (m) to the map over Q (K, 9) and the row where it occurs."""
-    if len(Q) == 0:
-        return np.inf, -1
-    C = kin.sphere_centres_batch(Q)  # (K, S, 3)
-    d = sdf.query(C.reshape(-1, 3)).reshape(C.shape[:2]) - radii[None, :]
-    per = d.min(axis=1)
-    i = int(np.argmin(per))
-    return float(per[i]), i
 
 
 #: sensor model of the robot's frames during a run: one hit marks a voxel occupied,
@@ -110,8 +99,7 @@ def run(problem, planner=None, progress=None, noise: bool = True, check_stride: 
     if not sol.success:
         result.finish(robot, scene, sol.status, sol.message, time.perf_counter() - t_wall)
         return result
-    kin = planner_kinematics(robot)
-    radii = np.asarray(robot.sphere_radii, float)
+    check = MotionCheck(robot, planner_kinematics(robot), world)
     period = 1.0 / float(problem.world.sensing.rate)
     seed = int(problem.options.seed)
     current = sol
@@ -122,10 +110,11 @@ def run(problem, planner=None, progress=None, noise: bool = True, check_stride: 
         i = sample_index(traj, tk)
         depth, T = robot_frame(scene, robot, traj.q[i], tk, seed=seed + 1000 + k, noise=noise)
         t0 = time.perf_counter()
-        world.integrate_depth(depth, T, shadow=SHADOW_DEPTH)
+        region = world.integrate_depth(depth, T, shadow=SHADOW_DEPTH)
         t1 = time.perf_counter()
+        check.update(region)
         rest = traj.q[i::check_stride]
-        clr, j = motion_clearance(kin, world.sdf, radii, rest)
+        clr, j, part = check.clearance(rest)
         result.timings.append({"fuse_s": t1 - t0, "check_s": time.perf_counter() - t1})
         k += 1
         if clr >= TRIGGER_CLEARANCE:
@@ -134,7 +123,7 @@ def run(problem, planner=None, progress=None, noise: bool = True, check_stride: 
             status, message = "infeasible", f"gave up after {MAX_REPLANS} replans"
             break
         trigger = (
-            f"remaining motion within {clr:+.3f} m of the map at t = "
+            f"remaining motion ({part}) within {clr:+.3f} m of the map at t = "
             f"{traj.t[min(i + j * check_stride, len(traj.t) - 1)]:.2f} s"
         )
         log.info("t = %.2f s: %s; replanning", tk, trigger)

@@ -1,0 +1,149 @@
+"""The optimiser's seed of a replan: the rest of the old motion, repaired where the map changed.
+
+A new obstacle usually blocks a short stretch of the old path. The seed keeps the
+old path before and after that stretch and replaces only the stretch (widened by
+:data:`MARGIN` m of path on each side) with a base route around the obstacle
+(:func:`wbmp.planning.seed.lattice.base_route` between the two ends: the 2-D route
+followed by a differential drive, a short hybrid-A* search only where the
+footprint does not fit). The arm keeps the old motion's postures outside the
+stretch and blends between its end postures inside it. The result is resampled
+evenly in path length (base metres, turns and arm travel weighted as the knot
+counts of :mod:`wbmp.planning.seed.knots`) to the usual knot counts, so the
+compiled optimiser is reused. Searching only the stretch instead of the whole
+route is what makes the warm start cheaper than a new plan.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+
+import numpy as np
+
+log = logging.getLogger("wbmp")
+
+#: depth (m) in the map from which a row of the old path is blocked (as the run's trigger:
+#: the rest of the old path only grazes the map through Kinect noise, the optimiser fixes that)
+BLOCKED_DEPTH = 0.025
+#: path length (m) kept clear of the blocked stretch on each side of the detour
+MARGIN = 0.6
+#: base-route search time of a repair, s (a failed repair falls back to a new seed)
+REPAIR_TIME = 1.0
+#: metres of path per rad of turning and per rad of the largest arm joint's travel
+TURN_WEIGHT, ARM_WEIGHT = 0.3, 2.0
+
+
+def path_length(Q) -> np.ndarray:
+    """Cumulative weighted path length (K,) of configurations Q (K, 9), m."""
+    d = np.diff(np.asarray(Q, float), axis=0)
+    seg = (
+        np.hypot(d[:, 0], d[:, 1])
+        + TURN_WEIGHT * np.abs(d[:, 2])
+        + ARM_WEIGHT * np.abs(d[:, 3:]).max(axis=1)
+    )
+    return np.r_[0.0, np.cumsum(seg)]
+
+
+def resample(Q, n: int) -> np.ndarray:
+    """``n`` rows (n, 9) evenly spaced in :func:`path_length` along Q (K, 9), ends kept."""
+    Q = np.asarray(Q, float)
+    s = path_length(Q)
+    if s[-1] <= 1e-9:
+        return np.repeat(Q[:1], n, axis=0)
+    u = np.linspace(0.0, s[-1], n)
+    out = np.column_stack([np.interp(u, s, Q[:, j]) for j in range(Q.shape[1])])
+    out[0], out[-1] = Q[0], Q[-1]
+    return out
+
+
+def blocked_rows(ctx, Q, depth: float = BLOCKED_DEPTH) -> np.ndarray:
+    """Bool (K,): rows of Q (K, 9) whose footprint (costmap) or spheres (SDF) are more than
+    ``depth`` m inside the map."""
+    from wbmp.planning.core.costmap import footprint_clearance
+
+    base = footprint_clearance(ctx.costmap, ctx.robot.footprint_circles, Q[:, :3])
+    C = ctx.kin.sphere_centres_batch(Q)
+    radii = np.asarray(ctx.robot.sphere_radii, float)
+    arm = (ctx.sdf.query(C.reshape(-1, 3)).reshape(C.shape[:2]) - radii).min(axis=1)
+    return np.minimum(base, arm) < -depth
+
+
+def repair(ctx, rest_q, margin: float = MARGIN, search_time: float = REPAIR_TIME):
+    """The rest of the old motion ``rest_q`` (K, 9) with its blocked stretch replaced.
+
+    Returns
+    -------
+    ndarray (M, 9) or None
+        Dense configurations from ``rest_q[0]`` to ``rest_q[-1]``; None when no base
+        route joins the two ends of the stretch within ``search_time`` s.
+    """
+    from wbmp.planning.seed.lattice import SeedOptions, base_route
+
+    Q = np.asarray(rest_q, float)
+    bad = np.flatnonzero(blocked_rows(ctx, Q))
+    if bad.size == 0:
+        return Q
+    s = path_length(Q)
+    a = int(np.searchsorted(s, s[bad[0]] - margin, side="right") - 1)
+    b = int(np.searchsorted(s, s[bad[-1]] + margin, side="left"))
+    a, b = max(a, 0), min(b, len(Q) - 1)
+    deadline = time.perf_counter() + search_time
+    route = base_route(ctx, Q[a, :3], Q[b, :3], SeedOptions(), deadline=deadline)
+    if route is None or len(route) < 2:
+        route = guide_poses(ctx, Q[a, :3], Q[b, :3])
+    if route is None:
+        log.debug("replan seed: no route around the stretch %d..%d", a, b)
+        return None
+    w = np.linspace(0.0, 1.0, len(route))[:, None]
+    arm = (1.0 - w) * Q[a, 3:] + w * Q[b, 3:]
+    detour = np.hstack([route, arm])
+    detour[:, 2] = Q[a, 2] + np.unwrap(detour[:, 2] - Q[a, 2])
+    tail = Q[b + 1 :].copy()
+    if len(tail):
+        tail[:, 2] += detour[-1, 2] - Q[b, 2]  # same heading, unwrapped next to the detour
+    return np.vstack([Q[:a], detour, tail])
+
+
+def guide_poses(ctx, start, goal, spacing: float = 0.1):
+    """Base poses (M, 3) along the 2-D route from ``start`` to ``goal`` (x, y, θ), or None.
+
+    Headings follow the route's direction; the footprint need not fit everywhere (a
+    turn in a narrow passage): a seed for the optimiser, not a motion. The
+    optimiser converges from a 2-D route seed (``LIBRARY_FACTS.md``: IPOPT on the
+    trajectory problem), and it costs one Dijkstra on the context's graph.
+    """
+    from wbmp.planning.core.context import FOOTPRINT_CENTRE_X
+
+    start, goal = np.asarray(start, float), np.asarray(goal, float)
+    cells = ctx.route(ctx.footprint_centre(start), ctx.footprint_centre(goal))
+    if cells is None or len(cells) < 2:
+        return None
+    seg = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(cells, axis=0), axis=1))]
+    u = np.linspace(0.0, seg[-1], max(3, int(np.ceil(seg[-1] / spacing)) + 1))
+    xy = np.column_stack([np.interp(u, seg, cells[:, j]) for j in range(2)])
+    d = np.gradient(xy, axis=0)
+    th = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
+    th += 2 * np.pi * np.round((start[2] - th[0]) / (2 * np.pi))
+    base = xy - FOOTPRINT_CENTRE_X * np.column_stack([np.cos(th), np.sin(th)])
+    poses = np.column_stack([base, th])
+    return np.vstack([start, poses[1:-1], goal])
+
+
+def seed_from_rest(rest_q, n_knots: int | None = None):
+    """A seed function ``f(ctx) -> (N, 9) or None`` for :class:`wbmp.planning.planner.WarmStart`.
+
+    ``n_knots`` None: the knot count of the repaired path's length
+    (:func:`wbmp.planning.seed.knots.knots_for`).
+    """
+    from wbmp.planning.seed.knots import knots_for
+
+    rest_q = np.asarray(rest_q, float)
+
+    def seed(ctx):
+        path = repair(ctx, rest_q)
+        if path is None:
+            return None
+        n = n_knots or knots_for(path[:, :3], np.abs(path[-1, 3:] - path[0, 3:]).max())
+        return resample(path, int(n))
+
+    return seed
