@@ -57,6 +57,11 @@ class PlannerOptions:
     truth_report: bool = True
 
 
+#: optimiser time of a replan's warm seed: this fraction of the time limit, at least the
+#: minimum (s); what is left goes to the lattice seed and new goals when it fails
+WARM_TIME_FRACTION, WARM_MIN_TIME = 0.3, 1.5
+
+
 @dataclass(frozen=True)
 class WarmStart:
     """What a replan reuses from the motion it replaces (:meth:`Planner.plan_warm`).
@@ -174,9 +179,10 @@ class Planner:
         """Plan ``problem`` (its start: a state at rest) in ``world``, reusing an old motion.
 
         The replan's planning step (:mod:`wbmp.run.replan`). In order: the early checks
-        (a closed door: ``unreachable_goal`` at once); the optimiser from ``warm.seed``
-        (no route search, no goal search); a lattice seed to ``warm.goal`` when the map
-        leaves it clear (no goal search); then new goal candidates as :meth:`plan`. No
+        (a closed door: ``unreachable_goal`` at once); when the map leaves ``warm.goal``
+        clear, the optimiser from ``warm.seed`` (no goal search, no whole-route search;
+        at most :data:`WARM_TIME_FRACTION` of the time limit), then a lattice seed to
+        ``warm.goal``; then new goal candidates as :meth:`plan`. No
         execution check or truth report (they are evaluations, and a replan is timed).
         ``metrics.extra["warm_start"]`` says which step gave the result: ``"seed"``,
         ``"old_goal"``, ``"new_goal"`` or ``"early"``.
@@ -205,19 +211,21 @@ class Planner:
 
     def _warm_attempts(self, warm, problem, ctx, verifier, limits, q_start, goal, clock):
         """(Solution, step) of :meth:`plan_warm` after its early checks."""
-        if warm.seed is not None:
-            with clock.stage("seed", "the old motion repaired around the change"):
-                seed = warm.seed(ctx)
-            if seed is not None:
-                out = self._optimise(problem, ctx, verifier, limits, None, seed, goal, clock)
-                if isinstance(out, Solution) and out.success:
-                    return out, "seed"
-                log.debug("replan: the warm seed gave %s (%s)", out.status, out.message)
         first = []
         if warm.goal is not None:
             q_old = np.asarray(warm.goal, float)
             dm, _, ds = verifier.clearances(q_old)
             first = [_GoalConfiguration(q_old)] if min(dm, ds) > 0 else []
+        if first and warm.seed is not None:
+            with clock.stage("seed", "the old motion repaired around the change"):
+                seed = warm.seed(ctx)
+            if seed is not None:
+                budget = max(WARM_MIN_TIME, WARM_TIME_FRACTION * problem.options.time_limit)
+                args = (problem, ctx, verifier, limits, None, seed, goal, clock)
+                out = self._optimise(*args, time_limit=budget)
+                if isinstance(out, Solution) and out.success:
+                    return out, "seed"
+                log.debug("replan: the warm seed gave %s (%s)", out.status, out.message)
         new = goal_candidates(ctx, q_start, goal, self.options.goal)
         tried = []
 
@@ -317,16 +325,18 @@ class Planner:
             return Outcome(Status.UNREACHABLE_GOAL, "no base route to the goal configuration", True)
         return self._optimise(problem, ctx, verifier, limits, prefix, seed, goal, clock)
 
-    def _optimise(self, problem, ctx, verifier, limits, prefix, seed, goal, clock):
+    def _optimise(self, problem, ctx, verifier, limits, prefix, seed, goal, clock, time_limit=None):
         """Optimisation from ``seed`` (N, 9), finish, and one refinement on small contact;
-        ``prefix`` (P, 9) or None: a base-only drive before the seed."""
+        ``prefix`` (P, 9) or None: a base-only drive before the seed; ``time_limit`` (s)
+        caps the optimiser's time further."""
         opts = problem.options
         _ensure_nlp(ctx.robot, len(seed), self.options.trajopt.compiled, clock)
+        left = opts.time_limit - clock.elapsed()
         with clock.stage("optimise", "trajectory optimisation (IPOPT)"):
             res = TrajectoryOptimiser(ctx, len(seed), self.options.trajopt).solve(
                 seed,
                 goal,
-                time_limit=max(0.5, opts.time_limit - clock.elapsed()),
+                time_limit=max(0.5, left if time_limit is None else min(left, time_limit)),
                 progress=clock.progress,
             )
         if not res.ok:
