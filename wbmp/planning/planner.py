@@ -59,7 +59,9 @@ class PlannerOptions:
 
 #: optimiser time of a replan's warm seed: this fraction of the time limit, at least the
 #: minimum (s); what is left goes to the lattice seed and new goals when it fails
-WARM_TIME_FRACTION, WARM_MIN_TIME = 0.3, 1.5
+WARM_TIME_FRACTION, WARM_MIN_TIME = 0.2, 1.0
+#: the warm seed is tried when the old goal configuration is at most this deep in the map, m
+WARM_GOAL_DEPTH = 0.02
 
 
 @dataclass(frozen=True)
@@ -179,10 +181,12 @@ class Planner:
         """Plan ``problem`` (its start: a state at rest) in ``world``, reusing an old motion.
 
         The replan's planning step (:mod:`wbmp.run.replan`). In order: the early checks
-        (a closed door: ``unreachable_goal`` at once); when the map leaves ``warm.goal``
-        clear, the optimiser from ``warm.seed`` (no goal search, no whole-route search;
-        at most :data:`WARM_TIME_FRACTION` of the time limit), then a lattice seed to
-        ``warm.goal``; then new goal candidates as :meth:`plan`. No
+        (a closed door: ``unreachable_goal`` at once); when the map does not hold the
+        old goal ``warm.goal`` (its footprint clear, the rest at most
+        :data:`WARM_GOAL_DEPTH` deep), the optimiser from ``warm.seed`` (no goal search,
+        no whole-route search; at most :data:`WARM_TIME_FRACTION` of the time limit);
+        when the old goal keeps the clearance, a lattice seed to it; then new goal
+        candidates as :meth:`plan`. No
         execution check or truth report (they are evaluations, and a replan is timed).
         ``metrics.extra["warm_start"]`` says which step gave the result: ``"seed"``,
         ``"old_goal"``, ``"new_goal"`` or ``"early"``.
@@ -211,12 +215,20 @@ class Planner:
 
     def _warm_attempts(self, warm, problem, ctx, verifier, limits, q_start, goal, clock):
         """(Solution, step) of :meth:`plan_warm` after its early checks."""
-        first = []
+        seedable, first = False, []
         if warm.goal is not None:
+            from wbmp.planning.core.costmap import footprint_clearance
+
             q_old = np.asarray(warm.goal, float)
             dm, _, ds = verifier.clearances(q_old)
-            first = [_GoalConfiguration(q_old)] if min(dm, ds) > 0 else []
-        if first and warm.seed is not None:
+            fc = footprint_clearance(ctx.costmap, robot_circles(ctx), q_old[None, :3])[0]
+            # the optimiser may still move a goal the map grazes; a lattice search to a
+            # goal pose closer than the clearance would only exhaust its budget
+            seedable = fc >= 0.0 and dm > -WARM_GOAL_DEPTH and ds > 0.0
+            ok = fc >= ctx.circle_clearance and min(dm, ds) > 0.0
+            first = [_GoalConfiguration(q_old)] if ok else []
+            log.debug("replan: old goal map %.3f, footprint %.3f, self %.3f m", dm, fc, ds)
+        if seedable and warm.seed is not None:
             with clock.stage("seed", "the old motion repaired around the change"):
                 seed = warm.seed(ctx)
             if seed is not None:
@@ -392,6 +404,11 @@ class Planner:
 
     def _fail(self, problem, status, message, clock) -> Solution:
         return fail(problem, status, message, clock)
+
+
+def robot_circles(ctx) -> np.ndarray:
+    """The footprint circles (C, 3) of a context's robot."""
+    return np.asarray(ctx.robot.footprint_circles, float)
 
 
 def world_index(world, robot, clearance: float):

@@ -35,8 +35,38 @@ from wbmp.solution import Solution
 log = logging.getLogger("wbmp")
 
 
+#: a replan keeps at least this clearance (m) near the target (see :func:`goal_clearance`)
+MIN_GOAL_CLEARANCE = 0.02
+#: tool spheres: those within this distance (m) of the tool point
+TOOL_RADIUS = 0.15
+
+
 def _problem_from(problem, q):
     return problem.with_start(base=np.asarray(q[:3], float), arm=np.asarray(q[3:], float))
+
+
+def goal_clearance(robot, world, problem, q_goal) -> float:
+    """The clearance (m) a replan demands: the problem's, or what the map leaves at the
+    tool spheres of the old goal configuration ``q_goal`` (less 5 mm) when that is less.
+
+    The target is often a point just above a surface. The robot's frames add Kinect
+    noise to that surface (one hit makes a voxel occupied during a run), so a target
+    planned with 5 cm of clearance may keep only 4 cm in the updated map, and every
+    motion to it would be infeasible. The replan then keeps the clearance the target
+    still has, at least :data:`MIN_GOAL_CLEARANCE`.
+    """
+    from wbmp.planning.core.kin import planner_kinematics
+
+    c = float(problem.options.clearance)
+    kin = planner_kinematics(robot)
+    q_goal = np.asarray(q_goal, float)
+    C = kin.sphere_centres_batch(q_goal[None])[0]
+    tool = np.asarray(kin.tool_pose(q_goal))[:3, 3]
+    near = np.linalg.norm(C - tool, axis=1) < TOOL_RADIUS
+    if not near.any():
+        return c
+    d = float((world.sdf.query(C[near]) - np.asarray(robot.sphere_radii, float)[near]).min())
+    return c if d >= c else max(MIN_GOAL_CLEARANCE, min(c, d - 0.005))
 
 
 def replan(planner, solution, world, t: float, q, qd, problem=None) -> Solution:
@@ -86,6 +116,10 @@ def replan(planner, solution, world, t: float, q, qd, problem=None) -> Solution:
         np.vstack([q_stop, ahead[k + 1 :]]) if len(ahead) > k + 1 else np.vstack([q_stop, q_stop])
     )
     sub = _problem_from(problem, q_stop)
+    c = goal_clearance(robot, world, problem, rest_q[-1])
+    if c < problem.options.clearance:
+        log.debug("replan: clearance %.3f m (the map near the target)", c)
+        sub = sub.with_options(clearance=c)
     t0 = time.perf_counter()
     warm = WarmStart(goal=rest_q[-1], seed=seed_from_rest(rest_q))
     new = planner.plan_warm(sub, world, warm)

@@ -28,7 +28,7 @@ BLOCKED_DEPTH = 0.025
 #: path length (m) kept clear of the blocked stretch on each side of the detour
 MARGIN = 0.6
 #: base-route search time of a repair, s (a failed repair falls back to a new seed)
-REPAIR_TIME = 1.0
+REPAIR_TIME = 0.5
 #: metres of path per rad of turning and per rad of the largest arm joint's travel
 TURN_WEIGHT, ARM_WEIGHT = 0.3, 2.0
 
