@@ -200,8 +200,27 @@ def summarise(records) -> dict:
         "replans": len(lat),
         "replan_latency_median_s": _pct(lat, 50),
         "replan_latency_p95_s": _pct(lat, 95),
+        "replan_stages_median_s": _stage_medians(records),
+        "replan_steps": _steps(records),
         "statuses": {s: sum(r["status"] == s for r in records) for s in statuses},
     }
+
+
+def _stage_medians(records) -> dict:
+    """Median seconds of each stage of a replan (``replans[].stages_s``) over all replans."""
+    rows = [x.get("stages_s", {}) for r in records for x in r["replans"]]
+    keys = [k for k in rows[0]] if rows else []
+    return {k: float(np.median([row.get(k, 0.0) for row in rows])) for k in keys}
+
+
+def _steps(records) -> dict:
+    """How many replans each warm-start step answered (``warm_start``)."""
+    out = {}
+    for r in records:
+        for x in r["replans"]:
+            k = x.get("warm_start") or "none"
+            out[k] = out.get(k, 0) + 1
+    return dict(sorted(out.items()))
 
 
 def summary_text(s: dict) -> str:
@@ -225,5 +244,8 @@ def summary_text(s: dict) -> str:
             "target >= 95 %), "
             f"contacts with the true scene: {s['contacts']}",
             f"  statuses: {s['statuses']}",
+            "  replan stages (median s): "
+            + ", ".join(f"{k} {v:.3f}" for k, v in s.get("replan_stages_median_s", {}).items()),
+            f"  replans answered by: {s.get('replan_steps', {})}",
         ]
     )

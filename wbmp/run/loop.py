@@ -27,7 +27,7 @@ import logging
 import time
 
 from wbmp.run.check import MotionCheck
-from wbmp.run.result import ReplanRecord, RunResult
+from wbmp.run.result import ReplanRecord, RunResult, replan_stages
 from wbmp.run.scene import TrueScene, robot_frame
 from wbmp.run.stitch import join, sample_index
 
@@ -136,7 +136,10 @@ def run(problem, planner=None, progress=None, noise: bool = True, check_stride: 
         # DESIGN §4.1: from the frame that revealed the change (its fusion and the check
         # included) to the new motion being ready
         lat = time.perf_counter() - t0
-        result.replans.append(ReplanRecord(float(traj.t[i]), trigger, lat, new.status, new))
+        stages = replan_stages(new, **result.timings[-1], latency_s=lat)
+        result.replans.append(
+            ReplanRecord(float(traj.t[i]), trigger, lat, new.status, new, stages=stages)
+        )
         traj = join(traj, i, new.trajectory, robot)
         if not new.success:
             status, message = new.status, f"replan at t = {traj.t[i]:.2f} s: {new.message}"

@@ -13,13 +13,19 @@ from wbmp.solution import EndEffectorResult, Metrics, Solution, StageTiming, Sta
 
 @dataclass
 class ReplanRecord:
-    """One replan: simulated time (s), why, measured latency (s), status, the new Solution."""
+    """One replan: simulated time (s), why, measured latency (s), status, the new Solution.
+
+    ``stages`` (s, wall clock): ``fuse`` and ``check`` of the frame that revealed the
+    change, the planner's stages (``map``, ``goal``, ``seed``, ``optimise``,
+    ``time_parameterise``, ``verify``) and ``other`` (braking, stitching, the rest).
+    """
 
     t: float
     trigger: str
     latency_s: float
     status: str
     solution: object = field(default=None, repr=False)
+    stages: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         extra = getattr(getattr(self.solution, "metrics", None), "extra", {}) or {}
@@ -30,6 +36,7 @@ class ReplanRecord:
             "status": self.status,
             "brake_time_s": float(extra.get("brake_time_s", 0.0)),
             "warm_start": str(extra.get("warm_start", "")),
+            "stages_s": {k: float(v) for k, v in self.stages.items()},
         }
 
 
@@ -157,6 +164,24 @@ class RunResult:
         path = Path(path)
         path.write_text(self.to_json())
         return path
+
+
+def replan_stages(solution, fuse_s: float, check_s: float, latency_s: float) -> dict:
+    """The ``stages`` of a :class:`ReplanRecord` (s): the frame's, the planner's, the rest."""
+    ts = getattr(solution, "timing_s", None)
+    plan = {}
+    if isinstance(ts, StageTiming):
+        plan = {
+            "map": ts.map,
+            "goal": float(ts.extra.get("goal", 0.0)),
+            "seed": ts.seed,
+            "optimise": ts.optimise,
+            "time_parameterise": ts.time_parameterise,
+            "verify": ts.verify,
+        }
+    out = {"fuse": float(fuse_s), "check": float(check_s), **plan}
+    out["other"] = max(0.0, float(latency_s) - sum(out.values()))
+    return out
 
 
 def _finite(x):

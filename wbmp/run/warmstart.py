@@ -90,9 +90,9 @@ def repair(ctx, rest_q, margin: float = MARGIN, search_time: float = REPAIR_TIME
     deadline = time.perf_counter() + search_time
     route = base_route(ctx, Q[a, :3], Q[b, :3], SeedOptions(), deadline=deadline)
     if route is None or len(route) < 2:
-        route = guide_poses(ctx, Q[a, :3], Q[b, :3])
-    if route is None:
-        log.debug("replan seed: no route around the stretch %d..%d", a, b)
+        # a seed along the 2-D route alone (headings along it, the footprint not fitted)
+        # made IPOPT fail after 100+ iterations in 3 of 4 such replans: leave it to the planner
+        log.debug("replan seed: no base route around the stretch %d..%d", a, b)
         return None
     w = np.linspace(0.0, 1.0, len(route))[:, None]
     arm = (1.0 - w) * Q[a, 3:] + w * Q[b, 3:]
@@ -102,31 +102,6 @@ def repair(ctx, rest_q, margin: float = MARGIN, search_time: float = REPAIR_TIME
     if len(tail):
         tail[:, 2] += detour[-1, 2] - Q[b, 2]  # same heading, unwrapped next to the detour
     return np.vstack([Q[:a], detour, tail])
-
-
-def guide_poses(ctx, start, goal, spacing: float = 0.1):
-    """Base poses (M, 3) along the 2-D route from ``start`` to ``goal`` (x, y, θ), or None.
-
-    Headings follow the route's direction; the footprint need not fit everywhere (a
-    turn in a narrow passage): a seed for the optimiser, not a motion. The
-    optimiser converges from a 2-D route seed (``LIBRARY_FACTS.md``: IPOPT on the
-    trajectory problem), and it costs one Dijkstra on the context's graph.
-    """
-    from wbmp.planning.core.context import FOOTPRINT_CENTRE_X
-
-    start, goal = np.asarray(start, float), np.asarray(goal, float)
-    cells = ctx.route(ctx.footprint_centre(start), ctx.footprint_centre(goal))
-    if cells is None or len(cells) < 2:
-        return None
-    seg = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(cells, axis=0), axis=1))]
-    u = np.linspace(0.0, seg[-1], max(3, int(np.ceil(seg[-1] / spacing)) + 1))
-    xy = np.column_stack([np.interp(u, seg, cells[:, j]) for j in range(2)])
-    d = np.gradient(xy, axis=0)
-    th = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
-    th += 2 * np.pi * np.round((start[2] - th[0]) / (2 * np.pi))
-    base = xy - FOOTPRINT_CENTRE_X * np.column_stack([np.cos(th), np.sin(th)])
-    poses = np.column_stack([base, th])
-    return np.vstack([start, poses[1:-1], goal])
 
 
 def seed_from_rest(rest_q, n_knots: int | None = None):
