@@ -195,38 +195,46 @@ def _bump(t):
     return (t * (1.0 - t)) ** 2
 
 
-def _segment(theta, ddist, knots, s0, s1, k, n_fine, iters=4):
-    """Heading-bump amplitude and integrated displacement of one segment.
+def _segments(theta, ddist, knots, s_k, n_fine, iters=4):
+    """Heading-bump amplitudes and integrated displacements of all segments at once.
 
-    θ_k(s) = PCHIP(s) + c_k·bump(τ); c_k is found by Newton steps so that the
-    integrated chord has no sideways component with respect to the knot chord
-    direction θ_k + Δθ_k/2.
+    On segment k, θ_k(s) = PCHIP(s) + c_k·bump(τ); c_k is found by Newton steps so that
+    the integrated chord has no sideways component with respect to the knot chord
+    direction θ_k + Δθ_k/2 (a segment stops iterating once converged).
 
     Returns
     -------
-    c : float
-        Bump amplitude in rad.
-    sf : ndarray, shape (n_fine + 1,)
-    cum : ndarray, shape (n_fine + 1, 2)
-        Integrated displacement from the knot.
+    c : ndarray, shape (K − 1,)
+        Bump amplitudes in rad.
+    sf : ndarray, shape (K − 1, n_fine + 1)
+        Quadrature points of each segment.
+    cum : ndarray, shape (K − 1, n_fine + 1, 2)
+        Integrated displacement from each segment's first knot.
     """
-    sf = np.linspace(s0, s1, n_fine + 1)
-    tau = (sf - s0) / (s1 - s0)
+    tau = np.linspace(0.0, 1.0, n_fine + 1)
+    sf = s_k[:-1, None] + tau[None, :] * np.diff(s_k)[:, None]
+    sf[:, -1] = s_k[1:]
     th0, dv = theta(sf), ddist(sf)
-    mid = 0.5 * (knots[k, 2] + knots[k + 1, 2])
-    normal = np.array([-np.sin(mid), np.cos(mid)])
-    dp = knots[k + 1, :2] - knots[k, :2]
-    c = 0.0
-    w = np.diff(sf)
+    mid = 0.5 * (knots[:-1, 2] + knots[1:, 2])
+    normal = np.column_stack([-np.sin(mid), np.cos(mid)])
+    dp = np.diff(knots[:, :2], axis=0)
+    w = np.diff(sf, axis=1)[:, :, None]
+    bump = _bump(tau)[None, :]
+    c = np.zeros(len(mid))
+    done = np.zeros(len(mid), dtype=bool)
     for _ in range(iters + 1):
-        th = th0 + c * _bump(tau)
-        vel = dv[:, None] * np.column_stack([np.cos(th), np.sin(th)])
-        cum = np.vstack([[0.0, 0.0], np.cumsum(0.5 * (vel[1:] + vel[:-1]) * w[:, None], 0)])
-        resid = (dp - cum[-1]) @ normal
-        slope = np.trapezoid(dv * _bump(tau) * np.cos(th - mid), sf)
-        if abs(slope) < 1e-9 or abs(resid) < 1e-10:
+        th = th0 + c[:, None] * bump
+        vel = dv[:, :, None] * np.stack([np.cos(th), np.sin(th)], axis=-1)
+        steps = np.cumsum(0.5 * (vel[:, 1:] + vel[:, :-1]) * w, axis=1)
+        cum = np.concatenate([np.zeros((len(mid), 1, 2)), steps], axis=1)
+        resid = np.einsum("kj,kj->k", dp - cum[:, -1], normal)
+        slope = np.trapezoid(dv * bump * np.cos(th - mid[:, None]), sf, axis=1)
+        done |= (np.abs(slope) < 1e-9) | (np.abs(resid) < 1e-10)
+        if done.all():
             break
-        c = float(np.clip(c + resid / slope, -MAX_BUMP, MAX_BUMP))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = np.where(done, 0.0, resid / slope)
+        c = np.where(done, c, np.clip(c + step, -MAX_BUMP, MAX_BUMP))
     return c, sf, cum
 
 
@@ -265,25 +273,23 @@ def base_samples(knots, s_k, s_eval, n_fine=32):
     theta = PchipInterpolator(s_k, knots[:, 2])
     ddist = PchipInterpolator(s_k, np.concatenate([[0.0], np.cumsum(length)])).derivative()
     seg = np.clip(np.searchsorted(s_k, s_eval, side="right") - 1, 0, len(s_k) - 2)
-    dtheta = theta.derivative()
+    c, sf, cum = _segments(theta, ddist, knots, s_k, n_fine)
+    mismatch = np.diff(knots[:, :2], axis=0) - cum[:, -1]
+    h = np.diff(s_k)[seg]
+    tau = (s_eval - s_k[seg]) / h
+    # linear interpolation of the integrated displacement on the segment's uniform grid
+    pos = np.clip(tau, 0.0, 1.0) * n_fine
+    j = np.minimum(pos.astype(int), n_fine - 1)
+    frac = ((s_eval - sf[seg, j]) / (sf[seg, j + 1] - sf[seg, j]))[:, None]
+    inner = cum[seg, j] + frac * (cum[seg, j + 1] - cum[seg, j])
     out = np.empty((len(s_eval), 3))
     der = np.empty((len(s_eval), 3))
-    mismatch = np.zeros((len(s_k) - 1, 2))
-    for k in range(len(s_k) - 1):
-        c, sf, cum = _segment(theta, ddist, knots, s_k[k], s_k[k + 1], k, n_fine)
-        mismatch[k] = knots[k + 1, :2] - knots[k, :2] - cum[-1]
-        sel = seg == k
-        if np.any(sel):
-            se = s_eval[sel]
-            tau = (se - s_k[k]) / (s_k[k + 1] - s_k[k])
-            inner = np.column_stack([np.interp(se, sf, cum[:, i]) for i in range(2)])
-            h = s_k[k + 1] - s_k[k]
-            out[sel, :2] = knots[k, :2] + inner + _smoothstep(tau)[:, None] * mismatch[k]
-            out[sel, 2] = theta(se) + c * _bump(tau)
-            dth = dtheta(se) + c * _bump_d(tau) / h
-            head = np.column_stack([np.cos(out[sel, 2]), np.sin(out[sel, 2])])
-            der[sel, :2] = ddist(se)[:, None] * head + _smoothstep_d(tau)[:, None] * mismatch[k] / h
-            der[sel, 2] = dth
+    out[:, :2] = knots[seg, :2] + inner + _smoothstep(tau)[:, None] * mismatch[seg]
+    out[:, 2] = theta(s_eval) + c[seg] * _bump(tau)
+    head = np.column_stack([np.cos(out[:, 2]), np.sin(out[:, 2])])
+    der[:, :2] = ddist(s_eval)[:, None] * head
+    der[:, :2] += _smoothstep_d(tau)[:, None] * mismatch[seg] / h[:, None]
+    der[:, 2] = theta.derivative()(s_eval) + c[seg] * _bump_d(tau) / h
     return out, der, mismatch
 
 

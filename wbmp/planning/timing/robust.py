@@ -1,4 +1,5 @@
-"""TOPP-RA as every planner of the bench uses it: still joints snapped, one denser retry.
+"""TOPP-RA as every planner of the bench uses it: still joints snapped, the NumPy
+reachability backend first, toppra (with one denser retry) where it finds nothing.
 
 Shared by wbmp's pipeline and the baselines (:mod:`wbmp.bench.baselines`), so that
 all motions are timed the same way.
@@ -36,10 +37,14 @@ def snap_still_joints(Q, tol: float = 1e-5) -> np.ndarray:
     return Q
 
 
-def time_parameterise_robust(Q, limits, robot, sample_dt: float):
-    """TOPP-RA timing of knots Q (K, 9) with still joints snapped, every breakpoint of the
-    geometric path a gridpoint, and one retry on a denser grid (``RETRY_GRID_FACTOR`` × the
-    default) when seidel's LPs fail at one gridpoint.
+def time_parameterise_robust(Q, limits, robot, sample_dt: float, backend: str = "reach"):
+    """TOPP-RA timing of knots Q (K, 9) with still joints snapped.
+
+    ``backend`` ``"reach"`` (default): the NumPy reachability solver on the breakpoints of
+    the geometric path; where it finds nothing, the toppra procedure below runs.
+
+    ``"toppra"``: every breakpoint of the geometric path a gridpoint, and one retry on a
+    denser grid (``RETRY_GRID_FACTOR`` × the default) when seidel's LPs fail at one gridpoint.
 
     The default grid (:func:`wbmp.planning.timing.topp.default_gridpoints`) is capped at
     1000 points; a path with more breakpoints than that (a long path of many knots, e.g.
@@ -54,14 +59,17 @@ def time_parameterise_robust(Q, limits, robot, sample_dt: float):
     from wbmp.planning.timing.topp import default_gridpoints, time_parameterise
 
     Q = snap_still_joints(Q)
+    if backend == "reach":
+        timed = time_parameterise(
+            Q, limits, half_track=robot.half_track, sample_dt=sample_dt, backend="reach"
+        )
+        if timed.ok:
+            return timed
     n_brk = N_SUB * (len(unwrap_and_dedup(Q)[0]) - 1) + 1
     grid = 2 * n_brk if 2 * n_brk > MAX_DEFAULT_GRID else None
-    timed = time_parameterise(
-        Q, limits, half_track=robot.half_track, sample_dt=sample_dt, gridpoints=grid
-    )
+    kw = dict(half_track=robot.half_track, sample_dt=sample_dt, backend="toppra")
+    timed = time_parameterise(Q, limits, gridpoints=grid, **kw)
     if not timed.ok:
         n = int(RETRY_GRID_FACTOR * (grid or default_gridpoints(build_path(Q, robot.half_track))))
-        timed = time_parameterise(
-            Q, limits, half_track=robot.half_track, sample_dt=sample_dt, gridpoints=n
-        )
+        timed = time_parameterise(Q, limits, gridpoints=n, **kw)
     return timed

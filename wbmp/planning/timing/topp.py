@@ -31,6 +31,8 @@ from wbmp.planning.timing.constraints import (
     velocity_rows,
 )
 from wbmp.planning.timing.path import GeometricPath, build_path, unwrap_and_dedup
+from wbmp.planning.timing.reach import solve_stages
+from wbmp.planning.timing.stage_rows import limit_rows, toppra_rows
 from wbmp.planning.timing.toppra_import import algo, toppra
 from wbmp.robot.diffdrive import lateral_speed
 
@@ -39,7 +41,9 @@ log = logging.getLogger("wbmp")
 SOLVED = "solved"
 INFEASIBLE = "infeasible"
 SLIP_WARN_M = 0.01  # m of integrated sideways slip before the result warns
-DEFAULT_MARGIN = 0.99  # limits are scaled by this inside TOPP-RA (discretisation error)
+DEFAULT_MARGIN = 0.99  # limits are scaled by this inside toppra (discretisation error)
+#: the reach backend imposes the limits inside every stage: half the margin is enough
+REACH_MARGIN = 0.995
 
 
 @dataclass(frozen=True)
@@ -216,6 +220,59 @@ def solve_toppra(
     return ss, np.maximum(sd, 0.0), "", elapsed
 
 
+def reach_gridpoints(path: GeometricPath, n: int | None = None) -> np.ndarray:
+    """Gridpoints of the reachability backend: the spline breakpoints (default), or their
+    union with ``n`` uniform points; ``n`` below the breakpoint count gives a uniform grid.
+
+    Its rows sample every stage inside (:mod:`wbmp.planning.timing.stage_rows`), the
+    stage end from the left, so no points just left of breakpoints are needed.
+    """
+    brk = path.s_dense
+    if n is None or n == len(brk):
+        return brk.copy()
+    if n < len(brk):
+        return np.linspace(0.0, path.s_end, max(int(n), 2))
+    ss = np.union1d(brk, np.linspace(0.0, path.s_end, int(n)))
+    keep = np.concatenate([[True], np.diff(ss) > 1e-9 * max(1.0, path.s_end)])
+    ss = ss[keep]
+    ss[-1] = path.s_end
+    return ss
+
+
+def solve_reach(
+    path: GeometricPath,
+    limits,
+    half_track,
+    n_grid=None,
+    margin=REACH_MARGIN,
+    extra_constraints=(),
+    gridpoints=None,
+):
+    """Reachability TOPP-RA in NumPy (:mod:`~wbmp.planning.timing.reach`), rest to rest,
+    every limit imposed at :data:`~wbmp.planning.timing.stage_rows.FRACTIONS` of each stage.
+
+    Same arguments and returns as :func:`solve_toppra` (``n_grid`` None: the breakpoints);
+    ``extra_constraints`` are toppra constraint objects, turned into rows.
+    """
+    ss = reach_gridpoints(path, n_grid) if gridpoints is None else np.asarray(gridpoints, float)
+    t0 = time.perf_counter()
+    A, B, G = limit_rows(path, ss, limits, half_track, margin)
+    if extra_constraints:
+        more = toppra_rows(extra_constraints, path.spline, ss)
+        A, B, G = (np.hstack([m, e]) for m, e in zip((A, B, G), more, strict=True))
+    res = solve_stages(np.diff(ss), A, B, G)
+    elapsed = time.perf_counter() - t0
+    if not res.ok:
+        return ss, None, f"TOPP-RA found no parameterisation ({res.message})", elapsed
+    return ss, np.sqrt(res.x), "", elapsed
+
+
+#: time-parameterisation backends: the NumPy reachability solver and toppra's seidel
+BACKENDS = {"reach": solve_reach, "toppra": solve_toppra}
+#: points between the reach backend's row samples where the result is checked
+REACH_CHECK = (0.125, 0.375, 0.625, 0.875)
+
+
 def stage_times(ss, sd):
     """Times t_i at the gridpoints and constant path accelerations u_i per stage.
 
@@ -278,10 +335,11 @@ def time_parameterise(
     half_track=0.28,
     sample_dt=0.01,
     gridpoints=None,
-    margin=DEFAULT_MARGIN,
+    margin=None,
     n_sub=8,
     extra_constraints=(),
     refine=3,
+    backend="reach",
 ) -> TimingResult:
     """Fastest rest-to-rest trajectory along the knots under all robot limits.
 
@@ -296,10 +354,12 @@ def time_parameterise(
     sample_dt : float
         Sampling period of the output in s.
     gridpoints : int, optional
-        TOPP-RA gridpoints (default :func:`default_gridpoints`).
-    margin : float
+        TOPP-RA gridpoints (default: the path's breakpoints for ``"reach"``,
+        :func:`default_gridpoints` for ``"toppra"``).
+    margin : float, optional
         Factor in (0, 1] on every limit inside TOPP-RA, so the sampled
-        trajectory stays within the limits despite discretisation.
+        trajectory stays within the limits despite discretisation (default
+        :data:`REACH_MARGIN` for ``"reach"``, :data:`DEFAULT_MARGIN` for ``"toppra"``).
     n_sub : int
         Arc samples per knot segment for the geometric path.
     extra_constraints : sequence of toppra constraints
@@ -307,6 +367,8 @@ def time_parameterise(
     refine : int
         Rounds of grid refinement: stages where a limit is exceeded between
         gridpoints (:func:`stage_excess`) are split and TOPP-RA is re-run.
+    backend : str
+        ``"reach"`` (:func:`solve_reach`, default) or ``"toppra"`` (:func:`solve_toppra`).
 
     Returns
     -------
@@ -316,6 +378,14 @@ def time_parameterise(
     """
     if not (np.isfinite(sample_dt) and sample_dt > 0):
         raise InputError(f"sample_dt must be positive, got {sample_dt}", field="sample_dt")
+    if backend not in BACKENDS:
+        raise InputError(
+            f"backend must be one of {sorted(BACKENDS)}, got {backend!r}", field="backend"
+        )
+    if margin is None:
+        margin = REACH_MARGIN if backend == "reach" else DEFAULT_MARGIN
+    if gridpoints is not None and int(gridpoints) < 2:
+        raise InputError(f"gridpoints must be >= 2, got {gridpoints}", field="gridpoints")
     if not 0 < margin <= 1:
         raise InputError(f"margin must be in (0, 1], got {margin}", field="margin")
     knots, _ = unwrap_and_dedup(path_q)
@@ -335,17 +405,21 @@ def time_parameterise(
             knots.copy(),
             0.0,
         )
+    solve = BACKENDS[backend]
     path = build_path(path_q, half_track, n_sub=n_sub)
-    n = int(gridpoints) if gridpoints is not None else default_gridpoints(path)
-    if n < 2:
-        raise InputError(f"gridpoints must be >= 2, got {n}", field="gridpoints")
-    ss, sd, msg, elapsed = solve_toppra(path, limits, half_track, n, margin, extra_constraints)
+    n = None if gridpoints is None else int(gridpoints)
+    if backend == "reach":
+        check = REACH_CHECK
+    else:
+        n, check = n or default_gridpoints(path), (0.25, 0.5, 0.75)
+    ss, sd, msg, elapsed = solve(path, limits, half_track, n, margin, extra_constraints)
+    n = len(ss)
     for _ in range(refine if sd is not None else 0):
-        bad = stage_excess(path, ss, sd, limits, half_track) > 1.0
+        bad = stage_excess(path, ss, sd, limits, half_track, check) > 1.0
         if not np.any(bad):
             break
         ss = np.sort(np.concatenate([ss, 0.5 * (ss[:-1] + ss[1:])[bad]]))
-        ss, sd, msg, dt_solve = solve_toppra(
+        ss, sd, msg, dt_solve = solve(
             path, limits, half_track, 0, margin, extra_constraints, gridpoints=ss
         )
         elapsed += dt_solve
