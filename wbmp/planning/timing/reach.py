@@ -43,7 +43,7 @@ BIG = 1e30  # a bound that never binds (finite, so 0·BIG stays 0)
 EPS = 1e-12  # a normalised coefficient below this is zero
 TOL = 1e-9  # feasibility tolerance on x (relative to 1 + |x|)
 BAND = 1e-4  # rows this close (relative) to the binding one are swept too
-SAMPLES = 9  # points of a stage's range where the binding rows are guessed
+SAMPLES = 3  # points of a stage's range where the binding rows are guessed
 
 
 @dataclass(frozen=True)
@@ -286,7 +286,8 @@ def controllable_sets(st: Stages, L, U, x_end, rounds: int = 50):
     for t in np.linspace(0.0, 1.0, SAMPLES):  # K_{i+1} = [a, a + t (b − a)]
         v = c + (d + e) * a + e * (t * (b - a))
         _mark(act_u, upper, v, U)
-        _mark(act_l, lower, v, L, -1.0)
+        if lower.any():
+            _mark(act_l, lower, v, L, -1.0)
     for _ in range(rounds):
         K, fail = _sweep_back(st, L, U, x_end, act_u, act_l)
         if fail >= 0:

@@ -10,9 +10,9 @@ x(s) = ṡ² = x_i + 2 u (s − s_i), so at the point s = s_i + f Δ:
   ±[(a + 2 f Δ b) u + b x_i] ≤ α.
 
 :func:`limit_rows` samples every stage at ``fractions`` of its length (the end
-f = 1 as the limit from inside the stage, where q″ of the C¹ path may jump), so
-the limits hold inside stages, not only at gridpoints (with fractions (0, 1) the
-accelerations are toppra's "interpolation" discretisation). :func:`toppra_rows` turns toppra
+f = 1 as the limit from inside the stage, where q″ of the C¹ path may jump; with the
+default (0, 1) the accelerations are toppra's "interpolation" discretisation), and
+bounds the speed by its minimum over those points. :func:`toppra_rows` turns toppra
 constraint objects into the same rows (for extra constraints and for comparing
 the two solvers).
 """
@@ -28,8 +28,9 @@ from wbmp.planning.timing.constraints import (
     velocity_rows,
 )
 
-#: points of every stage (fractions of its length) where all limits are imposed
-FRACTIONS = (0.0, 0.25, 0.5, 0.75, 1.0)
+#: points of every stage (fractions of its length) where the accelerations are imposed:
+#: both ends (toppra's interpolation scheme); the caller checks inside and splits stages
+FRACTIONS = (0.0, 1.0)
 #: f = 1 is evaluated this fraction before the stage end (inside the stage's piece)
 INSIDE = 1e-9
 
@@ -46,7 +47,7 @@ def sample_points(ss, fractions=FRACTIONS):
     return ss[None, :-1] + f[:, None] * ds[None, :], ds
 
 
-def limit_rows(path, ss, limits, half_track, margin=1.0, fractions=FRACTIONS):
+def limit_rows(path, ss, limits, half_track, margin=1.0, fractions=None):
     """Rows of all robot limits sampled at ``fractions`` of every stage.
 
     Parameters
@@ -59,14 +60,15 @@ def limit_rows(path, ss, limits, half_track, margin=1.0, fractions=FRACTIONS):
         l in m.
     margin : float
         Factor on every bound.
-    fractions : sequence of float
-        Points of every stage in [0, 1].
+    fractions : sequence of float, optional
+        Points of every stage in [0, 1] (default :data:`FRACTIONS`).
 
     Returns
     -------
     A, B, G : ndarray, shape (N, 2 + F·16)
         Two speed rows, then per fraction ± 8 acceleration rows (forward, yaw, six arm).
     """
+    fractions = FRACTIONS if fractions is None else fractions
     pts, ds = sample_points(ss, fractions)
     nf, n = pts.shape
     q, qs, qss = path_at(path.spline, pts.ravel())
