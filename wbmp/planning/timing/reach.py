@@ -22,12 +22,14 @@ a row reads P x + Q y ≤ G with P = B − A/(2Δ), Q = A/(2Δ), and eliminating
   method on the convex piecewise-linear gap max(lower y-bounds) −
   min(upper y-bounds), which terminates exactly;
 * each row against K_{i+1}: P x ≤ G − Q⁺ lo_{i+1} − Q⁻ hi_{i+1}, a bound on x
-  that is linear in (lo_{i+1}, hi_{i+1}): one small matrix–vector product per
-  stage.
+  that is linear in (lo_{i+1}, hi_{i+1}).
 
-So the sequential part is two products and reductions per stage, and no LP
-solver is needed. toppra's seidel solver solves the same LPs numerically; on
-the same rows both give the same K and x (see the tests).
+Rows that cannot bind anywhere in their a-priori range are dropped beforehand
+(vectorised), which leaves one to three per stage: the sequential part is a
+short scalar loop (backward: the tightest bound at K_{i+1}; forward: the largest
+x_{i+1} ≤ hi_{i+1} that the rows allow from x_i), and no LP solver is needed.
+toppra's seidel solver solves the same LPs numerically; on the same rows both
+give the same K and x (see the tests).
 
 Reference: H. Pham and Q.-C. Pham, "A New Approach to Time-Optimal Path
 Parameterization Based on Reachability Analysis", IEEE T-RO 34(3), 2018.
@@ -42,8 +44,6 @@ import numpy as np
 BIG = 1e30  # a bound that never binds (finite, so 0·BIG stays 0)
 EPS = 1e-12  # a normalised coefficient below this is zero
 TOL = 1e-9  # feasibility tolerance on x (relative to 1 + |x|)
-BAND = 1e-4  # rows this close (relative) to the binding one are swept too
-SAMPLES = 3  # points of a stage's range where the binding rows are guessed
 
 
 @dataclass(frozen=True)
@@ -221,139 +221,95 @@ def _ragged(mask, *arrays):
     return starts, [a[mask].tolist() for a in arrays]
 
 
-def _mark(active, allowed, values, limit, sign=1.0, where=None):
-    """Add to ``active`` (N, W) the rows of each stage (or of stages ``where``) that are
-    tightest in ``values`` among ``allowed`` rows, near ties (within :data:`BAND`, e.g. the
-    same limit at neighbouring points of a stage) included, if tighter than ``limit`` (N,).
+def _sweep_back(st: Stages, L, U, upper, lower, K, start):
+    """Backward sweep over the ``upper``/``lower`` rows (N, W masks), stages ``start`` … 0.
 
-    ``sign`` +1: rows are upper bounds (tightest = smallest), −1: lower bounds.
+    Fills K (N+1, 2) in place (K[start + 1] must be known) and returns the stage found
+    empty (−1 if none).
     """
-    rows = slice(None) if where is None else np.flatnonzero(where)
-    v = np.where(allowed[rows], sign * values[rows], BIG)
-    best = v.min(axis=1, keepdims=True)
-    near = v <= best + BAND * (1.0 + np.abs(best))
-    binds = v < sign * np.asarray(limit)[rows][:, None]
-    active[rows] |= near & binds & allowed[rows]
-
-
-def _sweep_back(st: Stages, L, U, x_end, upper, lower):
-    """One backward sweep over the ``upper``/``lower`` rows (N, W masks) of :func:`_x_bounds`.
-
-    Returns K (N+1, 2) and the stage found empty (−1 if none). With a subset of the rows
-    every K_i is a superset of the true one, so an empty set is a true failure.
-    """
-    n = len(L)
     c, d, e = st.x_c, st.x_d, st.x_e
     su, (cu, du, eu) = _ragged(upper, c, d, e)
     sl, (cl, dl, el) = _ragged(lower, c, d, e)
     y_lo, y_hi, Ll, Ul = st.y_lo.tolist(), st.y_hi.tolist(), L.tolist(), U.tolist()
-    K = np.full((n + 1, 2), np.nan)
-    out = [(x_end, x_end)] * (n + 1)
-    lo = hi = float(x_end)
-    for i in range(n - 1, -1, -1):
-        lo, hi = max(lo, y_lo[i]), min(hi, y_hi[i])
+    lo, hi = float(K[start + 1, 0]), float(K[start + 1, 1])
+    out = []
+    fail = -1
+    for i in range(start, -1, -1):
+        if lo < y_lo[i]:
+            lo = y_lo[i]
+        if hi > y_hi[i]:
+            hi = y_hi[i]
         top, bot = Ul[i], Ll[i]
-        if not (lo <= hi + TOL * (1.0 + abs(hi)) and bot <= top):  # also False for NaN
-            K[i + 1 :] = out[i + 1 :]
-            return K, i
+        if lo > hi + TOL * (1.0 + abs(hi)):
+            fail = i
+            break
         for r in range(su[i], su[i + 1]):
-            top = min(top, cu[r] + du[r] * lo + eu[r] * hi)
+            v = cu[r] + du[r] * lo + eu[r] * hi
+            if v < top:
+                top = v
         for r in range(sl[i], sl[i + 1]):
-            bot = max(bot, cl[r] + dl[r] * lo + el[r] * hi)
-        if not bot <= top + TOL * (1.0 + abs(top)):
-            K[i + 1 :] = out[i + 1 :]
-            return K, i
-        lo, hi = bot, max(top, bot)
-        out[i] = (lo, hi)
-    K[:] = out
-    return K, -1
+            v = cl[r] + dl[r] * lo + el[r] * hi
+            if v > bot:
+                bot = v
+        if bot > top + TOL * (1.0 + abs(top)):
+            fail = i
+            break
+        lo, hi = bot, (top if top > bot else bot)
+        out.append((lo, hi))
+    if out:
+        K[np.arange(start, start - len(out), -1)] = out
+    return fail
 
 
-def controllable_sets(st: Stages, L, U, x_end, rounds: int = 50):
-    """Backward pass: K (N+1, 2), and the stage found empty (−1 if none, −2 no convergence).
+def controllable_sets(st: Stages, L, U, x_end):
+    """Backward pass: K (N+1, 2), and the stage found empty (−1 if none).
 
-    A stage's bound on x_i is the tightest of its rows evaluated at K_{i+1}; only one or
-    two rows bind per stage. The sweep runs over a guessed set of rows (the tightest at
-    :data:`SAMPLES` points of the a-priori range of K_{i+1}); a vectorised check of all
-    rows at the resulting K adds the rows that would have been tighter, until none is
-    (then K is exactly the sets of all rows).
+    A stage's bound on x_i is the tightest of its rows evaluated at K_{i+1}. K_{i+1} lies
+    in [a, b] = [L_{i+1}, U_{i+1}] ∩ [y_lo, y_hi], and a row's bound is linear in its
+    ends, so a row that is looser than the static U_i (upper) or L_i (lower) at all three
+    vertices (a, a), (a, b), (b, b) of a ≤ lo ≤ hi ≤ b never binds; one sweep runs over
+    the others (one to three per stage).
     """
-    upper, lower = st.valid & (st.P > 0), st.valid & (st.P < 0)
+    n = len(L)
+    K = np.full((n + 1, 2), np.nan)
+    K[n] = x_end
+    bad = np.flatnonzero(np.isnan(L) | np.isnan(U))
+    if len(bad):  # a stage without any feasible (x_i, x_{i+1})
+        return K, int(bad[-1])
     c, d, e = st.x_c, st.x_d, st.x_e
-    act_u, act_l = np.zeros_like(upper), np.zeros_like(lower)
     a = np.maximum(np.append(L[1:], x_end), st.y_lo)[:, None]
     b = np.maximum(a, np.minimum(np.append(U[1:], x_end), st.y_hi)[:, None])
-    for t in np.linspace(0.0, 1.0, SAMPLES):  # K_{i+1} = [a, a + t (b − a)]
-        v = c + (d + e) * a + e * (t * (b - a))
-        _mark(act_u, upper, v, U)
-        if lower.any():
-            _mark(act_l, lower, v, L, -1.0)
-    for _ in range(rounds):
-        K, fail = _sweep_back(st, L, U, x_end, act_u, act_l)
-        if fail >= 0:
-            return K, fail
-        v, miss_u, miss_l = back_misses(st, K)
-        if not (miss_u.any() or miss_l.any()):
-            return K, -1
-        _mark(act_u, upper, v, U, where=miss_u)
-        _mark(act_l, lower, v, L, -1.0, where=miss_l)
-    return K, -2
+    v = np.stack([c + (d + e) * a, c + d * a + e * b, c + (d + e) * b])
+    upper = st.valid & (st.P > 0) & (v.min(axis=0) < U[:, None])
+    lower = st.valid & (st.P < 0) & (v.max(axis=0) > L[:, None])
+    return K, _sweep_back(st, L, U, upper, lower, K, n - 1)
 
 
-def back_misses(st: Stages, K):
-    """Check of candidate sets K (N+1, 2) against all rows.
+def forward_pass(st: Stages, lines, K, x_start):
+    """Greedy forward pass: the largest x_{i+1} ∈ K_{i+1} reachable from x_i; (N+1,).
 
-    Returns the row values at K_{i+1} (N, W) and the stages (N,) where an upper / a lower
-    row is tighter than K_i: none means K_i is exactly what all rows give from K_{i+1}.
-    """
-    lo = np.maximum(K[1:, :1], st.y_lo[:, None])
-    hi = np.minimum(K[1:, 1:], st.y_hi[:, None])
-    v = st.x_c + st.x_d * lo + st.x_e * hi
-    slack = TOL * (1.0 + np.abs(K[:-1]))
-    miss_u = np.min(np.where(st.valid & (st.P > 0), v, BIG), axis=1) < K[:-1, 1] - slack[:, 1]
-    miss_l = np.max(np.where(st.valid & (st.P < 0), v, -BIG), axis=1) > K[:-1, 0] + slack[:, 0]
-    return v, miss_u, miss_l
-
-
-def forward_misses(st: Stages, lines, x):
-    """Upper y-line values at x_i (N, W) and the stages (N,) where one is below x_{i+1}."""
-    c_hi, d_hi = lines[2][:, :-1], lines[3][:, :-1]
-    v = c_hi + d_hi * x[:-1, None]
-    upper = st.valid & (st.Q > 0)
-    return v, np.min(np.where(upper, v, BIG), axis=1) < x[1:] - TOL * (1.0 + x[1:])
-
-
-def forward_pass(st: Stages, lines, K, x_start, rounds: int = 50):
-    """Greedy forward pass: the largest x_{i+1} ∈ K_{i+1} reachable from x_i; (N+1,) or None.
-
-    As in :func:`controllable_sets`, the sweep uses a guessed set of upper y-lines (the
-    tightest at :data:`SAMPLES` points of K_i) and a vectorised check adds missed ones.
+    The upper y-lines c + d x_i are linear in x_i ∈ K_i: a line above the cap
+    min(hi_{i+1}, y_hi) at both ends of K_i never binds; one sweep runs over the others.
     """
     n = len(K) - 1
     _, _, c_hi, d_hi = lines
     c_hi, d_hi = c_hi[:, :-1], d_hi[:, :-1]
-    upper = st.valid & (st.Q > 0)
     cap = np.minimum(K[1:, 1], st.y_hi)
+    low = np.minimum(c_hi + d_hi * K[:-1, :1], c_hi + d_hi * K[:-1, 1:])
+    binds = st.valid & (st.Q > 0) & (low < cap[:, None])
+    starts, (cs, ds) = _ragged(binds, c_hi, d_hi)
     cap_l, floor = cap.tolist(), K[1:, 0].tolist()
-    act = np.zeros_like(upper)
-    for t in np.linspace(0.0, 1.0, SAMPLES):  # x_i = lo_i + t (hi_i − lo_i)
-        xs = K[:-1, :1] + t * (K[:-1, 1:] - K[:-1, :1])
-        _mark(act, upper, c_hi + d_hi * xs, cap)
-    for _ in range(rounds):
-        starts, (cs, ds) = _ragged(act, c_hi, d_hi)
-        x = [float(x_start)] + [0.0] * n
-        xi = x[0]
-        for i in range(n):
-            y = cap_l[i]
-            for r in range(starts[i], starts[i + 1]):
-                y = min(y, cs[r] + ds[r] * xi)
-            x[i + 1] = xi = max(y, floor[i])  # y < floor by rounding only (x_i ∈ K_i)
-        x = np.array(x)
-        v, miss = forward_misses(st, lines, x)
-        if not miss.any():
-            return x
-        _mark(act, upper, v, cap, where=miss)
-    return None
+    x = [float(x_start)] + [0.0] * n
+    xi = x[0]
+    for i in range(n):
+        y = cap_l[i]
+        for r in range(starts[i], starts[i + 1]):
+            v = cs[r] + ds[r] * xi
+            if v < y:
+                y = v
+        xi = y if y > floor[i] else floor[i]  # below floor by rounding only (x_i ∈ K_i)
+        x[i + 1] = xi
+    return np.array(x)
 
 
 def violation(ds, A, B, G, x):
@@ -389,16 +345,12 @@ def solve_stages(ds, A, B, G, x_start=0.0, x_end=0.0) -> ReachResult:
     lines = _y_lines(st)
     L, U = static_bounds(st, lines)
     K, fail = controllable_sets(st, L, U, x_end)
-    if fail == -2:
-        return ReachResult(None, K, "the controllable sets did not converge (numerical failure)")
     if fail >= 0:
         return ReachResult(None, K, f"no controllable velocity at stage {fail} of {len(ds)}")
     if not K[0, 0] - TOL * (1.0 + K[0, 0]) <= x_start <= K[0, 1] + TOL * (1.0 + K[0, 1]):
         return ReachResult(None, K, "the start velocity is not controllable")
     x0 = min(max(x_start, K[0, 0]), K[0, 1])
     x = forward_pass(st, lines, K, x0)
-    if x is None:
-        return ReachResult(None, K, "the forward pass did not converge (numerical failure)")
     worst = violation(ds, A, B, G, x)
     if not worst <= 1e-6:
         return ReachResult(None, K, f"rows violated by {worst:.1e} (numerical failure)")
