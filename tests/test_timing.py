@@ -351,3 +351,10 @@ def test_unknown_backend_is_an_input_error():
 
     with pytest.raises(InputError, match="backend"):
         time_parameterise(arc_knots(6), LIM, L, backend="nope")
+
+
+def test_hermite_eval_all_matches_scipy():
+    path = build_path(mixed_knots(), L)
+    s = np.concatenate([np.linspace(0.0, path.s_end, 2001), path.s_dense])
+    for order, got in enumerate(path.spline.eval_all(s)):
+        np.testing.assert_allclose(got, path.spline(s, order), rtol=0, atol=1e-12)

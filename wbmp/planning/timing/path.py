@@ -55,15 +55,27 @@ class HermitePath(AbstractGeometricPath):
 
     def __init__(self, s, q, dq):
         self._spl = CubicHermiteSpline(s, q, dq, axis=0)
-        self._d1 = self._spl.derivative(1)
-        self._d2 = self._spl.derivative(2)
+        self._deriv = {0: self._spl}  # derivative splines, built on first use
         self._interval = np.array([s[0], s[-1]], dtype=float)
         self._dof = q.shape[1]
 
     def __call__(self, path_positions, order=0):
         """q (order 0), q′ (1) or q″ (2) at ``path_positions``."""
-        fn = (self._spl, self._d1, self._d2)[order]
-        return fn(path_positions)
+        if order not in self._deriv:
+            self._deriv[order] = self._spl.derivative(order)
+        return self._deriv[order](path_positions)
+
+    def eval_all(self, s):
+        """q, q′ and q″ at ``s`` (M,), each (M, n), with one interval search (Horner)."""
+        x, c = self._spl.x, self._spl.c  # c: (4, pieces, n), highest power first
+        s = np.asarray(s, dtype=float)
+        i = np.clip(np.searchsorted(x, s, side="right") - 1, 0, len(x) - 2)
+        t = (s - x[i])[:, None]
+        c3, c2, c1, c0 = c[0, i], c[1, i], c[2, i], c[3, i]
+        q = ((c3 * t + c2) * t + c1) * t + c0
+        dq = (3.0 * c3 * t + 2.0 * c2) * t + c1
+        ddq = 6.0 * c3 * t + 2.0 * c2
+        return q, dq, ddq
 
     @property
     def dof(self):

@@ -10,9 +10,9 @@ x(s) = ṡ² = x_i + 2 u (s − s_i), so at the point s = s_i + f Δ:
   ±[(a + 2 f Δ b) u + b x_i] ≤ α.
 
 :func:`limit_rows` samples every stage at ``fractions`` of its length (the end
-f = 1 as the limit from inside the stage, where q″ of the C¹ path may jump; with the
-default (0, 1) the accelerations are toppra's "interpolation" discretisation), and
-bounds the speed by its minimum over those points. :func:`toppra_rows` turns toppra
+f = 1 as the limit from inside the stage, where q″ of the C¹ path may jump; at the
+ends the accelerations are toppra's "interpolation" discretisation), and bounds the
+speed by its minimum over those points. :func:`toppra_rows` turns toppra
 constraint objects into the same rows (for extra constraints and for comparing
 the two solvers).
 """
@@ -28,15 +28,22 @@ from wbmp.planning.timing.constraints import (
     velocity_rows,
 )
 
-#: points of every stage (fractions of its length) where the accelerations are imposed:
-#: both ends (toppra's interpolation scheme); the caller checks inside and splits stages
-FRACTIONS = (0.0, 1.0)
+#: points of every stage (fractions of its length) where the limits are imposed: both
+#: ends (toppra's interpolation scheme) and the middle; the caller checks inside and
+#: splits stages where a limit is still exceeded
+FRACTIONS = (0.0, 0.5, 1.0)
+#: accelerations (0 forward, 1 yaw, 2–7 arm) also imposed at the inner fractions: the yaw
+#: acceleration θ′ s̈ + θ″ ṡ² peaks inside stages where the curvature changes; the others
+#: are imposed at the ends only (each inner row costs time in every pass)
+INNER_ROWS = (1,)
 #: f = 1 is evaluated this fraction before the stage end (inside the stage's piece)
 INSIDE = 1e-9
 
 
 def path_at(spline, s):
     """q, q′, q″ at ``s`` (M,), each (M, 9)."""
+    if hasattr(spline, "eval_all"):
+        return spline.eval_all(s)
     return tuple(np.asarray(spline(s, k)).reshape(-1, 9) for k in range(3))
 
 
@@ -65,8 +72,9 @@ def limit_rows(path, ss, limits, half_track, margin=1.0, fractions=None):
 
     Returns
     -------
-    A, B, G : ndarray, shape (N, 2 + F·16)
-        Two speed rows, then per fraction ± 8 acceleration rows (forward, yaw, six arm).
+    A, B, G : ndarray, shape (N, R)
+        Two speed rows, then per fraction ± 8 acceleration rows (forward, yaw, six arm)
+        at the stage ends and ± :data:`INNER_ROWS` at inner fractions.
     """
     fractions = FRACTIONS if fractions is None else fractions
     pts, ds = sample_points(ss, fractions)
@@ -87,7 +95,13 @@ def limit_rows(path, ss, limits, half_track, margin=1.0, fractions=None):
     A = np.concatenate([acc_u, -acc_u], axis=1)
     B = np.concatenate([b, -b], axis=1)
     G = np.tile(amax, (nf * n, 2))
-    to_stage = lambda m: m.reshape(nf, n, -1).transpose(1, 0, 2).reshape(n, -1)  # noqa: E731
+    # (fraction, ±, quantity) kept: all at the ends, INNER_ROWS inside
+    inner = (f > 0.0) & (f < 1.0)
+    keep = ~inner[:, None, None] | np.isin(np.arange(8), INNER_ROWS)[None, None, :]
+    keep = np.broadcast_to(keep, (nf, 2, 8)).reshape(nf, 16)
+    to_stage = lambda m: (  # noqa: E731
+        m.reshape(nf, n, -1).transpose(1, 0, 2)[:, keep].reshape(n, -1)
+    )
     # x_i ≤ X (A = 0, B = 1) and x_{i+1} = x_i + 2Δu ≤ X (A = 2Δ, B = 1)
     A_v = np.column_stack([np.zeros(n), 2.0 * ds])
     B_v = np.ones((n, 2))

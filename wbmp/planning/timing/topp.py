@@ -40,6 +40,7 @@ from wbmp.planning.timing.backends import (  # noqa: F401  (re-exported)
 )
 from wbmp.planning.timing.constraints import acceleration_rows, velocity_bounds, velocity_rows
 from wbmp.planning.timing.path import GeometricPath, build_path, unwrap_and_dedup
+from wbmp.planning.timing.stage_rows import path_at
 from wbmp.robot.diffdrive import lateral_speed
 
 log = logging.getLogger("wbmp")
@@ -145,7 +146,7 @@ def stage_excess(path: GeometricPath, ss, sd, limits, half_track, fractions=(0.2
     for f in fractions:
         sm = ss[:-1] + f * np.diff(ss)
         xm = x[:-1] + f * (x[1:] - x[:-1])
-        q, qs, qss = (np.asarray(path.spline(sm, k)).reshape(-1, 9) for k in range(3))
+        q, qs, qss = path_at(path.spline, sm)
         vel = np.abs(velocity_rows(q, qs, half_track)) * np.sqrt(xm)[:, None] / vmax
         a, b = acceleration_rows(q, qs, qss)
         acc = np.abs(a * u[:, None] + b * xm[:, None]) / amax
@@ -199,9 +200,7 @@ def sample_trajectory(path: GeometricPath, ss, sd, dt):
     sdot = np.maximum(sd[i] + u[i] * tau, 0.0)
     s[-1] = ss[-1]
     sdot[[0, -1]] = 0.0
-    q = path.spline(s, 0)
-    qs = path.spline(s, 1)
-    qss = path.spline(s, 2)
+    q, qs, qss = path_at(path.spline, s)
     qd = qs * sdot[:, None]
     qdd = qs * u[i][:, None] + qss * (sdot**2)[:, None]
     q[0] = path.knots[0]
