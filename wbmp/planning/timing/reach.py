@@ -282,6 +282,16 @@ def controllable_sets(st: Stages, L, U, x_end):
     v = np.stack([c + (d + e) * a, c + d * a + e * b, c + (d + e) * b])
     upper = st.valid & (st.P > 0) & (v.min(axis=0) < U[:, None])
     lower = st.valid & (st.P < 0) & (v.max(axis=0) > L[:, None])
+    # lower bounds rarely bind (with limits of the form |·| ≤ α, x = 0 stays reachable):
+    # sweep without them, keep the result if none is tighter at it (then it is exact)
+    fail = _sweep_back(st, L, U, upper, np.zeros_like(lower), K, n - 1)
+    if fail >= 0 or not lower.any():
+        return K, fail
+    lo = np.maximum(K[1:, :1], st.y_lo[:, None])
+    hi = np.minimum(K[1:, 1:], st.y_hi[:, None])
+    bound = np.max(np.where(lower, c + d * lo + e * hi, -BIG), axis=1)
+    if np.all(bound <= K[:-1, 0] + TOL * (1.0 + np.abs(K[:-1, 0]))):
+        return K, -1
     return K, _sweep_back(st, L, U, upper, lower, K, n - 1)
 
 
