@@ -358,3 +358,16 @@ def test_hermite_eval_all_matches_scipy():
     s = np.concatenate([np.linspace(0.0, path.s_end, 2001), path.s_dense])
     for order, got in enumerate(path.spline.eval_all(s)):
         np.testing.assert_allclose(got, path.spline(s, order), rtol=0, atol=1e-12)
+
+
+def test_sharp_last_turn_keeps_the_slip_bound():
+    """Exact arcs ending in a sharp turn in a short segment (as an optimiser returns near a
+    goal): the wider heading bump there keeps the sideways slip under the 1 cm bound."""
+    q = np.zeros((12, 9))
+    for k in range(1, 12):
+        last = k == 11
+        q[k, :3] = arc_pose(q[k - 1, :3], 0.15 if last else 0.2, -0.5 if last else 0.02)
+    res = time_parameterise(q, LIM, L)
+    assert res.ok and res.lateral_slip_m <= 0.005, res.lateral_slip_m
+    slip = np.sum(np.abs(lateral_speed(res.q, res.qd))[:-1] * np.diff(res.t))
+    assert slip == pytest.approx(res.lateral_slip_m, abs=1e-3)

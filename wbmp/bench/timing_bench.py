@@ -2,8 +2,9 @@
 
 ``run_timing_benchmark()`` times TOPP-RA (Pham & Pham 2018) on a synthetic
 40-knot RobuTER/ULM path (≈ 12 m of arcs of varying curvature with the arm
-moving) with all base and wheel constraints, for several gridpoint counts,
-and compares the motion time with a simple lower bound.
+moving) with all base and wheel constraints, for several gridpoint counts and
+both backends (toppra's seidel solver, the NumPy reachability solver), and
+compares the motion time with a simple lower bound.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import time
 import numpy as np
 
 from wbmp.planning.timing.path import build_path
-from wbmp.planning.timing.topp import solve_toppra, time_parameterise
+from wbmp.planning.timing.topp import solve_reach, solve_toppra, time_parameterise
 from wbmp.robot.diffdrive import arc_pose
 from wbmp.robot.limits import RobotLimits
 
@@ -60,22 +61,25 @@ def run_timing_benchmark(gridpoints=(100, 200, 500), repeats=7, half_track=0.28)
     -------
     dict
         ``toppra_ms`` {N: median ms of constraint evaluation + TOPP-RA},
-        ``duration_s`` {N: motion time}, ``default`` (gridpoints, ms incl.
+        ``duration_s`` {N: motion time}, ``reach_ms``, ``reach_duration_s`` (the same
+        for the NumPy backend), ``default`` (gridpoints, ms incl.
         refinement, duration of :func:`time_parameterise`), ``lower_bound_s``,
         ``route_length_m``, ``ratio_to_lower_bound``.
     """
     limits = RobotLimits()
     knots = benchmark_knots()
     path = build_path(knots, half_track)
-    out = {"knots": len(knots), "toppra_ms": {}, "duration_s": {}}
-    for n in gridpoints:
-        times = []
-        for _ in range(repeats):
-            ss = np.linspace(0.0, path.s_end, n)
-            _, sd, _, el = solve_toppra(path, limits, half_track, n, gridpoints=ss)
-            times.append(el)
-        out["toppra_ms"][int(n)] = 1e3 * float(np.median(times))
-        out["duration_s"][int(n)] = _duration(ss, sd)
+    out = {"knots": len(knots)}
+    for key, solve in (("", solve_toppra), ("reach_", solve_reach)):
+        out[f"{key or 'toppra_'}ms"], out[f"{key}duration_s"] = {}, {}
+        for n in gridpoints:
+            times = []
+            for _ in range(repeats):
+                ss = np.linspace(0.0, path.s_end, n)
+                _, sd, _, el = solve(path, limits, half_track, n, gridpoints=ss)
+                times.append(el)
+            out[f"{key or 'toppra_'}ms"][int(n)] = 1e3 * float(np.median(times))
+            out[f"{key}duration_s"][int(n)] = _duration(ss, sd)
     walls = []
     for _ in range(repeats):
         t0 = time.perf_counter()

@@ -19,7 +19,9 @@ yaw acceleration). The path is therefore built as follows:
    the knots (continuous curvature; lines and constant-curvature arcs are
    reproduced exactly; D′ = 0 where the base stops or reverses), plus a
    per-segment heading bump that removes the sideways error of the chord
-   (see :func:`base_samples`). The arm is a PCHIP interpolant of its knots
+   (see :func:`base_samples`; at most :data:`MAX_BUMP`, or :data:`WIDE_BUMP` in
+   a segment that would keep more than :data:`WIDE_RESIDUAL` of it, e.g. a sharp
+   turn in a short last segment). The arm is a PCHIP interpolant of its knots
    (no overshoot where the arm rests).
 4. The handed-over path is a C¹ cubic Hermite interpolant of ``n_sub`` samples
    per segment with their exact slopes (:class:`HermitePath`); no global
@@ -40,6 +42,9 @@ from wbmp.errors import InputError
 ARM_SCALE = 0.5  # m per rad of arm joint travel in the path parameter
 LENGTH_FLOOR = 1e-3  # smallest segment length in the path parameter
 MAX_BUMP = 0.3  # rad, largest heading bump; what it cannot fix is left as sideways slip
+#: a segment left with more sideways mismatch (m) than this gets the wider bump below
+WIDE_RESIDUAL = 2e-3
+WIDE_BUMP = 1.5  # rad (a heading wiggle of at most 1.5/16 rad ≈ 5° inside the segment)
 
 
 class HermitePath(AbstractGeometricPath):
@@ -207,12 +212,13 @@ def _bump(t):
     return (t * (1.0 - t)) ** 2
 
 
-def _segments(theta, ddist, knots, s_k, n_fine, iters=4):
+def _segments(theta, ddist, knots, s_k, n_fine, iters=4, clip=None):
     """Heading-bump amplitudes and integrated displacements of all segments at once.
 
     On segment k, θ_k(s) = PCHIP(s) + c_k·bump(τ); c_k is found by Newton steps so that
     the integrated chord has no sideways component with respect to the knot chord
-    direction θ_k + Δθ_k/2 (a segment stops iterating once converged).
+    direction θ_k + Δθ_k/2 (a segment stops iterating once converged), |c_k| ≤ ``clip``
+    (K − 1,) (default :data:`MAX_BUMP`).
 
     Returns
     -------
@@ -233,6 +239,7 @@ def _segments(theta, ddist, knots, s_k, n_fine, iters=4):
     w = np.diff(sf, axis=1)[:, :, None]
     bump = _bump(tau)[None, :]
     c = np.zeros(len(mid))
+    clip = np.full(len(mid), MAX_BUMP) if clip is None else clip
     done = np.zeros(len(mid), dtype=bool)
     for _ in range(iters + 1):
         th = th0 + c[:, None] * bump
@@ -246,7 +253,7 @@ def _segments(theta, ddist, knots, s_k, n_fine, iters=4):
             break
         with np.errstate(divide="ignore", invalid="ignore"):
             step = np.where(done, 0.0, resid / slope)
-        c = np.where(done, c, np.clip(c + step, -MAX_BUMP, MAX_BUMP))
+        c = np.where(done, c, np.clip(c + step, -clip, clip))
     return c, sf, cum
 
 
@@ -287,6 +294,13 @@ def base_samples(knots, s_k, s_eval, n_fine=32):
     seg = np.clip(np.searchsorted(s_k, s_eval, side="right") - 1, 0, len(s_k) - 2)
     c, sf, cum = _segments(theta, ddist, knots, s_k, n_fine)
     mismatch = np.diff(knots[:, :2], axis=0) - cum[:, -1]
+    mid = 0.5 * (knots[:-1, 2] + knots[1:, 2])
+    sideways = np.abs(-np.sin(mid) * mismatch[:, 0] + np.cos(mid) * mismatch[:, 1])
+    wide = sideways > WIDE_RESIDUAL
+    if wide.any():  # a sharp turn in a short segment: allow a larger bump there only
+        clip = np.where(wide, WIDE_BUMP, MAX_BUMP)
+        c, sf, cum = _segments(theta, ddist, knots, s_k, n_fine, iters=8, clip=clip)
+        mismatch = np.diff(knots[:, :2], axis=0) - cum[:, -1]
     h = np.diff(s_k)[seg]
     tau = (s_eval - s_k[seg]) / h
     # linear interpolation of the integrated displacement on the segment's uniform grid
