@@ -40,8 +40,9 @@ def snap_still_joints(Q, tol: float = 1e-5) -> np.ndarray:
 def time_parameterise_robust(Q, limits, robot, sample_dt: float, backend: str = "reach"):
     """TOPP-RA timing of knots Q (K, 9) with still joints snapped.
 
-    ``backend`` ``"reach"`` (default): the NumPy reachability solver on the breakpoints of
-    the geometric path; where it finds nothing, the toppra procedure below runs.
+    ``backend`` ``"reach"`` (default): the NumPy reachability solver, every spline piece of
+    the geometric path split in two stages; where it finds nothing, the toppra procedure
+    below runs.
 
     ``"toppra"``: every breakpoint of the geometric path a gridpoint, and one retry on a
     denser grid (``RETRY_GRID_FACTOR`` × the default) when seidel's LPs fail at one gridpoint.
