@@ -38,7 +38,7 @@ log = logging.getLogger("wbmp")
 TRIGGER_CLEARANCE = -0.025
 #: depth (m) behind each Kinect return counted as occupied until seen free (the unseen
 #: back of a box that appeared; ``World.integrate_depth(shadow=...)``)
-SHADOW_DEPTH = 0.4
+SHADOW_DEPTH = 0.25
 #: replans allowed in one run
 MAX_REPLANS = 8
 
