@@ -144,12 +144,27 @@ def frame_camera(vis, points, direction, margin: float = 1.12, root: str = "wbmp
     centre = 0.5 * (p.min(axis=0) + p.max(axis=0))
     s = margin * camera_distance(p, centre, direction)
     off = s * np.asarray(direction, float) / np.linalg.norm(direction)
+    place_camera(vis, centre, off, root)
+
+
+def place_camera(vis, centre, offset, root: str = "wbmp") -> None:
+    """Orbit meshcat's camera around ``centre`` from ``centre + offset``.
+
+    Parameters
+    ----------
+    centre : array_like, shape (3,)
+        Point looked at, world frame (m); the scene root ``root`` is shifted by
+        minus it, since meshcat's orbit controls turn around the origin.
+    offset : array_like, shape (3,)
+        Camera position relative to ``centre``, world frame z up (m); meshcat's
+        camera frame is y up, so it is set as ``(x, z, -y)``.
+    """
     T = np.eye(4)
-    T[:3, 3] = -centre
+    T[:3, 3] = -np.asarray(centre, float)
     vis[root].set_transform(T)
     vis["/Cameras/default"].set_transform(np.eye(4))
     vis["/Cameras/default/rotated/<object>"].set_property(
-        "position", [float(off[0]), float(off[2]), float(-off[1])]
+        "position", [float(offset[0]), float(offset[2]), float(-offset[1])]
     )
 
 

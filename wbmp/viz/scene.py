@@ -186,13 +186,7 @@ def set_camera(vis, bounds, background=(1.0, 1.0, 1.0), show_grid=False, root="w
     ext = b[1] - b[0]
     span = max(float(np.linalg.norm(ext[:2])), 1.5)
     offset = 0.55 * np.array([-0.35 * span, -0.5 * span, 0.42 * span])
-    T = np.eye(4)
-    T[:3, 3] = -centre
-    vis[root].set_transform(T)
-    vis["/Cameras/default"].set_transform(np.eye(4))
-    vis["/Cameras/default/rotated/<object>"].set_property(
-        "position", [float(offset[0]), float(offset[2]), float(-offset[1])]
-    )
+    framing.place_camera(vis, centre, offset, root)
     vis["/Background"].set_property("top_color", list(map(float, background)))
     vis["/Background"].set_property("bottom_color", list(map(float, background)))
     if not show_grid:

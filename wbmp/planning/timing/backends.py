@@ -54,9 +54,15 @@ def make_gridpoints(path: GeometricPath, n: int) -> np.ndarray:
     eps = 0.05 * np.diff(brk)
     ss = np.union1d(brk, np.linspace(0.0, path.s_end, max(n - 2 * len(brk), 0) + 2))
     ss = np.union1d(ss, brk[1:] - eps)
-    keep = np.concatenate([[True], np.diff(ss) > 1e-9 * max(1.0, path.s_end)])
+    return _distinct(ss, path.s_end)
+
+
+def _distinct(ss: np.ndarray, s_end: float) -> np.ndarray:
+    """Sorted gridpoints ``ss`` without near-duplicates (closer than 1e-9 of the
+    path length), the last one exactly at ``s_end``."""
+    keep = np.concatenate([[True], np.diff(ss) > 1e-9 * max(1.0, s_end)])
     ss = ss[keep]
-    ss[-1] = path.s_end
+    ss[-1] = s_end
     return ss
 
 
@@ -120,10 +126,7 @@ def reach_gridpoints(path: GeometricPath, n: int | None = None) -> np.ndarray:
     if n < len(brk):
         return np.linspace(0.0, path.s_end, max(int(n), 2))
     ss = np.union1d(brk, np.linspace(0.0, path.s_end, int(n)))
-    keep = np.concatenate([[True], np.diff(ss) > 1e-9 * max(1.0, path.s_end)])
-    ss = ss[keep]
-    ss[-1] = path.s_end
-    return ss
+    return _distinct(ss, path.s_end)
 
 
 def solve_reach(
