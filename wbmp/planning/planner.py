@@ -60,6 +60,14 @@ class PlannerOptions:
 #: optimiser time of a replan's warm seed: this fraction of the time limit, at least the
 #: minimum (s); what is left goes to the lattice seed and new goals when it fails
 WARM_TIME_FRACTION, WARM_MIN_TIME = 0.2, 1.0
+#: a replan's optimiser gives up on a stalled linearisation (``TrajoptOptions.stall_ratio``)
+REPLAN_STALL_RATIO = 0.9
+#: IPOPT iterations per round of a replan (its successful rounds took 11-56 in
+#: ``wbmp bench --dynamic``; a round that needs 200 is far from a motion)
+REPLAN_MAX_ITER = 80
+#: contact (m) between evaluation points found by the exact check that is re-optimised with
+#: the clearance raised by it (more is not a near miss)
+REFINE_PENETRATION = 0.05
 #: the warm seed is tried when the old goal configuration is at most this deep in the map, m
 WARM_GOAL_DEPTH = 0.02
 
@@ -76,17 +84,23 @@ class WarmStart:
         The optimiser's seed from the start towards ``goal`` (e.g. the rest of the old
         motion repaired around the change, :func:`wbmp.run.warmstart.seed_from_rest`);
         returning None skips it.
+    end_clearance : float or None
+        Clearance (m) the arm keeps over the final approach to ``goal`` when it is less
+        than the problem's (the map leaves less at a noisy target), see
+        :meth:`wbmp.planning.optimise.trajopt.TrajectoryOptimiser.solve`.
     """
 
     goal: np.ndarray | None = None
     seed: object = None
+    end_clearance: float | None = None
 
 
 @dataclass(frozen=True)
 class _GoalConfiguration:
-    """A goal candidate given as a configuration (9,)."""
+    """A goal candidate given as a configuration (9,) (``end_clearance``: see WarmStart)."""
 
     q: np.ndarray
+    end_clearance: float | None = None
 
 
 #: the stage clock and timings of :mod:`wbmp.planning.attempts` (old names kept for callers)
@@ -194,7 +208,10 @@ class Planner:
         import copy
 
         fast = copy.copy(self)
-        fast.options = _replace(self.options, execution_check=False)
+        trajopt = _replace(
+            self.options.trajopt, stall_ratio=REPLAN_STALL_RATIO, max_iter=REPLAN_MAX_ITER
+        )
+        fast.options = _replace(self.options, execution_check=False, trajopt=trajopt)
         robot = self._robot_for(problem)
         opts = problem.options
         clock = StageClock(None)
@@ -226,7 +243,7 @@ class Planner:
             # goal pose closer than the clearance would only exhaust its budget
             seedable = fc >= 0.0 and dm > -WARM_GOAL_DEPTH and ds > 0.0
             ok = fc >= ctx.circle_clearance and min(dm, ds) > 0.0
-            first = [_GoalConfiguration(q_old)] if ok else []
+            first = [_GoalConfiguration(q_old, warm.end_clearance)] if ok else []
             log.debug("replan: old goal map %.3f, footprint %.3f, self %.3f m", dm, fc, ds)
         if seedable and warm.seed is not None:
             with clock.stage("seed", "the old motion repaired around the change"):
@@ -234,7 +251,7 @@ class Planner:
             if seed is not None:
                 budget = max(WARM_MIN_TIME, WARM_TIME_FRACTION * problem.options.time_limit)
                 args = (problem, ctx, verifier, limits, None, seed, goal, clock)
-                out = self._optimise(*args, time_limit=budget)
+                out = self._optimise(*args, time_limit=budget, end_clearance=warm.end_clearance)
                 if isinstance(out, Solution) and out.success:
                     return out, "seed"
                 log.debug("replan: the warm seed gave %s (%s)", out.status, out.message)
@@ -335,12 +352,27 @@ class Planner:
             prefix, seed = plan_seed_split(ctx, q_start, cand.q, N, seed_opts, deadline=deadline)
         if seed is None:
             return Outcome(Status.UNREACHABLE_GOAL, "no base route to the goal configuration", True)
-        return self._optimise(problem, ctx, verifier, limits, prefix, seed, goal, clock)
+        end = getattr(cand, "end_clearance", None)
+        args = (problem, ctx, verifier, limits, prefix, seed, goal, clock)
+        return self._optimise(*args, end_clearance=end)
 
-    def _optimise(self, problem, ctx, verifier, limits, prefix, seed, goal, clock, time_limit=None):
+    def _optimise(
+        self,
+        problem,
+        ctx,
+        verifier,
+        limits,
+        prefix,
+        seed,
+        goal,
+        clock,
+        time_limit=None,
+        end_clearance=None,
+    ):
         """Optimisation from ``seed`` (N, 9), finish, and one refinement on small contact;
         ``prefix`` (P, 9) or None: a base-only drive before the seed; ``time_limit`` (s)
-        caps the optimiser's time further."""
+        caps the optimiser's time further; ``end_clearance`` (m) or None: the arm's
+        clearance over the final approach (:class:`WarmStart`)."""
         opts = problem.options
         _ensure_nlp(ctx.robot, len(seed), self.options.trajopt.compiled, clock)
         left = opts.time_limit - clock.elapsed()
@@ -350,6 +382,7 @@ class Planner:
                 goal,
                 time_limit=max(0.5, left if time_limit is None else min(left, time_limit)),
                 progress=clock.progress,
+                end_clearance=end_clearance,
             )
         if not res.ok:
             return Outcome(
@@ -360,17 +393,22 @@ class Planner:
         # a long drive: its base-only part, then the optimised whole-body window
         Q = res.Q if prefix is None else np.vstack([prefix[:-1], res.Q])
         sol = self._finish(problem, ctx, verifier, limits, Q, goal, clock)
-        if prefix is None and 0.0 < getattr(sol, "penetration", 0.0) <= 0.03:
-            sol = self._refine(problem, ctx, verifier, limits, res.Q, goal, clock, sol)
+        if prefix is None and 0.0 < getattr(sol, "penetration", 0.0) <= REFINE_PENETRATION:
+            args = (problem, ctx, verifier, limits, res.Q, goal, clock, sol)
+            sol = self._refine(*args, end_clearance=end_clearance)
         return sol
 
-    def _refine(self, problem, ctx, verifier, limits, Q, goal, clock, sol) -> Solution:
+    def _refine(
+        self, problem, ctx, verifier, limits, Q, goal, clock, sol, end_clearance=None
+    ) -> Solution:
         """One more optimisation from ``Q`` with the clearance raised by the contact found
         between evaluation points by the exact check (spheres are constrained only at knots
-        and midpoints)."""
+        and midpoints); ``end_clearance`` (final approach) raised as much."""
         import dataclasses
 
-        ctx = dataclasses.replace(ctx, clearance=ctx.clearance + sol.penetration + 0.02)
+        more = sol.penetration + 0.02
+        ctx = dataclasses.replace(ctx, clearance=ctx.clearance + more)
+        end = None if end_clearance is None else end_clearance + more
         log.debug(
             "re-optimising with clearance %.3f m after %.3f m of contact",
             ctx.clearance,
@@ -378,7 +416,10 @@ class Planner:
         )
         with clock.stage("optimise", "trajectory optimisation (IPOPT), more clearance"):
             res = TrajectoryOptimiser(ctx, len(Q), self.options.trajopt).solve(
-                Q, goal, time_limit=max(0.5, problem.options.time_limit - clock.elapsed())
+                Q,
+                goal,
+                time_limit=max(0.5, problem.options.time_limit - clock.elapsed()),
+                end_clearance=end,
             )
         if not res.ok:
             return sol

@@ -37,6 +37,8 @@ log = logging.getLogger("wbmp")
 
 #: a replan keeps at least this clearance (m) near the target (see :func:`goal_clearance`)
 MIN_GOAL_CLEARANCE = 0.02
+#: the arm keeps at least this clearance (m) over the final approach to the old goal
+MIN_END_CLEARANCE = 0.005
 #: tool spheres: those within this distance (m) of the tool point
 TOOL_RADIUS = 0.15
 
@@ -45,15 +47,23 @@ def _problem_from(problem, q):
     return problem.with_start(base=np.asarray(q[:3], float), arm=np.asarray(q[3:], float))
 
 
-def goal_clearance(robot, world, problem, q_goal) -> float:
-    """The clearance (m) a replan demands: the problem's, or what the map leaves at the
-    tool spheres of the old goal configuration ``q_goal`` (less 5 mm) when that is less.
+def goal_clearance(robot, world, problem, q_goal) -> tuple[float, float | None]:
+    """The clearances (m) a replan demands: (whole motion, final approach or None).
+
+    The whole motion keeps the problem's clearance, or what the map leaves at the tool
+    spheres of the old goal configuration ``q_goal`` (less 5 mm) when that is less, at
+    least :data:`MIN_GOAL_CLEARANCE`; the arm's final approach to the old goal keeps
+    what the map leaves there less 5 mm, at least :data:`MIN_END_CLEARANCE` (None when
+    that is the whole motion's).
 
     The target is often a point just above a surface. The robot's frames add Kinect
-    noise to that surface (one hit makes a voxel occupied during a run), so a target
-    planned with 5 cm of clearance may keep only 4 cm in the updated map, and every
-    motion to it would be infeasible. The replan then keeps the clearance the target
-    still has, at least :data:`MIN_GOAL_CLEARANCE`.
+    noise to that surface (one hit makes a voxel occupied during a run; far from the
+    camera the noise is centimetres), so a target planned with 5 cm of clearance may
+    keep only millimetres in the updated map, and every motion to it would be
+    infeasible. The motion that is being replaced is itself only replanned when it
+    comes within ``TRIGGER_CLEARANCE`` of the map; the replan keeps to the old goal
+    with what it still has, like an allowed touch at the goal in MoveIt, and later
+    frames from closer (less noise) check it again.
     """
     from wbmp.planning.core.kin import planner_kinematics
 
@@ -64,9 +74,13 @@ def goal_clearance(robot, world, problem, q_goal) -> float:
     tool = np.asarray(kin.tool_pose(q_goal))[:3, 3]
     near = np.linalg.norm(C - tool, axis=1) < TOOL_RADIUS
     if not near.any():
-        return c
+        return c, None
     d = float((world.sdf.query(C[near]) - np.asarray(robot.sphere_radii, float)[near]).min())
-    return c if d >= c else max(MIN_GOAL_CLEARANCE, min(c, d - 0.005))
+    if d >= c:
+        return c, None
+    whole = max(MIN_GOAL_CLEARANCE, min(c, d - 0.005))
+    end = max(MIN_END_CLEARANCE, d - 0.005)
+    return whole, (end if end < whole else None)
 
 
 def replan(planner, solution, world, t: float, q, qd, problem=None) -> Solution:
@@ -116,12 +130,12 @@ def replan(planner, solution, world, t: float, q, qd, problem=None) -> Solution:
         np.vstack([q_stop, ahead[k + 1 :]]) if len(ahead) > k + 1 else np.vstack([q_stop, q_stop])
     )
     sub = _problem_from(problem, q_stop)
-    c = goal_clearance(robot, world, problem, rest_q[-1])
+    c, end = goal_clearance(robot, world, problem, rest_q[-1])
     if c < problem.options.clearance:
-        log.debug("replan: clearance %.3f m (the map near the target)", c)
+        log.debug("replan: clearance %.3f m (the map near the target), %s", c, end)
         sub = sub.with_options(clearance=c)
     t0 = time.perf_counter()
-    warm = WarmStart(goal=rest_q[-1], seed=seed_from_rest(rest_q))
+    warm = WarmStart(goal=rest_q[-1], seed=seed_from_rest(rest_q), end_clearance=end)
     new = planner.plan_warm(sub, world, warm)
     latency = time.perf_counter() - t0
     extra = {

@@ -214,6 +214,7 @@ class CompiledNlp:
         self._nlp, self._opts = ca.Function("nlp", [x, p], [f, g], ["x", "p"], ["f", "g"]), opts
         self.solver = ca.nlpsol("wbmp_trajopt", "ipopt", self._nlp, opts)
         self._warm = None
+        self._variants = {}
         self.n_slots = nk * N + nm * (N - 1)
         self.ng = int(g.shape[0])
         self.nonholo = (self.n_slots, self.n_slots + N - 1)
@@ -227,6 +228,19 @@ class CompiledNlp:
             opts["ipopt"] = {**dict(IPOPT_OPTIONS), **dict(IPOPT_WARM_OPTIONS)}
             self._warm = ca.nlpsol("wbmp_trajopt_warm", "ipopt", self._nlp, opts)
         return self._warm
+
+    def solver_with(self, warm: bool, max_iter: int | None) -> ca.Function:
+        """:attr:`solver` (``warm`` False) or :attr:`solver_warm`, with IPOPT's
+        ``max_iter`` replaced when not None (a replan's shorter budget); built once each."""
+        if max_iter is None:
+            return self.solver_warm if warm else self.solver
+        key = (bool(warm), int(max_iter))
+        if key not in self._variants:
+            ipopt = dict(IPOPT_OPTIONS) | (dict(IPOPT_WARM_OPTIONS) if warm else {})
+            opts = dict(self._opts, ipopt={**ipopt, "max_iter": int(max_iter)})
+            name = f"wbmp_trajopt_{'warm_' if warm else ''}{int(max_iter)}"
+            self._variants[key] = ca.nlpsol(name, "ipopt", self._nlp, opts)
+        return self._variants[key]
 
     # ----------------------------------------------------------------- solve
     def bounds(self, goal, relax=None):

@@ -68,6 +68,13 @@ class TrajoptOptions:
     compiled : bool
         Evaluate the NLP with the compiled, cached pieces
         (:mod:`wbmp.planning.optimise.pieces`); False: CasADi's virtual machine.
+    stall_ratio : float or None
+        Give up after a round (from the second on) whose violation is above
+        :data:`STALL_VIOLATION` m and above ``stall_ratio`` times the best of the earlier
+        rounds: the linearisations are not converging and further rounds rarely recover
+        (replans use 0.9, :mod:`wbmp.run.replan`). None: run all ``max_rounds``.
+    max_iter : int or None
+        IPOPT iterations per round at most; None: ``IPOPT_OPTIONS``' 200.
     """
 
     max_rounds: int = 6
@@ -78,8 +85,14 @@ class TrajoptOptions:
     proximal_weight: float = 1.0
     warm_start: bool = True
     compiled: bool = True
+    stall_ratio: float | None = None
+    max_iter: int | None = None
 
     def __post_init__(self):
+        if self.stall_ratio is not None and not 0.0 < self.stall_ratio <= 1.0:
+            raise ValueError(f"TrajoptOptions.stall_ratio must be in (0, 1], not {self.stall_ratio}")
+        if self.max_iter is not None and self.max_iter < 1:
+            raise ValueError(f"TrajoptOptions.max_iter must be >= 1, got {self.max_iter}")
         if self.max_rounds < 1:
             raise ValueError(f"TrajoptOptions.max_rounds must be >= 1, got {self.max_rounds}")
         for name in ("trust_base", "trust_theta", "trust_arm"):
@@ -126,6 +139,10 @@ class GoalSpec:
 
 
 _IPOPT_OK = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+#: knots of the final approach that :meth:`TrajectoryOptimiser.solve`'s ``end_clearance`` relaxes
+END_KNOTS = 3
+#: violation (m) below which a round never counts as stalled (:attr:`TrajoptOptions.stall_ratio`)
+STALL_VIOLATION = 0.02
 
 
 class TrajectoryOptimiser:
@@ -151,10 +168,14 @@ class TrajectoryOptimiser:
         lo[0] = hi[0] = start
         return lo.ravel(), np.maximum(hi, lo).ravel()
 
-    def solve(self, seed, goal: GoalSpec, time_limit: float = 10.0, progress=None) -> TrajoptResult:
+    def solve(
+        self, seed, goal: GoalSpec, time_limit: float = 10.0, progress=None, end_clearance=None
+    ) -> TrajoptResult:
         """Optimise from ``seed`` (N, 9); Q[0] is held at ``seed[0]``.
 
         ``progress(stage, fraction, info)`` is told after each SCP round.
+        ``end_clearance`` (m, below the context's clearance) or None: the clearance the
+        last :data:`END_KNOTS` knots (the final approach) must keep instead.
         """
         seed = np.asarray(seed, float)
         if seed.shape != (self.N, 9):
@@ -165,19 +186,22 @@ class TrajectoryOptimiser:
             # the same heading, unwrapped next to where the seed ends (no extra turn of 2π)
             th = seed[-1, 2] + np.angle(np.exp(1j * (goal.base[2] - seed[-1, 2])))
             goal = dataclasses.replace(goal, base=(goal.base[0], goal.base[1], float(th)))
-        relax = self._start_relaxation(seed)
+        relax, end = self._start_relaxation(seed), self._end_allowance(end_clearance)
+        for m in np.flatnonzero(end):
+            r = self.nlp.rows(m)
+            relax[r.start : r.start + len(self.nlp.sphere_slots)] += end[m]
         lbg, ubg = self.nlp.bounds(goal, relax)
         iters, status, viol, solve_t = 0, "not_run", np.inf, 0.0
         mu, margin = 0.0, self.opts.linearisation_margin
-        sol, fields = None, FieldData.at(self.ctx, Q)
+        sol, fields, best = None, FieldData.at(self.ctx, Q), np.inf
         for rnd in range(self.opts.max_rounds):
             params = pack_parameters(self.ctx, self.nlp, Q, goal, mu, margin, fields=fields)
             lbx, ubx = self._bounds(Q, seed[0])
             ts = time.perf_counter()
             args = dict(x0=Q.ravel(), p=params, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
-            solver = self.nlp.solver
-            if sol is not None and self.opts.warm_start:
-                solver = self.nlp.solver_warm
+            warm = sol is not None and self.opts.warm_start
+            solver = self.nlp.solver_with(warm, self.opts.max_iter)
+            if warm:
                 args.update(lam_x0=sol["lam_x"], lam_g0=sol["lam_g"])
             sol = solver(**args)
             solve_t += time.perf_counter() - ts
@@ -186,7 +210,7 @@ class TrajectoryOptimiser:
             status = stats.get("return_status", "unknown")
             Q_new = np.asarray(sol["x"]).reshape(self.N, 9)
             fields = FieldData.at(self.ctx, Q_new)
-            viol = _violation(fields.slacks(self.ctx), relax, self.nlp)
+            viol = _violation(fields.slacks(self.ctx), relax, self.nlp, end)
             step = float(np.abs(Q_new - Q).max())
             Q = Q_new
             if progress is not None:
@@ -208,8 +232,9 @@ class TrajectoryOptimiser:
             if viol <= 2e-3 and self._goal_and_drive_ok(Q, goal):
                 status = "accepted" if status not in _IPOPT_OK else status
                 break
-            if time.perf_counter() - t0 > time_limit:
+            if time.perf_counter() - t0 > time_limit or self._stalled(rnd, viol, best):
                 break
+            best = min(best, viol)
             mu = self.opts.proximal_weight
             margin = self.opts.linearisation_margin + min(viol, 0.05)
         ok = viol <= 2e-3 and self._goal_and_drive_ok(Q, goal)
@@ -239,6 +264,24 @@ class TrajectoryOptimiser:
         )
         return bool(np.abs(lateral).max() <= 1e-4 and inside)
 
+    def _stalled(self, rnd: int, viol: float, best: float) -> bool:
+        """True when round ``rnd`` (violation ``viol``) gives up (``stall_ratio``)."""
+        r = self.opts.stall_ratio
+        stalled = r is not None and rnd >= 1 and viol > STALL_VIOLATION and viol > r * best
+        if stalled:
+            log.debug("trajopt: stalled at %.3f m (best %.3f m); giving up", viol, best)
+        return stalled
+
+    def _end_allowance(self, end_clearance) -> np.ndarray:
+        """Clearance (m) given up by the arm spheres at each evaluation point (M,): the
+        points of the last :data:`END_KNOTS` knots keep ``end_clearance`` instead of the
+        context's clearance (the footprint and self-collision keep theirs)."""
+        end = np.zeros(self.nlp.M)
+        if end_clearance is not None:
+            drop = max(0.0, self.ctx.sphere_clearance - float(end_clearance))
+            end[max(1, self.nlp.M - 2 * END_KNOTS + 1) :] = drop
+        return end
+
     def _start_relaxation(self, seed) -> np.ndarray:
         """Per-slot lower-bound relaxation near the (fixed) start, when it starts too close."""
         slacks = constraint_slacks(self.ctx, seed[:2].repeat(1, axis=0))
@@ -249,11 +292,15 @@ class TrajectoryOptimiser:
         return relax
 
 
-def _violation(slacks, relax, nlp) -> float:
-    """Largest violation (m) over all collision constraints, the start relaxation allowed."""
+def _violation(slacks, relax, nlp, end=None) -> float:
+    """Largest violation (m) over all collision constraints, the start relaxation (the
+    first row's of each point, all rows) and ``end`` (M,) (the spheres') allowed."""
     first = [nlp.rows(m).start for m in range(nlp.M)]
     allow = relax[first] if len(relax) else np.zeros(nlp.M)
+    if end is not None:
+        allow = allow - end  # relax[first] includes the spheres' end allowance
     worst = 0.0
-    for v in slacks.values():
-        worst = max(worst, float(np.max(-(v.min(axis=1)) - allow[: len(v)])))
+    for name, v in slacks.items():
+        a = allow[: len(v)] + (end[: len(v)] if end is not None and name == "spheres" else 0.0)
+        worst = max(worst, float(np.max(-(v.min(axis=1)) - a)))
     return max(0.0, worst)

@@ -246,17 +246,36 @@ def resample_route(route, n_knots: int, rot_weight: float = 0.3) -> tuple[np.nda
     return knots, t / s[-1]
 
 
-def build_seed(base_knots, q_start, q_goal, unfold_fraction: float) -> np.ndarray:
+#: fraction of the knots over which an unfolded start arm tucks (:func:`build_seed`), and the
+#: largest joint difference (rad) from the tucked posture that counts as tucked
+TUCK_FRACTION, TUCKED = 0.2, 0.3
+
+
+def _ramp(n: int, k0: int, k1: int) -> np.ndarray:
+    """Weights (n,): 0 up to knot ``k0``, 1 from ``k1``, a smooth (cosine) rise between."""
+    w = np.clip((np.arange(n) - k0) / max(1, k1 - k0), 0.0, 1.0)
+    return 0.5 - 0.5 * np.cos(np.pi * w)
+
+
+def build_seed(base_knots, q_start, q_goal, unfold_fraction: float, tuck=None) -> np.ndarray:
     """A 9-DoF seed (N, 9): base knots, arm from the start posture to the goal's.
 
     The arm holds its start posture until ``1 - unfold_fraction`` of the knots,
-    then moves linearly to the goal arm configuration.
+    then moves to the goal arm configuration. ``tuck`` (6,) or None: a start arm
+    farther than :data:`TUCKED` rad from this posture (a replan that stopped while
+    the arm was unfolding) first moves to it over :data:`TUCK_FRACTION` of the knots
+    and drives tucked, as a first plan does.
     """
     n = len(base_knots)
     k0 = int(np.floor((1.0 - unfold_fraction) * (n - 1)))
-    w = np.clip((np.arange(n) - k0) / max(1, n - 1 - k0), 0.0, 1.0)
-    w = 0.5 - 0.5 * np.cos(np.pi * w)  # smooth start and stop
-    arm = q_start[3:] + w[:, None] * (q_goal[3:] - q_start[3:])
+    a0, a1 = np.asarray(q_start[3:], float), np.asarray(q_goal[3:], float)
+    w = _ramp(n, k0, n - 1)[:, None]
+    if tuck is not None and np.abs(a0 - np.asarray(tuck, float)).max() > TUCKED:
+        kt = min(k0, max(1, int(np.ceil(TUCK_FRACTION * (n - 1)))))
+        held = a0 + _ramp(n, 0, kt)[:, None] * (np.asarray(tuck, float) - a0)
+        arm = held + w * (a1 - held[k0])
+    else:
+        arm = a0 + w * (a1 - a0)
     Q = np.hstack([base_knots, arm])
     Q[0] = q_start
     return Q
@@ -385,7 +404,8 @@ def plan_seed_split(
     knots[0] = q_start[:3]
     q_goal = q_goal.copy()
     q_goal[2] = knots[-1, 2]
-    return prefix, build_seed(knots, q_start, q_goal, opts.unfold_fraction)
+    tuck = ctx.robot.home(np.zeros(3))[3:]
+    return prefix, build_seed(knots, q_start, q_goal, opts.unfold_fraction, tuck=tuck)
 
 
 def _split_index(route, window):
