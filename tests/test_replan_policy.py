@@ -108,7 +108,7 @@ def test_end_clearance_reaches_a_target_the_clearance_forbids(robot):
     assert np.linalg.norm(tool - goal.position) < 1e-3
     d = clearances(res.Q)
     assert d[-1] < 0.05 - 1e-3 and d[-END_KNOTS:].min() >= 0.005 - 2e-3
-    assert d[1 : -END_KNOTS].min() >= 0.05 - 2e-3
+    assert d[1:-END_KNOTS].min() >= 0.05 - 2e-3
 
 
 def test_seed_tucks_an_unfolded_arm_while_driving(robot):

@@ -90,7 +90,8 @@ class TrajoptOptions:
 
     def __post_init__(self):
         if self.stall_ratio is not None and not 0.0 < self.stall_ratio <= 1.0:
-            raise ValueError(f"TrajoptOptions.stall_ratio must be in (0, 1], not {self.stall_ratio}")
+            r = self.stall_ratio
+            raise ValueError(f"TrajoptOptions.stall_ratio must be in (0, 1], got {r}")
         if self.max_iter is not None and self.max_iter < 1:
             raise ValueError(f"TrajoptOptions.max_iter must be >= 1, got {self.max_iter}")
         if self.max_rounds < 1:
