@@ -57,9 +57,10 @@ class PlannerOptions:
     truth_report: bool = True
 
 
-#: optimiser time of a replan's warm seed: this fraction of the time limit, at least the
-#: minimum (s); what is left goes to the lattice seed and new goals when it fails
-WARM_TIME_FRACTION, WARM_MIN_TIME = 0.2, 1.0
+#: optimiser time (s) of a replan's warm seed, checked between its rounds: the warm seeds
+#: that gave a motion in ``wbmp bench --dynamic`` took at most 0.21 s; what is left goes to
+#: new goals and the lattice seed to the old goal when it fails
+WARM_TIME = 0.3
 #: a replan's optimiser gives up on a stalled linearisation (``TrajoptOptions.stall_ratio``)
 REPLAN_STALL_RATIO = 0.9
 #: IPOPT iterations per round of a replan (its successful rounds took 11-56 in
@@ -198,9 +199,12 @@ class Planner:
         (a closed door: ``unreachable_goal`` at once); when the map does not hold the
         old goal ``warm.goal`` (its footprint clear, the rest at most
         :data:`WARM_GOAL_DEPTH` deep), the optimiser from ``warm.seed`` (no goal search,
-        no whole-route search; at most :data:`WARM_TIME_FRACTION` of the time limit);
+        no whole-route search; rounds start within :data:`WARM_TIME` s);
         when the old goal keeps the clearance, a lattice seed to it; then new goal
-        candidates as :meth:`plan`. No
+        candidates as :meth:`plan`. When the warm seed was tried and failed, the first
+        new goal comes before the old goal (the warm seed ends in the old goal's final
+        approach, which is then likely blocked: in ``wbmp bench --dynamic`` this took
+        the replans that found it so from 2-2.5 s to under 1 s). No
         execution check or truth report (they are evaluations, and a replan is timed).
         ``metrics.extra["warm_start"]`` says which step gave the result: ``"seed"``,
         ``"old_goal"``, ``"new_goal"`` or ``"early"``.
@@ -232,7 +236,7 @@ class Planner:
 
     def _warm_attempts(self, warm, problem, ctx, verifier, limits, q_start, goal, clock):
         """(Solution, step) of :meth:`plan_warm` after its early checks."""
-        seedable, first = False, []
+        seedable, first, warm_failed = False, [], False
         if warm.goal is not None:
             from wbmp.planning.core.costmap import footprint_clearance
 
@@ -249,16 +253,23 @@ class Planner:
             with clock.stage("seed", "the old motion repaired around the change"):
                 seed = warm.seed(ctx)
             if seed is not None:
-                budget = max(WARM_MIN_TIME, WARM_TIME_FRACTION * problem.options.time_limit)
+                budget = min(WARM_TIME, problem.options.time_limit)
                 args = (problem, ctx, verifier, limits, None, seed, goal, clock)
                 out = self._optimise(*args, time_limit=budget, end_clearance=warm.end_clearance)
                 if isinstance(out, Solution) and out.success:
                     return out, "seed"
                 log.debug("replan: the warm seed gave %s (%s)", out.status, out.message)
+                # its final approach is the old goal's: a new goal comes first (below)
+                warm_failed = True
         new = goal_candidates(ctx, q_start, goal, self.options.goal)
         tried = []
 
         def cands():
+            if warm_failed:
+                c = next(new, None)
+                if c is not None:
+                    tried.append("new_goal")
+                    yield c
             for c in first:
                 tried.append("old_goal")
                 yield c
@@ -380,7 +391,7 @@ class Planner:
             res = TrajectoryOptimiser(ctx, len(seed), self.options.trajopt).solve(
                 seed,
                 goal,
-                time_limit=max(0.5, left if time_limit is None else min(left, time_limit)),
+                time_limit=max(0.5, left) if time_limit is None else min(left, time_limit),
                 progress=clock.progress,
                 end_clearance=end_clearance,
             )
