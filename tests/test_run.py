@@ -102,6 +102,8 @@ def test_box_on_the_route_is_avoided(box_run, robot):
     r = box_run
     assert r.success, r.message
     assert r.replans and all(x.status == "solved" for x in r.replans)
+    # seen 0.5 s before the base would reach it: no room to drive on, it brakes at once
+    assert r.replans[0].solution.metrics.extra["drive_on_s"] == 0.0
     _check_never_in_contact(robot, r)
     _check_continuous_within_limits(robot, r)
     # the box appears at 0.5 s: before that the motion equals the first plan
@@ -110,6 +112,28 @@ def test_box_on_the_route_is_avoided(box_run, robot):
     np.testing.assert_allclose(r.trajectory.q[:n], first.q[:n])
     # the run's own truth check agrees with this file's
     assert r.min_true_clearance > 0.0
+
+
+def test_chair_seen_early_keeps_driving_while_replanning(robot):
+    from wbmp.run.handover import DRIVE_ON, DRIVE_ON_MARGIN
+
+    r = run(DYN / "chair_moved.yaml")
+    assert r.success, r.message
+    rec = r.replans[0]
+    drive_on = rec.solution.metrics.extra["drive_on_s"]
+    assert drive_on == pytest.approx(DRIVE_ON, abs=0.011)
+    # from the trigger to the handover the commanded motion is the first plan's
+    first = r.first.trajectory
+    i0, i1 = int(round((rec.t - drive_on) / 0.01)), int(round(rec.t / 0.01))
+    np.testing.assert_allclose(r.trajectory.q[: i1 + 1], first.q[: i1 + 1])
+    assert np.abs(first.qd[i0:i1]).max() > 0.05  # it was moving
+    # and the old motion stayed clear of the chair for the margin after the stop
+    brake = rec.solution.metrics.extra["brake_time_s"]
+    t_clear = rec.t + brake + DRIVE_ON_MARGIN
+    for k in range(i0, int(round(t_clear / 0.01)), 5):
+        assert _truth_clearance(robot, r.problem, rec.t, first.q[k]) > 0.0
+    _check_never_in_contact(robot, r)
+    _check_continuous_within_limits(robot, r)
 
 
 def test_run_json_and_cli(tmp_path, capsys):

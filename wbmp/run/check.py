@@ -78,15 +78,21 @@ class MotionCheck:
         self.blocked[sl] = new
         self.world.costmap = BaseCostmap.from_blocked(self.blocked, g.origin[:2], g.resolution)
 
+    def clearances(self, Q) -> tuple[np.ndarray, np.ndarray]:
+        """Clearance (K,) in m of each row of Q (K, 9) and whether the base is closest (K,)
+        (else a sphere of the arm or mast in the SDF)."""
+        Q = np.atleast_2d(Q)
+        C = self.kin.sphere_centres_batch(Q)  # (K, S, 3)
+        d = self.world.sdf.query(C.reshape(-1, 3)).reshape(C.shape[:2]) - self.radii[None, :]
+        arm = d.min(axis=1)
+        base = footprint_clearance(self.world.costmap, self.circles, Q[:, :3])
+        return np.minimum(arm, base), base < arm
+
     def clearance(self, Q) -> tuple[float, int, str]:
         """Smallest clearance (m) over Q (K, 9), the row where it occurs and what is closest
         (``"arm"``: a sphere in the SDF, ``"base"``: the footprint in the costmap)."""
         if len(Q) == 0:
             return np.inf, -1, ""
-        C = self.kin.sphere_centres_batch(Q)  # (K, S, 3)
-        d = self.world.sdf.query(C.reshape(-1, 3)).reshape(C.shape[:2]) - self.radii[None, :]
-        arm = d.min(axis=1)
-        base = footprint_clearance(self.world.costmap, self.circles, Q[:, :3])
-        per = np.minimum(arm, base)
+        per, base = self.clearances(Q)
         i = int(np.argmin(per))
-        return float(per[i]), i, ("base" if base[i] < arm[i] else "arm")
+        return float(per[i]), i, ("base" if base[i] else "arm")

@@ -11,9 +11,11 @@ Timeline (simulated time ``t``, DESIGN.md §3.2 / §4.1):
    optimiser's geometry (:class:`wbmp.run.check.MotionCheck`: spheres in the SDF,
    the base's footprint in the costmap of its height band).
 3. When some part comes closer than ``TRIGGER_CLEARANCE`` to the map, it replans
-   from its current state (:func:`wbmp.run.replan.replan`: stop along the path,
-   then a new motion). A failed replan ends the run with the robot at rest and the
-   planner's status (a closed door: ``unreachable_goal``).
+   (:func:`wbmp.run.replan.replan`: stop along the path, then a new motion), from
+   its current state or, when the old motion stays clear for a while, from a state
+   up to ``DRIVE_ON`` s further along it: the robot keeps driving while the replan
+   runs (:mod:`wbmp.run.handover`). A failed replan ends the run with the robot at
+   rest and the planner's status (a closed door: ``unreachable_goal``).
 4. The run ends when the commanded motion ends (``solved``) or after a failed replan.
 
 Afterwards the encoder-odometry tracking controller executes the stitched commanded
@@ -27,6 +29,7 @@ import logging
 import time
 
 from wbmp.run.check import MotionCheck
+from wbmp.run.handover import Handover, first_collision, handover
 from wbmp.run.result import ReplanRecord, RunResult, replan_stages
 from wbmp.run.scene import TrueScene, robot_frame
 from wbmp.run.stitch import join, sample_index
@@ -62,7 +65,14 @@ def _hit_dominant(grid) -> None:
     grid.l_hit, grid.l_miss = logit(RUN_P_HIT), logit(RUN_P_MISS)
 
 
-def run(problem, planner=None, progress=None, noise: bool = True, check_stride: int = 5):
+def run(
+    problem,
+    planner=None,
+    progress=None,
+    noise: bool = True,
+    check_stride: int = 5,
+    drive_on: bool = True,
+):
     """Plan and execute ``problem`` while its scene changes (see the module docstring).
 
     Parameters
@@ -74,6 +84,9 @@ def run(problem, planner=None, progress=None, noise: bool = True, check_stride: 
         Kinect noise on the robot's frames (seeded by ``options.seed``).
     check_stride : int
         Check every this many samples of the remaining motion (0.05 s at 0.01 s).
+    drive_on : bool
+        Keep following the old motion while a replan runs when there is room
+        (:mod:`wbmp.run.handover`); False: brake at once.
 
     Returns
     -------
@@ -101,6 +114,8 @@ def run(problem, planner=None, progress=None, noise: bool = True, check_stride: 
         return result
     check = MotionCheck(robot, planner_kinematics(robot), world)
     period = 1.0 / float(problem.world.sensing.rate)
+    limits = problem.options.limits.apply(robot.limits)
+    dt = float(problem.options.sample_dt)
     seed = int(problem.options.seed)
     current = sol
     traj = sol.trajectory
@@ -122,27 +137,34 @@ def run(problem, planner=None, progress=None, noise: bool = True, check_stride: 
         if len(result.replans) >= MAX_REPLANS:
             status, message = "infeasible", f"gave up after {MAX_REPLANS} replans"
             break
+        t_first, first_part = first_collision(check, traj, i, check_stride, TRIGGER_CLEARANCE)
+        t_deep = traj.t[min(i + j * check_stride, len(traj.t) - 1)]
         trigger = (
-            f"remaining motion ({part}) within {clr:+.3f} m of the map at t = "
-            f"{traj.t[min(i + j * check_stride, len(traj.t) - 1)]:.2f} s"
+            f"remaining motion ({first_part or part}) closer than {TRIGGER_CLEARANCE:+.3f} m "
+            f"to the map from t = {min(t_first, t_deep):.2f} s (deepest {clr:+.3f} m ({part}) "
+            f"at t = {t_deep:.2f} s)"
         )
-        log.info("t = %.2f s: %s; replanning", tk, trigger)
+        hand = Handover(i, 0.0)
+        if drive_on:
+            hand = handover(check, traj, i, min(t_first, t_deep), limits, dt)
+        log.info("t = %.2f s: %s; replanning (driving on %.2f s)", tk, trigger, hand.drive_on_s)
         if progress is not None:
             progress("replan", None, f"t = {tk:.2f} s: {trigger}")
-        q, qd = traj.q[i], traj.qd[i]
+        h = hand.index
         current = dataclasses.replace(current, trajectory=traj)
         current.problem_spec = problem
-        new = planner.replan(current, world, float(traj.t[i]), q, qd)
+        new = planner.replan(current, world, float(traj.t[h]), traj.q[h], traj.qd[h])
         # DESIGN §4.1: from the frame that revealed the change (its fusion and the check
         # included) to the new motion being ready
         lat = time.perf_counter() - t0
         stages = replan_stages(new, **result.timings[-1], latency_s=lat)
+        new.metrics.extra["drive_on_s"] = hand.drive_on_s
         result.replans.append(
-            ReplanRecord(float(traj.t[i]), trigger, lat, new.status, new, stages=stages)
+            ReplanRecord(float(traj.t[h]), trigger, lat, new.status, new, stages=stages)
         )
-        traj = join(traj, i, new.trajectory, robot)
+        traj = join(traj, h, new.trajectory, robot)
         if not new.success:
-            status, message = new.status, f"replan at t = {traj.t[i]:.2f} s: {new.message}"
+            status, message = new.status, f"replan at t = {traj.t[h]:.2f} s: {new.message}"
             break
         current = new
     result.trajectory = traj

@@ -1,15 +1,17 @@
 """Replanning from a moving state: stop along the path, then a new motion warm-started
 from the rest of the old one.
 
-What the robot does while a replan runs (documented choice): it brakes along the
-path it was following (:mod:`wbmp.run.braking`), as hard as the acceleration
-limits allow, and the new motion starts from the configuration where it comes to
-rest. That state is known as soon as braking begins, so planning starts at once
-and overlaps the braking time; ``latency_s`` in ``run.json`` is the measured wall
-clock from the frame that revealed the change (its fusion and the motion check) to
-the new motion being ready. When planning takes longer than braking, a real robot
-waits at rest for the difference; the simulated clock does not add that wait, so
-that the same run gives the same motion (the latency is reported, not replayed).
+What the robot does while a replan runs (documented choice): it keeps following the
+old motion for up to half a second when that stays clear (:mod:`wbmp.run.handover`),
+and brakes along the path it was following (:mod:`wbmp.run.braking`), as hard as the
+acceleration limits allow; the new motion starts from the configuration where it
+comes to rest. That state is known as soon as the handover is chosen, so planning
+starts at once and overlaps the driving and braking time; ``latency_s`` in
+``run.json`` is the measured wall clock from the frame that revealed the change (its
+fusion and the motion check) to the new motion being ready. When planning takes
+longer than driving on and braking, a real robot waits at rest for the difference;
+the simulated clock does not add that wait, so that the same run gives the same
+motion (the latency is reported, not replayed).
 
 The new motion is warm-started from the rest of the old one
 (:meth:`wbmp.planning.planner.Planner.plan_warm`): first the optimiser from the

@@ -35,6 +35,7 @@ class ReplanRecord:
             "latency_s": float(self.latency_s),
             "status": self.status,
             "brake_time_s": float(extra.get("brake_time_s", 0.0)),
+            "drive_on_s": float(extra.get("drive_on_s", 0.0)),
             "warm_start": str(extra.get("warm_start", "")),
             "stages_s": {k: float(v) for k, v in self.stages.items()},
         }

@@ -1,0 +1,78 @@
+"""Where a replan takes over: keep driving on the old motion while it is clear, then stop.
+
+When a frame shows that the rest of the motion collides, the robot need not brake at
+once. If the old motion stays clear of the map for a while, it keeps following it for
+up to :data:`DRIVE_ON` s while the replan runs (planning overlaps driving instead of
+waiting), and brakes along its path from there (:mod:`wbmp.run.braking`); the new
+motion starts where that stop ends. This is chosen only when the driven stretch and
+the stop keep at least :data:`DRIVE_ON_CLEARANCE` from the map and the first
+collision of the old motion is at least :data:`DRIVE_ON_MARGIN` s after the stop
+ends, so the robot never drives towards a change it has just seen closer than it
+would otherwise stop. Otherwise it brakes at once (the handover is the trigger).
+
+The new motion still starts at rest: the optimiser and the timing stage plan from a
+state at rest, and blending into the new motion at speed is not done.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from wbmp.run.braking import brake_along
+from wbmp.run.stitch import sample_index
+
+#: longest drive on the old motion after a trigger, s (about a replan's latency)
+DRIVE_ON = 0.5
+#: the driven stretch and the stop after it keep at least this clearance (m) in the map
+DRIVE_ON_CLEARANCE = 0.0
+#: the old motion's first collision is at least this long after the stop ends, s (braking
+#: at once on the bundled box_dropped problem leaves 0.12 s)
+DRIVE_ON_MARGIN = 0.5
+
+
+@dataclass(frozen=True)
+class Handover:
+    """Where the new motion takes over.
+
+    Attributes
+    ----------
+    index : int
+        Sample of the old motion where braking begins.
+    drive_on_s : float
+        Time driven on the old motion after the trigger, s (0: braking at once).
+    """
+
+    index: int
+    drive_on_s: float
+
+
+def first_collision(check, traj, i: int, stride: int, threshold: float) -> tuple[float, str]:
+    """Time (s) of the first sample of ``traj`` from ``i`` on (every ``stride``-th) closer
+    than ``threshold`` to the map, and what is closest there (``"base"`` or ``"arm"``);
+    ``(inf, "")`` when none is."""
+    rows = np.arange(i, len(traj.t), stride)
+    per, base = check.clearances(traj.q[rows])
+    bad = np.flatnonzero(per < threshold)
+    if bad.size == 0:
+        return np.inf, ""
+    j = int(bad[0])
+    return float(traj.t[rows[j]]), ("base" if base[j] else "arm")
+
+
+def handover(check, traj, i: int, t_collide: float, limits, dt: float) -> Handover:
+    """The sample where braking begins after a trigger at sample ``i`` (see the module
+    docstring); ``t_collide`` is the old motion's first collision time, s."""
+    t_i = float(traj.t[i])
+    j = sample_index(traj, t_i + DRIVE_ON)
+    if j <= i or np.abs(traj.qd[j]).max() < 1e-9:
+        return Handover(i, 0.0)
+    stop = brake_along(traj, j, limits, dt)
+    t_stop = float(traj.t[j]) + dt * (len(stop["q"]) - 1)
+    if t_collide - t_stop < DRIVE_ON_MARGIN:
+        return Handover(i, 0.0)
+    path = np.vstack([traj.q[i : j + 1], stop["q"]])
+    if check.clearances(path)[0].min() < DRIVE_ON_CLEARANCE:
+        return Handover(i, 0.0)
+    return Handover(j, float(traj.t[j]) - t_i)
