@@ -184,13 +184,14 @@ class Planner:
             compiled_nlp(robot, n, compiled=self.options.trajopt.compiled)
         return time.perf_counter() - t0
 
-    def replan(self, solution, world, t, q, qd) -> Solution:
+    def replan(self, solution, world, t, q, qd, stop=None) -> Solution:
         """A Solution starting at state (``q``, ``qd``) at time ``t`` of ``solution``: a stop
-        along its path, then a new motion in ``world`` warm-started from the rest of the old
-        one (see :mod:`wbmp.run.replan`)."""
+        along its path (``stop``: already computed, :func:`wbmp.run.braking.brake_along`),
+        then a new motion in ``world`` warm-started from the rest of the old one (see
+        :mod:`wbmp.run.replan`)."""
         from wbmp.run.replan import replan
 
-        return replan(self, solution, world, t, q, qd)
+        return replan(self, solution, world, t, q, qd, stop=stop)
 
     def plan_warm(self, problem, world, warm: WarmStart) -> Solution:
         """Plan ``problem`` (its start: a state at rest) in ``world``, reusing an old motion.

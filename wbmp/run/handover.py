@@ -42,10 +42,13 @@ class Handover:
         Sample of the old motion where braking begins.
     drive_on_s : float
         Time driven on the old motion after the trigger, s (0: braking at once).
+    stop : dict or None
+        The stop from ``index`` (:func:`wbmp.run.braking.brake_along`) when computed.
     """
 
     index: int
     drive_on_s: float
+    stop: dict | None = None
 
 
 def first_collision(check, traj, i: int, stride: int, threshold: float) -> tuple[float, str]:
@@ -61,6 +64,15 @@ def first_collision(check, traj, i: int, stride: int, threshold: float) -> tuple
     return float(traj.t[rows[j]]), ("base" if base[j] else "arm")
 
 
+def stop_time_bound(traj, j: int, limits) -> float:
+    """A lower bound (s) of the time a stop from sample ``j`` takes: the slowest of the
+    forward speed, yaw rate and arm joint speeds to reach zero at its acceleration limit."""
+    cmd = traj.base_cmd
+    speeds = np.r_[abs(cmd.v[j]), abs(cmd.omega[j]), np.abs(traj.qd[j, 3:])]
+    amax = np.r_[limits.base_accel, limits.base_yaw_accel, np.asarray(limits.arm_accel, float)]
+    return float((speeds / amax).max())
+
+
 def handover(check, traj, i: int, t_collide: float, limits, dt: float) -> Handover:
     """The sample where braking begins after a trigger at sample ``i`` (see the module
     docstring); ``t_collide`` is the old motion's first collision time, s."""
@@ -68,6 +80,8 @@ def handover(check, traj, i: int, t_collide: float, limits, dt: float) -> Handov
     j = sample_index(traj, t_i + DRIVE_ON)
     if j <= i or np.abs(traj.qd[j]).max() < 1e-9:
         return Handover(i, 0.0)
+    if t_collide - float(traj.t[j]) - stop_time_bound(traj, j, limits) < DRIVE_ON_MARGIN:
+        return Handover(i, 0.0)  # no room, whatever the stop (saves computing it)
     stop = brake_along(traj, j, limits, dt)
     t_stop = float(traj.t[j]) + dt * (len(stop["q"]) - 1)
     if t_collide - t_stop < DRIVE_ON_MARGIN:
@@ -75,4 +89,4 @@ def handover(check, traj, i: int, t_collide: float, limits, dt: float) -> Handov
     path = np.vstack([traj.q[i : j + 1], stop["q"]])
     if check.clearances(path)[0].min() < DRIVE_ON_CLEARANCE:
         return Handover(i, 0.0)
-    return Handover(j, float(traj.t[j]) - t_i)
+    return Handover(j, float(traj.t[j]) - t_i, stop)

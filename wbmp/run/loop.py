@@ -153,7 +153,9 @@ def run(
         h = hand.index
         current = dataclasses.replace(current, trajectory=traj)
         current.problem_spec = problem
-        new = planner.replan(current, world, float(traj.t[h]), traj.q[h], traj.qd[h])
+        new = planner.replan(
+            current, world, float(traj.t[h]), traj.q[h], traj.qd[h], stop=hand.stop
+        )
         # DESIGN §4.1: from the frame that revealed the change (its fusion and the check
         # included) to the new motion being ready
         lat = time.perf_counter() - t0

@@ -85,7 +85,7 @@ def goal_clearance(robot, world, problem, q_goal) -> tuple[float, float | None]:
     return whole, (end if end < whole else None)
 
 
-def replan(planner, solution, world, t: float, q, qd, problem=None) -> Solution:
+def replan(planner, solution, world, t: float, q, qd, problem=None, stop=None) -> Solution:
     """A Solution that starts at state (``q``, ``qd``) at time ``t`` of ``solution``.
 
     Parameters
@@ -100,6 +100,8 @@ def replan(planner, solution, world, t: float, q, qd, problem=None) -> Solution:
         Time in s along ``solution.trajectory``.
     q, qd : array (9,)
         Current commanded state (the sample at ``t``).
+    stop : dict, optional
+        :func:`wbmp.run.braking.brake_along` from the sample at ``t``, when known.
 
     Returns
     -------
@@ -118,7 +120,7 @@ def replan(planner, solution, world, t: float, q, qd, problem=None) -> Solution:
     i0 = sample_index(traj, t)
     q, qd = np.asarray(q, float), np.asarray(qd, float)
     if np.abs(qd).max() > 1e-9:
-        stop = brake_along(traj, i0, limits, dt)
+        stop = stop if stop is not None else brake_along(traj, i0, limits, dt)
         brake = make_trajectory(0.0, dt, stop["q"], stop["qd"], stop["qdd"], robot)
         j_stop = i0 + 1
     else:
