@@ -24,12 +24,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wbmp.planning.core.context import PlanningContext
+from wbmp.planning.core.context import FOOTPRINT_CENTRE_X, PlanningContext
 from wbmp.planning.core.costmap import footprint_clearance
+from wbmp.planning.seed.heading_field import COARSEN, MAX_STATES, HeadingField
 from wbmp.planning.seed.knots import knots_for, piecewise_knots, route_length
 from wbmp.planning.seed.route import route_poses
 
 log = logging.getLogger("wbmp")
+
+#: added to the geodesic of states from which the heading-aware field finds no way, m
+NO_WAY_PENALTY = 20.0
 
 
 @dataclass(frozen=True)
@@ -55,6 +59,10 @@ class SeedOptions:
         connection to the goal is tried.
     unfold_fraction : float
         Fraction of the knots over which the arm unfolds at the end.
+    heading_heuristic : bool
+        Guide the search with the heading-aware cost-to-go
+        (:class:`wbmp.planning.seed.heading_field.HeadingField`) as well as the
+        2-D geodesic.
     """
 
     step: float = 0.25
@@ -67,6 +75,7 @@ class SeedOptions:
     goal_radius: float = 0.6
     goal_heading: float = 1.0
     unfold_fraction: float = 0.4
+    heading_heuristic: bool = True
 
     def __post_init__(self):
         if self.step <= 0 or self.n_headings < 4 or self.xy_resolution <= 0:
@@ -140,13 +149,18 @@ class LatticeSearch:
             local.append(np.vstack([seg, np.repeat(seg[-1:], m - k, axis=0)]))
         self.local = np.stack(local)  # (n_prims, m, 3)
         self.costs = np.array([p[3] for p in prims])
+        self._heading_field = None
 
-    def expand(self, pose):
-        """World poses (n_prims, m, 3) of every primitive from ``pose`` and their clearance."""
+    def expand(self, pose, keep=None):
+        """World poses (K, m, 3) of the primitives from ``pose`` and their clearance (K,), m.
+
+        ``keep`` (n_prims,) of bool selects the primitives (default: all).
+        """
+        local = self.local if keep is None else self.local[keep]
         c, s = np.cos(pose[2]), np.sin(pose[2])
-        lx, ly = self.local[..., 0], self.local[..., 1]
+        lx, ly = local[..., 0], local[..., 1]
         segs = np.stack(
-            [pose[0] + c * lx - s * ly, pose[1] + s * lx + c * ly, pose[2] + self.local[..., 2]],
+            [pose[0] + c * lx - s * ly, pose[1] + s * lx + c * ly, pose[2] + local[..., 2]],
             axis=-1,
         )
         clr = footprint_clearance(self.ctx.costmap, self.circles, segs.reshape(-1, 3))
@@ -158,35 +172,83 @@ class LatticeSearch:
             footprint_clearance(self.ctx.costmap, self.circles, poses).min() >= self.clearance
         )
 
-    def _key(self, pose):
+    def _keys(self, poses) -> list:
+        """Closed-set keys (cell x, cell y, heading bin) of poses (K, 3)."""
         o = self.opts
-        return (
-            int(np.floor(pose[0] / o.xy_resolution)),
-            int(np.floor(pose[1] / o.xy_resolution)),
-            int(np.round(pose[2] / (2 * np.pi / o.n_headings))) % o.n_headings,
-        )
+        ij = np.floor(poses[:, :2] / o.xy_resolution).astype(int)
+        k = np.round(poses[:, 2] / (2 * np.pi / o.n_headings)).astype(int) % o.n_headings
+        return list(zip(ij[:, 0].tolist(), ij[:, 1].tolist(), k.tolist(), strict=True))
+
+    def _key(self, pose):
+        return self._keys(np.asarray(pose, float)[None])[0]
+
+    def _heuristic(self, goal, geo, headings: bool = True):
+        """h(poses (K, 3)) -> (K,): estimated cost from the poses to ``goal``, m.
+
+        ``geo`` (nx, ny): the context's geodesic from the goal's footprint centre, m.
+
+        The 2-D geodesic from the footprint centre to the goal's, raised to the
+        heading-aware cost-to-go (:class:`HeadingField`) where that is finite;
+        where the coarse field finds no way, the geodesic plus
+        :data:`NO_WAY_PENALTY` (such states come last, but are still searched).
+        ``headings`` False, or a map too large for the field: the geodesic alone.
+        """
+        cm = self.ctx.costmap
+        hi = np.array(cm.shape) - 1
+        field = self._field() if headings else None
+        h3 = None if field is None else field.to_goal(goal)
+
+        def h(poses):
+            cx = poses[:, 0] + FOOTPRINT_CENTRE_X * np.cos(poses[:, 2])
+            cy = poses[:, 1] + FOOTPRINT_CENTRE_X * np.sin(poses[:, 2])
+            ij = np.floor((np.stack([cx, cy], axis=1) - cm.origin) / cm.resolution).astype(int)
+            ij = np.clip(ij, 0, hi)
+            g2 = geo[ij[:, 0], ij[:, 1]]
+            if h3 is None:
+                return g2
+            v = h3[field.state(poses)]
+            return np.where(np.isfinite(v), np.maximum(v, g2), g2 + NO_WAY_PENALTY)
+
+        return h
+
+    def _field(self):
+        """The :class:`HeadingField` of this context (built once), or None on a large map."""
+        if self._heading_field is None:
+            nx, ny = self.ctx.costmap.shape
+            n = -(-nx // COARSEN) * -(-ny // COARSEN) * self.opts.n_headings
+            if n > MAX_STATES:
+                self._heading_field = False
+            else:
+                o = self.opts
+                self._heading_field = HeadingField(
+                    self.ctx.costmap,
+                    self.circles,
+                    o.n_headings,
+                    self.clearance,
+                    o.reverse_cost,
+                    o.turn_cost,
+                )
+        return self._heading_field or None
 
     def search(self, start, goal, max_expansions=None, deadline=None):
         """Dense base poses (M, 3) from ``start`` to ``goal`` (θ continuous), or None.
 
         Stops after ``max_expansions`` (default ``opts.max_expansions``) or at
         ``deadline`` (a ``time.perf_counter()`` value), whichever comes first.
+        None at once when the footprint does not fit at ``goal``.
         """
         start, goal = np.asarray(start, float), np.asarray(goal, float)
-        ctx = self.ctx
-        geo = ctx.geodesic_from(ctx.footprint_centre(goal))
-
-        def h(p):
-            i, j = ctx.costmap.cell_of(ctx.footprint_centre(p)[None])[0]
-            return geo[i, j]
-
-        if not np.isfinite(h(start)):
+        if not self.free(goal[None]):
+            return None
+        geo = self.ctx.geodesic_from(self.ctx.footprint_centre(goal))
+        if not np.isfinite(self._heuristic(goal, geo, headings=False)(start[None])[0]):
             return None
         direct = _rotate_drive_rotate(start, goal, self.opts.sample)
         if np.hypot(*(goal[:2] - start[:2])) < 1.5 and self.free(direct):
             return np.vstack([start, direct])
+        h = self._heuristic(goal, geo, headings=self.opts.heading_heuristic)
         nodes = [(start, -1, None)]  # pose, parent index, segment poses
-        heap = [(h(start), 0.0, 0)]
+        heap = [(float(h(start[None])[0]), 0.0, 0)]
         closed = set()
         budget = self.opts.max_expansions if max_expansions is None else int(max_expansions)
         for it in range(budget):
@@ -204,15 +266,39 @@ class LatticeSearch:
                 tail = _rotate_drive_rotate(pose, goal, self.opts.sample)
                 if self.free(tail):
                     return self._path(nodes, k, tail, start)
-            segs, clr = self.expand(pose)
-            for seg, ok, cost in zip(segs, clr >= self.clearance, self.costs, strict=True):
-                if not ok or self._key(seg[-1]) in closed:
-                    continue
-                nodes.append((seg[-1], k, seg))
-                g2 = g + cost
-                heapq.heappush(heap, (g2 + h(seg[-1]), g2, len(nodes) - 1))
+            self._push_children(pose, k, g, closed, nodes, heap, h)
         log.debug("lattice search: expansion budget exhausted")
         return None
+
+    def _push_children(self, pose, k, g, closed, nodes, heap, h):
+        """Push the primitives from node ``k`` whose end is open and whose poses clear the map."""
+        ends = self._ends(pose)
+        keep = np.array([key not in closed for key in self._keys(ends)])
+        if not keep.any():
+            return
+        segs, clr = self.expand(pose, keep)
+        ok = clr >= self.clearance
+        if not ok.any():
+            return
+        segs, costs = segs[ok], self.costs[keep][ok]
+        hs = h(segs[:, -1])
+        for seg, cost, hv in zip(segs, costs.tolist(), hs.tolist(), strict=True):
+            nodes.append((seg[-1], k, seg))
+            g2 = g + cost
+            heapq.heappush(heap, (g2 + hv, g2, len(nodes) - 1))
+
+    def _ends(self, pose):
+        """End poses (n_prims, 3) of the primitives from ``pose`` (as :meth:`expand`'s last)."""
+        end = self.local[:, -1]
+        c, s = np.cos(pose[2]), np.sin(pose[2])
+        return np.stack(
+            [
+                pose[0] + c * end[:, 0] - s * end[:, 1],
+                pose[1] + s * end[:, 0] + c * end[:, 1],
+                pose[2] + end[:, 2],
+            ],
+            axis=1,
+        )
 
     def _near_goal(self, pose, goal) -> bool:
         d = np.hypot(*(goal[:2] - pose[:2]))
