@@ -247,8 +247,9 @@ class LatticeSearch:
         if np.hypot(*(goal[:2] - start[:2])) < 1.5 and self.free(direct):
             return np.vstack([start, direct])
         h = self._heuristic(goal, geo, headings=self.opts.heading_heuristic)
-        nodes = [(start, -1, None)]  # pose, parent index, segment poses
-        heap = [(float(h(start[None])[0]), 0.0, 0)]
+        root = self._snap(start)
+        nodes = [(root[-1], -1, root)]  # pose, parent index, segment poses (from the start)
+        heap = [(float(h(root[-1:])[0]), 0.0, 0)]
         closed = set()
         budget = self.opts.max_expansions if max_expansions is None else int(max_expansions)
         for it in range(budget):
@@ -265,7 +266,7 @@ class LatticeSearch:
             if self._near_goal(pose, goal):
                 tail = _rotate_drive_rotate(pose, goal, self.opts.sample)
                 if self.free(tail):
-                    return self._path(nodes, k, tail, start)
+                    return self._path(nodes, k, tail)
             self._push_children(pose, k, g, closed, nodes, heap, h)
         log.debug("lattice search: expansion budget exhausted")
         return None
@@ -306,13 +307,28 @@ class LatticeSearch:
             self.opts.goal_heading + 2.0 * d
         )
 
+    def _snap(self, start):
+        """Poses (P, 3) from ``start`` turning in place to the nearest heading k·2π/n_headings.
+
+        Every primitive changes the heading by whole bins, so a search rooted there
+        keeps to those headings, axis-aligned passages included. Just ``start`` (1, 3)
+        when the turn does not clear the map.
+        """
+        dth = 2 * np.pi / self.opts.n_headings
+        turn = np.round(start[2] / dth) * dth - start[2]
+        if abs(turn) < 1e-12:
+            return start[None]
+        n = max(1, int(np.ceil(abs(turn) * 0.3 / self.opts.sample)))
+        lead = np.vstack([start[None], _arc(start, 0.0, turn, n)])
+        return lead if self.free(lead[1:]) else start[None]
+
     @staticmethod
-    def _path(nodes, k, tail, start):
+    def _path(nodes, k, tail):
         segs = [tail]
-        while k > 0:
+        while k >= 0:
             segs.append(nodes[k][2])
             k = nodes[k][1]
-        return np.vstack([start[None], *reversed(segs)])
+        return np.vstack(list(reversed(segs)))
 
 
 def resample_route(route, n_knots: int, rot_weight: float = 0.3) -> tuple[np.ndarray, np.ndarray]:
@@ -368,7 +384,7 @@ def build_seed(base_knots, q_start, q_goal, unfold_fraction: float, tuck=None) -
 
 
 #: expansions of a local repair search (a whole-route search gets ``max_expansions``)
-REPAIR_EXPANSIONS = 1500
+REPAIR_EXPANSIONS = 600
 
 
 def base_route(
@@ -378,8 +394,9 @@ def base_route(
 
     Follows the 2-D route (:func:`wbmp.planning.seed.route.route_poses`); where the
     footprint does not fit a leg or a turn, a hybrid-A* search runs from the last
-    pose that fits to the route vertex after the failure (heading along the next
-    leg), and route following resumes there. A whole-route hybrid-A* search is the
+    pose that fits to the first route vertex after the failure where the footprint
+    fits (heading along the next leg, else the last; :func:`_repair_target`), and
+    route following resumes there. A whole-route hybrid-A* search is the
     last resort. Every search stops at ``deadline`` (``time.perf_counter()``).
     """
     start, goal = np.asarray(start, float), np.asarray(goal, float)
@@ -394,12 +411,7 @@ def base_route(
             return np.vstack([start[None], *pieces])
         pieces.append(poses[1:])
         here = poses[-1]
-        k = min(failed + 1, len(verts) - 1)
-        if k == len(verts) - 1:
-            target = goal
-        else:
-            d = verts[min(k + 1, len(verts) - 1)] - verts[k]
-            target = np.r_[verts[k], np.arctan2(d[1], d[0])]
+        k, target = _repair_target(search, verts, min(failed + 1, len(verts) - 1), goal)
         target[2] = _unwrap_near(target[2], here[2])
         local = search.search(here, target, REPAIR_EXPANSIONS, deadline)
         if local is None:
@@ -410,6 +422,22 @@ def base_route(
             return np.vstack([start[None], *pieces])
     log.debug("route repair failed; hybrid-A* over the whole route")
     return search.search(start, goal, deadline=deadline)
+
+
+def _repair_target(search, verts, k, goal):
+    """``(vertex index, pose)``: where a repair search from the vertex before ``k`` ends.
+
+    The first route vertex from ``k`` on where the footprint fits heading along the
+    next leg (or, failing that, along the leg into it); the goal at the last vertex.
+    """
+    last = len(verts) - 1
+    for i in range(k, last):
+        for a, b in ((i, i + 1), (i - 1, i)):
+            d = verts[b] - verts[a]
+            pose = np.r_[verts[i], np.arctan2(d[1], d[0])]
+            if a >= 0 and search.free(pose[None]):
+                return i, pose
+    return last, np.array(goal, float)
 
 
 def _unwrap_near(th, ref):

@@ -1,0 +1,76 @@
+"""Lattice search through a narrow gap that needs a turn: the footprint stays off the wall."""
+
+import numpy as np
+import pytest
+
+from wbmp.planning.core.context import PlanningContext
+from wbmp.planning.core.costmap import BaseCostmap
+from wbmp.planning.seed.heading_field import heading_free
+from wbmp.planning.seed.lattice import LatticeSearch, SeedOptions
+from wbmp.robot import load_robot
+
+#: base box in base_link (DESIGN.md §2), m
+BOX_X, BOX_Y = (-0.44, 0.585), (-0.34, 0.34)
+RES, CLEARANCE, GAP = 0.05, 0.05, 1.1
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_robot("robuter_ulm")
+
+
+def gap_context(robot, gap=GAP):
+    """6 x 6 m map: a wall along y = 0 (0.1 m thick) with a ``gap`` m opening at x = 0."""
+    n = int(6.0 / RES)
+    xs = -3.0 + (np.arange(n) + 0.5) * RES
+    wall_y = np.abs(xs) < 0.05
+    blocked = np.zeros((n, n), bool)
+    blocked[np.ix_(np.abs(xs) > gap / 2, wall_y)] = True
+    cm = BaseCostmap.from_blocked(blocked, np.array([-3.0, -3.0]), RES)
+    return PlanningContext.build(robot, None, None, None, None, RES, CLEARANCE, costmap=cm)
+
+
+def box_hits(ctx, poses):
+    """Brute force: blocked cells whose centre lies inside the base box at some pose."""
+    xs, ys = ctx.costmap.cell_centres()
+    ij = np.argwhere(ctx.costmap.blocked)
+    pts = np.stack([xs[ij[:, 0]], ys[ij[:, 1]]], axis=1)
+    hits = 0
+    for x, y, th in poses:
+        d = pts - [x, y]
+        c, s = np.cos(th), np.sin(th)
+        lx, ly = c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]
+        hits += int(np.sum((lx > BOX_X[0]) & (lx < BOX_X[1]) & (ly > BOX_Y[0]) & (ly < BOX_Y[1])))
+    return hits
+
+
+def test_route_through_gap_keeps_footprint_off_the_wall(robot):
+    ctx = gap_context(robot)
+    search = LatticeSearch(ctx, SeedOptions(), clearance=CLEARANCE)
+    start, goal = np.array([-1.6, -1.3, 0.0]), np.array([0.8, 1.4, 0.0])  # along the wall
+    route = search.search(start, goal, max_expansions=1500)
+    assert route is not None
+    np.testing.assert_allclose(route[0], start)
+    np.testing.assert_allclose(route[-1, :2], goal[:2], atol=1e-9)
+    assert search.free(route)  # every dense pose keeps the clearance
+    assert box_hits(ctx, route) == 0
+    # it crossed the wall line inside the opening, facing across it
+    k = int(np.flatnonzero(np.diff(np.sign(route[:, 1])) != 0)[0])
+    assert abs(route[k, 0]) < GAP / 2 - 0.3
+    assert abs(np.cos(route[k, 2])) < np.cos(np.radians(60))
+
+
+def test_no_route_through_a_gap_narrower_than_the_base(robot):
+    ctx = gap_context(robot, gap=0.7)  # the base is 0.68 m wide, 0.8 m with its circles
+    search = LatticeSearch(ctx, SeedOptions(), clearance=CLEARANCE)
+    route = search.search(np.array([-1.6, -1.3, 0.0]), np.array([0.8, 1.4, 0.0]), 300)
+    assert route is None
+
+
+def test_heading_free_sees_the_wall(robot):
+    """Facing across the gap the footprint fits at its centre; facing along, it does not."""
+    ctx = gap_context(robot)
+    free = heading_free(ctx.costmap, robot.footprint_circles, 16, CLEARANCE)
+    i, j = ctx.costmap.cell_of(np.array([[0.0, 0.0]]))[0]
+    assert free[4, i, j] and free[12, i, j]  # ±90°
+    assert not free[0, i, j] and not free[8, i, j]  # 0°, 180°
