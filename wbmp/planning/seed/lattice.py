@@ -34,6 +34,11 @@ log = logging.getLogger("wbmp")
 
 #: added to the geodesic of states from which the heading-aware field finds no way, m
 NO_WAY_PENALTY = 20.0
+#: cost added to the search's root at the start's own heading when the root turned to the
+#: nearest lattice heading clears the map (see LatticeSearch._roots), m
+UNSNAPPED_COST = 1.0
+#: nodes taken off the heap and expanded together (their footprint checks in one call)
+BATCH = 4
 
 
 @dataclass(frozen=True)
@@ -149,6 +154,10 @@ class LatticeSearch:
             local.append(np.vstack([seg, np.repeat(seg[-1:], m - k, axis=0)]))
         self.local = np.stack(local)  # (n_prims, m, 3)
         self.costs = np.array([p[3] for p in prims])
+        #: the primitives' poses without the padding, one after another (sum k, 3)
+        self.counts = np.array([p[2] for p in prims])
+        self.flat = np.concatenate([seg[:k] for seg, k in zip(local, self.counts, strict=True)])
+        self.first = np.r_[0, np.cumsum(self.counts)[:-1]]
         self._heading_field = None
 
     def expand(self, pose, keep=None):
@@ -172,15 +181,13 @@ class LatticeSearch:
             footprint_clearance(self.ctx.costmap, self.circles, poses).min() >= self.clearance
         )
 
-    def _keys(self, poses) -> list:
-        """Closed-set keys (cell x, cell y, heading bin) of poses (K, 3)."""
+    def _keys(self, poses, fam: int = 0) -> list:
+        """Closed-set keys (cell x, cell y, heading bin, ``fam``) of poses (K, 3)."""
         o = self.opts
         ij = np.floor(poses[:, :2] / o.xy_resolution).astype(int)
         k = np.round(poses[:, 2] / (2 * np.pi / o.n_headings)).astype(int) % o.n_headings
-        return list(zip(ij[:, 0].tolist(), ij[:, 1].tolist(), k.tolist(), strict=True))
-
-    def _key(self, pose):
-        return self._keys(np.asarray(pose, float)[None])[0]
+        f = [fam] * len(poses)
+        return list(zip(ij[:, 0].tolist(), ij[:, 1].tolist(), k.tolist(), f, strict=True))
 
     def _heuristic(self, goal, geo, headings: bool = True):
         """h(poses (K, 3)) -> (K,): estimated cost from the poses to ``goal``, m.
@@ -247,58 +254,92 @@ class LatticeSearch:
         if np.hypot(*(goal[:2] - start[:2])) < 1.5 and self.free(direct):
             return np.vstack([start, direct])
         h = self._heuristic(goal, geo, headings=self.opts.heading_heuristic)
-        root = self._snap(start)
-        nodes = [(root[-1], -1, root)]  # pose, parent index, segment poses (from the start)
-        heap = [(float(h(root[-1:])[0]), 0.0, 0)]
+        # pose, parent index, segment poses (a root's: from the start), family (see _roots)
+        nodes, heap = [], []
+        for fam, (seg, g0) in enumerate(self._roots(start)):
+            nodes.append((seg[-1], -1, seg, fam))
+            heap.append((g0 + float(h(seg[-1:])[0]), g0, fam))
+        heapq.heapify(heap)
         closed = set()
         budget = self.opts.max_expansions if max_expansions is None else int(max_expansions)
-        for it in range(budget):
-            if not heap or (
-                deadline is not None and it % 64 == 0 and time.perf_counter() > deadline
-            ):
+        it = 0
+        while it < budget:
+            if not heap or (deadline is not None and time.perf_counter() > deadline):
                 return None
-            _, g, k = heapq.heappop(heap)
-            pose = nodes[k][0]
-            key = self._key(pose)
-            if key in closed:
-                continue
-            closed.add(key)
-            if self._near_goal(pose, goal):
-                tail = _rotate_drive_rotate(pose, goal, self.opts.sample)
-                if self.free(tail):
-                    return self._path(nodes, k, tail)
-            self._push_children(pose, k, g, closed, nodes, heap, h)
+            batch = []
+            while heap and len(batch) < BATCH and it < budget:
+                _, g, k = heapq.heappop(heap)
+                it += 1
+                pose, fam = nodes[k][0], nodes[k][3]
+                key = self._keys(pose[None], fam)[0]
+                if key in closed:
+                    continue
+                closed.add(key)
+                if self._near_goal(pose, goal):
+                    tail = _rotate_drive_rotate(pose, goal, self.opts.sample)
+                    if self.free(tail):
+                        return self._path(nodes, k, tail)
+                batch.append((k, g))
+            if batch:
+                self._push_children(batch, closed, nodes, heap, h)
         log.debug("lattice search: expansion budget exhausted")
         return None
 
-    def _push_children(self, pose, k, g, closed, nodes, heap, h):
-        """Push the primitives from node ``k`` whose end is open and whose poses clear the map."""
-        ends = self._ends(pose)
-        keep = np.array([key not in closed for key in self._keys(ends)])
-        if not keep.any():
+    def _push_children(self, batch, closed, nodes, heap, h):
+        """Push the primitives from the nodes ``batch`` [(index, cost so far)] whose end is
+        open and whose poses clear the map (checked all at once)."""
+        ks = [k for k, _ in batch]
+        poses = np.array([nodes[k][0] for k in ks])
+        fams = [nodes[k][3] for k in ks]
+        ends = self._ends(poses)  # (B, n_prims, 3)
+        n_p = ends.shape[1]
+        keys = self._keys(ends.reshape(-1, 3))
+        keep = np.array([key[:3] + (fams[i // n_p],) not in closed for i, key in enumerate(keys)])
+        b, p = np.divmod(np.flatnonzero(keep), n_p)
+        if b.size == 0:
             return
-        segs, clr = self.expand(pose, keep)
-        ok = clr >= self.clearance
-        if not ok.any():
+        segs, clr = self._segments(poses, b, p)
+        ok = np.flatnonzero(clr >= self.clearance)
+        if ok.size == 0:
             return
-        segs, costs = segs[ok], self.costs[keep][ok]
-        hs = h(segs[:, -1])
-        for seg, cost, hv in zip(segs, costs.tolist(), hs.tolist(), strict=True):
-            nodes.append((seg[-1], k, seg))
-            g2 = g + cost
+        hs = h(np.array([segs[i][-1] for i in ok])).tolist()
+        for i, hv in zip(ok.tolist(), hs, strict=True):
+            bi, seg = int(b[i]), segs[i]
+            g2 = batch[bi][1] + float(self.costs[p[i]])
+            nodes.append((seg[-1], ks[bi], seg, fams[bi]))
             heapq.heappush(heap, (g2 + hv, g2, len(nodes) - 1))
 
-    def _ends(self, pose):
-        """End poses (n_prims, 3) of the primitives from ``pose`` (as :meth:`expand`'s last)."""
-        end = self.local[:, -1]
-        c, s = np.cos(pose[2]), np.sin(pose[2])
-        return np.stack(
+    def _segments(self, poses, b, p):
+        """Poses of primitive ``p[i]`` from ``poses[b[i]]`` (list of (k, 3)) and the smallest
+        footprint clearance along each (K,), m."""
+        counts = self.counts[p]
+        offsets = np.r_[0, np.cumsum(counts)[:-1]]
+        idx = np.repeat(self.first[p] - offsets, counts) + np.arange(counts.sum())
+        loc = self.flat[idx]
+        base = poses[np.repeat(b, counts)]
+        c, s = np.cos(base[:, 2]), np.sin(base[:, 2])
+        world = np.stack(
             [
-                pose[0] + c * end[:, 0] - s * end[:, 1],
-                pose[1] + s * end[:, 0] + c * end[:, 1],
-                pose[2] + end[:, 2],
+                base[:, 0] + c * loc[:, 0] - s * loc[:, 1],
+                base[:, 1] + s * loc[:, 0] + c * loc[:, 1],
+                base[:, 2] + loc[:, 2],
             ],
             axis=1,
+        )
+        clr = footprint_clearance(self.ctx.costmap, self.circles, world)
+        return np.split(world, offsets[1:]), np.minimum.reduceat(clr, offsets)
+
+    def _ends(self, poses):
+        """End poses (B, n_prims, 3) of the primitives from ``poses`` (B, 3)."""
+        end = self.local[:, -1]
+        c, s = np.cos(poses[:, 2, None]), np.sin(poses[:, 2, None])
+        return np.stack(
+            [
+                poses[:, 0, None] + c * end[:, 0] - s * end[:, 1],
+                poses[:, 1, None] + s * end[:, 0] + c * end[:, 1],
+                poses[:, 2, None] + end[:, 2],
+            ],
+            axis=2,
         )
 
     def _near_goal(self, pose, goal) -> bool:
@@ -307,20 +348,25 @@ class LatticeSearch:
             self.opts.goal_heading + 2.0 * d
         )
 
-    def _snap(self, start):
-        """Poses (P, 3) from ``start`` turning in place to the nearest heading k·2π/n_headings.
+    def _roots(self, start) -> list:
+        """``[(poses (P, 3) from the start, cost)]`` of the search's roots, one per family.
 
-        Every primitive changes the heading by whole bins, so a search rooted there
-        keeps to those headings, axis-aligned passages included. Just ``start`` (1, 3)
-        when the turn does not clear the map.
+        Every primitive changes the heading by whole bins, so the headings a search
+        visits are the start's plus multiples of 2π/n_headings. Family 0 is rooted
+        at the start; family 1 (when the turn clears the map) after turning in place
+        to the nearest heading k·2π/n_headings, so that axis-aligned passages are
+        open to it. The families do not share closed cells.
         """
-        dth = 2 * np.pi / self.opts.n_headings
+        o = self.opts
+        dth = 2 * np.pi / o.n_headings
         turn = np.round(start[2] / dth) * dth - start[2]
-        if abs(turn) < 1e-12:
-            return start[None]
-        n = max(1, int(np.ceil(abs(turn) * 0.3 / self.opts.sample)))
-        lead = np.vstack([start[None], _arc(start, 0.0, turn, n)])
-        return lead if self.free(lead[1:]) else start[None]
+        roots = [(start[None], 0.0)]
+        if abs(turn) > 1e-3:
+            n = max(1, int(np.ceil(abs(turn) * 0.3 / o.sample)))
+            lead = np.vstack([start[None], _arc(start, 0.0, turn, n)])
+            if self.free(lead[1:]):
+                roots = [(start[None], UNSNAPPED_COST), (lead, abs(turn) * o.turn_cost)]
+        return roots
 
     @staticmethod
     def _path(nodes, k, tail):
