@@ -39,6 +39,9 @@ NO_WAY_PENALTY = 20.0
 UNSNAPPED_COST = 1.0
 #: nodes taken off the heap and expanded together (their footprint checks in one call)
 BATCH = 4
+#: heap pops of a first search with the 2-D geodesic alone, before the heading-aware
+#: field is built for a context (most repairs end within them)
+LAZY_FIELD = 64
 
 
 @dataclass(frozen=True)
@@ -58,7 +61,10 @@ class SeedOptions:
     reverse_cost, turn_cost : float
         Cost multiplier of backward driving; cost per rad of turning in place (m/rad).
     max_expansions : int
-        Search budget.
+        Search budget, heap pops (a whole-route search; a repair gets
+        :data:`REPAIR_EXPANSIONS`). At about 0.2 ms a pop the search gives up within
+        about 0.5 s; the routes found in the dynamic benchmark's replans took at most
+        about 1000.
     goal_radius, goal_heading : float
         Distance (m) and heading difference (rad) from which the analytic
         connection to the goal is tried.
@@ -76,7 +82,7 @@ class SeedOptions:
     sample: float = 0.06
     reverse_cost: float = 2.5
     turn_cost: float = 0.35
-    max_expansions: int = 30000
+    max_expansions: int = 2500
     goal_radius: float = 0.6
     goal_heading: float = 1.0
     unfold_fraction: float = 0.4
@@ -159,6 +165,8 @@ class LatticeSearch:
         self.flat = np.concatenate([seg[:k] for seg, k in zip(local, self.counts, strict=True)])
         self.first = np.r_[0, np.cumsum(self.counts)[:-1]]
         self._heading_field = None
+        #: heap pops of the last search (its last A* run), for diagnostics
+        self.pops = 0
 
     def expand(self, pose, keep=None):
         """World poses (K, m, 3) of the primitives from ``pose`` and their clearance (K,), m.
@@ -245,6 +253,7 @@ class LatticeSearch:
         None at once when the footprint does not fit at ``goal``.
         """
         start, goal = np.asarray(start, float), np.asarray(goal, float)
+        budget = self.opts.max_expansions if max_expansions is None else int(max_expansions)
         if not self.free(goal[None]):
             return None
         geo = self.ctx.geodesic_from(self.ctx.footprint_centre(goal))
@@ -253,7 +262,17 @@ class LatticeSearch:
         direct = _rotate_drive_rotate(start, goal, self.opts.sample)
         if np.hypot(*(goal[:2] - start[:2])) < 1.5 and self.free(direct):
             return np.vstack([start, direct])
+        if self.opts.heading_heuristic and self._heading_field is None:
+            # the heading-aware field costs a few tens of ms: first try without it
+            h2 = self._heuristic(goal, geo, False)
+            route = self._astar(start, goal, h2, min(budget, LAZY_FIELD), deadline, quiet=True)
+            if route is not None or budget <= LAZY_FIELD:
+                return route
         h = self._heuristic(goal, geo, headings=self.opts.heading_heuristic)
+        return self._astar(start, goal, h, budget, deadline)
+
+    def _astar(self, start, goal, h, budget, deadline, quiet=False):
+        """The search proper: route (M, 3) or None after ``budget`` heap pops or at ``deadline``."""
         # pose, parent index, segment poses (a root's: from the start), family (see _roots)
         nodes, heap = [], []
         for fam, (seg, g0) in enumerate(self._roots(start)):
@@ -261,10 +280,10 @@ class LatticeSearch:
             heap.append((g0 + float(h(seg[-1:])[0]), g0, fam))
         heapq.heapify(heap)
         closed = set()
-        budget = self.opts.max_expansions if max_expansions is None else int(max_expansions)
         it = 0
         while it < budget:
             if not heap or (deadline is not None and time.perf_counter() > deadline):
+                self.pops = it
                 return None
             batch = []
             while heap and len(batch) < BATCH and it < budget:
@@ -278,11 +297,14 @@ class LatticeSearch:
                 if self._near_goal(pose, goal):
                     tail = _rotate_drive_rotate(pose, goal, self.opts.sample)
                     if self.free(tail):
+                        self.pops = it
                         return self._path(nodes, k, tail)
                 batch.append((k, g))
             if batch:
                 self._push_children(batch, closed, nodes, heap, h)
-        log.debug("lattice search: expansion budget exhausted")
+        self.pops = it
+        if not quiet:
+            log.debug("lattice search: expansion budget exhausted")
         return None
 
     def _push_children(self, batch, closed, nodes, heap, h):
@@ -430,7 +452,7 @@ def build_seed(base_knots, q_start, q_goal, unfold_fraction: float, tuck=None) -
 
 
 #: expansions of a local repair search (a whole-route search gets ``max_expansions``)
-REPAIR_EXPANSIONS = 600
+REPAIR_EXPANSIONS = 1000
 
 
 def base_route(
