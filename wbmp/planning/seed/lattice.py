@@ -20,7 +20,7 @@ from __future__ import annotations
 import heapq
 import logging
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -453,6 +453,8 @@ def build_seed(base_knots, q_start, q_goal, unfold_fraction: float, tuck=None) -
 
 #: expansions of a local repair search (a whole-route search gets ``max_expansions``)
 REPAIR_EXPANSIONS = 1000
+#: heading bins of the last-resort whole-route search
+FINE_HEADINGS = 32
 
 
 def base_route(
@@ -465,7 +467,8 @@ def base_route(
     pose that fits to the first route vertex after the failure where the footprint
     fits (heading along the next leg, else the last; :func:`_repair_target`), and
     route following resumes there. A whole-route hybrid-A* search is the
-    last resort. Every search stops at ``deadline`` (``time.perf_counter()``).
+    last resort (again with :data:`FINE_HEADINGS` heading bins if it fails). Every
+    search stops at ``deadline`` (``time.perf_counter()``).
     """
     start, goal = np.asarray(start, float), np.asarray(goal, float)
     search = LatticeSearch(ctx, opts, clearance=ctx.clearance)
@@ -489,7 +492,15 @@ def base_route(
         if k == len(verts) - 1:
             return np.vstack([start[None], *pieces])
     log.debug("route repair failed; hybrid-A* over the whole route")
-    return search.search(start, goal, deadline=deadline)
+    route = search.search(start, goal, deadline=deadline)
+    if route is None and opts.n_headings < FINE_HEADINGS:
+        # a gap the base passes at one heading only may lie between the lattice's headings
+        log.debug("hybrid-A* over the whole route with %d headings", FINE_HEADINGS)
+        fine = replace(opts, n_headings=FINE_HEADINGS)
+        route = LatticeSearch(ctx, fine, clearance=ctx.clearance).search(
+            start, goal, deadline=deadline
+        )
+    return route
 
 
 def _repair_target(search, verts, k, goal):
