@@ -42,6 +42,9 @@ BATCH = 4
 #: heap pops of a first search with the 2-D geodesic alone, before the heading-aware
 #: field is built for a context (most repairs end within them)
 LAZY_FIELD = 64
+#: distance to the goal within which the best node of each batch tries the analytic
+#: rotate-drive-rotate connection, m (a corridor is entered at one heading only)
+SHOT_RADIUS = 2.0
 
 
 @dataclass(frozen=True)
@@ -294,7 +297,7 @@ class LatticeSearch:
                 if key in closed:
                     continue
                 closed.add(key)
-                if self._near_goal(pose, goal):
+                if self._near_goal(pose, goal) or (not batch and self._in_shot(pose, goal)):
                     tail = _rotate_drive_rotate(pose, goal, self.opts.sample)
                     if self.free(tail):
                         self.pops = it
@@ -363,6 +366,16 @@ class LatticeSearch:
             ],
             axis=2,
         )
+
+    def _in_shot(self, pose, goal) -> bool:
+        """True within :data:`SHOT_RADIUS` of the goal, facing it or away from it within one
+        heading bin (the best node of each batch then tries the rotate–drive–rotate
+        connection: a passage entered at one heading only, the goal down a corridor)."""
+        d = goal[:2] - pose[:2]
+        if float(np.hypot(*d)) >= SHOT_RADIUS:
+            return False
+        off = np.angle(np.exp(1j * (np.arctan2(d[1], d[0]) - pose[2])))
+        return min(abs(off), np.pi - abs(off)) < 2 * np.pi / self.opts.n_headings
 
     def _near_goal(self, pose, goal) -> bool:
         d = np.hypot(*(goal[:2] - pose[:2]))
