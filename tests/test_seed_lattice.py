@@ -6,7 +6,7 @@ import pytest
 from wbmp.planning.core.context import PlanningContext
 from wbmp.planning.core.costmap import BaseCostmap
 from wbmp.planning.seed.heading_field import heading_free
-from wbmp.planning.seed.lattice import LatticeSearch, SeedOptions
+from wbmp.planning.seed.lattice import LatticeSearch, SeedOptions, _repair_target
 from wbmp.robot import load_robot
 
 #: base box in base_link (DESIGN.md §2), m
@@ -26,6 +26,18 @@ def gap_context(robot, gap=GAP):
     wall_y = np.abs(xs) < 0.05
     blocked = np.zeros((n, n), bool)
     blocked[np.ix_(np.abs(xs) > gap / 2, wall_y)] = True
+    cm = BaseCostmap.from_blocked(blocked, np.array([-3.0, -3.0]), RES)
+    return PlanningContext.build(robot, None, None, None, None, RES, CLEARANCE, costmap=cm)
+
+
+def corridor_context(robot, width=1.1):
+    """6 x 6 m map: a ``width`` m corridor along x in [-1, 2] m (walls 0.1 m thick) at y = 0."""
+    n = int(6.0 / RES)
+    xs = -3.0 + (np.arange(n) + 0.5) * RES
+    blocked = np.zeros((n, n), bool)
+    along = (xs > -1.0) & (xs < 2.0)
+    for side in (-1, 1):
+        blocked[np.ix_(along, np.abs(xs - side * (width / 2 + 0.05)) < 0.05)] = True
     cm = BaseCostmap.from_blocked(blocked, np.array([-3.0, -3.0]), RES)
     return PlanningContext.build(robot, None, None, None, None, RES, CLEARANCE, costmap=cm)
 
@@ -74,3 +86,29 @@ def test_heading_free_sees_the_wall(robot):
     i, j = ctx.costmap.cell_of(np.array([[0.0, 0.0]]))[0]
     assert free[4, i, j] and free[12, i, j]  # ±90°
     assert not free[0, i, j] and not free[8, i, j]  # 0°, 180°
+
+
+def test_route_backs_down_a_corridor_to_a_goal_facing_out(robot):
+    """The goal faces the corridor's near end: the base turns in the room, then reverses in."""
+    ctx = corridor_context(robot)
+    search = LatticeSearch(ctx, SeedOptions(), clearance=CLEARANCE)
+    start, goal = np.array([-2.2, -1.5, 0.5]), np.array([0.6, 0.0, np.pi])
+    route = search.search(start, goal, max_expansions=1000)
+    assert route is not None
+    np.testing.assert_allclose(route[-1, :2], goal[:2], atol=1e-9)
+    assert search.free(route[1:])
+    assert box_hits(ctx, route) == 0
+    inside = route[:, 0] > -0.5  # in the corridor: facing out (west), never turned round
+    assert np.all(np.cos(route[inside, 2]) < -0.95)
+
+
+def test_repair_target_is_a_pose_the_footprint_fits(robot):
+    """A route vertex against the wall is skipped for the next one where the base fits."""
+    ctx = gap_context(robot)
+    search = LatticeSearch(ctx, SeedOptions(), clearance=CLEARANCE)
+    verts = np.array([[-1.5, -1.0], [-0.9, -0.3], [0.0, -0.6], [0.0, 1.0], [0.5, 1.5]])
+    assert not search.free(np.array([[-0.9, -0.3, np.arctan2(-0.3, 0.9)]]))
+    k, pose = _repair_target(search, verts, 1, np.array([0.5, 1.5, 0.0]))
+    assert k == 2
+    np.testing.assert_allclose(pose[:2], verts[2])
+    assert search.free(pose[None]) and box_hits(ctx, pose[None]) == 0

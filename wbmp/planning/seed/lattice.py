@@ -5,10 +5,17 @@ polyline (:mod:`wbmp.planning.seed.route`) and repairs the places where the
 footprint does not fit with a local search. The search is a hybrid-A*
 (Dolgov et al. 2008) on the base costmap: forward and backward arcs and
 straights of fixed length, and turns in place, each checked with the footprint
-circles against the 2-D distance field; the closed set is a coarse (x, y, θ)
-lattice, and the heuristic is the obstacle-aware 2-D distance to the goal
-(Dijkstra on the free cells). The search ends with an analytic
-rotate–drive–rotate connection to the exact goal pose.
+circles against the 2-D distance field (a few nodes expanded at a time, their
+checks in one call); the closed set is a coarse (x, y, θ) lattice, rooted also
+at the nearest lattice heading so that axis-aligned passages are open to it.
+The heuristic is the obstacle-aware 2-D distance to the goal (Dijkstra on the
+free cells) raised to a heading-aware cost-to-go over (cell, heading) states
+where the footprint fits (:mod:`wbmp.planning.seed.heading_field`), so the
+search does not flood the space in front of a gap it cannot turn into. The
+search ends with an analytic rotate–drive–rotate connection to the exact goal
+pose, tried near the goal and, from nodes facing towards or away from it,
+within :data:`SHOT_RADIUS`. Every pose returned but the start is checked with
+:func:`~wbmp.planning.core.costmap.footprint_clearance`.
 
 The resulting base route is resampled at the optimiser's knots; the arm stays
 tucked while driving and unfolds towards the goal configuration over the last
