@@ -44,6 +44,9 @@ NO_WAY_PENALTY = 20.0
 #: cost added to the search's root at the start's own heading when the root turned to the
 #: nearest lattice heading clears the map (see LatticeSearch._roots), m
 UNSNAPPED_COST = 1.0
+#: start-goal distance below which both roots start level (a manoeuvre on the spot, where
+#: the start's own headings are the likelier fit), m
+SHORT_SEARCH = 1.0
 #: nodes taken off the heap and expanded together (their footprint checks in one call)
 BATCH = 4
 #: heap pops of a first search with the 2-D geodesic alone, before the heading-aware
@@ -285,7 +288,7 @@ class LatticeSearch:
         """The search proper: route (M, 3) or None after ``budget`` heap pops or at ``deadline``."""
         # pose, parent index, segment poses (a root's: from the start), family (see _roots)
         nodes, heap = [], []
-        for fam, (seg, g0) in enumerate(self._roots(start)):
+        for fam, (seg, g0) in enumerate(self._roots(start, goal)):
             nodes.append((seg[-1], -1, seg, fam))
             heap.append((g0 + float(h(seg[-1:])[0]), g0, fam))
         heapq.heapify(heap)
@@ -390,14 +393,15 @@ class LatticeSearch:
             self.opts.goal_heading + 2.0 * d
         )
 
-    def _roots(self, start) -> list:
+    def _roots(self, start, goal) -> list:
         """``[(poses (P, 3) from the start, cost)]`` of the search's roots, one per family.
 
         Every primitive changes the heading by whole bins, so the headings a search
         visits are the start's plus multiples of 2π/n_headings. Family 0 is rooted
         at the start; family 1 (when the turn clears the map) after turning in place
         to the nearest heading k·2π/n_headings, so that axis-aligned passages are
-        open to it. The families do not share closed cells.
+        open to it. The families do not share closed cells; family 0 starts
+        :data:`UNSNAPPED_COST` behind unless the goal is within :data:`SHORT_SEARCH`.
         """
         o = self.opts
         dth = 2 * np.pi / o.n_headings
@@ -407,7 +411,9 @@ class LatticeSearch:
             n = max(1, int(np.ceil(abs(turn) * 0.3 / o.sample)))
             lead = np.vstack([start[None], _arc(start, 0.0, turn, n)])
             if self.free(lead[1:]):
-                roots = [(start[None], UNSNAPPED_COST), (lead, abs(turn) * o.turn_cost)]
+                near = np.hypot(*(goal[:2] - start[:2])) < SHORT_SEARCH
+                roots = [(start[None], 0.0 if near else UNSNAPPED_COST)]
+                roots.append((lead, abs(turn) * o.turn_cost))
         return roots
 
     @staticmethod
