@@ -25,7 +25,7 @@ from wbmp.planning.optimise.trajopt import (
     _violation,
 )
 from wbmp.planning.planner import goal_spec, start_configuration, world_index
-from wbmp.planning.seed.lattice import TUCK_FRACTION, build_seed, plan_seed
+from wbmp.planning.seed.plan import TUCK_FRACTION, build_seed, plan_seed
 from wbmp.problem import Problem, load_problem
 from wbmp.robot import load_robot
 

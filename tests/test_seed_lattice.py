@@ -5,8 +5,9 @@ import pytest
 
 from wbmp.planning.core.context import PlanningContext
 from wbmp.planning.core.costmap import BaseCostmap
+from wbmp.planning.seed.base_route import _repair_target
 from wbmp.planning.seed.heading_field import heading_free
-from wbmp.planning.seed.lattice import LatticeSearch, SeedOptions, _repair_target
+from wbmp.planning.seed.lattice import LatticeSearch, SeedOptions
 from wbmp.robot import load_robot
 
 #: base box in base_link (DESIGN.md §2), m

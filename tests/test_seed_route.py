@@ -8,7 +8,9 @@ import pytest
 from wbmp.perception import build_world
 from wbmp.planning import Planner
 from wbmp.planning.planner import world_index
-from wbmp.planning.seed.lattice import SeedOptions, base_route, plan_seed
+from wbmp.planning.seed.base_route import base_route
+from wbmp.planning.seed.lattice import SeedOptions
+from wbmp.planning.seed.plan import plan_seed
 from wbmp.problem import Problem, load_problem
 from wbmp.robot import load_robot
 
@@ -117,7 +119,7 @@ def test_seed_knots_meet_the_arc_condition_and_grow_with_the_route(house, robot)
 
 def test_long_drive_is_a_base_only_part_then_a_whole_body_window(house, robot):
     from wbmp.planning.seed.knots import route_length
-    from wbmp.planning.seed.lattice import WINDOW, plan_seed_split
+    from wbmp.planning.seed.plan import WINDOW, plan_seed_split
 
     qs = robot.home(np.array([-7.42, -2.72, 0.0]))
     qg = robot.home(np.array([6.12, -1.32, 1.57]))

@@ -26,8 +26,9 @@ from wbmp.planning.core.kin import planner_kinematics
 from wbmp.planning.goal.ik import GoalOptions
 from wbmp.planning.optimise.nlp import compiled_nlp
 from wbmp.planning.optimise.trajopt import GoalSpec, TrajectoryOptimiser, TrajoptOptions
-from wbmp.planning.seed.lattice import SeedOptions, plan_seed_split
+from wbmp.planning.seed.lattice import SeedOptions
 from wbmp.planning.seed.passage import unreachable_reason
+from wbmp.planning.seed.plan import plan_seed_split
 from wbmp.planning.verify.coal_check import MotionVerifier
 from wbmp.solution import Solution, Status
 

@@ -3,7 +3,7 @@
 A new obstacle usually blocks a short stretch of the old path. The seed keeps the
 old path before and after that stretch and replaces only the stretch (widened by
 :data:`MARGIN` m of path on each side) with a base route around the obstacle
-(:func:`wbmp.planning.seed.lattice.base_route` between the two ends: the 2-D route
+(:func:`wbmp.planning.seed.base_route.base_route` between the two ends: the 2-D route
 followed by a differential drive, a short hybrid-A* search only where the
 footprint does not fit). The arm keeps the old motion's postures outside the
 stretch and blends between its end postures inside it. The result is resampled
@@ -77,7 +77,8 @@ def repair(ctx, rest_q, margin: float = MARGIN, search_time: float = REPAIR_TIME
         Dense configurations from ``rest_q[0]`` to ``rest_q[-1]``; None when no base
         route joins the two ends of the stretch within ``search_time`` s.
     """
-    from wbmp.planning.seed.lattice import SeedOptions, base_route
+    from wbmp.planning.seed.base_route import base_route
+    from wbmp.planning.seed.lattice import SeedOptions
 
     Q = np.asarray(rest_q, float)
     bad = np.flatnonzero(blocked_rows(ctx, Q))
