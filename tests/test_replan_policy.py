@@ -127,3 +127,46 @@ def test_seed_tucks_an_unfolded_arm_while_driving(robot):
     q_start[3:] = tuck + 0.1
     Q = build_seed(base, q_start, q_goal, 0.4, tuck=tuck)
     np.testing.assert_allclose(Q[1 : k0 + 1, 3:], np.tile(q_start[3:], (k0, 1)))
+
+
+def test_prefix_knots_of_lattice_arcs_time_without_sideways_slip(robot):
+    """A base-only drive as the lattice makes them (turns in place, a reversing arc, two
+    forward arcs, a straight; the pattern of dyn_1_014's replan): its knots lie on the
+    route, arcs are cut every PREFIX_ARC_SPACING, and the timed path keeps the slip bound."""
+    from wbmp.planning.attempts import MAX_LATERAL_SLIP
+    from wbmp.planning.seed.lattice import _arc
+    from wbmp.planning.seed.plan import PREFIX_ARC_SPACING, _prefix_knots
+    from wbmp.planning.timing.robust import time_parameterise_robust
+
+    pose = np.array([5.295, 1.901, -2.52])
+    parts = [pose[None]]
+    moves = ((0, 0.164, 10), (-0.25, -np.pi / 8, 25), (0, -1.178, 20))
+    moves += ((0.25, -np.pi / 8, 25), (0.25, -np.pi / 8, 25), (1.0, 0.0, 100))
+    for length, dth, n in moves:
+        parts.append(_arc(parts[-1][-1], length, dth, n))
+    route = np.vstack(parts)
+    Q = _prefix_knots(route, np.r_[pose, robot.home(np.zeros(3))[3:]])
+    step = np.diff(Q[:, :3], axis=0)
+    length = np.hypot(step[:, 0], step[:, 1])
+    arcs = (np.abs(step[:, 2]) > 1e-9) & (length > 1e-9)
+    assert arcs.sum() >= 3 * int(np.ceil(0.25 / PREFIX_ARC_SPACING))
+    assert length[arcs].max() <= PREFIX_ARC_SPACING + 1e-9
+    d = np.min(np.linalg.norm(route[None, :, :2] - Q[:, None, :2], axis=2), axis=1)
+    assert d.max() < 0.01  # every knot on the route
+    problem = load_problem(ROOT / "problems" / "open_room.yaml")
+    limits = problem.options.limits.apply(robot.limits)
+    timed = time_parameterise_robust(Q, limits, robot, 0.01)
+    assert timed.ok and timed.lateral_slip_m <= MAX_LATERAL_SLIP
+
+
+def test_a_graze_far_ahead_is_looked_at_again_not_replanned():
+    """dyn_1_020: Kinect noise near the target grazes the end of the motion 4 s ahead at
+    t = 0.2 s; the robot drives on and replans only after the box is put down (0.65 s)."""
+    from wbmp.run import run
+
+    r = run(ROOT / "problems" / "bench_dynamic" / "dyn_1_020.yaml")
+    assert r.success, r.message
+    assert r.replans and all(
+        x.t - x.solution.metrics.extra["drive_on_s"] >= 0.65 for x in r.replans
+    )
+    assert r.min_true_clearance > 0.0

@@ -5,10 +5,11 @@ once. If the old motion stays clear of the map for a while, it keeps following i
 up to :data:`DRIVE_ON` s while the replan runs (planning overlaps driving instead of
 waiting), and brakes along its path from there (:mod:`wbmp.run.braking`); the new
 motion starts where that stop ends. This is chosen only when the driven stretch and
-the stop keep at least :data:`DRIVE_ON_CLEARANCE` from the map and the first
+the stop keep at least :data:`DRIVE_ON_CLEARANCE` from the map, the first
 collision of the old motion is at least :data:`DRIVE_ON_MARGIN` s after the stop
-ends, so the robot never drives towards a change it has just seen closer than it
-would otherwise stop. Otherwise it brakes at once (the handover is the trigger).
+ends, and the robot comes to rest where the map leaves it at least as much room as
+where braking at once would (a tighter spot made a replan of dyn_1_001 find no way
+out). Otherwise it brakes at once (the handover is the trigger).
 
 The new motion still starts at rest: the optimiser and the timing stage plan from a
 state at rest, and blending into the new motion at speed is not done.
@@ -89,4 +90,8 @@ def handover(check, traj, i: int, t_collide: float, limits, dt: float) -> Handov
     path = np.vstack([traj.q[i : j + 1], stop["q"]])
     if check.clearances(path)[0].min() < DRIVE_ON_CLEARANCE:
         return Handover(i, 0.0)
+    now = brake_along(traj, i, limits, dt)
+    ends = check.clearances(np.vstack([now["q"][-1], stop["q"][-1]]))[0]
+    if ends[1] < ends[0]:
+        return Handover(i, 0.0, now)  # it would stop somewhere tighter: less room to replan
     return Handover(j, float(traj.t[j]) - t_i, stop)

@@ -10,7 +10,8 @@ Timeline (simulated time ``t``, DESIGN.md §3.2 / §4.1):
    and checks the rest of the commanded motion against the updated map with the
    optimiser's geometry (:class:`wbmp.run.check.MotionCheck`: spheres in the SDF,
    the base's footprint in the costmap of its height band).
-3. When some part comes closer than ``TRIGGER_CLEARANCE`` to the map, it replans
+3. When some part comes closer than ``TRIGGER_CLEARANCE`` to the map (a mere graze,
+   less than ``GRAZE_DEPTH`` deep, only within ``GRAZE_HORIZON`` s), it replans
    (:func:`wbmp.run.replan.replan`: stop along the path, then a new motion), from
    its current state or, when the old motion stays clear for a while, from a state
    up to ``DRIVE_ON`` s further along it: the robot keeps driving while the replan
@@ -42,6 +43,10 @@ TRIGGER_CLEARANCE = -0.025
 #: depth (m) behind each Kinect return counted as occupied until seen free (the unseen
 #: back of a box that appeared; ``World.integrate_depth(shadow=...)``)
 SHADOW_DEPTH = 0.25
+#: a rest of the motion that only grazes the map (no deeper than this, m) triggers a replan
+#: only once it is within ``GRAZE_HORIZON`` s: later frames from closer (less Kinect
+#: noise) often clear it, and a replan to a goal the noise crowds often fails
+GRAZE_DEPTH, GRAZE_HORIZON = 0.05, 2.0
 #: replans allowed in one run
 MAX_REPLANS = 8
 
@@ -134,10 +139,13 @@ def run(
         k += 1
         if clr >= TRIGGER_CLEARANCE:
             continue
+        t_first, first_part = first_collision(check, traj, i, check_stride, TRIGGER_CLEARANCE)
+        if clr > -GRAZE_DEPTH and t_first - traj.t[i] > GRAZE_HORIZON:
+            log.debug("t = %.2f s: a graze (%+.3f m) at %.2f s; looking again", tk, clr, t_first)
+            continue
         if len(result.replans) >= MAX_REPLANS:
             status, message = "infeasible", f"gave up after {MAX_REPLANS} replans"
             break
-        t_first, first_part = first_collision(check, traj, i, check_stride, TRIGGER_CLEARANCE)
         t_deep = traj.t[min(i + j * check_stride, len(traj.t) - 1)]
         trigger = (
             f"remaining motion ({first_part or part}) closer than {TRIGGER_CLEARANCE:+.3f} m "

@@ -71,8 +71,8 @@ _ROUTES: dict = {}
 #: length from which a drive is split into a base-only part and that window
 WINDOW = 5.0
 LONG_ROUTE = 8.0
-#: knot spacing of the base-only part of a long drive, m
-PREFIX_SPACING = 0.5
+#: knot spacing of the base-only part of a long drive: straights and turns, arcs (m)
+PREFIX_SPACING, PREFIX_ARC_SPACING = 0.5, 0.1
 
 
 def plan_seed(
@@ -154,12 +154,27 @@ def _split_index(route, window):
 
 
 def _prefix_knots(route, q_start) -> np.ndarray:
-    """Knots (P, 9) of a base-only route with the arm held in its start posture."""
-    from wbmp.planning.seed.knots import _pieces
+    """Knots (P, 9) of a base-only route with the arm held in its start posture.
 
-    n = max(len(_pieces(route)) + 1, int(np.ceil(route_length(route) / PREFIX_SPACING)) + 1)
-    base = piecewise_knots(route, n)
-    if base is None:
-        base, _ = resample_route(route, n)
+    A knot at every piece boundary (turn, straight, arc), straights and turns cut
+    every :data:`PREFIX_SPACING` m and arcs every :data:`PREFIX_ARC_SPACING` m: the
+    timing stage's path through the knots smooths the curvature jump where an arc
+    meets a turn in place or a straight over the adjacent interval, and over a whole
+    0.5 m arc of the lattice that left 6 cm of sideways slip (dyn_1_014).
+    """
+    from wbmp.planning.seed.knots import TURN_WEIGHT, _pieces
+
+    r = np.asarray(route, float).copy()
+    r[:, 2] = np.unwrap(r[:, 2])
+    out = [r[0]]
+    for a, b in _pieces(r):
+        seg = r[a : b + 1]
+        dd = np.diff(seg, axis=0)
+        arc = np.hypot(dd[:, 0], dd[:, 1]).sum() > 1e-9 and np.abs(dd[:, 2]).sum() > 1e-9
+        s = np.r_[0.0, np.cumsum(np.hypot(dd[:, 0], dd[:, 1]) + TURN_WEIGHT * np.abs(dd[:, 2]))]
+        k = max(1, int(np.ceil(s[-1] / (PREFIX_ARC_SPACING if arc else PREFIX_SPACING))))
+        t = np.linspace(0.0, s[-1], k + 1)[1:]
+        out += [np.array([np.interp(ti, s, seg[:, i]) for i in range(3)]) for ti in t]
+    base = np.array(out)
     base[0] = q_start[:3]
     return np.hstack([base, np.repeat(np.asarray(q_start, float)[None, 3:], len(base), axis=0)])
