@@ -58,10 +58,10 @@ class PlannerOptions:
     truth_report: bool = True
 
 
-#: optimiser time (s) of a replan's warm seed, checked between its rounds: the warm seeds
-#: that gave a motion in ``wbmp bench --dynamic`` took at most 0.21 s; what is left goes to
-#: new goals and the lattice seed to the old goal when it fails
-WARM_TIME = 0.3
+#: SCP rounds of a replan's warm seed (a count, not a time, so that the same run gives the
+#: same motion on any machine): the warm seeds that gave a motion in ``wbmp bench
+#: --dynamic`` took one to three (19 replans); new goals and the old goal follow
+WARM_ROUNDS = 3
 #: a replan's optimiser gives up on a stalled linearisation (``TrajoptOptions.stall_ratio``)
 REPLAN_STALL_RATIO = 0.9
 #: IPOPT iterations per round of a replan (its successful rounds took 11-56 in
@@ -201,7 +201,7 @@ class Planner:
         (a closed door: ``unreachable_goal`` at once); when the map does not hold the
         old goal ``warm.goal`` (its footprint clear, the rest at most
         :data:`WARM_GOAL_DEPTH` deep), the optimiser from ``warm.seed`` (no goal search,
-        no whole-route search; rounds start within :data:`WARM_TIME` s);
+        no whole-route search; at most :data:`WARM_ROUNDS` SCP rounds);
         when the old goal keeps the clearance, a lattice seed to it; then new goal
         candidates as :meth:`plan`. When the warm seed was tried and failed, the first
         new goal comes before the old goal (the warm seed ends in the old goal's final
@@ -255,9 +255,11 @@ class Planner:
             with clock.stage("seed", "the old motion repaired around the change"):
                 seed = warm.seed(ctx)
             if seed is not None:
-                budget = min(WARM_TIME, problem.options.time_limit)
                 args = (problem, ctx, verifier, limits, None, seed, goal, clock)
-                out = self._optimise(*args, time_limit=budget, end_clearance=warm.end_clearance)
+                warm_opts = _replace(self.options.trajopt, max_rounds=WARM_ROUNDS)
+                out = _replace_trajopt(self, warm_opts)._optimise(
+                    *args, end_clearance=warm.end_clearance
+                )
                 if isinstance(out, Solution) and out.success:
                     return out, "seed"
                 log.debug("replan: the warm seed gave %s (%s)", out.status, out.message)
@@ -532,6 +534,15 @@ def _add_execution_check(sol, timed, robot, seed) -> None:
             "execution_final_tool_error_m": float(rep.final_tool_error_m),
         }
     )
+
+
+def _replace_trajopt(planner, trajopt):
+    """A shallow copy of ``planner`` whose optimiser options are ``trajopt``."""
+    import copy
+
+    out = copy.copy(planner)
+    out.options = _replace(planner.options, trajopt=trajopt)
+    return out
 
 
 def _replace(obj, **kw):

@@ -23,9 +23,10 @@ def _interp(t, arr, s):
     return (1 - w) * arr[i] + w * arr[i + 1]
 
 
-def _step(t, g, amax, s, sd, dt, iters: int = 30):
+def _step(t, g, amax, s, sd, dt, iters: int = 12):
     """Next (s, ṡ): the hardest deceleration whose speed change over ``dt`` keeps every
-    generalised speed (rows of ``g``) within ``amax`` (bisection on s̈ in [-ṡ/dt, 0])."""
+    generalised speed (rows of ``g``) within ``amax`` (bisection on s̈ in [-ṡ/dt, 0],
+    ``iters`` halvings: s̈ within ṡ/dt/4096, the feasible end kept)."""
     g0 = _interp(t, g, s) * sd
 
     def advance(sdd):
