@@ -30,6 +30,7 @@ from wbmp.planning.seed.lattice import SeedOptions
 from wbmp.planning.seed.passage import unreachable_reason
 from wbmp.planning.seed.plan import plan_seed_split
 from wbmp.planning.verify.coal_check import MotionVerifier
+from wbmp.planning.warm import WarmStart  # noqa: F401  (re-exported: the replan's API)
 from wbmp.solution import Solution, Status
 
 log = logging.getLogger("wbmp")
@@ -58,51 +59,9 @@ class PlannerOptions:
     truth_report: bool = True
 
 
-#: SCP rounds of a replan's warm seed (a count, not a time, so that the same run gives the
-#: same motion on any machine): the warm seeds that gave a motion in ``wbmp bench
-#: --dynamic`` took one to three (19 replans); new goals and the old goal follow
-WARM_ROUNDS = 3
-#: a replan's optimiser gives up on a stalled linearisation (``TrajoptOptions.stall_ratio``)
-REPLAN_STALL_RATIO = 0.9
-#: IPOPT iterations per round of a replan (its successful rounds took 11-56 in
-#: ``wbmp bench --dynamic``; a round that needs 200 is far from a motion)
-REPLAN_MAX_ITER = 80
 #: contact (m) between evaluation points found by the exact check that is re-optimised with
 #: the clearance raised by it (more is not a near miss)
 REFINE_PENETRATION = 0.05
-#: the warm seed is tried when the old goal configuration is at most this deep in the map, m
-WARM_GOAL_DEPTH = 0.02
-
-
-@dataclass(frozen=True)
-class WarmStart:
-    """What a replan reuses from the motion it replaces (:meth:`Planner.plan_warm`).
-
-    Attributes
-    ----------
-    goal : ndarray (9,) or None
-        The old motion's final configuration, tried before any goal search.
-    seed : callable(PlanningContext) -> ndarray (N, 9) or None, optional
-        The optimiser's seed from the start towards ``goal`` (e.g. the rest of the old
-        motion repaired around the change, :func:`wbmp.run.warmstart.seed_from_rest`);
-        returning None skips it.
-    end_clearance : float or None
-        Clearance (m) the arm keeps over the final approach to ``goal`` when it is less
-        than the problem's (the map leaves less at a noisy target), see
-        :meth:`wbmp.planning.optimise.trajopt.TrajectoryOptimiser.solve`.
-    """
-
-    goal: np.ndarray | None = None
-    seed: object = None
-    end_clearance: float | None = None
-
-
-@dataclass(frozen=True)
-class _GoalConfiguration:
-    """A goal candidate given as a configuration (9,) (``end_clearance``: see WarmStart)."""
-
-    q: np.ndarray
-    end_clearance: float | None = None
 
 
 #: the stage clock and timings of :mod:`wbmp.planning.attempts` (old names kept for callers)
@@ -194,106 +153,13 @@ class Planner:
 
         return replan(self, solution, world, t, q, qd, stop=stop)
 
-    def plan_warm(self, problem, world, warm: WarmStart) -> Solution:
-        """Plan ``problem`` (its start: a state at rest) in ``world``, reusing an old motion.
+    def plan_warm(self, problem, world, warm) -> Solution:
+        """Plan ``problem`` (its start: a state at rest) in ``world``, reusing an old motion
+        (:class:`wbmp.planning.warm.WarmStart`): the replan's planning step, see
+        :func:`wbmp.planning.warm.plan_warm`."""
+        from wbmp.planning.warm import plan_warm
 
-        The replan's planning step (:mod:`wbmp.run.replan`). In order: the early checks
-        (a closed door: ``unreachable_goal`` at once); when the map does not hold the
-        old goal ``warm.goal`` (its footprint clear, the rest at most
-        :data:`WARM_GOAL_DEPTH` deep), the optimiser from ``warm.seed`` (no goal search,
-        no whole-route search; at most :data:`WARM_ROUNDS` SCP rounds);
-        when the old goal keeps the clearance, a lattice seed to it; then new goal
-        candidates as :meth:`plan`. When the warm seed was tried and failed, the first
-        new goal comes before the old goal (the warm seed ends in the old goal's final
-        approach, which is then likely blocked: in ``wbmp bench --dynamic`` this took
-        the replans that found it so from 2-2.5 s to under 1 s). No
-        execution check or truth report (they are evaluations, and a replan is timed).
-        ``metrics.extra["warm_start"]`` says which step gave the result: ``"seed"``,
-        ``"old_goal"``, ``"new_goal"`` or ``"early"``.
-        """
-        import copy
-
-        fast = copy.copy(self)
-        trajopt = _replace(
-            self.options.trajopt, stall_ratio=REPLAN_STALL_RATIO, max_iter=REPLAN_MAX_ITER
-        )
-        fast.options = _replace(self.options, execution_check=False, trajopt=trajopt)
-        robot = self._robot_for(problem)
-        opts = problem.options
-        clock = StageClock(None)
-        with clock.stage("map", "indexing the map (costmap, verifier mesh)"):
-            ctx, verifier = world_index(world, robot, opts.clearance)
-        limits = opts.limits.apply(robot.limits)
-        q_start = start_configuration(problem, robot)
-        goal = goal_spec(problem)
-        early = self._early_status(ctx, verifier, q_start, goal)
-        if early is not None:
-            sol, used = self._fail(problem, early[0], early[1], clock), "early"
-        else:
-            args = (problem, ctx, verifier, limits, q_start, goal, clock)
-            sol, used = fast._warm_attempts(warm, *args)
-        sol.metrics.extra["warm_start"] = used
-        sol.world, sol.problem_spec = world, problem
-        return sol
-
-    def _warm_attempts(self, warm, problem, ctx, verifier, limits, q_start, goal, clock):
-        """(Solution, step) of :meth:`plan_warm` after its early checks."""
-        seedable, first, warm_failed = False, [], False
-        if warm.goal is not None:
-            from wbmp.planning.core.costmap import footprint_clearance
-
-            q_old = np.asarray(warm.goal, float)
-            dm, _, ds = verifier.clearances(q_old)
-            fc = footprint_clearance(ctx.costmap, robot_circles(ctx), q_old[None, :3])[0]
-            # the optimiser may still move a goal the map grazes; a lattice search to a
-            # goal pose closer than the clearance would only exhaust its budget
-            seedable = fc >= 0.0 and dm > -WARM_GOAL_DEPTH and ds > 0.0
-            ok = fc >= ctx.circle_clearance and min(dm, ds) > 0.0
-            first = [_GoalConfiguration(q_old, warm.end_clearance)] if ok else []
-            log.debug("replan: old goal map %.3f, footprint %.3f, self %.3f m", dm, fc, ds)
-        if seedable and warm.seed is not None:
-            with clock.stage("seed", "the old motion repaired around the change"):
-                seed = warm.seed(ctx)
-            if seed is not None:
-                args = (problem, ctx, verifier, limits, None, seed, goal, clock)
-                warm_opts = _replace(self.options.trajopt, max_rounds=WARM_ROUNDS)
-                out = _replace_trajopt(self, warm_opts)._optimise(
-                    *args, end_clearance=warm.end_clearance
-                )
-                if isinstance(out, Solution) and out.success:
-                    return out, "seed"
-                log.debug("replan: the warm seed gave %s (%s)", out.status, out.message)
-                # its final approach is the old goal's: a new goal comes first (below)
-                warm_failed = True
-        new = goal_candidates(ctx, q_start, goal, self.options.goal)
-        tried = []
-
-        def cands():
-            if warm_failed:
-                c = next(new, None)
-                if c is not None:
-                    tried.append("new_goal")
-                    yield c
-            for c in first:
-                tried.append("old_goal")
-                yield c
-            for c in new:
-                tried.append("new_goal")
-                yield c
-
-        def attempt(cand, unfold):
-            return self._attempt(problem, ctx, verifier, limits, q_start, goal, clock, cand, unfold)
-
-        sol = try_candidates(
-            problem,
-            cands(),
-            clock,
-            attempt,
-            max_candidates=self.options.max_candidates + len(first),
-            variants=(self.options.seed.unfold_fraction, 0.8),
-            time_limit=problem.options.time_limit,
-        )
-        return sol, (tried[-1] if tried else "new_goal")
+        return plan_warm(self, problem, world, warm)
 
     # ------------------------------------------------------------------
     def _plan_in_world(self, problem, robot, world, clock) -> Solution:
@@ -387,7 +253,7 @@ class Planner:
         """Optimisation from ``seed`` (N, 9), finish, and one refinement on small contact;
         ``prefix`` (P, 9) or None: a base-only drive before the seed; ``time_limit`` (s)
         caps the optimiser's time further; ``end_clearance`` (m) or None: the arm's
-        clearance over the final approach (:class:`WarmStart`)."""
+        clearance over the final approach (:class:`wbmp.planning.warm.WarmStart`)."""
         opts = problem.options
         _ensure_nlp(ctx.robot, len(seed), self.options.trajopt.compiled, clock)
         left = opts.time_limit - clock.elapsed()

@@ -28,7 +28,7 @@ import time
 
 import numpy as np
 
-from wbmp.planning.planner import WarmStart
+from wbmp.planning.warm import WarmStart
 from wbmp.run.braking import brake_along
 from wbmp.run.stitch import make_trajectory, sample_index
 from wbmp.run.warmstart import seed_from_rest

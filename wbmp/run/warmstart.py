@@ -106,7 +106,7 @@ def repair(ctx, rest_q, margin: float = MARGIN, search_time: float = REPAIR_TIME
 
 
 def seed_from_rest(rest_q, n_knots: int | None = None):
-    """A seed function ``f(ctx) -> (N, 9) or None`` for :class:`wbmp.planning.planner.WarmStart`.
+    """A seed function ``f(ctx) -> (N, 9) or None`` for :class:`wbmp.planning.warm.WarmStart`.
 
     ``n_knots`` None: the knot count of the repaired path's length
     (:func:`wbmp.planning.seed.knots.knots_for`).
