@@ -52,17 +52,16 @@ class Handover:
     stop: dict | None = None
 
 
-def first_collision(check, traj, i: int, stride: int, threshold: float) -> tuple[float, str]:
-    """Time (s) of the first sample of ``traj`` from ``i`` on (every ``stride``-th) closer
-    than ``threshold`` to the map, and what is closest there (``"base"`` or ``"arm"``);
-    ``(inf, "")`` when none is."""
-    rows = np.arange(i, len(traj.t), stride)
-    per, base = check.clearances(traj.q[rows])
-    bad = np.flatnonzero(per < threshold)
+def first_collision(t, per, base, threshold: float) -> tuple[float, str]:
+    """Time (s) of the first of the checked samples (times ``t`` (K,), clearances ``per``
+    (K,) m, base closest ``base`` (K,) bool: :meth:`wbmp.run.check.MotionCheck.clearances`)
+    closer than ``threshold`` to the map, and what is closest there (``"base"`` or
+    ``"arm"``); ``(inf, "")`` when none is."""
+    bad = np.flatnonzero(np.asarray(per) < threshold)
     if bad.size == 0:
         return np.inf, ""
     j = int(bad[0])
-    return float(traj.t[rows[j]]), ("base" if base[j] else "arm")
+    return float(t[j]), ("base" if base[j] else "arm")
 
 
 def stop_time_bound(traj, j: int, limits) -> float:

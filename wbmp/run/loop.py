@@ -29,6 +29,8 @@ import dataclasses
 import logging
 import time
 
+import numpy as np
+
 from wbmp.run.check import MotionCheck
 from wbmp.run.handover import Handover, first_collision, handover
 from wbmp.run.result import ReplanRecord, RunResult, replan_stages
@@ -133,20 +135,22 @@ def run(
         region = world.integrate_depth(depth, T, shadow=SHADOW_DEPTH)
         t1 = time.perf_counter()
         check.update(region)
-        rest = traj.q[i::check_stride]
-        clr, j, part = check.clearance(rest)
+        rows = np.arange(i, len(traj.t), check_stride)
+        per, base = check.clearances(traj.q[rows])
+        j = int(np.argmin(per))
+        clr, part = float(per[j]), ("base" if base[j] else "arm")
         result.timings.append({"fuse_s": t1 - t0, "check_s": time.perf_counter() - t1})
         k += 1
         if clr >= TRIGGER_CLEARANCE:
             continue
-        t_first, first_part = first_collision(check, traj, i, check_stride, TRIGGER_CLEARANCE)
+        t_first, first_part = first_collision(traj.t[rows], per, base, TRIGGER_CLEARANCE)
         if clr > -GRAZE_DEPTH and t_first - traj.t[i] > GRAZE_HORIZON:
             log.debug("t = %.2f s: a graze (%+.3f m) at %.2f s; looking again", tk, clr, t_first)
             continue
         if len(result.replans) >= MAX_REPLANS:
             status, message = "infeasible", f"gave up after {MAX_REPLANS} replans"
             break
-        t_deep = traj.t[min(i + j * check_stride, len(traj.t) - 1)]
+        t_deep = traj.t[rows[j]]
         trigger = (
             f"remaining motion ({first_part or part}) closer than {TRIGGER_CLEARANCE:+.3f} m "
             f"to the map from t = {min(t_first, t_deep):.2f} s (deepest {clr:+.3f} m ({part}) "
