@@ -132,16 +132,24 @@ class Planner:
             sol.problem_file = str(problem.source)
         return sol
 
-    def prepare(self, problem) -> float:
+    def prepare(self, problem, replans: bool = False) -> float:
         """Set up the trajectory NLP of every knot count ``problem`` may use (s taken).
 
         :meth:`plan` sets each up on first use (about 0.25 s per knot count, reported as
         ``nlp_build``); a benchmark calls this once so that no timed plan pays for it.
+        ``replans``: also the IPOPT instances of a replan's shorter rounds
+        (:data:`wbmp.planning.warm.REPLAN_MAX_ITER`), as ``wbmp run`` does before it
+        starts, so that no timed replan pays for them either.
         """
+        from wbmp.planning.warm import REPLAN_MAX_ITER
+
         t0 = time.perf_counter()
         robot = self._robot_for(problem)
         for n in _knot_counts(problem):
-            compiled_nlp(robot, n, compiled=self.options.trajopt.compiled)
+            nlp = compiled_nlp(robot, n, compiled=self.options.trajopt.compiled)
+            if replans:
+                for warm in (False, True):
+                    nlp.solver_with(warm, REPLAN_MAX_ITER)
         return time.perf_counter() - t0
 
     def replan(self, solution, world, t, q, qd, stop=None) -> Solution:

@@ -110,6 +110,9 @@ def run(
     planner = planner or Planner()
     robot = planner._robot_for(problem)
     t_wall = time.perf_counter()
+    # one-off set-up, as a robot's start-up: the NLP of every knot count and the solvers of
+    # a replan's rounds (else the first replan with a new knot count pays ~0.1-0.3 s)
+    planner.prepare(problem, replans=True)
     world = build_world(problem, robot, progress=progress)
     world.primitives = []  # the planner decides from the map only
     _hit_dominant(world.grid)
