@@ -53,10 +53,7 @@ def test_end_allowance_excuses_the_final_approach_only(robot):
     end = opt._end_allowance(0.02)
     assert end[-1] == pytest.approx(0.03) and end[nlp.M - 2 * END_KNOTS + 1] == pytest.approx(0.03)
     assert not end[: nlp.M - 2 * END_KNOTS + 1].any()
-    relax = np.zeros(nlp.n_slots)
-    for m in np.flatnonzero(end):
-        r = nlp.rows(m)
-        relax[r.start : r.start + len(nlp.sphere_slots)] += end[m]
+    relax = np.zeros(nlp.n_slots)  # no start relaxation
     ok = {"spheres": np.full((nlp.M, 4), 0.1), "circles": np.full((nlp.M, 2), 0.1)}
     # a sphere 2.5 cm short of the clearance at the last knot: excused (3 cm allowed)
     s = {k: v.copy() for k, v in ok.items()}

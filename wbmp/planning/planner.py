@@ -246,22 +246,12 @@ class Planner:
         return self._optimise(*args, end_clearance=end)
 
     def _optimise(
-        self,
-        problem,
-        ctx,
-        verifier,
-        limits,
-        prefix,
-        seed,
-        goal,
-        clock,
-        time_limit=None,
-        end_clearance=None,
+        self, problem, ctx, verifier, limits, prefix, seed, goal, clock, end_clearance=None
     ):
         """Optimisation from ``seed`` (N, 9), finish, and one refinement on small contact;
-        ``prefix`` (P, 9) or None: a base-only drive before the seed; ``time_limit`` (s)
-        caps the optimiser's time further; ``end_clearance`` (m) or None: the arm's
-        clearance over the final approach (:class:`wbmp.planning.warm.WarmStart`)."""
+        ``prefix`` (P, 9) or None: a base-only drive before the seed; ``end_clearance``
+        (m) or None: the arm's clearance over the final approach
+        (:class:`wbmp.planning.warm.WarmStart`)."""
         opts = problem.options
         _ensure_nlp(ctx.robot, len(seed), self.options.trajopt.compiled, clock)
         left = opts.time_limit - clock.elapsed()
@@ -269,7 +259,7 @@ class Planner:
             res = TrajectoryOptimiser(ctx, len(seed), self.options.trajopt).solve(
                 seed,
                 goal,
-                time_limit=max(0.5, left) if time_limit is None else min(left, time_limit),
+                time_limit=max(0.5, left),
                 progress=clock.progress,
                 end_clearance=end_clearance,
             )

@@ -70,9 +70,25 @@ class BaseCostmap:
         return self.dist.shape
 
     def query(self, xy) -> np.ndarray:
-        """Bilinear distance (M,) at world points ``xy`` (M, 2), m (see
-        :meth:`query_with_gradient`)."""
-        v, _ = self.query_with_gradient(xy)
+        """Bilinear distance (M,) at world points ``xy`` (M, 2), m: the value of
+        :meth:`query_with_gradient` (the same arithmetic in the same order) without the
+        gradient; the footprint checks of the seed searches spend most of their time here."""
+        xy = np.atleast_2d(np.asarray(xy, float))
+        nx, ny = self.dist.shape
+        g_raw = (xy - self.origin) / self.resolution - 0.5
+        g = np.clip(g_raw, 0, [nx - 1 - 1e-9, ny - 1 - 1e-9])
+        i0 = np.floor(g).astype(int)
+        f = g - i0
+        i, j = i0[:, 0], i0[:, 1]
+        i1, j1 = np.minimum(i + 1, nx - 1), np.minimum(j + 1, ny - 1)
+        d = self.dist
+        fx, fy = f[:, 0], f[:, 1]
+        v = d[i, j] * (1 - fx) * (1 - fy) + d[i1, j] * fx * (1 - fy) + d[i, j1] * (1 - fx) * fy
+        v = v + d[i1, j1] * fx * fy
+        off = g - g_raw
+        if np.any(off):
+            dist_out = np.linalg.norm(off * self.resolution, axis=1)
+            v = np.where(dist_out > 1e-12, v - dist_out, v)
         return v
 
     def query_with_gradient(self, xy):
@@ -135,32 +151,8 @@ def footprint_clearance(costmap: BaseCostmap, circles, poses) -> np.ndarray:
     """Smallest (distance - circle radius) (P,) over the footprint, for poses (P, 3)."""
     poses = np.atleast_2d(poses)
     pts = footprint_points(circles, poses).reshape(-1, 2)
-    d = _distance(costmap, pts).reshape(len(poses), len(circles)) - circles[:, 2]
+    d = costmap.query(pts).reshape(len(poses), len(circles)) - circles[:, 2]
     return d.min(axis=1)
-
-
-def _distance(costmap: BaseCostmap, xy) -> np.ndarray:
-    """The value of :meth:`BaseCostmap.query` (M,) at ``xy`` (M, 2), m, without the gradient.
-
-    The same arithmetic, in the same order (the results are identical); the
-    footprint checks of the seed searches spend most of their time here.
-    """
-    nx, ny = costmap.dist.shape
-    g_raw = (xy - costmap.origin) / costmap.resolution - 0.5
-    g = np.clip(g_raw, 0, [nx - 1 - 1e-9, ny - 1 - 1e-9])
-    i0 = np.floor(g).astype(int)
-    f = g - i0
-    i, j = i0[:, 0], i0[:, 1]
-    i1, j1 = np.minimum(i + 1, nx - 1), np.minimum(j + 1, ny - 1)
-    d = costmap.dist
-    fx, fy = f[:, 0], f[:, 1]
-    v = d[i, j] * (1 - fx) * (1 - fy) + d[i1, j] * fx * (1 - fy) + d[i, j1] * (1 - fx) * fy
-    v = v + d[i1, j1] * fx * fy
-    off = g - g_raw
-    if np.any(off):
-        dist_out = np.linalg.norm(off * costmap.resolution, axis=1)
-        v = np.where(dist_out > 1e-12, v - dist_out, v)
-    return v
 
 
 def free_components(costmap: BaseCostmap, radius: float) -> np.ndarray:

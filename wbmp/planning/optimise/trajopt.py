@@ -187,7 +187,8 @@ class TrajectoryOptimiser:
             # the same heading, unwrapped next to where the seed ends (no extra turn of 2π)
             th = seed[-1, 2] + np.angle(np.exp(1j * (goal.base[2] - seed[-1, 2])))
             goal = dataclasses.replace(goal, base=(goal.base[0], goal.base[1], float(th)))
-        relax, end = self._start_relaxation(seed), self._end_allowance(end_clearance)
+        start, end = self._start_relaxation(seed), self._end_allowance(end_clearance)
+        relax = start.copy()
         for m in np.flatnonzero(end):
             r = self.nlp.rows(m)
             relax[r.start : r.start + len(self.nlp.sphere_slots)] += end[m]
@@ -211,7 +212,7 @@ class TrajectoryOptimiser:
             status = stats.get("return_status", "unknown")
             Q_new = np.asarray(sol["x"]).reshape(self.N, 9)
             fields = FieldData.at(self.ctx, Q_new)
-            viol = _violation(fields.slacks(self.ctx), relax, self.nlp, end)
+            viol = _violation(fields.slacks(self.ctx), start, self.nlp, end)
             step = float(np.abs(Q_new - Q).max())
             Q = Q_new
             if progress is not None:
@@ -294,12 +295,10 @@ class TrajectoryOptimiser:
 
 
 def _violation(slacks, relax, nlp, end=None) -> float:
-    """Largest violation (m) over all collision constraints, the start relaxation (the
-    first row's of each point, all rows) and ``end`` (M,) (the spheres') allowed."""
+    """Largest violation (m) over all collision constraints, the start relaxation ``relax``
+    (the first row's of each point, all rows) and ``end`` (M,) (the spheres') allowed."""
     first = [nlp.rows(m).start for m in range(nlp.M)]
     allow = relax[first] if len(relax) else np.zeros(nlp.M)
-    if end is not None:
-        allow = allow - end  # relax[first] includes the spheres' end allowance
     worst = 0.0
     for name, v in slacks.items():
         a = allow[: len(v)] + (end[: len(v)] if end is not None and name == "spheres" else 0.0)

@@ -80,11 +80,16 @@ def piecewise_knots(route, n_knots: int):
     alloc = 1 + np.floor(share).astype(int)
     rest = m - alloc.sum()
     alloc[np.argsort(-(share - np.floor(share)))[:rest]] += 1
-    out = [r[0]]
+    out = [r[:1]]
     for (a, b), k in zip(pieces, alloc, strict=True):
-        seg = r[a : b + 1]
-        dd = np.diff(seg, axis=0)
-        s = np.r_[0.0, np.cumsum(np.hypot(dd[:, 0], dd[:, 1]) + TURN_WEIGHT * np.abs(dd[:, 2]))]
-        t = np.linspace(0.0, s[-1], k + 1)[1:]
-        out += [np.array([np.interp(ti, s, seg[:, i]) for i in range(3)]) for ti in t]
-    return np.array(out)
+        out.append(piece_knots(r[a : b + 1], k))
+    return np.vstack(out)
+
+
+def piece_knots(seg, k: int) -> np.ndarray:
+    """The ``k`` knots (k, 3) after the first pose of one piece ``seg`` (M, 3) of a route,
+    evenly spaced in its :func:`route_length` (the last at its end)."""
+    dd = np.diff(seg, axis=0)
+    s = np.r_[0.0, np.cumsum(np.hypot(dd[:, 0], dd[:, 1]) + TURN_WEIGHT * np.abs(dd[:, 2]))]
+    t = np.linspace(0.0, s[-1], k + 1)[1:]
+    return np.column_stack([np.interp(t, s, seg[:, i]) for i in range(3)])

@@ -162,19 +162,17 @@ def _prefix_knots(route, q_start) -> np.ndarray:
     meets a turn in place or a straight over the adjacent interval, and over a whole
     0.5 m arc of the lattice that left 6 cm of sideways slip (dyn_1_014).
     """
-    from wbmp.planning.seed.knots import TURN_WEIGHT, _pieces
+    from wbmp.planning.seed.knots import _pieces, piece_knots
 
     r = np.asarray(route, float).copy()
     r[:, 2] = np.unwrap(r[:, 2])
-    out = [r[0]]
+    out = [r[:1]]
     for a, b in _pieces(r):
         seg = r[a : b + 1]
         dd = np.diff(seg, axis=0)
         arc = np.hypot(dd[:, 0], dd[:, 1]).sum() > 1e-9 and np.abs(dd[:, 2]).sum() > 1e-9
-        s = np.r_[0.0, np.cumsum(np.hypot(dd[:, 0], dd[:, 1]) + TURN_WEIGHT * np.abs(dd[:, 2]))]
-        k = max(1, int(np.ceil(s[-1] / (PREFIX_ARC_SPACING if arc else PREFIX_SPACING))))
-        t = np.linspace(0.0, s[-1], k + 1)[1:]
-        out += [np.array([np.interp(ti, s, seg[:, i]) for i in range(3)]) for ti in t]
-    base = np.array(out)
+        spacing = PREFIX_ARC_SPACING if arc else PREFIX_SPACING
+        out.append(piece_knots(seg, max(1, int(np.ceil(route_length(seg) / spacing)))))
+    base = np.vstack(out)
     base[0] = q_start[:3]
     return np.hstack([base, np.repeat(np.asarray(q_start, float)[None, 3:], len(base), axis=0)])
