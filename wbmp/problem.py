@@ -306,7 +306,7 @@ class Problem(Spec):
         return resolve_robot(self.robot, self.base_dir)
 
     @classmethod
-    def from_dict(cls, d, source=None, path: str = "") -> Problem:
+    def from_dict(cls, d, source=None, path: str = "", root=None) -> Problem:
         """Build a problem from plain data (as read from YAML).
 
         Parameters
@@ -316,10 +316,15 @@ class Problem(Spec):
         source : path-like, optional
             The file ``d`` came from: names the problem by default, anchors relative
             paths and is named in errors.
+        root : path-like, optional
+            Confine every file the problem names to this folder: relative paths
+            resolve inside it (against ``root`` itself when there is no ``source``)
+            and an absolute path or one leaving it (``..``, a symbolic link out) is an
+            :class:`InputError`. For problems from an untrusted source (``wbmp serve``).
         """
         source = None if source is None else Path(source)
         try:
-            return _problem_from_mapping(cls, d, source)
+            return _problem_from_mapping(cls, d, source, root)
         except InputError as exc:
             raise InputError(exc.message, file=exc.file or source, field=exc.field) from None
 
@@ -355,20 +360,26 @@ def _or_empty(value):
     return {} if value is None else value
 
 
-def _problem_from_mapping(cls, d, source) -> Problem:
+def _problem_from_mapping(cls, d, source, root=None) -> Problem:
     names = ("name", "robot", "start", "goal", "world", "options")
     check_keys(d, "", names, ("start", "goal", "world"))
-    base_dir = source.resolve().parent if source is not None else Path.cwd()
+    if source is not None:
+        base_dir = source.resolve().parent
+    else:
+        base_dir = Path(root).resolve() if root is not None else Path.cwd()
+    robot = d.get("robot", "robuter_ulm")
+    if root is not None and isinstance(robot, str) and not io.is_model_name(robot):
+        robot = str(io.confined(robot, base_dir, root, "robot"))
     kw = {
         "start": Start.from_dict(d["start"], "start"),
         "goal": Goal.from_dict(d["goal"], "goal"),
-        "world": io.world_from_dict(d["world"], base_dir, WorldSpec),
+        "world": io.world_from_dict(d["world"], base_dir, WorldSpec, root),
         "options": PlanOptions.from_dict(_or_empty(d.get("options")), "options"),
     }
     default_name = source.stem if source is not None else "problem"
     return cls(
         name=d.get("name", default_name),
-        robot=d.get("robot", "robuter_ulm"),
+        robot=robot,
         source=source,
         base_dir=base_dir,
         **kw,

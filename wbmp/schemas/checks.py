@@ -183,12 +183,56 @@ def as_path(value, what) -> Path:
         ) from None
 
 
-def resolve_path(value, base_dir: Path):
-    """Anchor a relative path text at ``base_dir``; anything else is returned unchanged."""
+def resolve_path(value, base_dir: Path, root=None, name: str | None = None):
+    """Anchor a relative path text at ``base_dir``; anything else is returned unchanged.
+
+    With ``root`` (a folder) the path must be relative and stay inside ``root``
+    once ``..`` and symbolic links are resolved (:func:`confined`); ``name`` is the
+    field named in the error.
+    """
+    if root is not None:
+        return confined(value, base_dir, root, name)
     if isinstance(value, str) and value.strip() and "\x00" not in value:
         p = Path(value).expanduser()
         return p if p.is_absolute() else Path(base_dir) / p
     return value
+
+
+def confined(value, base_dir: Path, root, name: str | None = None):
+    """The path text ``value`` anchored at ``base_dir``, which must lie inside ``root``.
+
+    For problems that come without a file (e.g. a request to ``wbmp serve``): an
+    absolute path, ``~``, or a path that leaves ``root`` through ``..`` or a
+    symbolic link is refused. Values that are not path texts are returned
+    unchanged (the field's own validator reports them).
+
+    Returns
+    -------
+    Path
+        The resolved path (symbolic links followed), inside ``root``.
+
+    Raises
+    ------
+    InputError
+        Naming ``name`` when the path is absolute or leaves ``root``.
+    """
+    if not isinstance(value, str) or not value.strip() or "\x00" in value:
+        return value
+    if Path(value).is_absolute() or value.startswith("~"):
+        raise InputError(
+            f"expected a path relative to the server's root folder, got {value[:60]!r}",
+            field=name,
+        )
+    top = Path(root).resolve()
+    try:
+        path = (Path(base_dir) / value).resolve()
+    except (OSError, RuntimeError, ValueError) as exc:  # e.g. a symlink loop
+        raise InputError(f"invalid path {value[:60]!r}: {exc}", field=name) from None
+    if not path.is_relative_to(top):
+        raise InputError(
+            f"{value[:60]!r} leaves the server's root folder (after .. and links)", field=name
+        )
+    return path
 
 
 def check_keys(d, path, names, required=()):
@@ -249,26 +293,39 @@ def plain(value):
     return value
 
 
-def world_from_dict(d, base_dir: Path, cls):
-    """Build a ``WorldSpec`` from YAML data, anchoring its file paths at ``base_dir``."""
+def world_from_dict(d, base_dir: Path, cls, root=None):
+    """Build a ``WorldSpec`` from YAML data, anchoring its file paths at ``base_dir``.
+
+    ``root``: every file path must stay inside this folder (see :func:`confined`).
+    """
     if isinstance(d, Mapping):
         d = dict(d)
-        d["occupancy_map"] = resolve_path(d.get("occupancy_map"), base_dir)
+        d["occupancy_map"] = resolve_path(
+            d.get("occupancy_map"), base_dir, root, "world.occupancy_map"
+        )
         if d.get("map") is not None:
-            d["map"] = resolve_path(d["map"], base_dir)
+            d["map"] = resolve_path(d["map"], base_dir, root, "world.map")
         for key, file_key in (("depth_frames", "depth"), ("point_clouds", "file")):
             if isinstance(d.get(key), _SEQ):
-                d[key] = [_anchor(item, file_key, base_dir) for item in d[key]]
+                d[key] = [
+                    _anchor(item, file_key, base_dir, root, f"world.{key}[{i}].{file_key}")
+                    for i, item in enumerate(d[key])
+                ]
         if d["occupancy_map"] is None:
             d.pop("occupancy_map")
     return cls.from_dict(d, "world")
 
 
-def _anchor(item, key, base_dir):
+def _anchor(item, key, base_dir, root=None, name=None):
     if isinstance(item, Mapping) and key in item:
         item = dict(item)
-        item[key] = resolve_path(item[key], base_dir)
+        item[key] = resolve_path(item[key], base_dir, root, name)
     return item
+
+
+def is_model_name(robot) -> bool:
+    """True when ``robot`` is a model name (letters, digits, ``_``, ``-``), not a path."""
+    return isinstance(robot, str) and bool(_NAME_RE.match(robot))
 
 
 def resolve_robot(robot, base_dir, as_name=False):
@@ -396,6 +453,14 @@ def read_yaml(path: Path, what: str = "problem") -> dict:
         raw = Path(path).read_bytes()
     except OSError as exc:
         raise InputError(f"cannot read the {what} file: {exc.strerror}", file=path) from None
+    return parse_yaml_bytes(raw, what, path)
+
+
+def parse_yaml_bytes(raw: bytes, what: str = "problem", path=None) -> dict:
+    """Parse YAML bytes (safe loader) whose top level must be a mapping.
+
+    ``path`` (optional) is the file named in errors; ``None`` for data without a file.
+    """
     if not raw.strip():
         raise InputError(
             f"the file is empty; expected a {what} mapping (key: value lines)", file=path

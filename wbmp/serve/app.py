@@ -1,0 +1,129 @@
+"""The HTTP API of ``wbmp serve`` (FastAPI): DESIGN.md §4.4.
+
+- ``POST /v1/plan``: a problem (YAML or JSON body) -> its solution JSON (§4), 200 for
+  any planning outcome; 400 ``{"error": ...}`` for bad input, 413 for a body over
+  the limit, 429 when the queue is full, 500 when the worker died (it is replaced).
+- ``GET /v1/health``: ``{"status": "ok", "workers": W, "queued": n}``.
+- ``GET /``: the page (:mod:`wbmp.serve.page`) and what it calls: ``GET /v1/problems``,
+  ``POST /v1/view``, ``GET /static/meshcat.js``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+
+from fastapi import FastAPI, Request
+from fastapi.responses import HTMLResponse, JSONResponse, Response
+
+from wbmp.serve.pool import QueueFull, WorkerDied, WorkerPool
+
+log = logging.getLogger("wbmp")
+
+
+class BodyTooLarge(Exception):
+    """The request body is over ``max_body`` bytes."""
+
+
+async def read_body(request: Request, limit: int) -> bytes:
+    """The request body, at most ``limit`` bytes (BodyTooLarge beyond; read no further)."""
+    declared = request.headers.get("content-length")
+    if declared is not None and declared.isdigit() and int(declared) > limit:
+        raise BodyTooLarge()
+    chunks, size = [], 0
+    async for chunk in request.stream():
+        size += len(chunk)
+        if size > limit:
+            raise BodyTooLarge()
+        chunks.append(chunk)
+    return b"".join(chunks)
+
+
+def _error(code: int, message: str) -> JSONResponse:
+    return JSONResponse({"error": message}, status_code=code)
+
+
+def create_app(options, pool: WorkerPool | None = None, on_ready=None) -> FastAPI:
+    """The FastAPI application of ``wbmp serve``.
+
+    Parameters
+    ----------
+    options : wbmp.serve.limits.ServeOptions
+    pool : WorkerPool, optional
+        Started with the application (and stopped with it); one is made when None.
+    on_ready : callable(), optional
+        Called once every planner process is ready.
+    """
+    pool = pool or WorkerPool(options)
+
+    @contextlib.asynccontextmanager
+    async def lifespan(app):
+        await pool.start()
+        if on_ready is not None:
+            on_ready()
+        try:
+            yield
+        finally:
+            await pool.stop()
+
+    app = FastAPI(title="wbmp serve", lifespan=lifespan, docs_url=None, redoc_url=None,
+                  openapi_url=None)  # fmt: skip
+    app.state.pool = pool
+
+    async def run_job(request: Request, kind: str) -> Response:
+        try:
+            body = await read_body(request, options.max_body)
+        except BodyTooLarge:
+            return _error(413, f"the request body is over the server's limit of "
+                               f"{options.max_body} bytes")  # fmt: skip
+        try:
+            reply = await pool.submit(kind, body, content_type=request.headers.get("content-type"))
+        except QueueFull:
+            return _error(429, f"every planner is busy and {options.queue} requests wait; "
+                               "try again later")  # fmt: skip
+        except WorkerDied as exc:
+            return _error(500, f"{exc}; it has been replaced, send the request again")
+        if reply["code"] != 200:
+            return _error(reply["code"], reply["error"])
+        return reply
+
+    @app.post("/v1/plan")
+    async def plan(request: Request) -> Response:
+        reply = await run_job(request, "plan")
+        if isinstance(reply, Response):
+            return reply
+        headers = {"X-Wbmp-Plan-Seconds": f"{reply['plan_s']:.4f}"}
+        return Response(reply["solution"], media_type="application/json", headers=headers)
+
+    @app.post("/v1/view")
+    async def view(request: Request) -> Response:
+        reply = await run_job(request, "view")
+        if isinstance(reply, Response):
+            return reply
+        reply.pop("code", None)
+        return JSONResponse(reply)
+
+    @app.get("/v1/health")
+    async def health() -> dict:
+        return {"status": "ok", "workers": options.workers, "queued": pool.queued}
+
+    @app.get("/v1/problems")
+    async def problems() -> dict:
+        from wbmp.serve.scene import bundled_problems
+
+        return {"problems": bundled_problems()}
+
+    @app.get("/", response_class=HTMLResponse)
+    async def page() -> HTMLResponse:
+        from wbmp.serve.page import page_html
+
+        return HTMLResponse(page_html())
+
+    @app.get("/static/meshcat.js")
+    async def meshcat_js() -> Response:
+        from wbmp.viz.static import viewer_bundle
+
+        return Response(viewer_bundle(), media_type="application/javascript",
+                        headers={"Cache-Control": "max-age=3600"})  # fmt: skip
+
+    return app
