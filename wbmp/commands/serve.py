@@ -24,22 +24,46 @@ def add_arguments(parser) -> None:
     from wbmp.serve.limits import DEFAULT_PORT, ServeOptions
 
     d = ServeOptions.__dataclass_fields__
-    parser.add_argument("--host", default=d["host"].default,
-                        help="interface to listen on (default 127.0.0.1: this machine only; "
-                             "0.0.0.0 opens it to the network)")  # fmt: skip
-    parser.add_argument("--port", type=int, default=DEFAULT_PORT,
-                        help=f"TCP port (default {DEFAULT_PORT}; 0: any free port)")  # fmt: skip
-    parser.add_argument("--workers", type=int, default=d["workers"].default,
-                        help="planner processes (default 1)")  # fmt: skip
-    parser.add_argument("--root", type=Path, default=None,
-                        help="folder that paths in posted problems resolve in; nothing "
-                             "outside it is read (default: the current folder)")  # fmt: skip
-    parser.add_argument("--time-limit-cap", type=float, default=d["time_limit_cap"].default,
-                        help="largest planning time limit a request gets, s (default 30)")  # fmt: skip
-    parser.add_argument("--max-body", type=int, default=d["max_body"].default,
-                        help="largest request body, bytes (default 1 MiB)")  # fmt: skip
-    parser.add_argument("--queue", type=int, default=d["queue"].default,
-                        help="requests that may wait for a busy planner (default 16)")  # fmt: skip
+    parser.add_argument(
+        "--host",
+        default=d["host"].default,
+        help="interface to listen on (default 127.0.0.1: this machine only; "
+        "0.0.0.0 opens it to the network)",
+    )
+    parser.add_argument(
+        "--port",
+        type=int,
+        default=DEFAULT_PORT,
+        help=f"TCP port (default {DEFAULT_PORT}; 0: any free port)",
+    )
+    parser.add_argument(
+        "--workers", type=int, default=d["workers"].default, help="planner processes (default 1)"
+    )
+    parser.add_argument(
+        "--root",
+        type=Path,
+        default=None,
+        help="folder that paths in posted problems resolve in; nothing "
+        "outside it is read (default: the current folder)",
+    )
+    parser.add_argument(
+        "--time-limit-cap",
+        type=float,
+        default=d["time_limit_cap"].default,
+        help="largest planning time limit a request gets, s (default 30)",
+    )
+    parser.add_argument(
+        "--max-body",
+        type=int,
+        default=d["max_body"].default,
+        help="largest request body, bytes (default 1 MiB)",
+    )
+    parser.add_argument(
+        "--queue",
+        type=int,
+        default=d["queue"].default,
+        help="requests that may wait for a busy planner (default 16)",
+    )
 
 
 def options_from_args(args):
@@ -72,7 +96,9 @@ def bind(host: str, port: int) -> socket.socket:
         sock.bind(addr)
     except OSError as exc:
         sock.close()
-        raise InputError(f"cannot listen on {host}:{port}: {exc.strerror}", field="--port") from None
+        raise InputError(
+            f"cannot listen on {host}:{port}: {exc.strerror}", field="--port"
+        ) from None
     sock.listen(2048)
     sock.set_inheritable(True)
     return sock
@@ -92,16 +118,24 @@ def run(args) -> int:
     quiet = getattr(args, "quiet", False)
 
     def ready():
-        print(f"wbmp serve: listening on {options.url} ({options.workers} planner process"
-              f"{'es' if options.workers != 1 else ''}, root {options.root}); Ctrl-C stops it",
-              file=sys.stderr, flush=True)  # fmt: skip
+        print(
+            f"wbmp serve: listening on {options.url} ({options.workers} planner process"
+            f"{'es' if options.workers != 1 else ''}, root {options.root}); Ctrl-C stops it",
+            file=sys.stderr,
+            flush=True,
+        )
 
     app = create_app(options, on_ready=ready)
     level = "warning" if quiet or not getattr(args, "debug", False) else "info"
-    config = uvicorn.Config(app, log_level=level, access_log=getattr(args, "debug", False),
-                            timeout_graceful_shutdown=5)  # fmt: skip
+    config = uvicorn.Config(
+        app, log_level=level, access_log=getattr(args, "debug", False), timeout_graceful_shutdown=5
+    )
     if not quiet:
-        print(f"wbmp serve: starting {options.workers} planner process"
-              f"{'es' if options.workers != 1 else ''} ...", file=sys.stderr, flush=True)  # fmt: skip
+        print(
+            f"wbmp serve: starting {options.workers} planner process"
+            f"{'es' if options.workers != 1 else ''} ...",
+            file=sys.stderr,
+            flush=True,
+        )
     uvicorn.Server(config).run(sockets=[sock])
     return 0

@@ -66,21 +66,24 @@ def create_app(options, pool: WorkerPool | None = None, on_ready=None) -> FastAP
         finally:
             await pool.stop()
 
-    app = FastAPI(title="wbmp serve", lifespan=lifespan, docs_url=None, redoc_url=None,
-                  openapi_url=None)  # fmt: skip
+    app = FastAPI(
+        title="wbmp serve", lifespan=lifespan, docs_url=None, redoc_url=None, openapi_url=None
+    )
     app.state.pool = pool
 
     async def run_job(request: Request, kind: str) -> Response:
         try:
             body = await read_body(request, options.max_body)
         except BodyTooLarge:
-            return _error(413, f"the request body is over the server's limit of "
-                               f"{options.max_body} bytes")  # fmt: skip
+            return _error(
+                413, f"the request body is over the server's limit of {options.max_body} bytes"
+            )
         try:
             reply = await pool.submit(kind, body, content_type=request.headers.get("content-type"))
         except QueueFull:
-            return _error(429, f"every planner is busy and {options.queue} requests wait; "
-                               "try again later")  # fmt: skip
+            return _error(
+                429, f"every planner is busy and {options.queue} requests wait; try again later"
+            )
         except WorkerDied as exc:
             return _error(500, f"{exc}; it has been replaced, send the request again")
         if reply["code"] != 200:
@@ -123,7 +126,10 @@ def create_app(options, pool: WorkerPool | None = None, on_ready=None) -> FastAP
     async def meshcat_js() -> Response:
         from wbmp.viz.static import viewer_bundle
 
-        return Response(viewer_bundle(), media_type="application/javascript",
-                        headers={"Cache-Control": "max-age=3600"})  # fmt: skip
+        return Response(
+            viewer_bundle(),
+            media_type="application/javascript",
+            headers={"Cache-Control": "max-age=3600"},
+        )
 
     return app

@@ -59,15 +59,17 @@ class ServeOptions:
         _int_at_least(self.max_body, 1, "--max-body")
         _int_at_least(self.queue, 0, "--queue")
         if not self.time_limit_cap > 0:
-            raise InputError(f"expected a positive number, got {self.time_limit_cap}",
-                             field="--time-limit-cap")  # fmt: skip
+            raise InputError(
+                f"expected a positive number, got {self.time_limit_cap}", field="--time-limit-cap"
+            )
         root = Path(self.root).expanduser()
         if not root.is_dir():
             raise InputError(f"not a folder: {root}", field="--root")
         object.__setattr__(self, "root", root.resolve())
         if self.request_timeout is not None and not self.request_timeout > 0:
-            raise InputError(f"expected a positive number, got {self.request_timeout}",
-                             field="request_timeout")  # fmt: skip
+            raise InputError(
+                f"expected a positive number, got {self.request_timeout}", field="request_timeout"
+            )
 
     @property
     def timeout_s(self) -> float:
@@ -96,4 +98,3 @@ def cap_time_limit(problem, cap: float):
     if problem.options.time_limit <= cap:
         return problem
     return problem.with_options(time_limit=float(cap))
-

@@ -113,8 +113,9 @@ class WorkerPool:
         self.options = options
         self._ctx = multiprocessing.get_context("spawn")
         self._workers: list[_Worker | None] = [None] * options.workers
-        self._threads = ThreadPoolExecutor(max_workers=options.workers + 1,
-                                           thread_name_prefix="wbmp-pool")  # fmt: skip
+        self._threads = ThreadPoolExecutor(
+            max_workers=options.workers + 1, thread_name_prefix="wbmp-pool"
+        )
         self._jobs: asyncio.Queue | None = None
         self._tasks: list[asyncio.Task] = []
         self._idle = 0
@@ -186,9 +187,12 @@ class WorkerPool:
             for attempt in range(2):
                 try:
                     reply = await loop.run_in_executor(
-                        self._threads, self._workers[i].call, job.header, job.body,
+                        self._threads,
+                        self._workers[i].call,
+                        job.header,
+                        job.body,
                         self.options.timeout_s,
-                    )  # fmt: skip
+                    )
                 except _NotDelivered:
                     await self._replace(i, "was found dead")
                     if attempt == 1:
