@@ -118,10 +118,9 @@ class Browser:
             )
 
     def close(self) -> None:
-        try:
-            self.ws.close()
-        except Exception:
-            pass
+        ws = getattr(self, "ws", None)
+        if ws is not None:
+            ws.close()
         if self.proc.poll() is None:
             self.proc.terminate()
             try:

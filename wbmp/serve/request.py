@@ -80,16 +80,20 @@ def _parse_json(raw: bytes) -> dict:
 
 def _refuse_aliases(raw: bytes) -> None:
     """InputError on the first YAML alias (``*name``); syntax errors are left to the parser."""
+    alias = None
     try:
         for event in yaml.parse(raw.decode("utf-8"), Loader=yaml.SafeLoader):
             if isinstance(event, yaml.AliasEvent):
-                mark = event.start_mark
-                raise InputError(
-                    f"YAML aliases (*{event.anchor}) are not accepted by the server, at line "
-                    f"{mark.line + 1}, column {mark.column + 1}; write the value out"
-                )
+                alias = event
+                break
     except (yaml.YAMLError, UnicodeDecodeError, RecursionError, ValueError):
         return
+    if alias is not None:
+        mark = alias.start_mark
+        raise InputError(
+            f"YAML aliases (*{alias.anchor}) are not accepted by the server, at line "
+            f"{mark.line + 1}, column {mark.column + 1}; write the value out"
+        )
 
 
 def problem_from_body(raw: bytes, content_type: str | None, root, time_limit_cap: float):
