@@ -71,9 +71,24 @@ def server(tmp_path_factory):
     (root / "maps" / "note.yaml").write_text("a: 1\n")
     (root / "outside").symlink_to("/etc")
     env = dict(os.environ, PYTHONPATH=str(REPO), **{DIE_ON_ENV: "die_here"})
-    cmd = [sys.executable, "-m", "wbmp.cli", "serve", "--port", "0", "--workers", "2",
-           "--root", str(root), "--queue", "1", "--max-body", str(MAX_BODY),
-           "--time-limit-cap", "20"]  # fmt: skip
+    cmd = [
+        sys.executable,
+        "-m",
+        "wbmp.cli",
+        "serve",
+        "--port",
+        "0",
+        "--workers",
+        "2",
+        "--root",
+        str(root),
+        "--queue",
+        "1",
+        "--max-body",
+        str(MAX_BODY),
+        "--time-limit-cap",
+        "20",
+    ]
     proc = subprocess.Popen(cmd, env=env, stderr=subprocess.PIPE, text=True)
     url = None
     deadline = time.monotonic() + 120
@@ -135,9 +150,12 @@ def test_health_and_listens_on_loopback_only(server):
 
 def test_same_solution_as_wbmp_solve(server, tmp_path):
     out = tmp_path / "cli.json"
-    subprocess.run([sys.executable, "-m", "wbmp.cli", "solve", str(OPEN_ROOM), "-o", str(out),
-                    "-q"], env=dict(os.environ, PYTHONPATH=str(REPO)), check=True,
-                   timeout=120)  # fmt: skip
+    subprocess.run(
+        [sys.executable, "-m", "wbmp.cli", "solve", str(OPEN_ROOM), "-o", str(out), "-q"],
+        env=dict(os.environ, PYTHONPATH=str(REPO)),
+        check=True,
+        timeout=120,
+    )
     cli = json.loads(out.read_text())
     status, served = post(server["url"], OPEN_ROOM.read_bytes())
     assert status == 200
@@ -176,9 +194,13 @@ def test_the_cli_prints_the_same_line(server, tmp_path):
     bad = tmp_path / "bad.yaml"
     text = OPEN_ROOM.read_text().replace("position: [5.15, 3.0, 0.9]", "position: [5.15, 3.0]")
     bad.write_text(text)
-    run = subprocess.run([sys.executable, "-m", "wbmp.cli", "solve", str(bad)], text=True,
-                         capture_output=True, env=dict(os.environ, PYTHONPATH=str(REPO)),
-                         timeout=60)  # fmt: skip
+    run = subprocess.run(
+        [sys.executable, "-m", "wbmp.cli", "solve", str(bad)],
+        text=True,
+        capture_output=True,
+        env=dict(os.environ, PYTHONPATH=str(REPO)),
+        timeout=60,
+    )
     assert run.returncode == 2
     status, doc = post(server["url"], text.encode())
     assert status == 400
@@ -270,8 +292,13 @@ def test_body_over_the_limit_is_413(server):
     # without a Content-Length (chunked), the limit holds while reading
     host, port = server["url"].removeprefix("http://").split(":")
     conn = http.client.HTTPConnection(host, int(port), timeout=30)
-    conn.request("POST", "/v1/plan", body=iter([b"#" * 40000] * 3), encode_chunked=True,
-                 headers={"Content-Type": "application/yaml"})  # fmt: skip
+    conn.request(
+        "POST",
+        "/v1/plan",
+        body=iter([b"#" * 40000] * 3),
+        encode_chunked=True,
+        headers={"Content-Type": "application/yaml"},
+    )
     resp = conn.getresponse()
     assert resp.status == 413 and "limit" in json.loads(resp.read())["error"]
     conn.close()
@@ -282,8 +309,9 @@ def test_full_queue_is_429(server):
     """2 planners busy + 1 waiting: the other concurrent requests are refused, none fails."""
     body = OPEN_ROOM.read_bytes()
     results = []
-    threads = [threading.Thread(target=lambda: results.append(post(server["url"], body)))
-               for _ in range(8)]  # fmt: skip
+    threads = [
+        threading.Thread(target=lambda: results.append(post(server["url"], body))) for _ in range(8)
+    ]
     for t in threads:
         t.start()
     for t in threads:
@@ -320,14 +348,17 @@ def test_page_click_plans_and_plays_the_motion(server):
         pytest.skip("no chromium installed")
     status, doc = get(server["url"], "/v1/problems")
     assert "open_room" in doc["problems"]
-    robot = ("(function(){var r=wbmp.viewer.scene_tree.children['meshcat'].children['wbmp']"
-             ".children['robot'];var o=r.children['base_box'].object;"
-             "var v=new MeshCat.THREE.Vector3();o.getWorldPosition(v);"
-             "var l=r.object.parent.worldToLocal(v);return [l.x,l.y,l.z];})()")  # fmt: skip
+    robot = (
+        "(function(){var r=wbmp.viewer.scene_tree.children['meshcat'].children['wbmp']"
+        ".children['robot'];var o=r.children['base_box'].object;"
+        "var v=new MeshCat.THREE.Vector3();o.getWorldPosition(v);"
+        "var l=r.object.parent.worldToLocal(v);return [l.x,l.y,l.z];})()"
+    )
     with Browser() as b:
         b.navigate(server["url"] + "/")
-        assert b.wait_for("window.wbmp && /ready|error/.test(wbmp.phase) && wbmp.phase",
-                          90) == "ready"  # fmt: skip
+        assert (
+            b.wait_for("window.wbmp && /ready|error/.test(wbmp.phase) && wbmp.phase", 90) == "ready"
+        )
         table_top = [5.15, 3.0, 0.75]  # the table's near edge is at x = 5.0, its top at 0.75 m
         x, y = b.evaluate(f"wbmp.project({table_top})")
         assert np.hypot(*(np.array(b.evaluate(robot))[:2] - [1.5, 1.5])) < 0.3  # at the start

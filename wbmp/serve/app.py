@@ -4,6 +4,9 @@
   any planning outcome; 400 ``{"error": ...}`` for bad input, 413 for a body over
   the limit, 429 when the queue is full, 500 when the worker died (it is replaced).
 - ``GET /v1/health``: ``{"status": "ok", "workers": W, "queued": n}``.
+- Answers of a worker carry ``X-Wbmp-Plan-Seconds`` (the ``plan`` call, wall s),
+  ``X-Wbmp-Job-Seconds`` (the worker's whole job: parse, plan, serialise) and their
+  ``-CPU-Seconds`` twins (CPU time of the worker process).
 - ``GET /``: the page (:mod:`wbmp.serve.page`) and what it calls: ``GET /v1/problems``,
   ``POST /v1/view``, ``GET /static/meshcat.js``.
 """
@@ -86,25 +89,25 @@ def create_app(options, pool: WorkerPool | None = None, on_ready=None) -> FastAP
             )
         except WorkerDied as exc:
             return _error(500, f"{exc}; it has been replaced, send the request again")
-        if reply["code"] != 200:
-            return _error(reply["code"], reply["error"])
-        return reply
+        meta, payload = reply
+        if meta["code"] != 200:
+            return _error(meta["code"], meta["error"])
+        headers = {
+            "X-Wbmp-Job-Seconds": f"{meta['job_s']:.4f}",
+            "X-Wbmp-Job-CPU-Seconds": f"{meta['job_cpu_s']:.4f}",
+        }
+        if "plan_s" in meta:
+            headers["X-Wbmp-Plan-Seconds"] = f"{meta['plan_s']:.4f}"
+            headers["X-Wbmp-Plan-CPU-Seconds"] = f"{meta['plan_cpu_s']:.4f}"
+        return Response(payload, media_type="application/json", headers=headers)
 
     @app.post("/v1/plan")
     async def plan(request: Request) -> Response:
-        reply = await run_job(request, "plan")
-        if isinstance(reply, Response):
-            return reply
-        headers = {"X-Wbmp-Plan-Seconds": f"{reply['plan_s']:.4f}"}
-        return Response(reply["solution"], media_type="application/json", headers=headers)
+        return await run_job(request, "plan")
 
     @app.post("/v1/view")
     async def view(request: Request) -> Response:
-        reply = await run_job(request, "view")
-        if isinstance(reply, Response):
-            return reply
-        reply.pop("code", None)
-        return JSONResponse(reply)
+        return await run_job(request, "view")
 
     @app.get("/v1/health")
     async def health() -> dict:

@@ -71,8 +71,9 @@ class _Worker:
                 f"planner process {self.pid} exited at start (code {self.proc.exitcode})"
             ) from None
 
-    def call(self, header: bytes, body: bytes, timeout: float) -> bytes:
-        """Send one job and block until its reply; WorkerDied / _NotDelivered otherwise."""
+    def call(self, header: bytes, body: bytes, timeout: float) -> tuple[bytes, bytes]:
+        """Send one job and block until its reply ``(meta JSON, payload)``; WorkerDied /
+        _NotDelivered otherwise."""
         try:
             self.conn.send_bytes(header)
             self.conn.send_bytes(body)
@@ -86,7 +87,7 @@ class _Worker:
                 raise WorkerDied(f"the planner took more than {timeout:.0f} s and was stopped")
             try:
                 if self.conn.poll(min(left, 1.0)):
-                    return self.conn.recv_bytes()
+                    return self.conn.recv_bytes(), self.conn.recv_bytes()
             except (EOFError, OSError):
                 pass
             if not self.proc.is_alive():
@@ -156,8 +157,8 @@ class WorkerPool:
         """Process ids of the current workers."""
         return [w.pid for w in self._workers if w is not None]
 
-    async def submit(self, kind: str, body: bytes, **header) -> dict:
-        """Run one job on the next free worker; its reply (a dict).
+    async def submit(self, kind: str, body: bytes, **header) -> tuple[dict, bytes]:
+        """Run one job on the next free worker; ``(reply, payload)`` (see :mod:`workers`).
 
         Raises
         ------
@@ -171,7 +172,8 @@ class WorkerPool:
         head = json.dumps({"kind": kind, **header}).encode()
         fut = asyncio.get_running_loop().create_future()
         self._jobs.put_nowait(_Job(head, body, fut))
-        return json.loads(await fut)
+        meta, payload = await fut
+        return json.loads(meta), payload
 
     async def _serve(self, i: int) -> None:
         """Dispatcher of worker ``i``: take a job, run it there, replace the worker if it died."""

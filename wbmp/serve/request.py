@@ -19,6 +19,8 @@ import yaml
 from wbmp.errors import InputError
 from wbmp.schemas.checks import describe, parse_yaml_bytes
 
+#: libyaml's event parser when PyYAML has it (the alias scan then costs ~1/10 of the parse)
+_FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 _JSON_TYPES = ("application/json", "text/json")
 _YAML_TYPES = ("application/yaml", "application/x-yaml", "text/yaml", "text/x-yaml")
 
@@ -82,7 +84,7 @@ def _refuse_aliases(raw: bytes) -> None:
     """InputError on the first YAML alias (``*name``); syntax errors are left to the parser."""
     alias = None
     try:
-        for event in yaml.parse(raw.decode("utf-8"), Loader=yaml.SafeLoader):
+        for event in yaml.parse(raw.decode("utf-8"), Loader=_FAST_LOADER):
             if isinstance(event, yaml.AliasEvent):
                 alias = event
                 break

@@ -6,9 +6,10 @@ once, whose world cache keeps the worlds of recent map sources (as batch mode,
 one reply. Only bytes cross the pipe: a job is a JSON header and the raw
 request body, a reply is JSON (no pickles of request data).
 
-Reply (a JSON object): ``code`` (HTTP status), and ``solution`` (the solution
-JSON text, §4) or ``error`` (one line), ``plan_s`` (the ``plan`` call, s),
-plus ``commands`` / ``problem`` for the page's ``view`` jobs.
+A reply is two messages: a JSON object (``code``: the HTTP status; ``error``: one
+line, or ``plan_s`` / ``plan_cpu_s``: the ``plan`` call, wall / CPU s; ``job_s`` /
+``job_cpu_s``: the whole job) and the
+answer's body (the solution JSON of §4, or the page's view JSON; empty on error).
 """
 
 from __future__ import annotations
@@ -53,11 +54,16 @@ def worker_main(conn, root: str, time_limit_cap: float) -> None:
             body = conn.recv_bytes()
         except (EOFError, OSError):
             return
-        conn.send_bytes(json.dumps(handle(state, header, body)).encode())
+        t0, c0 = time.perf_counter(), time.process_time()
+        meta, payload = handle(state, header, body)
+        meta["job_s"], meta["job_cpu_s"] = time.perf_counter() - t0, time.process_time() - c0
+        conn.send_bytes(json.dumps(meta).encode())
+        conn.send_bytes(payload)
 
 
-def handle(state: dict, header: dict, body: bytes) -> dict:
-    """One job -> its reply; bad input is a 400 reply, a bug a 500 reply (the worker lives on)."""
+def handle(state: dict, header: dict, body: bytes) -> tuple[dict, bytes]:
+    """One job -> ``(reply, payload)``: bad input is a 400 reply, a bug a 500 reply (the
+    worker lives on); the payload (the answer's body) is empty then."""
     kind = header.get("kind")
     try:
         if kind == "plan":
@@ -65,15 +71,16 @@ def handle(state: dict, header: dict, body: bytes) -> dict:
         if kind == "view":
             from wbmp.serve.scene import view_job
 
-            return view_job(state, body)
-        return {"code": 400, "error": f"unknown job kind {kind!r}"}
+            reply = view_job(state, body)
+            return {"code": 200}, json.dumps(reply).encode()
+        return {"code": 400, "error": f"unknown job kind {kind!r}"}, b""
     except InputError as exc:
-        return {"code": 400, "error": str(exc)}
+        return {"code": 400, "error": str(exc)}, b""
     except (FileNotFoundError, IsADirectoryError, PermissionError) as exc:
-        return {"code": 400, "error": f"{exc.filename}: {exc.strerror}"}
+        return {"code": 400, "error": f"{exc.filename}: {exc.strerror}"}, b""
     except Exception as exc:  # a planner bug must not take the service down
         log.error("wbmp serve: %s job failed:\n%s", kind, traceback.format_exc())
-        return {"code": 500, "error": f"internal error: {type(exc).__name__}: {exc}"[:300]}
+        return {"code": 500, "error": f"internal error: {type(exc).__name__}: {exc}"[:300]}, b""
 
 
 def plan_with(state: dict, problem):
@@ -81,15 +88,17 @@ def plan_with(state: dict, problem):
     die_on = os.environ.get(DIE_ON_ENV)
     if die_on and problem.name == die_on:
         os._exit(17)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     sol = state["planner"].plan(problem)
+    state["plan_cpu_s"] = time.process_time() - c0
     return sol, time.perf_counter() - t0
 
 
-def plan_job(state: dict, body: bytes, content_type: str | None) -> dict:
-    """``POST /v1/plan``: the solution JSON of the problem in ``body``."""
+def plan_job(state: dict, body: bytes, content_type: str | None) -> tuple[dict, bytes]:
+    """``POST /v1/plan``: the solution JSON (compact: no indentation) of the problem in ``body``."""
     from wbmp.serve.request import problem_from_body
 
     problem = problem_from_body(body, content_type, state["root"], state["cap"])
     sol, dt = plan_with(state, problem)
-    return {"code": 200, "solution": sol.to_json(), "plan_s": dt, "status": sol.status}
+    meta = {"code": 200, "plan_s": dt, "plan_cpu_s": state["plan_cpu_s"], "status": sol.status}
+    return meta, sol.to_json(indent=None).encode()

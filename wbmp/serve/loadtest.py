@@ -1,0 +1,216 @@
+"""Load test of ``wbmp serve``: ``python -m wbmp.serve.loadtest [--workers 4] [--clients 4]``.
+
+Starts ``wbmp serve`` on a free port of 127.0.0.1, sends each planner a few warm-up
+requests, then ``--requests`` plans from ``--clients`` threads (each waits for its
+answer before sending the next), and reports: failed requests, latency (wall, s:
+p50 / p95 / max), the planners' own plan time (the ``X-Wbmp-Plan-Seconds`` header)
+and the server's overhead per request (latency - plan time; split into the
+worker's parsing and serialising and what happens outside the worker), the CPU
+time of the HTTP process per request, and the resident
+memory of every planner process after the warm-up and at the end. The problems
+are the bundled ``open_room`` with targets spread over its table top (one map:
+the world is built once per planner). Wall times on a shared machine vary with
+the load; the overhead (latency - plan time) is the figure that matters.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import threading
+import time
+import urllib.request
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from wbmp.paths import problems_dir
+
+
+def problems(n: int, seed: int = 0) -> list[bytes]:
+    """``n`` open_room problems (YAML bytes) with tool targets over the table's near half."""
+    base = yaml.safe_load((problems_dir() / "open_room.yaml").read_text())
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        x, y = rng.uniform(5.1, 5.3), rng.uniform(2.8, 3.2)
+        base["goal"]["end_effector"]["position"] = [round(x, 3), round(y, 3), 0.9]
+        out.append(yaml.safe_dump(base).encode())
+    return out
+
+
+def rss_mb(pid: int) -> float:
+    """Resident memory of a process, MB (from /proc)."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024.0
+    return float("nan")
+
+
+def cpu_s(pid: int) -> float:
+    """User + system CPU seconds a process has used (from /proc)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def planner_pids(server_pid: int) -> list[int]:
+    """The server's planner processes (spawned children)."""
+    pids = []
+    for task in Path(f"/proc/{server_pid}/task").glob("*"):
+        for pid in (task / "children").read_text().split():
+            cmd = Path(f"/proc/{pid}/cmdline").read_bytes()
+            if b"spawn_main" in cmd:
+                pids.append(int(pid))
+    return sorted(pids)
+
+
+def start_server(workers: int):
+    """``(process, url)`` of a new ``wbmp serve --port 0``."""
+    cmd = [
+        sys.executable,
+        "-m",
+        "wbmp.cli",
+        "serve",
+        "--port",
+        "0",
+        "--workers",
+        str(workers),
+        "--queue",
+        "64",
+    ]
+    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
+    while True:
+        line = proc.stderr.readline()
+        if not line:
+            raise RuntimeError("wbmp serve did not start")
+        m = re.search(r"listening on (http://\S+)", line)
+        if m:
+            threading.Thread(target=proc.stderr.read, daemon=True).start()
+            return proc, m.group(1)
+
+
+def one(url: str, body: bytes) -> dict:
+    """Send one plan; its status, latency (s), plan time (s) and solution status."""
+    req = urllib.request.Request(
+        url + "/v1/plan", data=body, method="POST", headers={"Content-Type": "application/yaml"}
+    )
+    t0 = time.perf_counter()
+    try:
+        with urllib.request.urlopen(req, timeout=120) as r:
+            raw, code, head = r.read(), r.status, r.headers
+        latency = time.perf_counter() - t0
+    except Exception as exc:  # a failed request is a result here
+        return {"code": getattr(exc, "code", -1), "latency": time.perf_counter() - t0}
+    return {
+        "code": code,
+        "latency": latency,
+        "plan": float(head["X-Wbmp-Plan-Seconds"]),
+        "job": float(head["X-Wbmp-Job-Seconds"]),
+        "job_cpu": float(head["X-Wbmp-Job-CPU-Seconds"]),
+        "plan_cpu": float(head["X-Wbmp-Plan-CPU-Seconds"]),
+        "status": json.loads(raw)["status"],
+    }
+
+
+def run(url: str, bodies: list[bytes], clients: int) -> list[dict]:
+    """Send ``bodies`` from ``clients`` threads; the results in sending order."""
+    results: list = [None] * len(bodies)
+    cursor = iter(range(len(bodies)))
+    lock = threading.Lock()
+
+    def client():
+        while True:
+            with lock:
+                i = next(cursor, None)
+            if i is None:
+                return
+            results[i] = one(url, bodies[i])
+
+    threads = [threading.Thread(target=client) for _ in range(clients)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    return results
+
+
+def _pcts(x: np.ndarray, scale: float = 1.0) -> dict:
+    return {
+        "p50": scale * float(np.percentile(x, 50)),
+        "p95": scale * float(np.percentile(x, 95)),
+        "max": scale * float(x.max()),
+    }
+
+
+def figures(res: list[dict], wall: float, args) -> dict:
+    """Counts, latency / plan time (s) and overhead (ms) percentiles of a run."""
+    ok = [r for r in res if r["code"] == 200]
+    lat = np.array([r["latency"] for r in ok])
+    plan = np.array([r["plan"] for r in ok])
+    job = np.array([r["job"] for r in ok])
+    statuses = sorted({r["status"] for r in ok})
+    fig = {
+        "requests": len(res),
+        "failed": len(res) - len(ok),
+        "clients": args.clients,
+        "workers": args.workers,
+        "statuses": {s: sum(r["status"] == s for r in ok) for s in statuses},
+        "wall_s": wall,
+        "throughput_per_s": len(ok) / wall,
+        "latency_s": _pcts(lat),
+        "plan_s": _pcts(plan),
+        "overhead_ms": _pcts(lat - plan, 1e3),
+        "outside_worker_job_ms": _pcts(lat - job, 1e3),
+        "worker_parse_and_serialise_ms": _pcts(job - plan, 1e3),
+        "plan_cpu_s": _pcts(np.array([r["plan_cpu"] for r in ok])),
+        "worker_parse_and_serialise_cpu_ms": _pcts(
+            np.array([r["job_cpu"] - r["plan_cpu"] for r in ok]), 1e3
+        ),
+    }
+    fig["p95_latency_within_plan_p95_plus_30ms"] = (
+        fig["latency_s"]["p95"] <= fig["plan_s"]["p95"] + 0.030
+    )
+    return fig
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--workers", type=int, default=4)
+    ap.add_argument("--clients", type=int, default=4)
+    ap.add_argument("--requests", type=int, default=200)
+    ap.add_argument("--json", type=Path, help="also write the figures here")
+    args = ap.parse_args(argv)
+    os.environ.setdefault("PYTHONPATH", str(Path(__file__).resolve().parents[2]))
+    proc, url = start_server(args.workers)
+    try:
+        pids = planner_pids(proc.pid)
+        warm = run(url, problems(4 * args.workers, seed=1), args.workers)
+        rss0 = {p: rss_mb(p) for p in pids}
+        t0, c0 = time.perf_counter(), cpu_s(proc.pid)
+        res = run(url, problems(args.requests), args.clients)
+        wall, server_cpu = time.perf_counter() - t0, cpu_s(proc.pid) - c0
+        rss1 = {p: rss_mb(p) for p in pids}
+        alive = planner_pids(proc.pid)
+    finally:
+        proc.terminate()
+        proc.wait(timeout=30)
+    fig = figures(res, wall, args)
+    fig["http_process_cpu_ms_per_request"] = 1e3 * server_cpu / max(len(res), 1)
+    fig["warmup_failed"] = sum(r["code"] != 200 for r in warm)
+    fig["rss_mb_after_warmup"] = [round(rss0[p], 1) for p in pids]
+    fig["rss_mb_at_end"] = [round(rss1[p], 1) for p in pids]
+    fig["same_planner_processes"] = sorted(pids) == sorted(alive)
+    text = json.dumps(fig, indent=2)
+    sys.stdout.write(text + "\n")
+    if args.json:
+        args.json.write_text(text + "\n")
+    return 0 if fig["failed"] == 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
