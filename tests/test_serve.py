@@ -382,3 +382,33 @@ def test_page_click_plans_and_plays_the_motion(server):
         status_text = b.evaluate("document.getElementById('status').textContent")
         facts = b.evaluate("document.getElementById('facts').innerText")
         assert status_text.startswith("solved") and "motion time" in facts
+
+
+def test_view_of_an_unknown_bundled_problem_is_400(server):
+    status, doc = post(
+        server["url"], b'{"bundled": "../../etc/passwd"}', "application/json", path="/v1/view"
+    )
+    assert status == 400 and doc["error"].startswith("bundled: unknown bundled problem")
+    status, doc = post(
+        server["url"],
+        b'{"bundled": "open_room", "target": [50, 3, 0.9]}',
+        "application/json",
+        path="/v1/view",
+    )
+    assert status == 400 and "outside world.bounds" in doc["error"]
+
+
+def test_options_are_checked():
+    from wbmp.serve.limits import ServeOptions
+
+    assert ServeOptions().host == "127.0.0.1"
+    for kw, flag in [
+        ({"workers": 0}, "--workers"),
+        ({"port": 70000}, "--port"),
+        ({"time_limit_cap": 0}, "--time-limit-cap"),
+        ({"queue": -1}, "--queue"),
+        ({"root": "/nonexistent/x"}, "--root"),
+    ]:
+        with pytest.raises(InputError) as info:
+            ServeOptions(**kw)
+        assert info.value.field == flag
