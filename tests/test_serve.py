@@ -171,8 +171,9 @@ def test_same_solution_as_wbmp_solve(server, tmp_path):
     status, again = post(server["url"], as_json, ctype=None)
     assert status == 200 and again["status"] == "solved"
     np.testing.assert_allclose(again["trajectory"]["q"], q_cli, atol=1e-9)
-    by_client = plan(server["url"], OPEN_ROOM)
-    np.testing.assert_allclose(by_client["trajectory"]["q"], q_cli, atol=1e-9)
+    for given in (str(OPEN_ROOM), load_problem(OPEN_ROOM).to_dict()):  # a path, a dict
+        by_client = plan(server["url"], given)
+        np.testing.assert_allclose(by_client["trajectory"]["q"], q_cli, atol=1e-9)
 
 
 def test_bad_problems_get_the_cli_message(server):

@@ -36,17 +36,19 @@ class ServerError(WbmpError):
         super().__init__(f"HTTP {self.status}: {self.message}")
 
 
+def _is_path(problem) -> bool:
+    if isinstance(problem, os.PathLike):
+        return True
+    return isinstance(problem, str) and "\n" not in problem and Path(problem).is_file()
+
+
 def _body(problem) -> tuple[bytes, str]:
     """``(bytes, content type)`` of a problem given as a path, a mapping or YAML text."""
     if isinstance(problem, Mapping):
         return json.dumps(problem).encode("utf-8"), "application/json"
-    if isinstance(problem, os.PathLike) or (
-        isinstance(problem, str)
-        and "\n" not in problem
-        and problem.endswith((".yaml", ".yml", ".json"))
-    ):
+    if _is_path(problem):
         path = Path(problem)
-        kind = "application/json" if path.suffix == ".json" else "application/yaml"
+        kind = "application/json" if path.suffix.lower() == ".json" else "application/yaml"
         return path.read_bytes(), kind
     if isinstance(problem, str):
         return problem.encode("utf-8"), "application/yaml"
@@ -63,9 +65,9 @@ def plan(url: str, problem, timeout: float = 120.0) -> dict:
     url : str
         The server, e.g. ``"http://127.0.0.1:8765"`` (``/v1/plan`` is appended).
     problem : str, path-like, mapping or bytes
-        A problem file (``.yaml`` / ``.yml`` / ``.json`` path; read here, so the file's
-        own relative paths are NOT sent: paths inside it resolve in the server's
-        ``--root``), a problem mapping, or YAML text.
+        A problem file (a path-like, or a one-line text naming an existing file; read
+        here and sent as its text, so relative paths inside it resolve in the server's
+        ``--root``, not next to the file), a problem mapping, or YAML text.
     timeout : float
         Seconds to wait for the answer.
 
