@@ -191,8 +191,11 @@ def main(argv=None) -> int:
         pids = planner_pids(proc.pid)
         warm = run(url, problems(4 * args.workers, seed=1), args.workers)
         rss0 = {p: rss_mb(p) for p in pids}
+        bodies, res, rss_track = problems(args.requests), [], []
         t0, c0 = time.perf_counter(), cpu_s(proc.pid)
-        res = run(url, problems(args.requests), args.clients)
+        for k in range(0, len(bodies), 50):  # memory sampled every 50 requests
+            res += run(url, bodies[k : k + 50], args.clients)
+            rss_track.append(round(sum(rss_mb(p) for p in pids), 1))
         wall, server_cpu = time.perf_counter() - t0, cpu_s(proc.pid) - c0
         rss1 = {p: rss_mb(p) for p in pids}
         alive = planner_pids(proc.pid)
@@ -204,6 +207,7 @@ def main(argv=None) -> int:
     fig["warmup_failed"] = sum(r["code"] != 200 for r in warm)
     fig["rss_mb_after_warmup"] = [round(rss0[p], 1) for p in pids]
     fig["rss_mb_at_end"] = [round(rss1[p], 1) for p in pids]
+    fig["rss_mb_all_planners_every_50_requests"] = rss_track
     fig["same_planner_processes"] = sorted(pids) == sorted(alive)
     text = json.dumps(fig, indent=2)
     sys.stdout.write(text + "\n")
