@@ -62,8 +62,18 @@ def _problem_of(state: dict, job: dict):
     return problem
 
 
-def view_job(state: dict, body: bytes) -> dict:
-    """The reply of a view job: ``commands``, ``problem`` (plain data), ``solution`` or None."""
+def view_job(state: dict, body: bytes, plan) -> dict:
+    """The reply of a view job: ``commands``, ``problem`` (plain data), ``solution`` or None.
+
+    Parameters
+    ----------
+    state : dict
+        The worker's state (``planner``, ``root``, ``cap``).
+    body : bytes
+        The job (JSON, see the module docstring).
+    plan : callable(state, problem) -> (Solution, float)
+        How the worker plans (:func:`wbmp.serve.workers.plan_with`).
+    """
     from wbmp.viz.map_geom import target_marker
     from wbmp.viz.scene import build_scene
     from wbmp.viz.static import static_visualizer
@@ -79,9 +89,7 @@ def view_job(state: dict, body: bytes) -> dict:
     vis = static_visualizer()
     reply = {"code": 200, "solution": None, "plan_s": None, "problem": _plain(problem)}
     if job.get("plan"):
-        from wbmp.serve.workers import plan_with
-
-        sol, reply["plan_s"] = plan_with(state, problem)
+        sol, reply["plan_s"] = plan(state, problem)
         build_scene(vis, sol, sol.world, planner.robot)
         reply["solution"] = sol.to_json(indent=None)
     else:

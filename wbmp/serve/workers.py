@@ -71,7 +71,7 @@ def handle(state: dict, header: dict, body: bytes) -> tuple[dict, bytes]:
         if kind == "view":
             from wbmp.serve.scene import view_job
 
-            reply = view_job(state, body)
+            reply = view_job(state, body, plan_with)
             return {"code": 200}, json.dumps(reply).encode()
         return {"code": 400, "error": f"unknown job kind {kind!r}"}, b""
     except InputError as exc:
