@@ -12,7 +12,9 @@ Modes (one function each):
   with ``wbmp run`` (:mod:`wbmp.bench.dynamic`);
 * ``wbmp bench [PATHS…] [--planners wbmp,ompl,sequential] [--repeat K] [--workers W]
   [-o results.json] [--csv results.csv] [--scaling]``: the planner benchmark
-  (:mod:`wbmp.bench.cli_run`, :mod:`wbmp.bench.runner`).
+  (:mod:`wbmp.bench.cli_run`, :mod:`wbmp.bench.runner`);
+* ``--report DIR`` (planner or dynamic benchmark) and ``wbmp bench report R.json [R2.json…]
+  -o DIR``: a page with plots from the results (:mod:`wbmp.bench.plots`).
 """
 
 from __future__ import annotations
@@ -39,6 +41,9 @@ def add_arguments(parser) -> None:
         "--dynamic",
         action="store_true",
         help="scene-change benchmark (wbmp run); with 'generate': write dynamic problems",
+    )
+    parser.add_argument(
+        "--report", metavar="DIR", help="also write DIR/report.md with PNG plots of the results"
     )
     parser.add_argument("--repeats", type=int, default=7, help="repeats per figure (median)")
     g = parser.add_argument_group("generate")
@@ -73,12 +78,35 @@ def run(args) -> int:
         if len(targets) > 1:
             raise InputError(f"unexpected arguments after 'generate': {' '.join(targets[1:])}")
         return run_generate(args)
+    if targets and targets[0] == "report":
+        return run_report(targets[1:], args.output or getattr(args, "report", None))
+    if getattr(args, "report", None) and not args.output:  # the report needs the results JSON
+        args.output = str(_mkdir(args.report) / "results.json")
     if getattr(args, "dynamic", False):
-        return run_dynamic(args, targets)
-    from wbmp.bench.cli_run import run_from_args
+        rc = run_dynamic(args, targets)
+    else:
+        from wbmp.bench.cli_run import run_from_args
 
-    args.paths = targets
-    return run_from_args(args)
+        args.paths = targets
+        rc = run_from_args(args)
+    return run_report([args.output], args.report) if getattr(args, "report", None) else rc
+
+
+def _mkdir(path):
+    from pathlib import Path
+
+    Path(path).mkdir(parents=True, exist_ok=True)
+    return Path(path)
+
+
+def run_report(results, out_dir) -> int:
+    """``wbmp bench report R.json [R2.json…] -o DIR``: the report page and plots."""
+    if not results or not out_dir:
+        raise InputError("expected results JSON files and -o DIR", field="report")
+    from wbmp.bench.plots import write_report
+
+    print(f"report: {write_report(results, out_dir)}")
+    return 0
 
 
 def run_mapping(args) -> int:
