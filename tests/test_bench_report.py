@@ -106,3 +106,17 @@ def test_cli_report_and_bad_input(tmp_path, capsys):
     assert main(["bench", "report", str(bad), "-o", str(out)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "bad.json" in err[0], err
+
+
+def test_bench_report_flag_runs_then_draws(tmp_path):
+    """``wbmp bench P --report DIR``: a real one-problem run, its JSON and its page."""
+    problem = Path(__file__).parents[1] / "problems" / "bench" / "bench_s1_000.yaml"
+    out = tmp_path / "rep"
+    args = ["bench", str(problem), "--planners", "wbmp", "--no-progress", "--report", str(out)]
+    assert main(args) == 0
+    rec = json.loads((out / "results.json").read_text())["records"][0]
+    assert rec["success"], rec["check_failures"]
+    text = (out / "report.md").read_text()
+    assert f"| wbmp | 1/1 | {rec['plan_time_s']:.3f} /" in text
+    assert "plan_time.png" in _linked(out / "report.md")
+    _check_png(out / "plan_time.png")
