@@ -4,6 +4,8 @@ repo_name: wbmp
 docs_dir: docs
 site_dir: site
 strict: true
+exclude_docs: |
+  griffe_roles.py
 
 theme:
   name: material
@@ -36,6 +38,8 @@ plugins:
         python:
           paths: [.]
           options:
+            extensions:
+              - docs/griffe_roles.py:SphinxRoles
             docstring_style: numpy
             docstring_options:
               warn_unknown_params: false
@@ -65,6 +69,7 @@ validation:
 
 nav:
   - Home: index.md
+  - Commands: commands.md
   - Design contract: design.md
   - Architecture: architecture.md
   - How each stage works:
