@@ -55,12 +55,13 @@ plugins:
             heading_level: 2
 
 # Pages other branches add (judge, rosbag, serve, architecture, benchmark method) are in the
-# nav before they exist: a missing nav target is reported at "info" level, so
-# `mkdocs build --strict` passes with or without them. Links *inside* pages stay strict.
+# nav before they exist: a missing nav target (and a page not in the nav) is reported at
+# "info" level, so `mkdocs build --strict` passes with or without them. Links *inside* pages
+# (files and anchors) stay strict.
 validation:
   nav:
     not_found: info
-    omitted_files: warn
+    omitted_files: info
   links:
     not_found: warn
     anchors: warn
