@@ -76,6 +76,8 @@ def test_two_splits_give_the_dev_vs_test_plot(tmp_path):
     doc["split"] = "test"
     for r in doc["records"]:
         r["plan_time_s"] *= 2.0
+    bad = doc["records"][1]  # one run refused by the check in the test split
+    bad.update(success=False, check_ok=False, check_failures=["wheel rim speed 1.31 m/s"])
     test.write_text(json.dumps(doc))
     assert load_results([dev, test]).splits() == ["dev", "test"]
     page = write_report([dev, test], tmp_path / "rep")
@@ -84,6 +86,8 @@ def test_two_splits_give_the_dev_vs_test_plot(tmp_path):
     rows = re.findall(r"^\| (dev|test) \| wbmp \| \d+/\d+ \| ([0-9.]+) /", page.read_text(), re.M)
     med = dict(rows)
     assert float(med["test"]) == pytest.approx(2 * float(med["dev"]), abs=2e-3)
+    row = f"| test | {bad['problem']} | {bad['planner']} | solved | wheel rim speed 1.31 m/s |"
+    assert row in page.read_text()
 
 
 def test_record_split_field_wins_over_the_file(tmp_path):

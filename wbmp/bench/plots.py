@@ -330,7 +330,21 @@ def _planner_tables(records, splits) -> list:
                 f"| {split} | {other} | {_fmt(r['plan_time_ratio'], '{:.2f}')} | "
                 f"{_fmt(r['motion_time_ratio'], '{:.2f}')} | {r['n_problems']} |"
             )
-    return lines + [""] + (ratio_lines if len(ratio_lines) > 2 else [])
+    return lines + [""] + (ratio_lines if len(ratio_lines) > 2 else []) + _failures(records)
+
+
+def _failures(records) -> list:
+    """A table of the runs that did not succeed (status, or why the check refused them)."""
+    fails = [r for r in records if not r["success"]]
+    if not fails:
+        return []
+    out = ["", "Runs that did not succeed:", "", "| split | problem | planner | status | why |"]
+    out.append("| --- | --- | --- | --- | --- |")
+    for r in fails:
+        why = "; ".join(r.get("check_failures") or []) if r["status"] == "solved" else ""
+        why = (why or r.get("message") or "").replace("|", "/").replace("\n", " ")[:120]
+        out.append(f"| {r['split']} | {r['problem']} | {r['planner']} | {r['status']} | {why} |")
+    return out
 
 
 def _dynamic_table(records, splits) -> list:
