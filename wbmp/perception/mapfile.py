@@ -47,13 +47,15 @@ def file_sha256(path) -> str:
 
 
 def source_files(world_spec) -> list[Path]:
-    """Every data file a world spec reads: ROS map YAML and image, depth frames, clouds, map."""
+    """Every data file a world spec reads: ROS map YAML and image, depth frames, clouds, bag, map."""
     files = []
     if world_spec.occupancy_map is not None:
         files.append(Path(world_spec.occupancy_map))
         files.append(_ros_image(Path(world_spec.occupancy_map)))
     files += [Path(f.depth) for f in world_spec.depth_frames]
     files += [Path(c.file) for c in world_spec.point_clouds]
+    if getattr(world_spec, "rosbag", None) is not None:
+        files += world_spec.rosbag.files()
     if getattr(world_spec, "map", None) is not None:
         files.append(Path(world_spec.map))
     return files

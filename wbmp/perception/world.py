@@ -14,7 +14,8 @@ Sources, applied in this order to one log-odds grid over ``world.bounds``:
      integrated; the robot's own volume at each view is marked free. The robot
      does not see itself. Skipped when there are no
      obstacles (nothing to simulate; real data is not overwritten).
-3. ``depth_frames`` (real files, optical-frame poses in world), then
+3. ``depth_frames`` (real files, optical-frame poses in world), the images of
+   ``rosbag`` (poses from its tf, :mod:`wbmp.perception.rosbag`), then
    ``point_clouds`` (sensor-frame points, sensor pose in world).
 
 Floor rule: the base drives on z = 0, so returns with world ``z < floor_height``
@@ -207,6 +208,19 @@ def integrate_depth_frames(grid, specs, floor_height=FLOOR_HEIGHT, progress=None
     return clouds
 
 
+def integrate_rosbag(grid, spec, floor_height=FLOOR_HEIGHT, progress=None) -> list:
+    """Integrate the depth images of a ``world.rosbag`` (RosbagSpec); returns the world clouds."""
+    from wbmp.perception.rosbag import iter_bag_frames
+
+    clouds = []
+    for frame in iter_bag_frames(spec):
+        grid.integrate_depth(frame.depth, frame.intrinsics, frame.pose, floor_height=floor_height)
+        clouds.append(backproject(frame.depth, frame.intrinsics, frame.pose))
+        if progress is not None:
+            progress("map", None, f"bag frame {len(clouds)} fused")
+    return clouds
+
+
 def integrate_point_clouds(grid, specs, floor_height=FLOOR_HEIGHT) -> list:
     """Integrate problem ``point_clouds`` (PointCloudSpec); returns the world clouds."""
     from wbmp.perception.io import read_point_cloud
@@ -276,6 +290,8 @@ def build_world(
     timings["sensing"] = time.perf_counter() - t
     t = time.perf_counter()
     clouds += integrate_depth_frames(grid, w.depth_frames, progress=progress)
+    if getattr(w, "rosbag", None) is not None:
+        clouds += integrate_rosbag(grid, w.rosbag, progress=progress)
     clouds += integrate_point_clouds(grid, w.point_clouds)
     timings["data_files"] = time.perf_counter() - t
     t = time.perf_counter()

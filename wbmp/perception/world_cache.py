@@ -36,6 +36,8 @@ def world_key(problem) -> str:
         item.pop("depth", None)
     for item in d.get("point_clouds") or ():
         item.pop("file", None)
+    if d.get("rosbag"):
+        d["rosbag"].pop("path", None)
     d["_sources"] = [file_sha256(f) for f in source_files(w)]
     if w.obstacles and w.sensing.mode == "kinect" and getattr(w, "map", None) is None:
         d["_robot"] = file_sha256(problem.robot_path)

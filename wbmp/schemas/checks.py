@@ -256,6 +256,8 @@ def world_from_dict(d, base_dir: Path, cls):
         d["occupancy_map"] = resolve_path(d.get("occupancy_map"), base_dir)
         if d.get("map") is not None:
             d["map"] = resolve_path(d["map"], base_dir)
+        if isinstance(d.get("rosbag"), Mapping):
+            d["rosbag"] = _anchor(d["rosbag"], "path", base_dir)
         for key, file_key in (("depth_frames", "depth"), ("point_clouds", "file")):
             if isinstance(d.get(key), _SEQ):
                 d[key] = [_anchor(item, file_key, base_dir) for item in d[key]]

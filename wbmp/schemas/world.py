@@ -15,6 +15,7 @@ from wbmp.schemas import checks as io
 from wbmp.schemas.checks import Spec, choice, existing_file, number, pose7, vector
 from wbmp.schemas.checks import setattr_frozen as _set
 from wbmp.schemas.events import check_event_names, obstacle_name, parse_events
+from wbmp.schemas.rosbag import RosbagSpec
 
 IDENTITY_POSE = (0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
 
@@ -202,6 +203,9 @@ class WorldSpec(Spec):
         A prebuilt map file (``wbmp map build``, DESIGN.md §3.1) used instead of
         ``occupancy_map`` / ``depth_frames`` / ``point_clouds`` / sensed obstacles;
         ``obstacles`` then only serve as ground truth.
+    rosbag : RosbagSpec or None
+        Depth images and camera poses from a ROS recording (DESIGN.md §3.3),
+        fused like ``depth_frames``.
     """
 
     bounds: object = None
@@ -215,6 +219,7 @@ class WorldSpec(Spec):
     unknown: str = "free"
     events: tuple = ()
     map: object = None
+    rosbag: object = None
 
     MAX_VOXELS = 200_000_000
 
@@ -237,6 +242,8 @@ class WorldSpec(Spec):
         _set(self, "obstacles", io.specs(self.obstacles, "obstacles", ObstacleSpec))
         _set(self, "depth_frames", io.specs(self.depth_frames, "depth_frames", DepthFrameSpec))
         _set(self, "point_clouds", io.specs(self.point_clouds, "point_clouds", PointCloudSpec))
+        if self.rosbag is not None:
+            _set(self, "rosbag", io.spec(self.rosbag, "rosbag", RosbagSpec))
         if self.occupancy_map is not None:
             _set(self, "occupancy_map", existing_file(self.occupancy_map, "occupancy_map"))
         _set(self, "wall_height", number(self.wall_height, "wall_height", positive=True))
@@ -251,7 +258,7 @@ class WorldSpec(Spec):
 
         path = existing_file(self.map, "map")
         _set(self, "map", path)
-        for name in ("occupancy_map", "depth_frames", "point_clouds"):
+        for name in ("occupancy_map", "depth_frames", "point_clouds", "rosbag"):
             if getattr(self, name):
                 raise InputError(f"a prebuilt map replaces {name}; give one of them", field=name)
         meta = read_meta(path)
