@@ -26,12 +26,17 @@ def add_arguments(parser) -> None:
     parser.add_argument("--json", action="store_true", help="print run.json on stdout (only that)")
     parser.add_argument("--time-limit", type=float, help="override options.time_limit (s)")
     parser.add_argument("--seed", type=int, help="override options.seed")
+    from wbmp.commands._bag import add_bag_arguments
+
+    add_bag_arguments(parser)
 
 
 def run(args) -> int:
     """Load, run, write outputs and report; returns the exit code."""
+    from wbmp.commands._bag import check_bag_arguments, write_bag
     from wbmp.run import run as run_problem
 
+    check_bag_arguments(args)
     quiet = getattr(args, "quiet", False)
     problem = load_or_report(args)
     if problem is None:
@@ -43,6 +48,7 @@ def run(args) -> int:
     text = result.to_json()
     if args.output:
         Path(args.output).write_text(text)
+    write_bag(args, result.trajectory)
     if args.html:
         from wbmp.viz.run_anim import save_run_html
 

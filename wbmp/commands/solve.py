@@ -46,14 +46,18 @@ def add_arguments(parser) -> None:
     parser.add_argument("--time-limit", type=float, help="override options.time_limit (s)")
     parser.add_argument("--seed", type=int, help="override options.seed")
     from wbmp.bench.executor import add_executor_arguments
+    from wbmp.commands._bag import add_bag_arguments
 
+    add_bag_arguments(parser)
     add_executor_arguments(parser.add_argument_group("batch (several problems)"))
 
 
 def run(args) -> int:
     """Load, plan, write outputs and report; returns the exit code."""
+    from wbmp.commands._bag import check_bag_arguments
     from wbmp.commands._solve_batch import is_batch, run_batch
 
+    check_bag_arguments(args, batch=is_batch(args))
     if is_batch(args):
         return run_batch(args)
     args.problem = args.problem[0]
@@ -148,6 +152,9 @@ def _write_outputs(args, solution) -> list[str]:
     if args.csv:
         solution.to_csv(args.csv)
         written.append(str(args.csv))
+    from wbmp.commands._bag import write_bag
+
+    written += [p for p in [write_bag(args, solution.trajectory, solution.success)] if p]
     return written
 
 

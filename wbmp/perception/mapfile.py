@@ -47,7 +47,7 @@ def file_sha256(path) -> str:
 
 
 def source_files(world_spec) -> list[Path]:
-    """Every data file a world spec reads: ROS map YAML and image, depth frames, clouds, bag, map."""
+    """Every data file a world spec reads: ROS map YAML and image, frames, clouds, bag, map."""
     files = []
     if world_spec.occupancy_map is not None:
         files.append(Path(world_spec.occupancy_map))

@@ -207,7 +207,11 @@ def iter_bag_frames(spec) -> Iterator[BagFrame]:
     with _open(path) as reader:
         conns = _connections(reader, spec.depth_topic, _IMAGE, "depth_topic")
         tf = read_tf(reader)
-        infos = None if spec.camera_info_topic is None else _camera_infos(reader, spec.camera_info_topic)
+        infos = (
+            None
+            if spec.camera_info_topic is None
+            else _camera_infos(reader, spec.camera_info_topic)
+        )
         lo, hi = _window(reader, spec)
         seen = used = 0
         skipped: list[str] = []

@@ -104,7 +104,7 @@ class TfBuffer:
         self.conflicts = 0  # transforms ignored: a second parent for a child
 
     def add(self, parent: str, child: str, stamp_ns: int, position, quat_wxyz, static=False):
-        """Record ``T_parent_child`` at ``stamp_ns``: position (3,) m, quaternion ``[w, x, y, z]``."""
+        """Record ``T_parent_child`` at ``stamp_ns``: position (3,) m, quaternion wxyz (4,)."""
         parent, child = frame_name(parent), frame_name(child)
         edge = self._edges.get(child)
         if edge is None:
@@ -177,4 +177,3 @@ class TfBuffer:
 def _inverse(T) -> np.ndarray:
     R, p = T[:3, :3], T[:3, 3]
     return make_transform(R.T, -R.T @ p)
-

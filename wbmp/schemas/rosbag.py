@@ -56,8 +56,10 @@ def bag_path(value, name="path") -> Path:
 def topic_name(value, name) -> str:
     """A ROS topic name with its leading ``/`` (``camera/depth`` -> ``/camera/depth``)."""
     if not isinstance(value, str) or not value.strip() or any(c.isspace() for c in value):
-        raise InputError(f"expected a topic name such as /camera/depth/image_raw, got "
-                         f"{describe(value)}", field=name)
+        raise InputError(
+            f"expected a topic name such as /camera/depth/image_raw, got {describe(value)}",
+            field=name,
+        )
     return "/" + value.strip().lstrip("/")
 
 
@@ -99,15 +101,18 @@ class RosbagSpec(Spec):
             _set(self, "camera_info_topic", topic_name(self.camera_info_topic, "camera_info_topic"))
         frame = self.world_frame
         if not isinstance(frame, str) or not frame.strip("/ ") or any(c.isspace() for c in frame):
-            raise InputError(f"expected a tf frame name, got {describe(frame)}", field="world_frame")
+            raise InputError(
+                f"expected a tf frame name, got {describe(frame)}", field="world_frame"
+            )
         _set(self, "world_frame", frame.strip().lstrip("/"))
         _set(self, "every", integer(self.every, "every", minimum=1))
         _set(self, "start", number(self.start, "start", minimum=0.0))
         if self.end is not None:
             end = number(self.end, "end", minimum=0.0)
             if end <= self.start:
-                raise InputError(f"expected end > start ({self.start:g} s), got {end:g}",
-                                 field="end")
+                raise InputError(
+                    f"expected end > start ({self.start:g} s), got {end:g}", field="end"
+                )
             _set(self, "end", end)
 
     def files(self) -> list[Path]:
