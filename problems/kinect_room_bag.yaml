@@ -1,4 +1,4 @@
-# kinect_room_table planned from a ROS recording instead of frame files (DESIGN.md §3.3): the same 5 real Kinect
+# Tests planning from a ROS recording (DESIGN.md §3.3) instead of frame files: kinect_room_table from a bag. The same 5 real Kinect
 # frames (slambook2 ch5 rgbd, MIT) as a ROS 1 bag written by another tool (rosbags): 32FC1 depth in metres with NaN
 # where there is no reading, CameraInfo K, and /tf world -> kinect_depth_optical_frame 30 ms before and after each
 # image. The fused map equals kinect_room_table's voxel for voxel; the goal and start are that problem's.

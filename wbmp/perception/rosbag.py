@@ -35,8 +35,8 @@ log = logging.getLogger("wbmp")
 
 __all__ = ["BagFrame", "iter_bag_frames", "read_tf"]
 
-#: encoding -> (numpy dtype, metres per stored unit)
-ENCODINGS = {"16UC1": ("u2", 1e-3), "mono16": ("u2", 1e-3), "32FC1": ("f4", 1.0)}
+#: encoding -> (numpy dtype, stored units per metre; as ``depth_scale`` of depth_frames)
+ENCODINGS = {"16UC1": ("u2", 1000.0), "mono16": ("u2", 1000.0), "32FC1": ("f4", 1.0)}
 TF_TOPICS = ("/tf", "/tf_static")
 _IMAGE, _INFO = "sensor_msgs/msg/Image", "sensor_msgs/msg/CameraInfo"
 
@@ -174,7 +174,7 @@ def decode_depth(msg, where: str, path) -> np.ndarray:
         )
     rows = data[: h * step].reshape(h, step)[:, : w * dtype.itemsize]
     raw = np.ascontiguousarray(rows).view(dtype).reshape(h, w).astype(float)
-    depth = raw * scale if scale != 1.0 else raw
+    depth = raw / scale
     return np.where(np.isfinite(depth) & (depth > 0), depth, 0.0)
 
 
