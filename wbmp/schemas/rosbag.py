@@ -37,6 +37,12 @@ def bag_path(value, name="path") -> Path:
         path = path.parent
         is_dir = True
     if is_dir:
+        if path.suffix.lower() == ".bag":  # rosbags tells ROS 1 from ROS 2 by this suffix
+            raise InputError(
+                f"{path} is a folder named like a ROS 1 .bag file; rename the ROS 2 bag folder "
+                "(without the .bag suffix)",
+                field=name,
+            )
         if not (path / "metadata.yaml").is_file():
             raise InputError(
                 f"{path} is a folder without metadata.yaml; expected a ROS 2 bag folder "
