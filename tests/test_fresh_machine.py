@@ -108,6 +108,8 @@ def test_every_import_is_installed_by_the_readme_test_command():
         for mod in mods:
             if mod in sys.stdlib_module_names or mod in ("wbmp", "__future__", "conftest"):
                 continue
+            if (ROOT / "tests" / f"{mod}.py").is_file():  # a helper module of the tests
+                continue
             dists = {canonicalize_name(d) for d in providers.get(mod, [])}
             if not dists & declared:
                 missing.setdefault(mod, []).append(str(path.relative_to(ROOT)))
