@@ -181,3 +181,14 @@ def test_a_bag_path_that_cannot_be_written_fails_before_planning(argv, words, tm
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and len(err) == 1 and words in err[0], err
     assert (tmp_path / "taken" / "notes.txt").read_text() == "keep me"
+
+
+def test_the_python_of_docs_rosbag_reads_the_plan(planned, monkeypatch, capsys):
+    import re
+
+    _, sol, bag = planned
+    code = re.findall(r"```python\n(.*?)```", (ROOT / "docs" / "rosbag.md").read_text(), re.S)
+    monkeypatch.chdir(bag.parent)  # the snippet reads ./plan
+    exec(compile(code[0], "docs/rosbag.md", "exec"), {})
+    out = capsys.readouterr().out
+    assert f"{len(sol.trajectory.t)} samples over {sol.trajectory.duration:.2f} s" in out

@@ -17,6 +17,7 @@ import pytest
 import yaml
 from bag_writer import DEPTH_TOPIC, INFO_TOPIC, Image, Transform, write_bag
 
+from wbmp.errors import InputError
 from wbmp.perception.io import read_image, read_pose_list, read_redwood_log
 from wbmp.perception.rosbag import iter_bag_frames
 from wbmp.perception.world import build_world
@@ -208,3 +209,29 @@ def test_an_image_with_no_pose_is_skipped_and_counted(tmp_path, caplog):
     assert len(frames) == 4
     assert "1 of 5 depth images skipped" in caplog.text
     assert "outside the samples" in caplog.text  # tf2 does not extrapolate
+
+
+def test_a_storage_file_stands_for_its_ros2_bag_folder(tmp_path):
+    from wbmp.schemas.rosbag import RosbagSpec
+
+    folder = SHARED["ros2_sqlite3"]
+    db3 = next(folder.glob("*.db3"))
+    spec = RosbagSpec(db3, "/camera/depth_registered/image", world_frame="world")
+    assert spec.path == folder and spec.files() == [folder / "metadata.yaml", db3]
+
+
+def test_a_map_built_from_a_bag_goes_stale_when_the_bag_changes(tmp_path, capsys):
+    from wbmp.cli import main
+    from wbmp.perception.mapfile import load_map
+
+    bag, _ = one_link_bag(tmp_path)
+    rosbag = {"path": str(bag), "depth_topic": DEPTH_TOPIC, "world_frame": "world"}
+    out = tmp_path / "room.npz"
+    assert (
+        main(["map", "build", str(problem_file(tmp_path, {"rosbag": rosbag})), "-o", str(out)]) == 0
+    )
+    assert load_map(out).grid.counts()["occupied"] > 1000
+    bag.unlink()
+    one_link_bag(tmp_path, tf_until=3)  # the same path, another recording
+    with pytest.raises(InputError, match="stale map"):
+        load_map(out)

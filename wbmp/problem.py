@@ -440,7 +440,14 @@ def _world_text(w: WorldSpec) -> list[str]:
         f"          obstacles: {obstacles}; occupancy map: {omap}",
         f"          depth frames: {len(w.depth_frames)}; point clouds: {len(w.point_clouds)}; "
         f"sensing: {sensing}",
-    ]
+    ] + _rosbag_text(w)
+
+
+def _rosbag_text(w: WorldSpec) -> list[str]:
+    b = getattr(w, "rosbag", None)
+    if b is None:
+        return []
+    return [f"          rosbag: {b.path} ({b.depth_topic} in {b.world_frame}, every {b.every})"]
 
 
 def _summary(p: Problem) -> str:
