@@ -235,3 +235,35 @@ def test_a_map_built_from_a_bag_goes_stale_when_the_bag_changes(tmp_path, capsys
     one_link_bag(tmp_path, tf_until=3)  # the same path, another recording
     with pytest.raises(InputError, match="stale map"):
         load_map(out)
+
+
+@pytest.mark.parametrize("encoding", ["16UC1", "mono16", "32FC1"])
+def test_big_endian_padded_rows_and_float_metres_decode_to_the_same_depth(encoding):
+    from rosbags.typesys import Stores, get_typestore
+
+    from wbmp.perception.rosbag import decode_depth
+
+    mm = (read_image(ROOT / "tests" / "data" / "tum" / "TUM_depth.png") // 5).astype(np.uint16)
+    want = mm / 1000.0
+    if encoding == "32FC1":
+        px = np.where(mm > 0, mm / 1000.0, np.nan).astype(">f4")
+        want = np.where(mm > 0, px.astype(float), 0.0)
+    else:
+        px = mm.astype(">u2")
+    h, w = px.shape
+    rows = np.zeros((h, px.itemsize * w + 8), np.uint8)  # 8 bytes of padding per row
+    rows[:, : px.itemsize * w] = np.frombuffer(px.tobytes(), np.uint8).reshape(h, -1)
+    ts = get_typestore(Stores.ROS2_HUMBLE)
+    t = ts.types["builtin_interfaces/msg/Time"](sec=0, nanosec=0)
+    msg = ts.types["sensor_msgs/msg/Image"](
+        header=ts.types["std_msgs/msg/Header"](stamp=t, frame_id="cam"),
+        height=h,
+        width=w,
+        encoding=encoding,
+        is_bigendian=1,
+        step=rows.shape[1],
+        data=rows.ravel(),
+    )
+    depth = decode_depth(msg, "image 0", "x.bag")
+    np.testing.assert_array_equal(depth, want)
+    assert (depth == 0).sum() == (mm == 0).sum() > 0

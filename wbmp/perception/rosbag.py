@@ -77,13 +77,13 @@ def _open(path: Path):
         reader = AnyReader([Path(path)], default_typestore=get_typestore(Stores.ROS2_HUMBLE))
         reader.open()
     except Exception as exc:  # a broken bag can fail in any of the storage back-ends
-        raise InputError(f"cannot open the bag ({_one_line(exc)})", file=path) from None
+        raise InputError(f"cannot open the bag ({_one_line(exc)})", file=path) from exc
     try:
         yield reader
     except InputError:
         raise
     except Exception as exc:
-        raise InputError(f"cannot read the bag ({_one_line(exc)})", file=path) from None
+        raise InputError(f"cannot read the bag ({_one_line(exc)})", file=path) from exc
     finally:
         try:
             reader.close()
