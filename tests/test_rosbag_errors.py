@@ -158,3 +158,12 @@ def test_wbmp_solve_says_the_same_in_one_line(tmp_path, capsys):
     bag = good_bag(tmp_path / "s.bag", frame="camera_rgb_optical_frame")
     line = one_line(capsys, ["solve", "--quiet", str(problem(tmp_path, bag))])
     assert "no usable depth image" in line
+
+
+def test_an_uncalibrated_camera_info(tmp_path, capsys):
+    images = [Image(T0, CAM, tum_mm())]
+    tfs = [Transform(T0 + s, "odom", CAM, VIEW) for s in (-1000, 1000)]
+    bag = write_bag(tmp_path / "k.bag", "ros1", images, tfs, K=(0.0, 0.0, 0.0, 0.0))
+    path = problem(tmp_path, bag, camera_info_topic="/camera/depth/camera_info")
+    line = map_build(capsys, tmp_path, path)
+    assert "CameraInfo on /camera/depth/camera_info" in line and "calibrated" in line
