@@ -230,6 +230,7 @@ def _with_world(extra: str) -> bytes:
         ("  occupancy_map: ~/x.yaml", "expected a path relative to the server's root"),
         ("  map: /etc/hostname", "expected a path relative to the server's root"),
         ("  point_clouds: [{file: outside/hosts}]", "leaves the server's root folder"),
+        ("  rosbag: {path: /etc, depth_topic: /d}", "expected a path relative to the server's"),
         ("  occupancy_map: maps/none.yaml", "file not found"),
     ],
 )

@@ -305,6 +305,8 @@ def world_from_dict(d, base_dir: Path, cls, root=None):
         )
         if d.get("map") is not None:
             d["map"] = resolve_path(d["map"], base_dir, root, "world.map")
+        if isinstance(d.get("rosbag"), Mapping):
+            d["rosbag"] = _anchor(d["rosbag"], "path", base_dir, root, "world.rosbag.path")
         for key, file_key in (("depth_frames", "depth"), ("point_clouds", "file")):
             if isinstance(d.get(key), _SEQ):
                 d[key] = [
