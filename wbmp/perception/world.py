@@ -93,6 +93,12 @@ class World:
             T = pose_wxyz_to_matrix(T)
         return integrate_frame(self, frame, T, intrinsics, truncation=truncation, shadow=shadow)
 
+    def forget_index(self) -> None:
+        """Drop what planning derived from this map (its planning context with the costmap,
+        its verifier): call after changing ``costmap`` or ``grid`` other than by
+        :meth:`integrate_depth` (which does it itself)."""
+        self.__dict__.pop("_wbmp_index", None)
+
 
 def voxelise(grid: OccupancyGrid, prims) -> np.ndarray:
     """Bool (nx, ny, nz): voxels whose centre lies inside a primitive.

@@ -61,7 +61,23 @@ class MotionCheck:
         self.world = world
         g = world.grid
         self.blocked = band_blocked(g, world.unknown_as)
-        world.costmap = BaseCostmap.from_blocked(self.blocked, g.origin[:2], g.resolution)
+        #: blocked cells (nx, ny) of another sensor ORed into the costmap (the sonar ring's)
+        self.overlay = np.zeros_like(self.blocked)
+        self._rebuild()
+
+    def _rebuild(self) -> None:
+        g = self.world.grid
+        mask = self.blocked | self.overlay
+        self.world.costmap = BaseCostmap.from_blocked(mask, g.origin[:2], g.resolution)
+
+    def set_overlay(self, mask) -> bool:
+        """OR another sensor's blocked cells (nx, ny) into the costmap; True when it changed."""
+        mask = np.asarray(mask, bool)
+        if np.array_equal(mask, self.overlay):
+            return False
+        self.overlay = mask.copy()
+        self._rebuild()
+        return True
 
     def update(self, region) -> None:
         """Re-project the band over ``region`` (a ChangedRegion of the last fused frame)."""
@@ -76,7 +92,7 @@ class MotionCheck:
         if np.array_equal(new, self.blocked[sl]):
             return
         self.blocked[sl] = new
-        self.world.costmap = BaseCostmap.from_blocked(self.blocked, g.origin[:2], g.resolution)
+        self._rebuild()
 
     def clearances(self, Q) -> tuple[np.ndarray, np.ndarray]:
         """Clearance (K,) in m of each row of Q (K, 9) and whether the base is closest (K,)

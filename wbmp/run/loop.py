@@ -35,6 +35,7 @@ from wbmp.run.check import MotionCheck
 from wbmp.run.handover import Handover, first_collision, handover
 from wbmp.run.result import ReplanRecord, RunResult, replan_stages
 from wbmp.run.scene import TrueScene, robot_frame
+from wbmp.run.sonar import RunSonar
 from wbmp.run.stitch import join, sample_index
 
 log = logging.getLogger("wbmp")
@@ -123,6 +124,7 @@ def run(
         result.finish(robot, scene, sol.status, sol.message, time.perf_counter() - t_wall)
         return result
     check = MotionCheck(robot, planner_kinematics(robot), world)
+    sonar = RunSonar(robot, world, check, scene, int(problem.options.seed))
     period = 1.0 / float(problem.world.sensing.rate)
     limits = problem.options.limits.apply(robot.limits)
     dt = float(problem.options.sample_dt)
@@ -138,6 +140,7 @@ def run(
         region = world.integrate_depth(depth, T, shadow=SHADOW_DEPTH)
         t1 = time.perf_counter()
         check.update(region)
+        sonar.advance(traj, tk)  # the ring's firings since the last frame, into the costmap
         rows = np.arange(i, len(traj.t), check_stride)
         per, base = check.clearances(traj.q[rows])
         j = int(np.argmin(per))
@@ -186,5 +189,6 @@ def run(
         current = new
     result.trajectory = traj
     result.world = world
+    result.sonar = sonar.summary()
     result.finish(robot, scene, status, message, time.perf_counter() - t_wall)
     return result

@@ -62,6 +62,9 @@ class RunResult:
     executed : dict
         ``t`` (K,) and ``q`` (K, 9): the simulated robot's tracked poses (encoder odometry,
         Kanayama controller, wheel slip), arm as commanded.
+    sonar : dict
+        The sonar ring's summary (:meth:`wbmp.run.sonar.RunSonar.summary`), copied into
+        ``metrics.extra``.
     """
 
     problem: object
@@ -74,6 +77,7 @@ class RunResult:
     true_clearance: np.ndarray = field(default_factory=lambda: np.zeros(0))
     executed: dict = field(default_factory=dict)
     wall_time_s: float = 0.0
+    sonar: dict = field(default_factory=dict)
 
     @property
     def success(self) -> bool:
@@ -121,6 +125,7 @@ class RunResult:
             "min_clearance_truth_m": self.min_true_clearance,
             "run_wall_time_s": self.wall_time_s,
         }
+        extra.update(self.sonar)
         if self.timings:
             fuse = [x["fuse_s"] for x in self.timings]
             chk = [x["check_s"] for x in self.timings]

@@ -1,0 +1,107 @@
+"""The sonar ring during a run: each group fires on schedule, posed where the robot is then.
+
+Between two Kinect frames the run asks :meth:`RunSonar.advance` to fire every
+group due since the last call (:meth:`wbmp.perception.sonar.SonarModel.firings`):
+each firing is posed at the commanded configuration at its own time and
+measures the *true* scene at that time (:class:`wbmp.run.scene.TrueScene`:
+events applied), with seeded range noise. The readings go into the sonar
+evidence of the base's height band (:class:`wbmp.perception.sonar_map.SonarBand`),
+whose blocked columns the run's :class:`~wbmp.run.check.MotionCheck` ORs into
+the base costmap, so the rest-of-motion check, a replan's seed and its
+optimiser all see what only the sonars heard (a box lower than the Kinect's
+view). The check itself runs at the Kinect frame rate (the run's tick): a
+reading waits up to ``1 / sensing.rate`` s before it can trigger a replan.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from wbmp.perception.sonar import SonarModel, ring_ranges, sonar_axes, sonar_origins
+from wbmp.perception.sonar_map import SonarBand
+from wbmp.run.check import Z_BAND
+from wbmp.run.stitch import sample_index
+
+#: offset of the sonar noise seeds from ``options.seed`` (the Kinect frames use + 1000)
+SEED_OFFSET = 7000
+
+
+class RunSonar:
+    """The robot's sonar ring in a run (see the module docstring).
+
+    Parameters
+    ----------
+    robot : wbmp.robot.Robot
+        Its ``sonars`` table (S, 4).
+    world : wbmp.perception.World
+        The robot's map; its planning index is dropped when the sonars change the costmap.
+    check : wbmp.run.check.MotionCheck
+        Receives the sonar's blocked columns (:meth:`MotionCheck.set_overlay`).
+    scene : wbmp.run.scene.TrueScene
+    seed : int
+    model : SonarModel, optional
+    """
+
+    def __init__(self, robot, world, check, scene, seed: int, model: SonarModel | None = None):
+        self.sonars = np.asarray(robot.sonars, float)
+        self.world, self.check, self.scene = world, check, scene
+        self.seed = int(seed) + SEED_OFFSET
+        self.model = model or SonarModel()
+        self.band = SonarBand.for_grid(world.grid, Z_BAND)
+        self.t_done = 0.0
+        self.readings = 0
+        self.echoes = 0
+        self.changes = 0
+        self.arcs = 0
+        self.cpu_s = 0.0
+        self.first_block_t = None
+
+    def fire(self, q, t: float, n: int, group: int):
+        """Fire one group at configuration ``q`` (9,) at time ``t`` s (firing number ``n``).
+
+        Returns the sonar indices (k,) and their readings (k,) m (``inf``: no echo).
+        """
+        idx = self.model.group_members(group, len(self.sonars))
+        rng = np.random.default_rng([self.seed, int(n)])
+        pose = np.asarray(q, float)[:3]
+        r = ring_ranges(self.scene.primitives(t), pose, self.sonars, self.model, rng, idx)
+        o, ax = sonar_origins(pose, self.sonars)[idx], sonar_axes(pose, self.sonars)[idx]
+        for k in range(len(idx)):
+            self.arcs += self.band.insert(o[k], ax[k], r[k], self.model, grid=self.world.grid)
+        self.readings += len(idx)
+        self.echoes += int(np.isfinite(r).sum())
+        return idx, r
+
+    def advance(self, traj, t_now: float) -> bool:
+        """Fire every group due in ``(t_done, t_now]`` along ``traj`` and update the costmap.
+
+        Returns True when the sonar's blocked columns changed.
+        """
+        c0 = time.process_time()
+        for n, t, g in self.model.firings(self.t_done, t_now):
+            self.fire(traj.q[sample_index(traj, t)], t, n, g)
+        self.t_done = max(self.t_done, float(t_now))
+        changed = self.check.set_overlay(self.band.blocked())
+        if changed:
+            self.world.forget_index()
+            self.changes += 1
+            if self.first_block_t is None and self.check.overlay.any():
+                self.first_block_t = float(t_now)
+        self.cpu_s += time.process_time() - c0
+        return changed
+
+    def summary(self) -> dict:
+        """What the ring did: readings, echoes, arcs marked (echoes the map did not explain),
+        costmap changes, cells it blocks at the end,
+        the first time it blocked a cell (s) and its CPU time (s)."""
+        return {
+            "sonar_readings": self.readings,
+            "sonar_echoes": self.echoes,
+            "sonar_arcs_marked": self.arcs,
+            "sonar_costmap_changes": self.changes,
+            "sonar_blocked_cells": int(self.check.overlay.sum()),
+            "sonar_first_block_t_s": self.first_block_t,
+            "sonar_cpu_s": self.cpu_s,
+        }
