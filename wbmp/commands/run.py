@@ -40,6 +40,8 @@ def run(args) -> int:
     with StageProgress(enabled=not quiet) as progress:
         result = run_problem(problem, progress=progress)
     wall = time.perf_counter() - t0
+    for warning in result.warnings:  # a contact with the true scene
+        print(f"wbmp: warning: {warning}", file=sys.stderr)
     text = result.to_json()
     if args.output:
         Path(args.output).write_text(text)

@@ -58,13 +58,17 @@ class RunResult:
         the motion against the map), wall-clock s.
     status, message : str
     true_clearance : ndarray (M,)
-        coal distance (m, capped) to the obstacles present at each sample time (NaN off stride).
+        coal distance (m, capped at 0.5) to the obstacles present at each sample time (NaN
+        off stride); empty when the problem has no primitives. In ``run.json`` as
+        ``true_clearance: {t, clearance_m}``.
     executed : dict
         ``t`` (K,) and ``q`` (K, 9): the simulated robot's tracked poses (encoder odometry,
         Kanayama controller, wheel slip), arm as commanded.
     sonar : dict
         The sonar ring's summary (:meth:`wbmp.run.sonar.RunSonar.summary`), copied into
         ``metrics.extra``.
+    warnings : list of str
+        A contact with the true scene (:func:`wbmp.run.truth.contact_warning`).
     """
 
     problem: object
@@ -78,6 +82,7 @@ class RunResult:
     executed: dict = field(default_factory=dict)
     wall_time_s: float = 0.0
     sonar: dict = field(default_factory=dict)
+    warnings: list = field(default_factory=list)
 
     @property
     def success(self) -> bool:
@@ -90,10 +95,14 @@ class RunResult:
         c = self.true_clearance
         return float(np.nanmin(c)) if len(c) and np.isfinite(c).any() else float("inf")
 
-    def finish(self, robot, scene, status, message, wall_time_s, stride: int = 2) -> None:
-        """Set the final status, check the motion against the true scene, simulate tracking."""
+    def finish(self, robot, scene, status, message, wall_time_s, stride: int = 1) -> None:
+        """Set the final status, check the motion against the true scene, simulate tracking.
+
+        A motion that enters an obstacle present at its time is not a success: a warning,
+        status ``infeasible`` (when it had reached the goal) and the contact in the message.
+        """
         from wbmp.planning.execute.tracking import simulate_execution
-        from wbmp.run.truth import true_clearances
+        from wbmp.run.truth import contact_warning, has_truth, true_clearances
 
         self.status, self.message, self.wall_time_s = status, message, float(wall_time_s)
         if self.trajectory is None:
@@ -101,7 +110,16 @@ class RunResult:
         tr = self.trajectory
         if len(tr.t) == 0:
             return
-        self.true_clearance = true_clearances(robot, scene, tr.t, tr.q, stride=stride)
+        if has_truth(scene):
+            self.true_clearance = true_clearances(robot, scene, tr.t, tr.q, stride=stride)
+            warning = contact_warning(tr.t, self.true_clearance)
+            if warning:
+                self.warnings.append(warning)
+                if self.status == Status.SOLVED:
+                    self.status = Status.INFEASIBLE
+                    self.message = f"reached the goal, but {warning}"
+                else:
+                    self.message = f"{self.message}; {warning}" if self.message else warning
         if len(tr.t) >= 2:
 
             class _Timed:
@@ -147,6 +165,7 @@ class RunResult:
             timing_s=self.first.timing_s
             if isinstance(self.first.timing_s, StageTiming)
             else StageTiming(),
+            warnings=list(self.warnings),
         )
 
     def to_dict(self) -> dict:
@@ -159,6 +178,11 @@ class RunResult:
                 "q": np.asarray(self.executed["q"]).tolist(),
             }
         d["scene_events"] = [e.to_dict() for e in self.problem.world.events]
+        if len(self.true_clearance):
+            d["true_clearance"] = {
+                "t": np.asarray(self.trajectory.t).tolist(),
+                "clearance_m": np.asarray(self.true_clearance, float).tolist(),
+            }
         return d
 
     def to_json(self, indent: int | None = 2) -> str:

@@ -35,3 +35,30 @@ def true_clearances(robot, scene, t, Q, stride: int = 1, far: float = 0.5) -> np
         _, dt, _ = ver.geometry_distances(Q[i], need_map=np.zeros(G, bool))
         out[i] = float(dt.min())
     return out
+
+
+#: penetration (m) below which a sample counts as touching the true scene, not entering it
+#: (the judge's stated numerical tolerance, DESIGN.md §4.2)
+CONTACT_TOL = 2e-4
+
+
+def has_truth(scene) -> bool:
+    """True when some obstacle is present at some time of the scene (the problem has primitives)."""
+    return any(len(scene.primitives(t)) for t in scene.times)
+
+
+def contact_warning(t, clearance) -> str | None:
+    """One line saying when and how deep the motion enters the true scene, None if it never does.
+
+    ``t`` (M,) s and ``clearance`` (M,) m as :func:`true_clearances` (NaN off stride).
+    """
+    t, c = np.asarray(t, float), np.asarray(clearance, float)
+    bad = np.flatnonzero(np.isfinite(c) & (c < -CONTACT_TOL))
+    if len(bad) == 0:
+        return None
+    i = bad[np.argmin(c[bad])]
+    return (
+        f"contact with the true scene: the motion enters an obstacle present at the time "
+        f"from t = {t[bad[0]]:.2f} s to t = {t[bad[-1]]:.2f} s, "
+        f"deepest {-c[i] * 1000:.0f} mm at t = {t[i]:.2f} s"
+    )
