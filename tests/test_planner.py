@@ -193,7 +193,7 @@ def test_bundled_problem_solves_at_its_own_settings(solved, robot, name):
     assert sol.status == "solved", f"{name}: {sol.status} ({sol.message})"
     chk = check_solution(problem, sol.world, robot, sol)
     assert chk.ok, f"{name}: {chk.failures}"
-    assert not sol.warnings
+    assert not [w for w in sol.warnings if not w.startswith("unseen space")]
 
 
 @pytest.mark.parametrize("name", FAST_PROBLEMS)

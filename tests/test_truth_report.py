@@ -65,7 +65,11 @@ def test_truth_is_reported_after_planning(setting):
     _, _, world, _, sol = setting
     assert world.primitives
     d = sol.metrics.extra["min_clearance_truth_m"]
-    assert d > 0 and "map_missed_obstacle_m" not in sol.metrics.extra and not sol.warnings
+    assert (
+        d > 0
+        and "map_missed_obstacle_m" not in sol.metrics.extra
+        and not [w for w in sol.warnings if not w.startswith("unseen space")]
+    )
     assert sol.metrics.min_clearance_m <= d + 1e-12
 
 

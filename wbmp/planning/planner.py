@@ -127,6 +127,9 @@ class Planner:
             from wbmp.planning.verify.truth import add_truth_report
 
             add_truth_report(sol, world, robot, self.options.verify_step)
+        from wbmp.perception.unseen import add_unseen_report
+
+        add_unseen_report(sol, world, robot, problem)  # a sensed map: the unseen swept volume
         sol.world, sol.problem_spec = world, problem
         if getattr(problem, "source", None) is not None:
             sol.problem_file = str(problem.source)

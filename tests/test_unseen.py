@@ -1,0 +1,91 @@
+"""No unseen space, the ``wbmp solve`` part: how much of the swept volume no sensor observed."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from wbmp.paths import problems_dir
+from wbmp.perception.occupancy import OccupancyGrid
+from wbmp.perception.unseen import body_voxels, unseen_swept
+from wbmp.planning.planner import Planner
+from wbmp.problem import load_problem
+from wbmp.robot import load_robot
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_robot("robuter_ulm")
+
+
+def _drive(robot, x0=1.0, x1=3.0, y=3.0, n=201):
+    Q = np.repeat(robot.home(base=(x0, y, 0.0))[None, :], n, axis=0)
+    Q[:, 0] = np.linspace(x0, x1, n)
+    return np.linspace(0.0, 2.0, n), Q
+
+
+def test_a_straight_drive_through_an_unseen_block(robot):
+    """A known-free room with one never-observed slab across the route, 0.05-0.40 m high:
+    the base box sweeps all of the slab within its width, nothing else is unseen."""
+    res = 0.05
+    grid = OccupancyGrid.from_bounds([[0, 0, 0], [5, 6, 2]], res)
+    grid.logodds[:] = grid.l_min  # every voxel seen free
+    xc, yc, zc = (grid.axis_centres(a) for a in range(3))
+    bx, bz = (xc > 2.0) & (xc < 2.5), (zc > 0.05) & (zc < 0.40)
+    grid.logodds[np.ix_(bx, np.ones(len(yc), bool), bz)] = 0.0  # never observed
+    t, Q = _drive(robot)
+    rep = unseen_swept(grid, robot, t, Q)
+    # expected: slab voxels whose centres lie within the base box's width (+ half a voxel)
+    lo, hi = robot.base_box
+    by = (yc >= 3.0 + lo[1] - res / 2) & (yc <= 3.0 + hi[1] + res / 2)
+    expected = bx.sum() * by.sum() * bz.sum() * res**3
+    assert rep.unseen_m3 == pytest.approx(expected, rel=1e-9)
+    # first reached when the front of the base box (+ half a voxel) meets the slab's first
+    # voxel centre: x + hi_x + res/2 >= 2.025
+    x_first = 2.025 - hi[0] - res / 2
+    i = int(np.searchsorted(Q[:, 0], x_first - 1e-9))
+    assert rep.first_t_s == pytest.approx(t[i + (i % 2)], abs=0.011)  # stride 2
+    assert 2.0 < rep.first_xyz[0] < 2.1 and rep.first_xyz[1] == pytest.approx(3.0, abs=0.05)
+    assert rep.lo[0] == pytest.approx(2.025) and rep.hi[0] == pytest.approx(2.475)
+    assert 0 < rep.unseen_m3 < rep.swept_m3
+    assert rep.warning.startswith("unseen space: the motion sweeps 0.")
+    # stopping short of the slab sweeps none of it
+    short = unseen_swept(grid, robot, t[:40], Q[:40])  # the front stops short of it
+    assert short.unseen_m3 == 0.0 and short.first_t_s is None and short.warning is None
+
+
+def test_the_start_is_free_and_the_floor_is_left_out(robot):
+    grid = OccupancyGrid.from_bounds([[0, 0, 0], [5, 6, 2]], 0.05)  # nothing observed
+    t, Q = _drive(robot, n=3)
+    v0 = body_voxels(grid, robot, Q[0])
+    zc = grid.centres(np.column_stack(np.unravel_index(v0, grid.shape)))[:, 2]
+    assert zc.min() > 0.05 and zc.max() > 1.0  # the floor layer out, the mast in
+    still = unseen_swept(grid, robot, t[:1], Q[:1])
+    assert still.unseen_m3 == 0.0 and still.swept_m3 == 0.0
+
+
+def test_sensed_problem_reports_unseen_swept_space_exact_one_none():
+    planner = Planner()
+    p = load_problem(problems_dir() / "sim_kinect_room.yaml").with_options(time_limit=60.0)
+    sol = planner.plan(p)
+    assert sol.success, sol.message
+    m = sol.metrics.extra
+    assert 0.0 < m["unseen_swept_m3"] < m["swept_m3"]
+    assert 0.0 < m["unseen_first_t_s"] < sol.trajectory.duration
+    lines = [w for w in sol.warnings if w.startswith("unseen space")]
+    assert len(lines) == 1 and f"t = {m['unseen_first_t_s']:.2f} s" in lines[0]
+    # the reported place is on the route: within reach of the base at that time
+    i = int(np.searchsorted(sol.trajectory.t, m["unseen_first_t_s"] - 1e-9))
+    q = sol.trajectory.q[i]
+    assert np.hypot(m["unseen_first_x_m"] - q[0], m["unseen_first_y_m"] - q[1]) < 1.2
+    # and it is unseen in the map the planner used: no evidence either way
+    g = sol.world.grid
+    st = g.state().reshape(-1)
+    v = body_voxels(g, load_robot(p.robot_path), q)
+    assert (st[v] == -1).any()
+    d = sol.to_dict()
+    assert d["metrics"]["unseen_swept_m3"] == m["unseen_swept_m3"]
+    open_room = load_problem(problems_dir() / "open_room.yaml").with_options(time_limit=60.0)
+    exact = planner.plan(open_room)
+    assert exact.success and "unseen_swept_m3" not in exact.metrics.extra
+    assert not exact.warnings

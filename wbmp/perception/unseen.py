@@ -1,0 +1,197 @@
+"""How much of a motion's swept volume lies in space no sensor has observed.
+
+A voxel is *unseen* when the map holds no evidence either way: its log-odds lie
+between the free and the occupied thresholds (``OccupancyGrid.state() == -1``).
+That is mostly log-odds 0, never observed (the grid starts at 0 and only a ray
+through a voxel or a return in it changes it), plus the few voxels whose hits and
+misses cancel. With ``unknown: free`` the planner drives through such space as if
+it were empty; this module measures how much of it the motion sweeps.
+
+The swept volume is voxelised on the map's grid: at every ``stride``-th sample,
+the voxels whose centres lie within half a voxel of the robot's body -- its
+collision spheres (arm, mast, Kinect) and the base box -- are collected; the
+floor layer (centres below ``FLOOR_HEIGHT``) is left out (the base stands on it),
+and so is the body's space at the start (the robot stands there: it is free).
+At 0.01 s samples and stride 2 the body moves at most 2 cm (1 m/s) between
+checked samples, less than half a 5 cm voxel.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+#: floor layer left out of the swept volume, m (as wbmp.perception.world.FLOOR_HEIGHT)
+FLOOR_HEIGHT = 0.05
+
+
+@dataclass(frozen=True)
+class UnseenReport:
+    """Unseen part of a motion's swept volume.
+
+    Attributes
+    ----------
+    swept_m3 : float
+        Volume of the voxels the body sweeps, m³.
+    unseen_m3 : float
+        Of it, the volume of unseen voxels, m³.
+    first_t_s : float or None
+        First sample time (s) at which the body reaches an unseen voxel.
+    first_xyz : ndarray (3,) or None
+        Centroid (m) of the unseen voxels the body reaches at ``first_t_s``.
+    lo, hi : ndarray (3,) or None
+        World bounding box (m) of all unseen swept voxels.
+    """
+
+    swept_m3: float
+    unseen_m3: float
+    first_t_s: float | None = None
+    first_xyz: np.ndarray | None = None
+    lo: np.ndarray | None = None
+    hi: np.ndarray | None = None
+
+    @property
+    def warning(self) -> str | None:
+        """One line for ``Solution.warnings`` (None when nothing unseen is swept)."""
+        if self.unseen_m3 <= 0.0:
+            return None
+        x, y, z = self.first_xyz
+        return (
+            f"unseen space: the motion sweeps {self.unseen_m3:.3f} m³ no sensor has observed "
+            f"(of {self.swept_m3:.2f} m³ swept), first at t = {self.first_t_s:.2f} s near "
+            f"({x:.2f}, {y:.2f}, {z:.2f}) m"
+        )
+
+    def metrics(self) -> dict:
+        """``metrics.extra`` entries: ``swept_m3``, ``unseen_swept_m3``, ``unseen_first_t_s``
+        and ``unseen_first_{x,y,z}_m`` (None when nothing unseen is swept)."""
+        f = self.first_xyz if self.first_xyz is not None else (None, None, None)
+        return {
+            "swept_m3": self.swept_m3,
+            "unseen_swept_m3": self.unseen_m3,
+            "unseen_first_t_s": self.first_t_s,
+            "unseen_first_x_m": None if f[0] is None else float(f[0]),
+            "unseen_first_y_m": None if f[1] is None else float(f[1]),
+            "unseen_first_z_m": None if f[2] is None else float(f[2]),
+        }
+
+
+def _sphere_voxels(grid, centres, radii) -> np.ndarray:
+    """Flat indices of voxels whose centres lie within radius + res/2 of the sphere centres."""
+    res = grid.resolution
+    reach = radii + 0.5 * res
+    n = int(np.ceil(reach.max() / res))
+    off = np.stack(np.meshgrid(*[np.arange(-n, n + 1)] * 3, indexing="ij"), -1).reshape(-1, 3)
+    base = np.floor((centres - grid.origin) / res).astype(np.int64)  # (S, 3)
+    idx = base[:, None, :] + off[None, :, :]  # (S, O, 3)
+    ctr = grid.origin + (idx + 0.5) * res
+    ok = np.sum((ctr - centres[:, None, :]) ** 2, axis=-1) <= (reach**2)[:, None]
+    return idx[ok]
+
+
+def _box_voxels(grid, pose, box_lo, box_hi) -> np.ndarray:
+    """Voxel indices (N, 3) whose centres lie in the base box (dilated by res/2) at ``pose``."""
+    res = grid.resolution
+    x, y, th = (float(v) for v in pose)
+    c, s = np.cos(th), np.sin(th)
+    lo, hi = np.asarray(box_lo, float) - 0.5 * res, np.asarray(box_hi, float) + 0.5 * res
+    corners = np.array([[a, b] for a in (lo[0], hi[0]) for b in (lo[1], hi[1])])
+    wx = x + c * corners[:, 0] - s * corners[:, 1]
+    wy = y + s * corners[:, 0] + c * corners[:, 1]
+    wlo = np.array([wx.min(), wy.min(), lo[2]])
+    whi = np.array([wx.max(), wy.max(), hi[2]])
+    i0 = np.floor((wlo - grid.origin) / res).astype(np.int64)
+    i1 = np.ceil((whi - grid.origin) / res).astype(np.int64)
+    ax = [np.arange(i0[a], i1[a] + 1) for a in range(3)]
+    idx = np.stack(np.meshgrid(*ax, indexing="ij"), -1).reshape(-1, 3)
+    ctr = grid.origin + (idx + 0.5) * res
+    dx, dy = ctr[:, 0] - x, ctr[:, 1] - y
+    lx, ly = c * dx + s * dy, -s * dx + c * dy
+    inside = (lx >= lo[0]) & (lx <= hi[0]) & (ly >= lo[1]) & (ly <= hi[1])
+    inside &= (ctr[:, 2] >= lo[2]) & (ctr[:, 2] <= hi[2])
+    return idx[inside]
+
+
+def body_voxels(grid, robot, q) -> np.ndarray:
+    """Flat indices (unique) of the grid voxels the robot's body at ``q`` (9,) reaches,
+    floor layer and voxels outside the grid left out."""
+    q = np.asarray(q, float)
+    idx = np.vstack(
+        [
+            _sphere_voxels(grid, np.asarray(robot.sphere_centres(q), float), robot.sphere_radii),
+            _box_voxels(grid, q[:3], *robot.base_box),
+        ]
+    )
+    ok = np.all((idx >= 0) & (idx < np.array(grid.shape)), axis=1)
+    idx = idx[ok]
+    idx = idx[grid.origin[2] + (idx[:, 2] + 0.5) * grid.resolution >= FLOOR_HEIGHT]
+    return np.unique(np.ravel_multi_index(tuple(idx.T), grid.shape))
+
+
+def unseen_swept(grid, robot, t, Q, stride: int = 2) -> UnseenReport:
+    """Measure the unseen part of the volume swept by ``Q`` (M, 9) at times ``t`` (M,) s.
+
+    Parameters
+    ----------
+    grid : wbmp.perception.occupancy.OccupancyGrid
+    robot : wbmp.robot.Robot
+    t : (M,) s
+    Q : (M, 9)
+    stride : int
+        Every this many samples are voxelised (the last one always).
+    """
+    t, Q = np.asarray(t, float), np.atleast_2d(np.asarray(Q, float))
+    lo = grid.logodds.reshape(-1)
+    swept = np.zeros(lo.size, bool)
+    first_t, first_xyz = None, None
+    rows = list(range(0, len(Q), max(int(stride), 1)))
+    if rows and rows[-1] != len(Q) - 1:
+        rows.append(len(Q) - 1)
+    # the body's space at the start is free: the robot stands there
+    seen_start = body_voxels(grid, robot, Q[0])
+    for i in rows:
+        v = np.setdiff1d(body_voxels(grid, robot, Q[i]), seen_start, assume_unique=True)
+        swept[v] = True
+        if first_t is None:
+            u = v[(lo[v] >= grid.l_free) & (lo[v] <= grid.l_occ)]
+            if len(u):
+                first_t = float(t[i])
+                first_xyz = grid.centres(np.column_stack(np.unravel_index(u, grid.shape))).mean(0)
+    unseen = swept & (lo >= grid.l_free) & (lo <= grid.l_occ)
+    vox = grid.resolution**3
+    box_lo = box_hi = None
+    if unseen.any():
+        c = grid.centres(np.column_stack(np.unravel_index(np.flatnonzero(unseen), grid.shape)))
+        box_lo, box_hi = c.min(0), c.max(0)
+    return UnseenReport(
+        float(swept.sum() * vox), float(unseen.sum() * vox), first_t, first_xyz, box_lo, box_hi
+    )
+
+
+def sensed_map(problem) -> bool:
+    """True when the problem's map comes from sensors (simulated Kinect views of its
+    primitives, depth frames, point clouds or a ROS bag), not from exact geometry."""
+    w = problem.world
+    if getattr(w, "map", None) is not None:
+        return False
+    kinect = getattr(w.sensing, "mode", "kinect") == "kinect" and bool(w.obstacles)
+    recorded = bool(w.depth_frames) or bool(w.point_clouds) or getattr(w, "rosbag", None)
+    return bool(kinect or recorded)
+
+
+def add_unseen_report(solution, world, robot, problem) -> UnseenReport | None:
+    """For a solved motion in a sensed map: record the unseen swept volume in
+    ``solution.metrics.extra`` and, when some is swept, one line in ``solution.warnings``
+    (its time in ``timing_s.extra["unseen_report"]``, outside the total)."""
+    if not solution.success or not sensed_map(problem) or len(solution.trajectory.t) == 0:
+        return None
+    t0 = time.perf_counter()
+    tr = solution.trajectory
+    rep = unseen_swept(world.grid, robot, tr.t, tr.q)
+    solution.metrics.extra.update(rep.metrics())
+    solution.timing_s.extra["unseen_report"] = time.perf_counter() - t0
+    if rep.warning:
+        solution.warnings.append(rep.warning)
+    return rep
