@@ -245,6 +245,8 @@ def test_low_box_run_makes_no_contact(low_box_run):
     extra = d["metrics"]
     assert extra["min_clearance_truth_m"] > 0.0
     assert extra["sonar_echoes"] > 0 and extra["sonar_arcs_marked"] >= 1
+    # an exact map: every voxel known from the start, no step enters unseen space
+    assert extra["unseen_entered_m3"] == 0.0 and extra["unseen_entered_steps"] == 0
     # stopped or went round: either way at rest at the end and exit code as the status
     assert np.abs(np.asarray(d["trajectory"]["qd"])[-1]).max() < 1e-6
     assert code == (0 if d["success"] else 1)

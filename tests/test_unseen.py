@@ -89,3 +89,36 @@ def test_sensed_problem_reports_unseen_swept_space_exact_one_none():
     exact = planner.plan(open_room)
     assert exact.success and "unseen_swept_m3" not in exact.metrics.extra
     assert not exact.warnings
+
+
+def test_run_steps_count_what_neither_sensor_observed(robot):
+    """The run's step check: the slab of the straight drive is entered unseen unless the
+    sonar band has evidence about it; space the body filled before is not counted twice."""
+    from wbmp.perception.sonar_map import SonarBand
+    from wbmp.run.stitch import make_trajectory
+    from wbmp.run.unseen import UnseenSteps
+
+    res = 0.05
+    grid = OccupancyGrid.from_bounds([[0, 0, 0], [5, 6, 2]], res)
+    grid.logodds[:] = grid.l_min
+    xc, zc = grid.axis_centres(0), grid.axis_centres(2)
+    bx, bz = (xc > 2.0) & (xc < 2.5), (zc > 0.05) & (zc < 0.40)
+    grid.logodds[np.ix_(bx, np.ones(grid.shape[1], bool), bz)] = 0.0
+    t, Q = _drive(robot)
+    tr = make_trajectory(0.0, 0.01, Q, np.gradient(Q, 0.01, axis=0), np.zeros_like(Q), robot)
+    ref = unseen_swept(grid, robot, t, Q)
+    band = SonarBand.for_grid(grid, (0.03, 0.50))
+    steps = UnseenSteps(robot, grid, band, Q[0])
+    for i in range(20, len(t), 20):  # a frame every 0.2 s
+        steps.advance(tr, i)
+    s = steps.summary()
+    assert s["unseen_entered_m3"] == pytest.approx(ref.unseen_m3, rel=1e-9)
+    assert s["unseen_entered_first_t_s"] == pytest.approx(ref.first_t_s, abs=0.021)
+    # the sonar carved the slab's upper layers: they no longer count
+    band.logodds[:, :, band.zc > 0.2] = band.l_miss
+    again = UnseenSteps(robot, grid, band, Q[0])
+    again.advance(tr, len(t) - 1)
+    upper = (zc > 0.2) & bz
+    assert again.summary()["unseen_entered_m3"] == pytest.approx(
+        ref.unseen_m3 * (1 - upper.sum() / bz.sum()), rel=1e-9
+    )

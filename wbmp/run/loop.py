@@ -37,6 +37,7 @@ from wbmp.run.result import ReplanRecord, RunResult, replan_stages
 from wbmp.run.scene import TrueScene, robot_frame
 from wbmp.run.sonar import RunSonar
 from wbmp.run.stitch import join, sample_index
+from wbmp.run.unseen import UnseenSteps
 
 log = logging.getLogger("wbmp")
 
@@ -125,6 +126,7 @@ def run(
         return result
     check = MotionCheck(robot, planner_kinematics(robot), world)
     sonar = RunSonar(robot, world, check, scene, int(problem.options.seed))
+    unseen = UnseenSteps(robot, world.grid, sonar.band, sol.trajectory.q[0])
     period = 1.0 / float(problem.world.sensing.rate)
     limits = problem.options.limits.apply(robot.limits)
     dt = float(problem.options.sample_dt)
@@ -135,6 +137,7 @@ def run(
     while k * period <= traj.duration + 1e-9:
         tk = k * period
         i = sample_index(traj, tk)
+        unseen.advance(traj, i)  # the stretch driven since the last frame, on the map then
         depth, T = robot_frame(scene, robot, traj.q[i], tk, seed=seed + 1000 + k, noise=noise)
         t0 = time.perf_counter()
         region = world.integrate_depth(depth, T, shadow=SHADOW_DEPTH)
@@ -189,6 +192,7 @@ def run(
         current = new
     result.trajectory = traj
     result.world = world
-    result.sonar = sonar.summary()
+    unseen.advance(traj, len(traj.t) - 1)
+    result.sensing = {**sonar.summary(), **unseen.summary()}
     result.finish(robot, scene, status, message, time.perf_counter() - t_wall)
     return result

@@ -64,9 +64,10 @@ class RunResult:
     executed : dict
         ``t`` (K,) and ``q`` (K, 9): the simulated robot's tracked poses (encoder odometry,
         Kanayama controller, wheel slip), arm as commanded.
-    sonar : dict
-        The sonar ring's summary (:meth:`wbmp.run.sonar.RunSonar.summary`), copied into
-        ``metrics.extra``.
+    sensing : dict
+        The sonar ring's summary (:meth:`wbmp.run.sonar.RunSonar.summary`) and the unseen
+        space the motion entered (:meth:`wbmp.run.unseen.UnseenSteps.summary`), copied
+        into ``metrics.extra``.
     warnings : list of str
         A contact with the true scene (:func:`wbmp.run.truth.contact_warning`).
     """
@@ -81,7 +82,7 @@ class RunResult:
     true_clearance: np.ndarray = field(default_factory=lambda: np.zeros(0))
     executed: dict = field(default_factory=dict)
     wall_time_s: float = 0.0
-    sonar: dict = field(default_factory=dict)
+    sensing: dict = field(default_factory=dict)
     warnings: list = field(default_factory=list)
 
     @property
@@ -143,7 +144,7 @@ class RunResult:
             "min_clearance_truth_m": self.min_true_clearance,
             "run_wall_time_s": self.wall_time_s,
         }
-        extra.update(self.sonar)
+        extra.update(self.sensing)
         if self.timings:
             fuse = [x["fuse_s"] for x in self.timings]
             chk = [x["check_s"] for x in self.timings]

@@ -1,0 +1,83 @@
+"""How much space the robot drove into during a run before any sensor had observed it.
+
+At each Kinect frame the run asks :meth:`UnseenSteps.advance` about the stretch of
+commanded motion driven since the previous frame, judged on the map as it was
+when the robot committed to that stretch (before this frame is fused): a voxel
+the body reaches (:func:`wbmp.perception.unseen.body_voxels`) is *entered unseen*
+when the Kinect grid holds no evidence either way, the sonar band has not touched
+it, and the body has not been there before (the space the body filled is free).
+This measures the rule "the next stretch may enter only observed space" of the
+issue on unseen space; the run does not yet act on it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wbmp.perception.unseen import body_voxels
+
+
+class UnseenSteps:
+    """Unseen space entered by the motion, step by step (see the module docstring).
+
+    Parameters
+    ----------
+    robot : wbmp.robot.Robot
+    grid : wbmp.perception.occupancy.OccupancyGrid
+        The robot's map (updated in place by the run).
+    band : wbmp.perception.sonar_map.SonarBand
+        The sonar evidence (the same voxels' band layers).
+    q0 : (9,) start configuration (its body's space is free).
+    stride : int
+        Samples between two voxelised configurations.
+    """
+
+    def __init__(self, robot, grid, band, q0, stride: int = 2):
+        self.robot, self.grid, self.band = robot, grid, band
+        self.stride = max(int(stride), 1)
+        self.been = np.zeros(grid.logodds.size, bool)
+        self.been[body_voxels(grid, robot, q0)] = True
+        self.entered = np.zeros_like(self.been)
+        self.i_done = 0
+        self.first_t = None
+        self.steps = 0
+
+    def _unseen(self) -> np.ndarray:
+        """Flat bool: voxels neither sensor has evidence about."""
+        g = self.grid
+        lo = g.logodds.reshape(-1)
+        out = (lo >= g.l_free) & (lo <= g.l_occ)
+        sonar = np.zeros(g.logodds.shape, bool)
+        sonar[:, :, self.band.layers] = self.band.logodds != 0.0
+        return out & ~sonar.reshape(-1)
+
+    def advance(self, traj, i: int) -> None:
+        """Judge the samples ``(i_done, i]`` of ``traj`` against the map as it is now."""
+        i = int(i)
+        if i <= self.i_done:
+            return
+        unseen = self._unseen()
+        rows = list(range(self.i_done + self.stride, i + 1, self.stride))
+        if not rows or rows[-1] != i:
+            rows.append(i)
+        hit = False
+        for r in rows:
+            v = body_voxels(self.grid, self.robot, traj.q[r])
+            new = v[unseen[v] & ~self.been[v]]
+            if len(new):
+                hit = True
+                self.entered[new] = True
+                if self.first_t is None:
+                    self.first_t = float(traj.t[r])
+            self.been[v] = True
+        self.steps += int(hit)
+        self.i_done = i
+
+    def summary(self) -> dict:
+        """``unseen_entered_m3``, ``unseen_entered_first_t_s`` and ``unseen_entered_steps``
+        (frame periods during which the body entered unseen space)."""
+        return {
+            "unseen_entered_m3": float(self.entered.sum() * self.grid.resolution**3),
+            "unseen_entered_first_t_s": self.first_t,
+            "unseen_entered_steps": self.steps,
+        }
