@@ -9,7 +9,10 @@ Timeline (simulated time ``t``, DESIGN.md §3.2 / §4.1):
    time (events applied, Kinect noise), fuses it (:meth:`World.integrate_depth`)
    and checks the rest of the commanded motion against the updated map with the
    optimiser's geometry (:class:`wbmp.run.check.MotionCheck`: spheres in the SDF,
-   the base's footprint in the costmap of its height band).
+   the base's footprint in the costmap of its height band). The sonar ring's firings
+   since the last frame, each posed along the motion at its own time, update that
+   costmap first (:mod:`wbmp.run.sonar`); the stretch driven since the last frame is
+   checked for space no sensor had observed (:mod:`wbmp.run.unseen`, reported only).
 3. When some part comes closer than ``TRIGGER_CLEARANCE`` to the map (a mere graze,
    less than ``GRAZE_DEPTH`` deep, only within ``GRAZE_HORIZON`` s), it replans
    (:func:`wbmp.run.replan.replan`: stop along the path, then a new motion), from
