@@ -9,7 +9,10 @@ Timeline (simulated time ``t``, DESIGN.md §3.2 / §4.1):
    time (events applied, Kinect noise), fuses it (:meth:`World.integrate_depth`)
    and checks the rest of the commanded motion against the updated map with the
    optimiser's geometry (:class:`wbmp.run.check.MotionCheck`: spheres in the SDF,
-   the base's footprint in the costmap of its height band).
+   the base's footprint in the costmap of its height band). The sonar ring's firings
+   since the last frame, each posed along the motion at its own time, update that
+   costmap first (:mod:`wbmp.run.sonar`); the stretch driven since the last frame is
+   checked for space no sensor had observed (:mod:`wbmp.run.unseen`, reported only).
 3. When some part comes closer than ``TRIGGER_CLEARANCE`` to the map (a mere graze,
    less than ``GRAZE_DEPTH`` deep, only within ``GRAZE_HORIZON`` s), it replans
    (:func:`wbmp.run.replan.replan`: stop along the path, then a new motion), from
@@ -35,7 +38,9 @@ from wbmp.run.check import MotionCheck
 from wbmp.run.handover import Handover, first_collision, handover
 from wbmp.run.result import ReplanRecord, RunResult, replan_stages
 from wbmp.run.scene import TrueScene, robot_frame
+from wbmp.run.sonar import RunSonar
 from wbmp.run.stitch import join, sample_index
+from wbmp.run.unseen import UnseenSteps
 
 log = logging.getLogger("wbmp")
 
@@ -123,6 +128,8 @@ def run(
         result.finish(robot, scene, sol.status, sol.message, time.perf_counter() - t_wall)
         return result
     check = MotionCheck(robot, planner_kinematics(robot), world)
+    sonar = RunSonar(robot, world, check, scene, int(problem.options.seed))
+    unseen = UnseenSteps(robot, world.grid, sonar.band, sol.trajectory.q[0])
     period = 1.0 / float(problem.world.sensing.rate)
     limits = problem.options.limits.apply(robot.limits)
     dt = float(problem.options.sample_dt)
@@ -133,11 +140,13 @@ def run(
     while k * period <= traj.duration + 1e-9:
         tk = k * period
         i = sample_index(traj, tk)
+        unseen.advance(traj, i)  # the stretch driven since the last frame, on the map then
         depth, T = robot_frame(scene, robot, traj.q[i], tk, seed=seed + 1000 + k, noise=noise)
         t0 = time.perf_counter()
         region = world.integrate_depth(depth, T, shadow=SHADOW_DEPTH)
         t1 = time.perf_counter()
         check.update(region)
+        sonar.advance(traj, tk)  # the ring's firings since the last frame, into the costmap
         rows = np.arange(i, len(traj.t), check_stride)
         per, base = check.clearances(traj.q[rows])
         j = int(np.argmin(per))
@@ -186,5 +195,7 @@ def run(
         current = new
     result.trajectory = traj
     result.world = world
+    unseen.advance(traj, len(traj.t) - 1)
+    result.sensing = {**sonar.summary(), **unseen.summary()}
     result.finish(robot, scene, status, message, time.perf_counter() - t_wall)
     return result
