@@ -1,5 +1,6 @@
 """A map built once (`wbmp map build`, world.map): equal to a fresh build, refused when stale."""
 
+import json
 import shutil
 from pathlib import Path
 
@@ -60,8 +61,13 @@ def test_world_from_npz_equals_the_fresh_build(house, capsys):
     cm = BaseCostmap.from_mask3d(sdf_mask(g, fresh.unknown_as), g.origin, g.resolution)
     assert np.array_equal(loaded.costmap.dist, cm.dist)
     assert np.array_equal(loaded.costmap.blocked, cm.blocked)
-    # the file stores distinct z-layers: far smaller than the raw arrays
-    assert npz.stat().st_size < 0.1 * fresh.sdf.values.nbytes
+    assert loaded.sdf.values.dtype == fresh.sdf.values.dtype
+    assert loaded.grid.logodds.dtype == fresh.grid.logodds.dtype
+    # uncompressed: the SDF once, the log-odds as their distinct layers (few in an extruded map)
+    n_layers = len({fresh.grid.logodds[:, :, k].tobytes() for k in range(g.shape[2])})
+    assert n_layers < g.shape[2]
+    raw = fresh.sdf.values.nbytes + n_layers * fresh.grid.logodds[:, :, 0].nbytes
+    assert raw < npz.stat().st_size < raw + cm.dist.nbytes + cm.blocked.nbytes + 20_000
 
 
 def test_stale_map_is_refused_naming_the_file(house):
@@ -121,3 +127,42 @@ def test_one_world_per_map_source(house):
     pgm.write_bytes(bytes(data))
     w3, built3 = cache.get(p1)
     assert built3 and w3 is not w1
+
+
+def test_map_arrays_are_mapped_copy_on_write(house):
+    npz = house.parent / "house.npz"
+    assert main(["map", "build", str(house), "-o", str(npz)]) == 0
+    before = npz.read_bytes()
+    w = load_map(npz)
+    v = w.sdf.values
+    assert not v.flags.owndata and v.flags.writeable  # a view of the file's mapping
+    assert v.ctypes.data % 64 == 0 and w.costmap.dist.ctypes.data % 64 == 0
+    v0 = float(v[3, 4, 5])
+    v[3, 4, 5] = 42.0  # a replan's map update: private to this process
+    w.grid.logodds[...] = 1.0
+    assert npz.read_bytes() == before
+    again = load_map(npz)
+    assert float(again.sdf.values[3, 4, 5]) == v0 and float(again.grid.logodds.max()) != 1.0
+    # an ordinary .npz for any zip reader: numpy reads the same arrays
+    with np.load(npz) as f:
+        assert np.array_equal(f["sdf_layers"], again.sdf.values)
+        assert np.array_equal(f["costmap_dist"], again.costmap.dist)
+
+
+def test_old_format_and_truncated_files_are_refused(house, tmp_path):
+    npz = house.parent / "house.npz"
+    assert main(["map", "build", str(house), "-o", str(npz)]) == 0
+    with np.load(npz) as f:
+        arrays = {k: f[k] for k in f.files}
+    meta = json.loads(str(arrays["meta"]))
+    old = tmp_path / "old.npz"
+    np.savez_compressed(old, **{**arrays, "meta": np.array(json.dumps({**meta, "version": 1}))})
+    with pytest.raises(InputError, match="format version 1") as err:
+        load_map(old)
+    assert str(old) in str(err.value) and "rebuild it with `wbmp map build" in str(err.value)
+    cut = tmp_path / "cut.npz"
+    data = npz.read_bytes()
+    cut.write_bytes(data[: len(data) // 2])
+    with pytest.raises(InputError) as err:
+        load_map(cut)
+    assert str(cut) in str(err.value)

@@ -71,9 +71,14 @@ class OccupancyGrid:
     shape : (3,) ints
         Number of voxels (nx, ny, nz).
     params : OccupancyParams, optional
+    logodds : (nx, ny, nz) float32 array, optional
+        Initial log-odds, used as given (not copied; a loaded map's memory-mapped
+        array); all zero (unknown) when None.
     """
 
-    def __init__(self, origin, resolution, shape, params: OccupancyParams | None = None):
+    def __init__(
+        self, origin, resolution, shape, params: OccupancyParams | None = None, logodds=None
+    ):
         self.origin = np.asarray(origin, float).reshape(3)
         self.resolution = float(resolution)
         if self.resolution <= 0:
@@ -86,7 +91,15 @@ class OccupancyGrid:
         self.l_hit, self.l_miss = logit(p.p_hit), logit(p.p_miss)
         self.l_min, self.l_max = logit(p.p_min), logit(p.p_max)
         self.l_occ, self.l_free = logit(p.occupied_thresh), logit(p.free_thresh)
-        self.logodds = np.zeros(self.shape, dtype=np.float32)
+        if logodds is None:
+            self.logodds = np.zeros(self.shape, dtype=np.float32)
+        else:
+            if logodds.shape != self.shape or logodds.dtype != np.float32:
+                raise InputError(
+                    f"logodds must be float32 of shape {self.shape}, "
+                    f"got {logodds.dtype} {logodds.shape}"
+                )
+            self.logodds = logodds
 
     @classmethod
     def from_bounds(cls, bounds, resolution, params=None) -> OccupancyGrid:
