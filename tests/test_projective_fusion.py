@@ -108,7 +108,7 @@ def test_shadow_marks_the_box_interior_up_to_the_shadow_depth_only():
 
 
 def test_misses_and_hits_equal_the_occupancy_grid_ray_casting_and_shadow_agrees():
-    """Without shadow the log-odds equal OccupancyGrid.integrate_depth (float64 per-point hits,
+    """Without shadow the log-odds equal OccupancyGrid.integrate_depth_raycast (float64 hits,
     misses on one whole frustum box) except for float32 rounding at pixel borders (<= 1e-4 of
     the voxels); with shadow the states agree with the ray-marched reference on >= 98.5 % of
     the voxels either touches (99.1 % when written) and the occupied voxels are within 3 %."""
@@ -116,7 +116,7 @@ def test_misses_and_hits_equal_the_occupancy_grid_ray_casting_and_shadow_agrees(
     ref, new = _grid(), _grid()
     for k, T in enumerate(rng_T):
         depth = render_depth([WALL, BOX], T, INTR, noise=KinectNoise(), seed=k, floor=True)
-        ref.integrate_depth(depth, INTR, T, floor_height=0.05)
+        ref.integrate_depth_raycast(depth, INTR, T, floor_height=0.05)
         apply_frame(new, frame_voxels(new, depth, INTR, T, floor_height=0.05))
     differ = new.logodds != ref.logodds
     assert differ.mean() <= 1e-4 and (ref.logodds != 0).sum() > 50_000
@@ -124,7 +124,7 @@ def test_misses_and_hits_equal_the_occupancy_grid_ray_casting_and_shadow_agrees(
     for k, T in enumerate(rng_T):
         depth = render_depth([WALL, BOX], T, INTR, noise=KinectNoise(), seed=k, floor=True)
         _reference_shadow(ref, depth, T, 0.4, 0.05)
-        ref.integrate_depth(depth, INTR, T, floor_height=0.05)
+        ref.integrate_depth_raycast(depth, INTR, T, floor_height=0.05)
         apply_frame(new, frame_voxels(new, depth, INTR, T, floor_height=0.05, shadow=0.4))
     touched = (ref.logodds != 0) | (new.logodds != 0)
     agree = (ref.state() == new.state())[touched].mean()

@@ -226,13 +226,18 @@ class KinectNoise:
     def apply(self, depth, rng) -> np.ndarray:
         """Noisy copy of ``depth`` (m); pixels <= 0 or non-finite stay 0."""
         d = np.asarray(depth, float)
-        ok = np.isfinite(d) & (d > 0)
-        disp = np.zeros_like(d)
-        disp[ok] = 1.0 / (self.c1 * d[ok])
-        disp[ok] += rng.normal(0.0, self.sigma_d, size=int(ok.sum()))
+        with np.errstate(invalid="ignore"):
+            idx = np.flatnonzero(d > 0)  # NaN compares False; +inf is dropped below
+        z = d.reshape(-1)[idx]
+        if not np.isfinite(z).all():
+            keep = np.isfinite(z)
+            idx, z = idx[keep], z[keep]
+        # the returns only (in raster order, as the noise draws always were)
+        disp = 1.0 / (self.c1 * z)
+        disp += rng.normal(0.0, self.sigma_d, size=idx.size)
         if self.quantise:
-            disp = np.rint(disp)
-        out = np.zeros_like(d)
-        good = ok & (disp > 0)
-        out[good] = 1.0 / (self.c1 * disp[good])
+            np.rint(disp, out=disp)
+        good = disp > 0
+        out = np.zeros(d.shape)
+        out.reshape(-1)[idx[good]] = 1.0 / (self.c1 * disp[good])
         return out

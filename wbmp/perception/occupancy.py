@@ -229,7 +229,27 @@ class OccupancyGrid:
         ``min_range`` is no return (ignored). A reading beyond ``max_range`` is
         a real but too noisy return: with ``clear_beyond_range`` its ray is
         cleared up to ``max_range`` and no hit is inserted.
+
+        With ``clear_beyond_range`` (the default) the frame goes through
+        :func:`wbmp.perception.projective.frame_voxels` (float32 pixel tables, the
+        frustum slab by slab, the clamp on touched voxels only: ~3x faster); its
+        log-odds equal :meth:`integrate_depth_raycast`'s except where float32
+        rounding moves a voxel centre or a return across a pixel or voxel border
+        (<= 1e-4 of the voxels, tested). Without, the float64 reference below runs.
         """
+        if not clear_beyond_range:
+            self.integrate_depth_raycast(depth, intr, T_world_cam, floor_height, False)
+            return
+        from wbmp.perception.projective import apply_frame, frame_voxels
+
+        T = np.asarray(T_world_cam, float)
+        apply_frame(self, frame_voxels(self, depth, intr, T, floor_height))
+
+    def integrate_depth_raycast(
+        self, depth, intr, T_world_cam, floor_height=None, clear_beyond_range=True
+    ) -> None:
+        """:meth:`integrate_depth` in float64: per-point hits (back-projected returns) and
+        misses over one whole frustum box; the reference the projective fusion is tested on."""
         from wbmp.perception.camera import backproject, valid_mask
 
         depth = np.asarray(depth, float)

@@ -48,12 +48,18 @@ class Box:
     def local_ray(self, o, d) -> np.ndarray:
         """Entry parameter t >= 0 of local rays ``o + t d`` (inf where missed)."""
         h = self.size / 2
+        d = np.asarray(d, float)
+        o = np.asarray(o, float)
+        tmin = np.full(d.shape[:-1], -np.inf)
+        tmax = np.full(d.shape[:-1], np.inf)
+        lo, hi = np.empty_like(tmin), np.empty_like(tmin)
         with np.errstate(divide="ignore", invalid="ignore"):
-            inv = 1.0 / d
-            t1 = (-h - o) * inv
-            t2 = (h - o) * inv
-        tmin = np.nanmax(np.minimum(t1, t2), axis=-1)
-        tmax = np.nanmin(np.maximum(t1, t2), axis=-1)
+            for k in range(3):  # slab by slab; fmax / fmin skip the NaN of 0 * inf (as nanmax)
+                inv = 1.0 / d[..., k]
+                np.multiply(-h[k] - o[..., k], inv, out=lo)
+                np.multiply(h[k] - o[..., k], inv, out=hi)
+                np.fmax(tmin, np.minimum(lo, hi), out=tmin)
+                np.fmin(tmax, np.maximum(lo, hi), out=tmax)
         hit = (tmax >= tmin) & (tmax > 0)
         return np.where(hit, np.maximum(tmin, 0.0), np.inf)
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 
 from wbmp.perception.camera import KinectIntrinsics, KinectNoise, pixel_rays
-from wbmp.perception.primitives import world_aabb
 
 _RAY_CACHE: dict = {}
 
@@ -18,21 +17,45 @@ def _rays(intr: KinectIntrinsics) -> np.ndarray:
     return _RAY_CACHE[key]
 
 
+#: corner pairs (bit masks differing in one bit) of the 12 edges of a box
+_EDGES = [(a, a | b) for b in (1, 2, 4) for a in range(8) if not a & b]
+#: camera-frame depth (m) at which hull edges are cut: the hull is kept in front of it
+_NEAR = 1e-6
+
+
+def _hull_corners(prim) -> np.ndarray:
+    """World corners (8, 3) of an oriented box holding ``prim`` (bit k of the index: sign on
+    local axis k); a box's own corners."""
+    h = np.asarray(prim.half_extents, float)
+    s = np.array([[1.0 if i & (1 << k) else -1.0 for k in range(3)] for i in range(8)])
+    return (s * h) @ prim.T[:3, :3].T + prim.T[:3, 3]
+
+
 def _roi(prim, T_cw: np.ndarray, intr: KinectIntrinsics):
-    """Pixel window (v0, v1, u0, u1) that can see ``prim`` (None if behind the camera)."""
-    lo, hi = world_aabb(prim)
-    corners = np.array(
-        [[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
-    )
-    pc = corners @ T_cw[:3, :3].T + T_cw[:3, 3]
-    if np.all(pc[:, 2] <= 1e-6):
+    """Pixel window (v0, v1, u0, u1) that can see ``prim`` (None if it cannot be seen).
+
+    The window bounds the projection of the part of the primitive's hull in front of the
+    camera: the hull's corners with depth > ``_NEAR`` and its edges' crossings of that
+    plane (the cut hull is the convex hull of those points). A wall beside or behind the
+    camera is confined to where it can appear instead of the whole image.
+    """
+    pc = _hull_corners(prim) @ T_cw[:3, :3].T + T_cw[:3, 3]
+    front = pc[:, 2] > _NEAR
+    if not front.any():
         return None
-    if np.any(pc[:, 2] <= 1e-6):
-        return 0, intr.height, 0, intr.width
-    u = intr.fx * pc[:, 0] / pc[:, 2] + intr.cx
-    v = intr.fy * pc[:, 1] / pc[:, 2] + intr.cy
-    u0, u1 = int(max(np.floor(u.min()), 0)), int(min(np.ceil(u.max()) + 1, intr.width))
-    v0, v1 = int(max(np.floor(v.min()), 0)), int(min(np.ceil(v.max()) + 1, intr.height))
+    pts = [pc[front]]
+    for a, b in _EDGES:
+        if front[a] != front[b]:
+            s = (_NEAR - pc[a, 2]) / (pc[b, 2] - pc[a, 2])
+            pts.append((pc[a] + s * (pc[b] - pc[a]))[None])
+    p = np.vstack(pts)
+    z = np.maximum(p[:, 2], _NEAR)
+    u = intr.fx * p[:, 0] / z + intr.cx
+    v = intr.fy * p[:, 1] / z + intr.cy
+    u0 = int(np.clip(np.floor(u.min()), 0, intr.width))
+    u1 = int(np.clip(np.ceil(u.max()) + 1, 0, intr.width))
+    v0 = int(np.clip(np.floor(v.min()), 0, intr.height))
+    v1 = int(np.clip(np.ceil(v.max()) + 1, 0, intr.height))
     if u0 >= u1 or v0 >= v1:
         return None
     return v0, v1, u0, u1
