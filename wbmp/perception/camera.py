@@ -8,6 +8,7 @@ at integer coordinates.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import lru_cache
 
 import numpy as np
 
@@ -86,6 +87,15 @@ def pixel_rays(intr: KinectIntrinsics) -> np.ndarray:
     return rays
 
 
+@lru_cache(maxsize=8)
+def _pixel_coordinates(intr: KinectIntrinsics):
+    """Normalised image coordinates ``(u - cx) / fx`` (W,) and ``(v - cy) / fy`` (H,)."""
+    xu = (np.arange(intr.width) - intr.cx) / intr.fx
+    yv = (np.arange(intr.height) - intr.cy) / intr.fy
+    xu.flags.writeable = yv.flags.writeable = False
+    return xu, yv
+
+
 def backproject(depth, intr: KinectIntrinsics, T_world_cam=None, organised=False):
     """Depth image to 3-D points (eq. 3.6: P = Z K^-1 [u, v, 1]^T).
 
@@ -112,15 +122,21 @@ def backproject(depth, intr: KinectIntrinsics, T_world_cam=None, organised=False
     else:
         # only the valid pixels, rotated component-wise: a (N, 3) @ (3, 3) product goes
         # through multi-threaded BLAS, 4-8x slower on a busy 2-core machine
-        v, u = np.nonzero(valid)
-        z = depth[v, u]
-        x = (u - intr.cx) / intr.fx * z
-        y = (v - intr.cy) / intr.fy * z
+        # (u - cx) / fx per column and (v - cy) / fy per row from tables: the same values
+        flat = np.flatnonzero(valid)
+        v, u = np.divmod(flat, intr.width)
+        z = depth.reshape(-1)[flat]
+        xu, yv = _pixel_coordinates(intr)
+        x = xu[u] * z
+        y = yv[v] * z
         if T_world_cam is None:
             return np.column_stack([x, y, z])
         T = np.asarray(T_world_cam, dtype=float)
         R, t = T[:3, :3], T[:3, 3]
-        return np.column_stack([R[i, 0] * x + R[i, 1] * y + R[i, 2] * z + t[i] for i in range(3)])
+        out = np.empty((flat.size, 3))
+        for i in range(3):
+            out[:, i] = R[i, 0] * x + R[i, 1] * y + R[i, 2] * z + t[i]
+        return out
     if T_world_cam is not None:
         T = np.asarray(T_world_cam, dtype=float)
         P = P @ T[:3, :3].T + T[:3, 3]

@@ -174,6 +174,27 @@ class OccupancyGrid:
         """Force voxels in bool ``mask`` (nx, ny, nz) to the clamped occupied (or free) value."""
         self.logodds[np.asarray(mask, bool)] = self.l_max if occupied else self.l_min
 
+    def free_spheres(self, centres, radii) -> None:
+        """Set the voxels whose centre lies in any ball (``centres`` (S, 3) m, ``radii`` (S,) m)
+        to the clamped free value ``l_min``.
+
+        Each ball tests only the voxels of its own bounding box, the squared distance as
+        ``dx² + dy² + dz²`` from per-axis tables (the same sum, in the same order, as
+        ``np.sum((p - c) ** 2, axis=1)`` over the centres ``p``).
+        """
+        c = np.asarray(centres, float).reshape(-1, 3)
+        r = np.broadcast_to(np.asarray(radii, float), (len(c),))
+        res, n = self.resolution, np.array(self.shape)
+        for ci, ri in zip(c, r, strict=True):
+            lo = np.clip(np.floor((ci - ri - self.origin) / res).astype(int), 0, n)
+            hi = np.clip(np.ceil((ci + ri - self.origin) / res).astype(int) + 1, 0, n)
+            if np.any(hi <= lo):
+                continue
+            dx, dy, dz = ((self.axis_centres(a)[lo[a] : hi[a]] - ci[a]) ** 2 for a in range(3))
+            inside = (dx[:, None, None] + dy[None, :, None]) + dz[None, None, :] <= ri**2
+            sub = self.logodds[lo[0] : hi[0], lo[1] : hi[1], lo[2] : hi[2]]
+            sub[inside] = self.l_min
+
     def integrate_rays(self, origins, ends, hit=None, floor_height=None) -> None:
         """Ray-sampled update from sensor origins to end points.
 

@@ -133,6 +133,13 @@ def _pyramid_corners(intr, R, t, zmax):
     return np.vstack([far @ R.T + t, t])
 
 
+@lru_cache(maxsize=4)
+def _edge_pairs(n: int):
+    """Index arrays (i, j) of every pair i < j of ``n`` points (the hull's candidate edges)."""
+    i, j = np.triu_indices(n, k=1)
+    return i, j
+
+
 def _section_box(corners, axis, a0, a1):
     """Bounding box (2, 3) of the pyramid (hull of ``corners``) within ``a0 <= x[axis] <= a1``.
 
@@ -140,16 +147,15 @@ def _section_box(corners, axis, a0, a1):
     and the crossings of its edges with the slab's planes.
     """
     pts = [corners[(corners[:, axis] >= a0) & (corners[:, axis] <= a1)]]
-    for i in range(len(corners)):
-        for j in range(i + 1, len(corners)):
-            p, q = corners[i], corners[j]
-            dq = q[axis] - p[axis]
-            if abs(dq) < 1e-12:
-                continue
-            for plane in (a0, a1):
-                s = (plane - p[axis]) / dq
-                if 0.0 <= s <= 1.0:
-                    pts.append((p + s * (q - p))[None])
+    i, j = _edge_pairs(len(corners))
+    p, q = corners[i], corners[j]
+    dq = q[:, axis] - p[:, axis]
+    ok = np.abs(dq) >= 1e-12
+    p, q, dq = p[ok], q[ok], dq[ok]
+    for plane in (a0, a1):  # every edge crossing the plane: p + s (q - p), 0 <= s <= 1
+        s = (plane - p[:, axis]) / dq
+        m = (s >= 0.0) & (s <= 1.0)
+        pts.append(p[m] + s[m, None] * (q[m] - p[m]))
     pts = np.vstack(pts)
     if not len(pts):
         return None

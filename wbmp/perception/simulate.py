@@ -95,11 +95,9 @@ def render_depth(
     T_cw = np.linalg.inv(T)
     rays_c = _rays(intr)
     depth = np.full((intr.height, intr.width), np.inf)
-    if floor:
+    if floor and o[2] > 0:  # seen from above: the rays going down hit it at t = -o_z / d_z > 0
         dz = rays_c @ R[2]  # world z of each ray direction
-        with np.errstate(divide="ignore"):
-            tf = np.where(dz < -1e-9, -o[2] / dz, np.inf)
-        depth = np.where(tf > 0, tf, np.inf) if o[2] > 0 else depth
+        np.divide(-o[2], dz, out=depth, where=dz < -1e-9)
     for prim in prims:
         roi = _roi(prim, T_cw, intr)
         if roi is None:

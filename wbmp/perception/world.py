@@ -148,21 +148,8 @@ def _intrinsics_for(robot) -> KinectIntrinsics:
 
 def free_robot_volume(grid, robot, q, margin: float = 0.15) -> None:
     """Mark voxels within ``margin`` m of the robot's spheres at ``q`` free (it stood there)."""
-    c = np.asarray(robot.sphere_centres(q), float)
-    r = np.asarray(robot.sphere_radii, float) + margin
-    res = grid.resolution
-    lo = np.clip(np.floor((c.min(0) - r.max() - grid.origin) / res).astype(int), 0, grid.shape)
-    hi = np.clip(np.ceil((c.max(0) + r.max() - grid.origin) / res).astype(int), 0, grid.shape)
-    if np.any(hi <= lo):
-        return
-    axes = [grid.axis_centres(a)[lo[a] : hi[a]] for a in range(3)]
-    X, Y, Z = np.meshgrid(*axes, indexing="ij")
-    p = np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
-    inside = np.zeros(len(p), bool)
-    for ci, ri in zip(c, r, strict=True):
-        inside |= np.sum((p - ci) ** 2, axis=1) <= ri**2
-    sub = grid.logodds[lo[0] : hi[0], lo[1] : hi[1], lo[2] : hi[2]]
-    sub[inside.reshape(X.shape)] = grid.l_min
+    radii = np.asarray(robot.sphere_radii, float) + margin
+    grid.free_spheres(np.asarray(robot.sphere_centres(q), float), radii)
 
 
 def simulate_views(
