@@ -118,3 +118,27 @@ def test_crop_matches_full_field_and_edge_cases(field):
     empty = SignedDistanceField.from_occupancy(np.zeros((4, 4, 4), bool), np.zeros(3), 0.1)
     full = SignedDistanceField.from_occupancy(np.ones((4, 4, 4), bool), np.zeros(3), 0.1)
     assert np.all(empty.values > 0.5) and np.all(full.values < -0.5)
+
+
+@pytest.mark.parametrize("radius, shell", [(6.0, 1.5), (7.0, None), (14.0, None)])
+def test_inside_distances_equal_the_full_transform_shells_and_solids(radius, shell):
+    """A thin shell (the truncated inside transform), a 7-voxel ball (its second reach) and a
+    14-voxel ball (the full 3-D transform) give scipy's exact signed distances bit for bit."""
+    from scipy import ndimage
+
+    from wbmp.perception.column_sdf import column_types
+
+    idx = np.indices((40, 36, 34)).transpose(1, 2, 3, 0)
+    r = np.linalg.norm(idx - [19.3, 17.6, 16.2], axis=-1)
+    mask = r <= radius if shell is None else (r <= radius) & (r > radius - shell)
+    mask |= np.linalg.norm(idx - [4.0, 30.0, 5.0], axis=-1) <= 2.5  # a second, small blob
+    mask |= np.random.default_rng(1).random(mask.shape) < 0.002  # specks: not column-typed
+    assert column_types(mask) is None  # so the 3-D path is the one tested
+    res = 0.05
+    ref = ndimage.distance_transform_edt(~mask) - ndimage.distance_transform_edt(mask)
+    ref *= res
+    ref -= np.where(mask, -0.5 * res, 0.5 * res)
+    got = SignedDistanceField.from_occupancy(mask, np.zeros(3), res).values
+    assert np.array_equal(got, ref)
+    depth = ndimage.distance_transform_edt(mask).max()
+    assert depth > {6.0: 1.0, 7.0: 3.0, 14.0: 11.0}[radius]  # each path is taken

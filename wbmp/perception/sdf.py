@@ -22,6 +22,7 @@ import numpy as np
 from scipy import ndimage
 
 from wbmp.errors import InputError
+from wbmp.perception.truncated_edt import truncated_sq_edt
 
 
 def _edt(mask) -> np.ndarray:
@@ -36,19 +37,44 @@ def _edt(mask) -> np.ndarray:
     return np.transpose(d, inv)
 
 
+#: reaches (voxels) of the truncated inside transforms tried in turn; deeper: the full one
+INSIDE_REACH = (3, 11)
+
+
 def _inside_edt(mask) -> np.ndarray:
     """Distance (voxels) of occupied voxels to the nearest free one, computed on their bounding box.
 
     Exact: with a one-voxel free margin, clamping any outside free voxel to the
-    padded box gives a free voxel in the margin that is no farther.
+    padded box gives a free voxel in the margin that is no farther. Sensed obstacles
+    are shells a few voxels thick, so the box first goes through the squared EDT
+    truncated at 3, then 11 voxels (:data:`INSIDE_REACH`; :mod:`wbmp.perception.truncated_edt`,
+    exact up to there, small-integer passes); only when some occupied voxel lies
+    deeper still does the full 3-D transform of the box run. Both give ``sqrt`` of the
+    same integer squared distances, bit for bit.
     """
-    idx = np.nonzero(mask)
-    lo = np.maximum(np.array([i.min() for i in idx]) - 1, 0)
-    hi = np.minimum(np.array([i.max() for i in idx]) + 2, mask.shape)
+    lo, hi = _bbox(mask)
+    lo = np.maximum(lo - 1, 0)
+    hi = np.minimum(hi + 1, mask.shape)
     sl = tuple(slice(a, b) for a, b in zip(lo, hi, strict=True))
     out = np.zeros(mask.shape)
-    out[sl] = _edt(mask[sl])
+    sub = mask[sl]
+    free = ~mask
+    for r in INSIDE_REACH:
+        d2 = truncated_sq_edt(free, lo, hi, r)
+        if not (d2[sub] > r * r).any():
+            out[sl] = np.sqrt(d2.astype(np.float64))
+            return out
+    out[sl] = _edt(sub)  # a thick obstacle: the full transform
     return out
+
+
+def _bbox(mask):
+    """Index bounds ``lo`` (3,), ``hi`` (3,) (exclusive) of the True voxels of a non-empty mask."""
+    lo, hi = np.zeros(3, int), np.zeros(3, int)
+    for a in range(3):
+        hit = np.flatnonzero(mask.any(axis=tuple(b for b in range(3) if b != a)))
+        lo[a], hi[a] = hit[0], hit[-1] + 1
+    return lo, hi
 
 
 class SignedDistanceField:
