@@ -171,3 +171,27 @@ def test_vectorised_slab_section_equals_the_edge_loop():
             assert got is None
         else:
             assert np.array_equal(got, np.stack([pts.min(0), pts.max(0)]))
+
+
+def test_a_frames_temporaries_reuse_the_retained_heap():
+    """With the heap top kept (:mod:`wbmp.perception.heap`), rendering and fusing a frame again
+    faults few pages in (without it: thousands a frame, the memory of its temporaries)."""
+    import resource
+
+    import pytest
+
+    from wbmp.perception.heap import retain_heap
+
+    if not retain_heap():
+        pytest.skip("no glibc mallopt on this platform")
+    rng = np.random.default_rng(9)
+    prims, T = _room(rng), _camera(rng)
+    grid = OccupancyGrid.from_bounds([[0, 0, 0], [8, 6, 2]], 0.05)
+    faults = []
+    for k in range(4):
+        before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+        depth = render_depth(prims, T, INTR, noise=KinectNoise(), seed=k)
+        grid.integrate_depth(depth, INTR, T, floor_height=0.05)
+        backproject(depth, INTR, T)
+        faults.append(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before)
+    assert min(faults[1:]) < 1000, faults

@@ -261,8 +261,10 @@ class OccupancyGrid:
         if not clear_beyond_range:
             self.integrate_depth_raycast(depth, intr, T_world_cam, floor_height, False)
             return
+        from wbmp.perception.heap import retain_heap
         from wbmp.perception.projective import apply_frame, frame_voxels
 
+        retain_heap()  # see wbmp.perception.heap: a frame's temporaries stay mapped
         T = np.asarray(T_world_cam, float)
         apply_frame(self, frame_voxels(self, depth, intr, T, floor_height))
 

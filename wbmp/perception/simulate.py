@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from wbmp.perception.camera import KinectIntrinsics, KinectNoise, pixel_rays
+from wbmp.perception.heap import retain_heap
 
 _RAY_CACHE: dict = {}
 
@@ -89,6 +90,7 @@ def render_depth(
     -------
     depth : (H, W) float array, m; 0 where nothing is hit within [min_range, max_range]
     """
+    retain_heap()  # the frame's temporaries reuse pages instead of faulting them in again
     intr = intr or KinectIntrinsics()
     T = np.asarray(T_world_cam, float)
     R, o = T[:3, :3], T[:3, 3]
