@@ -249,11 +249,15 @@ class KinectNoise:
             keep = np.isfinite(z)
             idx, z = idx[keep], z[keep]
         # the returns only (in raster order, as the noise draws always were)
-        disp = 1.0 / (self.c1 * z)
+        disp = np.multiply(z, self.c1, out=z)  # z is a gathered copy: in place
+        np.divide(1.0, disp, out=disp)
         disp += rng.normal(0.0, self.sigma_d, size=idx.size)
         if self.quantise:
             np.rint(disp, out=disp)
         good = disp > 0
+        if not good.all():  # a draw pushed the disparity to <= 0 (very far returns)
+            idx, disp = idx[good], disp[good]
+        disp *= self.c1
         out = np.zeros(d.shape)
-        out.reshape(-1)[idx[good]] = 1.0 / (self.c1 * disp[good])
+        out.reshape(-1)[idx] = np.divide(1.0, disp, out=disp)
         return out

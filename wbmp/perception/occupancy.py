@@ -185,15 +185,15 @@ class OccupancyGrid:
         c = np.asarray(centres, float).reshape(-1, 3)
         r = np.broadcast_to(np.asarray(radii, float), (len(c),))
         res, n = self.resolution, np.array(self.shape)
-        for ci, ri in zip(c, r, strict=True):
-            lo = np.clip(np.floor((ci - ri - self.origin) / res).astype(int), 0, n)
-            hi = np.clip(np.ceil((ci + ri - self.origin) / res).astype(int) + 1, 0, n)
-            if np.any(hi <= lo):
+        lo = np.clip(np.floor((c - r[:, None] - self.origin) / res).astype(int), 0, n)
+        hi = np.clip(np.ceil((c + r[:, None] - self.origin) / res).astype(int) + 1, 0, n)
+        axes = [self.axis_centres(a) for a in range(3)]
+        for ci, ri, a, b in zip(c, r, lo, hi, strict=True):
+            if np.any(b <= a):
                 continue
-            dx, dy, dz = ((self.axis_centres(a)[lo[a] : hi[a]] - ci[a]) ** 2 for a in range(3))
+            dx, dy, dz = ((axes[k][a[k] : b[k]] - ci[k]) ** 2 for k in range(3))
             inside = (dx[:, None, None] + dy[None, :, None]) + dz[None, None, :] <= ri**2
-            sub = self.logodds[lo[0] : hi[0], lo[1] : hi[1], lo[2] : hi[2]]
-            sub[inside] = self.l_min
+            self.logodds[a[0] : b[0], a[1] : b[1], a[2] : b[2]][inside] = self.l_min
 
     def integrate_rays(self, origins, ends, hit=None, floor_height=None) -> None:
         """Ray-sampled update from sensor origins to end points.
