@@ -166,3 +166,37 @@ def test_old_format_and_truncated_files_are_refused(house, tmp_path):
     with pytest.raises(InputError) as err:
         load_map(cut)
     assert str(cut) in str(err.value)
+
+
+def test_world_key_of_a_map_file_reads_its_header_and_follows_rewrites(house):
+    """The key of a problem using a map file comes from the content hash in its header (no
+    hashing of the ~MB of arrays at every process start); the hash matches the arrays, and a
+    rewritten file (new content or only a new modification time) gives another key."""
+    import hashlib
+    import os
+
+    from wbmp.perception.mapfile import read_meta
+
+    npz = house.parent / "house.npz"
+    assert main(["map", "build", str(house), "-o", str(npz)]) == 0
+    uses = load_problem(with_map(house, npz, "uses_map.yaml"))
+    other_goal = uses.with_goal(base=(1.5, 0.5, None))
+    assert world_key(other_goal) == world_key(uses)
+    meta = read_meta(npz)
+    h = hashlib.sha256()
+    with np.load(npz) as f:
+        for name in [n for n in f.files if n != "meta"]:
+            a = np.ascontiguousarray(f[name])
+            h.update(f"{name}|{a.dtype.str}|{a.shape}|".encode())
+            h.update(a.tobytes())
+    assert meta["content_sha256"] == h.hexdigest()
+    key = world_key(uses)
+    st = npz.stat()
+    os.utime(npz, ns=(st.st_atime_ns, st.st_mtime_ns + 10**9))  # same bytes, rewritten later
+    assert world_key(load_problem(house.parent / "uses_map.yaml")) != key
+    # another map (an edited source rebuilt) is another world
+    d = yaml.safe_load(house.read_text())
+    d["world"]["wall_height"] = 0.6
+    house.write_text(yaml.safe_dump(d))
+    assert main(["map", "build", str(house), "-o", str(npz)]) == 0
+    assert read_meta(npz)["content_sha256"] != meta["content_sha256"]

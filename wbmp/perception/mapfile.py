@@ -76,6 +76,40 @@ def source_files(world_spec) -> list[Path]:
     return files
 
 
+def source_digest(path) -> str:
+    """A content digest of a source file, for world keys (memoised like :func:`file_sha256`).
+
+    A version-2 map file is identified by the SHA-256 of its arrays recorded in its
+    header when it was written, with its size and modification time (reading its
+    header only: hashing ~85 MB at every process start would cost more than loading
+    it); any other file by its SHA-256.
+    """
+    p = Path(path)
+    st = p.stat()
+    key = ("digest", str(p.resolve()), st.st_size, st.st_mtime_ns)
+    if key not in _HASHES:
+        content = None
+        if zipfile.is_zipfile(p):
+            try:
+                content = read_meta(p).get("content_sha256")
+            except InputError:
+                content = None
+        _HASHES[key] = (
+            file_sha256(p) if content is None else f"map:{content}:{st.st_size}:{st.st_mtime_ns}"
+        )
+    return _HASHES[key]
+
+
+def _content_sha256(arrays: dict) -> str:
+    """SHA-256 of named arrays: each name, dtype, shape and C-order bytes, in order."""
+    h = hashlib.sha256()
+    for name, a in arrays.items():
+        a = np.ascontiguousarray(a)
+        h.update(f"{name}|{a.dtype.str}|{a.shape}|".encode())
+        h.update(memoryview(a.reshape(-1)).cast("B"))
+    return h.hexdigest()
+
+
 def _ros_image(yaml_path: Path) -> Path:
     import yaml
 
@@ -237,21 +271,19 @@ def save_map(world, path, sources=(), costmap=None) -> Path:
     }
     lo_layers, lo_index = _pack_layers(g.logodds)
     sdf_layers, sdf_index = _pack_layers(world.sdf.values)
+    arrays = {
+        "logodds_layers": lo_layers,
+        "logodds_index": lo_index,
+        "sdf_layers": sdf_layers,
+        "sdf_index": sdf_index,
+        "sdf_origin": world.sdf.origin,
+        "costmap_dist": costmap.dist,
+        "costmap_blocked": costmap.blocked,
+        "costmap_origin": costmap.origin,
+    }
+    meta["content_sha256"] = _content_sha256(arrays)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp.npz")
-    write_aligned_npz(
-        tmp,
-        {
-            "meta": np.array(json.dumps(meta)),
-            "logodds_layers": lo_layers,
-            "logodds_index": lo_index,
-            "sdf_layers": sdf_layers,
-            "sdf_index": sdf_index,
-            "sdf_origin": world.sdf.origin,
-            "costmap_dist": costmap.dist,
-            "costmap_blocked": costmap.blocked,
-            "costmap_origin": costmap.origin,
-        },
-    )
+    write_aligned_npz(tmp, {"meta": np.array(json.dumps(meta)), **arrays})
     os.replace(tmp, path)
     return path
 

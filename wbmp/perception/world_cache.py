@@ -18,7 +18,7 @@ import logging
 import time
 from collections import OrderedDict
 
-from wbmp.perception.mapfile import file_sha256, source_files
+from wbmp.perception.mapfile import file_sha256, source_digest, source_files
 
 log = logging.getLogger("wbmp")
 
@@ -36,7 +36,7 @@ def world_key(problem) -> str:
         item.pop("depth", None)
     for item in d.get("point_clouds") or ():
         item.pop("file", None)
-    d["_sources"] = [file_sha256(f) for f in source_files(w)]
+    d["_sources"] = [source_digest(f) for f in source_files(w)]
     if w.obstacles and w.sensing.mode == "kinect" and getattr(w, "map", None) is None:
         d["_robot"] = file_sha256(problem.robot_path)
         d["_seed"] = int(problem.options.seed)
