@@ -5,7 +5,8 @@
 
 * ``meta``: JSON text — ``format`` (``"wbmp-map"``), ``version``, the wbmp version,
   ``bounds`` (2, 3) m, ``resolution`` m, ``shape``, ``unknown_as``, ``wall_height``,
-  and ``sources``: every file the world was built from with its SHA-256;
+  ``sources``: every file the world was built from with its SHA-256, and
+  ``content_sha256``: the hash of the arrays below (how world keys identify the file);
 * the occupancy log-odds (float32) and the SDF values (float64, m), each stored as
   its distinct z-layers plus a layer index (an extruded 2-D map's log-odds have one
   to three distinct layers; its SDF usually has as many as the grid);
