@@ -71,9 +71,14 @@ class OccupancyGrid:
     shape : (3,) ints
         Number of voxels (nx, ny, nz).
     params : OccupancyParams, optional
+    logodds : (nx, ny, nz) float32 array, optional
+        Initial log-odds, used as given (not copied; a loaded map's memory-mapped
+        array); all zero (unknown) when None.
     """
 
-    def __init__(self, origin, resolution, shape, params: OccupancyParams | None = None):
+    def __init__(
+        self, origin, resolution, shape, params: OccupancyParams | None = None, logodds=None
+    ):
         self.origin = np.asarray(origin, float).reshape(3)
         self.resolution = float(resolution)
         if self.resolution <= 0:
@@ -86,7 +91,15 @@ class OccupancyGrid:
         self.l_hit, self.l_miss = logit(p.p_hit), logit(p.p_miss)
         self.l_min, self.l_max = logit(p.p_min), logit(p.p_max)
         self.l_occ, self.l_free = logit(p.occupied_thresh), logit(p.free_thresh)
-        self.logodds = np.zeros(self.shape, dtype=np.float32)
+        if logodds is None:
+            self.logodds = np.zeros(self.shape, dtype=np.float32)
+        else:
+            if logodds.shape != self.shape or logodds.dtype != np.float32:
+                raise InputError(
+                    f"logodds must be float32 of shape {self.shape}, "
+                    f"got {logodds.dtype} {logodds.shape}"
+                )
+            self.logodds = logodds
 
     @classmethod
     def from_bounds(cls, bounds, resolution, params=None) -> OccupancyGrid:
@@ -161,6 +174,27 @@ class OccupancyGrid:
         """Force voxels in bool ``mask`` (nx, ny, nz) to the clamped occupied (or free) value."""
         self.logodds[np.asarray(mask, bool)] = self.l_max if occupied else self.l_min
 
+    def free_spheres(self, centres, radii) -> None:
+        """Set the voxels whose centre lies in any ball (``centres`` (S, 3) m, ``radii`` (S,) m)
+        to the clamped free value ``l_min``.
+
+        Each ball tests only the voxels of its own bounding box, the squared distance as
+        ``dx² + dy² + dz²`` from per-axis tables (the same sum, in the same order, as
+        ``np.sum((p - c) ** 2, axis=1)`` over the centres ``p``).
+        """
+        c = np.asarray(centres, float).reshape(-1, 3)
+        r = np.broadcast_to(np.asarray(radii, float), (len(c),))
+        res, n = self.resolution, np.array(self.shape)
+        lo = np.clip(np.floor((c - r[:, None] - self.origin) / res).astype(int), 0, n)
+        hi = np.clip(np.ceil((c + r[:, None] - self.origin) / res).astype(int) + 1, 0, n)
+        axes = [self.axis_centres(a) for a in range(3)]
+        for ci, ri, a, b in zip(c, r, lo, hi, strict=True):
+            if np.any(b <= a):
+                continue
+            dx, dy, dz = ((axes[k][a[k] : b[k]] - ci[k]) ** 2 for k in range(3))
+            inside = (dx[:, None, None] + dy[None, :, None]) + dz[None, None, :] <= ri**2
+            self.logodds[a[0] : b[0], a[1] : b[1], a[2] : b[2]][inside] = self.l_min
+
     def integrate_rays(self, origins, ends, hit=None, floor_height=None) -> None:
         """Ray-sampled update from sensor origins to end points.
 
@@ -216,7 +250,29 @@ class OccupancyGrid:
         ``min_range`` is no return (ignored). A reading beyond ``max_range`` is
         a real but too noisy return: with ``clear_beyond_range`` its ray is
         cleared up to ``max_range`` and no hit is inserted.
+
+        With ``clear_beyond_range`` (the default) the frame goes through
+        :func:`wbmp.perception.projective.frame_voxels` (float32 pixel tables, the
+        frustum slab by slab, the clamp on touched voxels only: ~3x faster); its
+        log-odds equal :meth:`integrate_depth_raycast`'s except where float32
+        rounding moves a voxel centre or a return across a pixel or voxel border
+        (<= 1e-4 of the voxels, tested). Without, the float64 reference below runs.
         """
+        if not clear_beyond_range:
+            self.integrate_depth_raycast(depth, intr, T_world_cam, floor_height, False)
+            return
+        from wbmp.perception.heap import retain_heap
+        from wbmp.perception.projective import apply_frame, frame_voxels
+
+        retain_heap()  # see wbmp.perception.heap: a frame's temporaries stay mapped
+        T = np.asarray(T_world_cam, float)
+        apply_frame(self, frame_voxels(self, depth, intr, T, floor_height))
+
+    def integrate_depth_raycast(
+        self, depth, intr, T_world_cam, floor_height=None, clear_beyond_range=True
+    ) -> None:
+        """:meth:`integrate_depth` in float64: per-point hits (back-projected returns) and
+        misses over one whole frustum box; the reference the projective fusion is tested on."""
         from wbmp.perception.camera import backproject, valid_mask
 
         depth = np.asarray(depth, float)
