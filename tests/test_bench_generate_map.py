@@ -48,7 +48,7 @@ def test_targets_are_off_a_face_at_arm_height(generated):
 def test_start_is_free_and_far_by_the_route(generated):
     _, site, problems, paths = generated
     ctx = site.ctx
-    from wbmp.planning.core.costmap import footprint_clearance
+    from wbmp.perception.costmap import footprint_clearance
 
     for gp, p in zip(problems, paths, strict=True):
         prob = load_problem(p)

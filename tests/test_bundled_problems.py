@@ -5,8 +5,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wbmp.perception.world import build_world, sdf_mask
-from wbmp.planning.core.costmap import BaseCostmap, footprint_clearance
+from wbmp.perception.build import build_world
+from wbmp.perception.costmap import BaseCostmap, footprint_clearance
+from wbmp.perception.world import sdf_mask
 from wbmp.problem import load_problem
 from wbmp.robot import load_robot
 

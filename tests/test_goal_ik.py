@@ -17,7 +17,8 @@ from wbmp.planning.attempts import GOAL_POS_TOL, goal_candidates
 from wbmp.planning.goal.ik import GoalOptions
 from wbmp.planning.goal.qp import solve_step
 from wbmp.planning.goal.reach import reach_kinematics
-from wbmp.planning.planner import Planner, goal_spec, start_configuration, world_index
+from wbmp.planning.pipeline import goal_spec, start_configuration
+from wbmp.planning.planner import Planner
 from wbmp.problem import load_problem
 from wbmp.robot import load_robot
 
@@ -112,8 +113,9 @@ def _brute_force_clearance(points, radii, occupied, resolution) -> np.ndarray:
 def test_goal_candidates_reach_clear_and_respect_limits(robot, name):
     problem = load_problem(problems_dir() / f"{name}.yaml")
     planner = Planner()
-    world, _ = planner.worlds.get(problem, robot)
-    ctx, _ = world_index(world, robot, problem.options.clearance)
+    index, _ = planner.worlds.get(problem, robot)
+    world = index.world
+    ctx, _ = index.context(robot, problem.options.clearance)
     goal = goal_spec(problem)
     cands = list(goal_candidates(ctx, start_configuration(problem, robot), goal, GoalOptions()))
     assert cands, "no goal candidate"
@@ -135,8 +137,8 @@ def test_goal_candidates_reach_clear_and_respect_limits(robot, name):
 
 def test_goal_search_is_deterministic(robot):
     problem = load_problem(problems_dir() / "shelf_reach.yaml")
-    world, _ = Planner().worlds.get(problem, robot)
-    ctx, _ = world_index(world, robot, problem.options.clearance)
+    index, _ = Planner().worlds.get(problem, robot)
+    ctx, _ = index.context(robot, problem.options.clearance)
     q0, goal = start_configuration(problem, robot), goal_spec(problem)
     a = next(goal_candidates(ctx, q0, goal, GoalOptions())).q
     b = next(goal_candidates(ctx, q0, goal, GoalOptions())).q
@@ -151,8 +153,9 @@ def test_shelf_target_is_reached_from_the_first_base_pose_tried(robot, monkeypat
     from wbmp.planning.goal import ik
 
     problem = load_problem(problems_dir() / "bench" / "bench_s1_022.yaml")
-    world, _ = Planner().worlds.get(problem, robot)
-    ctx, _ = world_index(world, robot, problem.options.clearance)
+    index, _ = Planner().worlds.get(problem, robot)
+    world = index.world
+    ctx, _ = index.context(robot, problem.options.clearance)
     goal = goal_spec(problem)
     assert (
         ik.pre_reach_point(ctx, start_configuration(problem, robot)[:3], goal.position) is not None

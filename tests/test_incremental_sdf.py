@@ -6,7 +6,7 @@ import numpy as np
 
 from wbmp.perception import build_world
 from wbmp.perception.camera import KinectIntrinsics, KinectNoise
-from wbmp.perception.incremental import update_sdf
+from wbmp.perception.incremental import MapFusion, update_sdf
 from wbmp.perception.primitives import primitive_from_spec, primitives_from_problem
 from wbmp.perception.sdf import SignedDistanceField
 from wbmp.perception.simulate import render_depth
@@ -53,9 +53,10 @@ def test_world_integrate_depth_sees_a_new_box_and_matches_rebuild():
     robot = load_robot(problem.robot_path)
     T = robot.camera_pose(robot.home(base=(1.0, 2.0, 0.0)))
     before = world.sdf.query(np.array([[2.32, 2.0, 0.3]]))[0]
+    fusion = MapFusion(world)
     for k in range(3):
         depth = render_depth(prims, T, KinectIntrinsics(), noise=KinectNoise(), seed=k)
-        changed = world.integrate_depth(depth, T)
+        changed = fusion.integrate(depth, T)
     assert changed.lo is not None or changed.flipped == 0
     after = world.sdf.query(np.array([[2.32, 2.0, 0.3]]))[0]
     assert before > 0.25 and after < 0.03  # the box's seen face is now an obstacle surface
@@ -82,7 +83,7 @@ def test_shadow_marks_the_unseen_back_of_a_new_box_until_seen_free():
     worlds = {}
     for shadow in (0.0, 0.4):
         world = build_world(problem)
-        world.integrate_depth(depth, T, shadow=shadow)
+        MapFusion(world).integrate(depth, T, shadow=shadow)
         worlds[shadow] = world
     assert worlds[0.0].sdf.query(inside)[0] > 0.1  # without: the back of the box is free
     assert worlds[0.4].sdf.query(inside)[0] < 0.0  # with: it counts as an obstacle

@@ -9,10 +9,11 @@ import numpy as np
 import pytest
 
 from wbmp.paths import problems_dir
-from wbmp.perception.world import build_world
+from wbmp.perception.build import build_world
+from wbmp.planning.index import WorldIndex
 from wbmp.planning.optimise.linearise import SELF_MARGIN, FieldData, pack_parameters
 from wbmp.planning.optimise.nlp import compiled_nlp
-from wbmp.planning.planner import goal_spec, start_configuration, world_index
+from wbmp.planning.pipeline import goal_spec, start_configuration
 from wbmp.problem import load_problem
 from wbmp.robot import load_robot
 
@@ -24,7 +25,7 @@ def setup():
     robot = load_robot()
     problem = load_problem(problems_dir() / "open_room.yaml")
     world = build_world(problem, robot)
-    ctx, _ = world_index(world, robot, problem.options.clearance)
+    ctx, _ = WorldIndex(world).context(robot, problem.options.clearance)
     nlp = compiled_nlp(robot, N)
     q0 = start_configuration(problem, robot)
     rng = np.random.default_rng(7)

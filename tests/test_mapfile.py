@@ -10,10 +10,10 @@ import yaml
 from wbmp.cli import main
 from wbmp.errors import InputError
 from wbmp.perception import build_world
+from wbmp.perception.costmap import BaseCostmap
 from wbmp.perception.mapfile import load_map
 from wbmp.perception.world import sdf_mask
 from wbmp.perception.world_cache import WorldCache, world_key
-from wbmp.planning.core.costmap import BaseCostmap
 from wbmp.problem import load_problem
 
 DATA = Path(__file__).parent / "data"

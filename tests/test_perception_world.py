@@ -6,16 +6,18 @@ import numpy as np
 import pytest
 
 from wbmp.cli import main
+from wbmp.perception.build import build_world
 from wbmp.perception.rosmap import read_map
-from wbmp.perception.world import build_world
 from wbmp.problem import load_problem
+from wbmp.robot import load_robot
 
 PROBLEMS = Path(__file__).parent / "data" / "perception_problems"
 
 
 @pytest.fixture(scope="module")
 def sim_and_exact():
-    sim = build_world(load_problem(PROBLEMS / "sim_kinect.yaml"))
+    problem = load_problem(PROBLEMS / "sim_kinect.yaml")
+    sim = build_world(problem, load_robot(problem.robot_path))
     exact = build_world(load_problem(PROBLEMS / "exact.yaml"))
     return sim, exact
 

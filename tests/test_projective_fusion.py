@@ -7,6 +7,7 @@ from scipy.spatial import cKDTree
 
 from wbmp.perception import build_world
 from wbmp.perception.camera import KinectIntrinsics, KinectNoise, backproject
+from wbmp.perception.incremental import MapFusion
 from wbmp.perception.occupancy import OccupancyGrid
 from wbmp.perception.primitives import Box
 from wbmp.perception.projective import apply_frame, frame_voxels
@@ -169,9 +170,10 @@ def test_fused_frames_give_the_full_rebuild_sdf_and_the_same_result_twice():
     worlds = []
     for _ in range(2):
         world = build_world(problem)
+        fusion = MapFusion(world)
         for k, T in enumerate(poses):
             depth = render_depth([box], T, INTR, noise=KinectNoise(), seed=k, floor=True)
-            world.integrate_depth(depth, T, shadow=0.4)
+            fusion.integrate(depth, T, shadow=0.4)
         worlds.append(world)
     a, b = worlds
     np.testing.assert_array_equal(a.grid.logodds, b.grid.logodds)

@@ -15,16 +15,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wbmp.perception.world import build_world
+from wbmp.perception.build import build_world
 from wbmp.planning.attempts import goal_candidates
 from wbmp.planning.goal.ik import GoalOptions
+from wbmp.planning.index import WorldIndex
 from wbmp.planning.optimise.trajopt import (
     END_KNOTS,
     TrajectoryOptimiser,
     TrajoptOptions,
     _violation,
 )
-from wbmp.planning.planner import goal_spec, start_configuration, world_index
+from wbmp.planning.pipeline import goal_spec, start_configuration
 from wbmp.planning.seed.plan import TUCK_FRACTION, build_seed, plan_seed
 from wbmp.problem import Problem, load_problem
 from wbmp.robot import load_robot
@@ -47,7 +48,7 @@ def test_options_validate():
 def test_end_allowance_excuses_the_final_approach_only(robot):
     problem = load_problem(ROOT / "problems" / "open_room.yaml")
     world = build_world(problem, robot)
-    ctx, _ = world_index(world, robot, 0.05)
+    ctx, _ = WorldIndex(world).context(robot, 0.05)
     opt = TrajectoryOptimiser(ctx, 12)
     nlp = opt.nlp
     end = opt._end_allowance(0.02)
@@ -84,10 +85,10 @@ def _board_under_target(robot):
 def test_end_clearance_reaches_a_target_the_clearance_forbids(robot):
     problem = _board_under_target(robot)
     world = build_world(problem, robot)
-    ctx, _ = world_index(world, robot, 0.05)
+    ctx, _ = WorldIndex(world).context(robot, 0.05)
     goal = goal_spec(problem)
     q0 = start_configuration(problem, robot)
-    loose, _ = world_index(world, robot, 0.01)
+    loose, _ = WorldIndex(world).context(robot, 0.01)
     q_goal = next(goal_candidates(loose, q0, goal, GoalOptions()), None)
     assert q_goal is not None
     seed = plan_seed(loose, q0, q_goal.q, 24)

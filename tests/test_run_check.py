@@ -6,23 +6,26 @@ to the true primitives, a Kinect frame rendered from the robot's own camera pose
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from wbmp.perception import build_world
+from wbmp.perception.costmap import BaseCostmap, band_blocked
+from wbmp.perception.incremental import MapFusion
 from wbmp.perception.primitives import Box
 from wbmp.perception.simulate import render_depth
 from wbmp.perception.world import sdf_mask
-from wbmp.planning.core.costmap import BaseCostmap
 from wbmp.planning.core.kin import planner_kinematics
-from wbmp.planning.planner import start_configuration, world_index
+from wbmp.planning.index import WorldIndex
+from wbmp.planning.pipeline import start_configuration
+from wbmp.planning.seed.repair import blocked_rows, path_length, repair, resample
 from wbmp.planning.verify.coal_check import MotionVerifier
 from wbmp.problem import load_problem
 from wbmp.robot import load_robot
-from wbmp.run.check import MotionCheck, band_blocked
-from wbmp.run.warmstart import blocked_rows, path_length, repair, resample
+from wbmp.run.motion_check import MotionCheck
 
 DYN = Path(__file__).resolve().parents[1] / "problems" / "dynamic"
 
@@ -35,8 +38,7 @@ def robot():
 @pytest.fixture()
 def world(robot):
     w = build_world(load_problem(DYN / "box_dropped.yaml"), robot)
-    w.primitives = []
-    return w
+    return dataclasses.replace(w, primitives=[])
 
 
 def _drive(q0, dist, n=40):
@@ -73,8 +75,9 @@ def test_a_low_box_ahead_is_seen_by_the_footprint_check(world, robot):
     box = Box([0.3, 0.6, 0.25], T)
     cam = robot.camera_pose(q0)
     depth = render_depth([box], cam, noise=None)
+    fusion = MapFusion(world)
     for _ in range(3):  # the mapping sensor model needs more than one hit on known free space
-        check.update(world.integrate_depth(depth, cam))
+        check.update(fusion.integrate(depth, cam))
     clr, i, part = check.clearance(Q)
     assert part == "base" and clr < 0.0
     # the spheres alone stay clear of the map: a sphere-only check would drive on
@@ -90,7 +93,7 @@ def test_a_low_box_ahead_is_seen_by_the_footprint_check(world, robot):
     # the costmap kept up to date is the costmap of the whole updated grid
     g = world.grid
     want = BaseCostmap.from_mask3d(sdf_mask(g, world.unknown_as), g.origin, g.resolution)
-    np.testing.assert_array_equal(world.costmap.blocked, want.blocked)
+    np.testing.assert_array_equal(check.costmap.blocked, want.blocked)
 
 
 def test_repaired_path_keeps_the_old_path_outside_the_blocked_stretch(world, robot):
@@ -107,9 +110,10 @@ def test_repaired_path_keeps_the_old_path_outside_the_blocked_stretch(world, rob
     inside |= voxelise(g, [box])
     g.logodds[inside] = 3.0
     mask = sdf_mask(g, world.unknown_as)
-    world.sdf = type(world.sdf).from_occupancy(mask, g.origin, g.resolution)
-    world.__dict__.pop("_wbmp_index", None)
-    ctx, _ = world_index(world, robot, problem.options.clearance)
+    world = dataclasses.replace(
+        world, sdf=type(world.sdf).from_occupancy(mask, g.origin, g.resolution)
+    )
+    ctx, _ = WorldIndex(world).context(robot, problem.options.clearance)
     assert blocked_rows(ctx, Q).any()
     path = repair(ctx, Q)
     assert path is not None

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
+from wbmp.perception.costmap import BaseCostmap
 from wbmp.planning.core.context import PlanningContext
-from wbmp.planning.core.costmap import BaseCostmap
 from wbmp.planning.seed.base_route import _repair_target
 from wbmp.planning.seed.heading_field import heading_free
 from wbmp.planning.seed.lattice import LatticeSearch, SeedOptions

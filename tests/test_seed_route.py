@@ -7,7 +7,7 @@ import pytest
 
 from wbmp.perception import build_world
 from wbmp.planning import Planner
-from wbmp.planning.planner import world_index
+from wbmp.planning.index import WorldIndex
 from wbmp.planning.seed.base_route import base_route
 from wbmp.planning.seed.lattice import SeedOptions
 from wbmp.planning.seed.plan import plan_seed
@@ -41,7 +41,7 @@ def house(robot):
         }
     )
     world = build_world(problem, robot)
-    ctx, _ = world_index(world, robot, 0.05)
+    ctx, _ = WorldIndex(world).context(robot, 0.05)
     return ctx
 
 

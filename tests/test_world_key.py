@@ -12,6 +12,7 @@ from wbmp.paths import problems_dir
 from wbmp.perception import build_world
 from wbmp.perception.world_cache import world_key
 from wbmp.problem import load_problem
+from wbmp.robot import load_robot
 
 HOUSE = problems_dir() / "house_counter.yaml"
 
@@ -59,7 +60,11 @@ def test_simulated_kinect_keys_on_the_seed_and_the_world_it_builds():
     assert p.world.sensing.mode == "kinect" and p.world.obstacles
     assert world_key(p.with_options(seed=p.options.seed + 1)) != world_key(p)
     assert world_key(p.with_options(knots=30)) == world_key(p)
-    a, b = build_world(p), build_world(p.with_options(knots=30))  # equal keys: equal worlds
+    robot = load_robot(p.robot_path)
+    a, b = (
+        build_world(p, robot),
+        build_world(p.with_options(knots=30), robot),
+    )  # equal keys: equal worlds
     assert np.array_equal(a.grid.logodds, b.grid.logodds)
 
 
@@ -68,6 +73,7 @@ def test_simulated_kinect_without_views_keys_on_the_start():
     p = load_problem(problems_dir() / "sim_kinect_room.yaml")
     p = p.with_world(sensing=dataclasses.replace(p.world.sensing, views=()))
     moved = p.with_start(base=(p.start.base[0] + 0.5, *p.start.base[1:]))
-    a, b = build_world(p), build_world(moved)
+    robot = load_robot(p.robot_path)
+    a, b = build_world(p, robot), build_world(moved, robot)
     assert not np.array_equal(a.grid.logodds, b.grid.logodds)  # different worlds ...
     assert world_key(moved) != world_key(p)  # ... so different keys

@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from wbmp import __version__
 from wbmp.errors import InputError
+from wbmp.version import __version__
 
 __all__ = [
     "JOINT_NAMES",
@@ -31,6 +31,7 @@ __all__ = [
     "Status",
     "StageTiming",
     "Trajectory",
+    "VerifiedMotion",
     "read_csv",
     "validate_solution_json",
 ]
@@ -292,6 +293,26 @@ class StageTiming(_WithExtra):
     extra: dict = field(default_factory=dict)
 
 
+@dataclass(frozen=True)
+class VerifiedMotion:
+    """The samples the planner's exact check went through (runtime only, never in JSON).
+
+    Attributes
+    ----------
+    q : ndarray (N, 9)
+        The checked trajectory's configurations (the very array of ``Solution.trajectory.q``).
+    step : float
+        Largest travel of any robot point between checked samples, m.
+    samples : ndarray (S, 9)
+        ``q`` resampled at ``step``: the truth report reuses them. ``metrics.verified_samples``
+        is their count S.
+    """
+
+    q: np.ndarray
+    step: float
+    samples: np.ndarray
+
+
 @dataclass
 class Solution:
     """Result of :func:`wbmp.planning.plan` (DESIGN.md §4).
@@ -310,8 +331,16 @@ class Solution:
     warnings : list of str
         Things the user must know about a result, e.g. that the motion enters a true
         obstacle the map missed (:mod:`wbmp.planning.verify.truth`); written only when any.
+    problem_file : str or None
+        The problem's YAML file, when it came from one (in the JSON).
     world, problem_spec : object
-        Runtime only (the World and the Problem), never serialised.
+        Runtime only (the World planned in and the Problem object whose name is
+        ``problem``), never serialised.
+    penetration : float
+        Runtime only: depth (m, >= 0) of the contact the exact check found when it
+        rejected the motion (0 otherwise); the planner re-optimises a small one.
+    verified : VerifiedMotion or None
+        Runtime only: the samples the exact check went through (see VerifiedMotion).
     """
 
     problem: str
@@ -329,6 +358,8 @@ class Solution:
     warnings: list = field(default_factory=list)
     world: object = field(default=None, repr=False, compare=False)
     problem_spec: object = field(default=None, repr=False, compare=False)
+    penetration: float = field(default=0.0, repr=False, compare=False)
+    verified: VerifiedMotion | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
         if self.status not in Status.ALL:

@@ -14,9 +14,9 @@ tables, pillars, cabinets, shelves) and a start pose across the room.
   axis-aligned legs) from the start to the approach area is reserved, and a disc
   around the start as well;
 * the base's 2-D costmap of a rasterisation of all primitives
-  (:class:`wbmp.planning.core.costmap.BaseCostmap`) must show the start footprint clear
+  (:class:`wbmp.perception.costmap.BaseCostmap`) must show the start footprint clear
   and the start and the approach-area centre in one free component of cells where
-  the base's inscribed circle fits (:func:`wbmp.planning.core.costmap.free_components`);
+  the base's inscribed circle fits (:func:`wbmp.perception.costmap.free_components`);
   otherwise the room is drawn again (same generator, so still deterministic).
 
 Targets are 0.1-0.3 m inside a table edge, 0.14-0.2 m above its top (some with
@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from wbmp.planning.core.costmap import BaseCostmap, footprint_clearance, free_components
+from wbmp.perception.costmap import BaseCostmap, footprint_clearance, free_components
 from wbmp.transforms import matrix_to_quat_wxyz, rot_y, rot_z
 
 RESOLUTION = 0.05

@@ -2,7 +2,7 @@
 
 The map is extruded to ``wall_height`` over its whole extent (unknown cells count
 as occupied: they are walls or unexplored space) and indexed exactly as the
-planner does (:func:`wbmp.planning.planner.world_index`: base costmap, the
+planner does (:class:`wbmp.planning.index.WorldIndex`: base costmap, the
 components where the base's inscribed circle fits, obstacle-aware distances).
 Each problem is drawn from ``numpy.random.default_rng([seed, index])``:
 
@@ -78,7 +78,7 @@ def map_world(map_yaml, bounds=None, unknown="occupied") -> dict:
 def index_map(map_yaml, bounds=None, unknown="occupied", robot=None) -> MapSite:
     """Build and index the world of ``map_yaml`` once (see the module docstring)."""
     from wbmp.perception import build_world
-    from wbmp.planning.planner import world_index
+    from wbmp.planning.index import WorldIndex
     from wbmp.problem import Problem
     from wbmp.robot import load_robot
 
@@ -90,7 +90,7 @@ def index_map(map_yaml, bounds=None, unknown="occupied", robot=None) -> MapSite:
         {"start": {"base": [*mid, 0.0]}, "goal": {"base": [*mid, 0.0]}, "world": world}
     )
     w = build_world(problem, robot)
-    ctx, _ = world_index(w, robot, 0.05)
+    ctx, _ = WorldIndex(w).context(robot, 0.05)
     counts = np.bincount(ctx.labels.ravel())
     counts[0] = 0
     return MapSite(Path(map_yaml), world, ctx, w.sdf, int(np.argmax(counts)))
@@ -110,7 +110,7 @@ def _flat_face_targets(site, offset):
 
 def _site_ok(site, xy, normal, offset, rng):
     """(approach pose (3,), approach centre (2,)) when the face at ``xy`` is roomy, else None."""
-    from wbmp.planning.core.costmap import footprint_clearance
+    from wbmp.perception.costmap import footprint_clearance
 
     ctx, cm = site.ctx, site.ctx.costmap
     tangent = np.array([-normal[1], normal[0]])
@@ -134,7 +134,7 @@ def _start(site, approach, rng, route=(MIN_ROUTE, np.inf)):
     (turn in place and drive straight, every pose clear of the map by the default
     clearance: :func:`wbmp.planning.seed.route.route_poses`).
     """
-    from wbmp.planning.core.costmap import footprint_clearance
+    from wbmp.perception.costmap import footprint_clearance
     from wbmp.planning.seed.route import route_poses
 
     ctx, cm = site.ctx, site.ctx.costmap

@@ -222,19 +222,18 @@ _CACHE: dict = {"planners": {}, "warm": set(), "robots": {}, "worlds": None}
 
 
 def _world(problem, robot):
-    """(world, build time s): one world per map source per process."""
-    from wbmp.perception.world_cache import WorldCache
+    """(world index, build time s): one world per map source per process, with the
+    planners' shared index (:class:`wbmp.planning.index.WorldIndex`)."""
+    from wbmp.planning.index import IndexedWorlds  # lazy: the planning stack
 
     if _CACHE["worlds"] is None:
-        _CACHE["worlds"] = WorldCache()
-    from wbmp.planning.planner import world_index
-
+        _CACHE["worlds"] = IndexedWorlds()
     t0 = time.perf_counter()
-    world, _ = _CACHE["worlds"].get(problem, robot)
-    # the planners' per-world index (costmap, verifier mesh) belongs to the world, built once
-    world_index(world, robot, problem.options.clearance)
+    index, _ = _CACHE["worlds"].get(problem, robot)
+    # the planners' per-world index (costmap, verifier mesh), built once, handed to each
+    index.context(robot, problem.options.clearance)
     map_time = time.perf_counter() - t0
-    return world, map_time
+    return index, map_time
 
 
 def _robot(problem):
@@ -271,18 +270,19 @@ def run_problem(path, planners=DEFAULT_PLANNERS, repeat: int = 1, warmup=True):
 
     problem = load_problem(path)
     robot = _robot(problem)
-    world, map_time = _world(problem, robot)
+    index, map_time = _world(problem, robot)
+    world = index.world
     out = []
     for name, factory in _resolve(planners):
         planner, key = _planner(name, factory, robot)
         if warmup and hasattr(planner, "prepare"):
             planner.prepare(problem)  # untimed: the NLP of each knot count, once per process
         if warmup and key not in _CACHE["warm"]:
-            planner.plan(problem, world=world)  # untimed warm-up
+            planner.plan(problem, world=world, index=index)  # untimed warm-up
             _CACHE["warm"].add(key)
         for k in range(int(repeat)):
             t0 = time.perf_counter()
-            sol = planner.plan(problem, world=world)
+            sol = planner.plan(problem, world=world, index=index)
             wall = time.perf_counter() - t0
             chk = independent_check(problem, world, robot, sol)
             ts = sol.timing_s

@@ -33,6 +33,7 @@ import numpy as np
 from wbmp.bench.report import STAGES
 from wbmp.bench.runner import EVALUATIONS
 from wbmp.paths import problems_dir
+from wbmp.planning.index import WorldIndex
 
 log = logging.getLogger("wbmp")
 
@@ -163,20 +164,19 @@ def run_case(problem_dict, planner) -> dict:
     tracemalloc.start()
     t0 = time.perf_counter()
     world = build_world(problem, robot)
-    from wbmp.planning.planner import world_index
-
-    world_index(world, robot, problem.options.clearance)  # the per-world index is the world's
+    index = WorldIndex(world)
+    index.context(robot, problem.options.clearance)  # the per-world index, built once
     map_s = time.perf_counter() - t0
     map_peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     planner.prepare(problem)  # untimed: the NLP of each knot count, once per process
     t0 = time.perf_counter()
-    sol = planner.plan(problem, world=world)
+    sol = planner.plan(problem, world=world, index=index)
     # as the bench: the post-planning evaluations (truth report, execution check) left out
     evaluations = sum(float((sol.timing_s.extra or {}).get(k, 0.0)) for k in EVALUATIONS)
     plan_s = time.perf_counter() - t0 - evaluations
     tracemalloc.start()
-    planner.plan(problem, world=world)
+    planner.plan(problem, world=world, index=index)
     plan_peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     ts = sol.timing_s

@@ -52,17 +52,19 @@ def run(args) -> int:
     """Build the map of ``args.problem`` and write the requested files."""
     if getattr(args, "map_action", None) != "build":
         raise InputError("expected an action: wbmp map build PROBLEM.yaml -o map.npz")
+    # lazy: the CLI imports every command at start; the map stack loads on use
+    from wbmp.perception.build import build_world
     from wbmp.perception.mapfile import save_map, source_files
     from wbmp.perception.rosmap import slice_grid, write_map
-    from wbmp.perception.world import build_world
     from wbmp.problem import load_problem
+    from wbmp.robot import load_robot
 
     problem = load_problem(args.problem)
     if args.exact:
         problem = problem.with_world(
             sensing=type(problem.world.sensing)(mode="exact", views=problem.world.sensing.views)
         )
-    world = build_world(problem)
+    world = build_world(problem, load_robot(problem.robot_path))
     t = time.perf_counter()
     out = Path(args.output)
     sources = source_files(problem.world)

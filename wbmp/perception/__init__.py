@@ -11,16 +11,20 @@ Public API (see each module for details)::
     sonar_points, integrate_sonar                                          # sonar
     SignedDistanceField                                                    # sdf
     fit_plane_ransac, level_transform                                      # align
-    World, build_world                                                     # world
+    World                                                                  # world
+    build_world                                                            # build
+    MapFusion, ChangedRegion                                               # incremental
 """
 
 from wbmp.perception.align import fit_plane_ransac, level_transform
+from wbmp.perception.build import build_world
 from wbmp.perception.camera import (
     KinectIntrinsics,
     KinectNoise,
     backproject,
     register_depth_to_colour,
 )
+from wbmp.perception.incremental import ChangedRegion, MapFusion
 from wbmp.perception.io import read_depth, read_point_cloud, read_pose_list, read_redwood_log
 from wbmp.perception.occupancy import OccupancyGrid, OccupancyParams
 from wbmp.perception.primitives import Box, Cylinder, Sphere, primitives_from_problem
@@ -28,13 +32,15 @@ from wbmp.perception.rosmap import extrude_into, read_map, slice_grid, write_map
 from wbmp.perception.sdf import SignedDistanceField
 from wbmp.perception.simulate import render_depth
 from wbmp.perception.sonar import integrate_sonar, sonar_points
-from wbmp.perception.world import World, build_world
+from wbmp.perception.world import World
 
 __all__ = [
     "Box",
+    "ChangedRegion",
     "Cylinder",
     "KinectIntrinsics",
     "KinectNoise",
+    "MapFusion",
     "OccupancyGrid",
     "OccupancyParams",
     "SignedDistanceField",

@@ -29,7 +29,11 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
+from wbmp.perception.camera import KinectIntrinsics
+from wbmp.perception.projective import apply_frame, frame_voxels
 from wbmp.perception.truncated_edt import clipped_signed_box, reach
+from wbmp.perception.world import FLOOR_HEIGHT, sdf_mask
+from wbmp.transforms import pose_wxyz_to_matrix
 
 #: default truncation of the SDF kept during a run, m (largest sphere 0.084 + clearance + margin)
 DEFAULT_TRUNCATION = 0.3
@@ -150,67 +154,68 @@ def _mask_state(grid, flat, unknown_as, floor_height) -> np.ndarray:
     return np.where(low, lo > grid.l_occ, above)
 
 
-def integrate_frame(
-    world, depth, T_world_cam, intr=None, floor_height=None, truncation=None, shadow=0.0
-):
-    """Fuse one depth frame into ``world`` and update its SDF locally (see the module docstring).
+class MapFusion:
+    """A run's incremental fusion of depth frames into one world (its only writer).
+
+    The world's grid and SDF arrays change in place, frame by frame; this object keeps
+    the state that makes the update local (the SDF's obstacle mask, the truncation) and
+    is owned by whoever fuses the frames (a run, :func:`wbmp.run.loop.run`). Anything
+    else derived from the map (the planner's costmap and verifier mesh) is stale once a
+    frame changed it: :meth:`integrate` says so (``ChangedRegion.changed``) and the
+    owner of that index rebuilds it.
 
     Parameters
     ----------
     world : wbmp.perception.World
-        Modified in place: ``grid.logodds`` and ``sdf.values`` (clipped to
-        ``[-truncation, truncation]`` from the first call on). From then on the
-        grid must change only through this function (the obstacle mask is kept
-        up to date from the voxels each frame touches).
-    depth : ndarray (H, W), m
-        0 where there is no return.
-    T_world_cam : ndarray (4, 4)
-        Optical-frame pose in world.
-    intr : KinectIntrinsics, optional
-        Kinect v1 by default (its size follows ``depth``).
+    truncation : float, optional
+        SDF truncation D in m (default :data:`DEFAULT_TRUNCATION`): from the first frame
+        on the SDF is clipped to ``[-D, D]``.
     floor_height : float, optional
         Returns below it are not hits (default: the world's floor rule, 0.05 m).
-    truncation : float, optional
-        SDF truncation D in m (default :data:`DEFAULT_TRUNCATION`).
-    shadow : float
-        Also mark this depth (m) behind every return as just occupied (the unseen
-        back of a new object; :mod:`wbmp.perception.projective`; 0: no).
-
-    Returns
-    -------
-    ChangedRegion
     """
-    from wbmp.perception.camera import KinectIntrinsics
-    from wbmp.perception.projective import apply_frame, frame_voxels
-    from wbmp.perception.world import FLOOR_HEIGHT, sdf_mask
 
-    depth = np.asarray(depth, float)
-    intr = KinectIntrinsics.from_any(intr).replace(height=depth.shape[0], width=depth.shape[1])
-    floor_height = FLOOR_HEIGHT if floor_height is None else float(floor_height)
-    grid, sdf = world.grid, world.sdf
-    state = world.__dict__.setdefault("_incremental", {})
-    trunc = float(state.get("truncation", truncation or DEFAULT_TRUNCATION))
-    if "mask" not in state:
-        state["mask"] = sdf_mask(grid, world.unknown_as, floor_height)
-        state["truncation"] = trunc
-        np.clip(sdf.values, -trunc, trunc, out=sdf.values)
-    mask = state["mask"]
-    fv = frame_voxels(grid, depth, intr, np.asarray(T_world_cam, float), floor_height, shadow)
-    apply_frame(grid, fv)
-    touched = fv.touched
-    now = _mask_state(grid, touched, world.unknown_as, floor_height)
-    flat_mask = mask.reshape(-1)
-    flipped = touched[now != flat_mask[touched]]
-    flat_mask[flipped] = now[now != flat_mask[touched]]
-    boxes = update_sdf_at(sdf.values, mask, flipped, grid.resolution, trunc)
-    n_flip = len(flipped)
-    if n_flip:
-        world.__dict__.pop("_wbmp_index", None)  # costmap / verifier mesh are stale
-    added = int(flat_mask[flipped].sum())
-    if boxes:
-        lo = np.min([b[0] for b in boxes], axis=0)
-        hi = np.max([b[1] for b in boxes], axis=0)
-        wlo, whi = grid.origin + lo * grid.resolution, grid.origin + hi * grid.resolution
-    else:
-        wlo = whi = None
-    return ChangedRegion(n_flip, added, n_flip - added, tuple(boxes), wlo, whi)
+    def __init__(self, world, truncation=None, floor_height=None):
+        self.world = world
+        self.truncation = float(truncation or DEFAULT_TRUNCATION)
+        self.floor_height = FLOOR_HEIGHT if floor_height is None else float(floor_height)
+        self.mask = None  # the SDF mask, from the first frame on
+
+    def integrate(self, depth, pose, intrinsics=None, shadow=0.0) -> ChangedRegion:
+        """Fuse a depth frame (H, W) m seen from ``pose`` and update the SDF where it changed.
+
+        ``pose`` is the optical-frame pose in world, (4, 4) or ``[x, y, z, qw, qx, qy, qz]``;
+        ``intrinsics`` a KinectIntrinsics (Kinect v1 by default; its size follows
+        ``depth``); ``shadow`` (m): also count that depth behind each return as (weakly)
+        occupied until seen free (the unseen back of a new object,
+        :mod:`wbmp.perception.projective`; 0: no). See the module docstring.
+        """
+        T = np.asarray(pose, float)
+        if T.shape == (7,):
+            T = pose_wxyz_to_matrix(T)
+        world = self.world
+        depth = np.asarray(depth, float)
+        intr = KinectIntrinsics.from_any(intrinsics).replace(
+            height=depth.shape[0], width=depth.shape[1]
+        )
+        grid, sdf, trunc, floor = world.grid, world.sdf, self.truncation, self.floor_height
+        if self.mask is None:
+            self.mask = sdf_mask(grid, world.unknown_as, floor)
+            np.clip(sdf.values, -trunc, trunc, out=sdf.values)
+        mask = self.mask
+        fv = frame_voxels(grid, depth, intr, T, floor, shadow)
+        apply_frame(grid, fv)
+        touched = fv.touched
+        now = _mask_state(grid, touched, world.unknown_as, floor)
+        flat_mask = mask.reshape(-1)
+        flipped = touched[now != flat_mask[touched]]
+        flat_mask[flipped] = now[now != flat_mask[touched]]
+        boxes = update_sdf_at(sdf.values, mask, flipped, grid.resolution, trunc)
+        n_flip = len(flipped)
+        added = int(flat_mask[flipped].sum())
+        if boxes:
+            lo = np.min([b[0] for b in boxes], axis=0)
+            hi = np.max([b[1] for b in boxes], axis=0)
+            wlo, whi = grid.origin + lo * grid.resolution, grid.origin + hi * grid.resolution
+        else:
+            wlo = whi = None
+        return ChangedRegion(n_flip, added, n_flip - added, tuple(boxes), wlo, whi)

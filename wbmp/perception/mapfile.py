@@ -26,6 +26,11 @@ from pathlib import Path
 import numpy as np
 
 from wbmp.errors import InputError
+from wbmp.perception.costmap import BaseCostmap
+from wbmp.perception.occupancy import OccupancyGrid, OccupancyParams
+from wbmp.perception.sdf import SignedDistanceField
+from wbmp.perception.world import World, sdf_mask
+from wbmp.version import __version__
 
 FORMAT = "wbmp-map"
 VERSION = 1
@@ -96,11 +101,9 @@ def save_map(world, path, sources=(), costmap=None) -> Path:
         Output file (``.npz``); written atomically (temporary file, then renamed).
     sources : iterable of path-like
         The files the world was built from (hashed into the file).
-    costmap : wbmp.planning.core.costmap.BaseCostmap, optional
+    costmap : wbmp.perception.costmap.BaseCostmap, optional
         The base costmap of the world (built when None).
     """
-    from wbmp import __version__
-
     path = Path(path)
     if costmap is None:
         costmap = world_costmap(world)
@@ -143,9 +146,6 @@ def _params(grid):
 
 def world_costmap(world):
     """The base costmap of a world (the planner's 2-D field of the base's height band)."""
-    from wbmp.perception.world import sdf_mask
-    from wbmp.planning.core.costmap import BaseCostmap
-
     g = world.grid
     return BaseCostmap.from_mask3d(sdf_mask(g, world.unknown_as), g.origin, g.resolution)
 
@@ -194,11 +194,6 @@ def load_map(path, primitives=()):
     primitives : list of Box / Cylinder / Sphere
         Ground truth to attach (the problem's obstacles; not part of the map).
     """
-    from wbmp.perception.occupancy import OccupancyGrid, OccupancyParams
-    from wbmp.perception.sdf import SignedDistanceField
-    from wbmp.perception.world import World
-    from wbmp.planning.core.costmap import BaseCostmap
-
     path = Path(path)
     meta = read_meta(path)
     check_sources(path, meta)

@@ -22,6 +22,7 @@ sonar readings are ray-sampled at half-voxel spacing.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -88,6 +89,12 @@ class OccupancyGrid:
         self.l_occ, self.l_free = logit(p.occupied_thresh), logit(p.free_thresh)
         self.logodds = np.zeros(self.shape, dtype=np.float32)
 
+    def use_sensor_model(self, p_hit: float, p_miss: float) -> None:
+        """From now on fuse returns with these hit / miss probabilities (the log-odds so far
+        are kept; ``params`` says the model in use)."""
+        self.params = dataclasses.replace(self.params, p_hit=p_hit, p_miss=p_miss)
+        self.l_hit, self.l_miss = logit(p_hit), logit(p_miss)
+
     @classmethod
     def from_bounds(cls, bounds, resolution, params=None) -> OccupancyGrid:
         """Grid covering ``bounds`` ((3,), (3,)) m, rounded up to whole voxels."""
@@ -126,13 +133,15 @@ class OccupancyGrid:
         s[self.logodds < self.l_free] = 0
         return s
 
-    def occupied_mask(self, unknown_as: str = "free") -> np.ndarray:
-        """Bool (nx, ny, nz) of voxels that count as obstacles."""
+    def occupied_mask(self, unknown_as: str = "free", xy=None) -> np.ndarray:
+        """Bool (nx, ny, nz) of voxels that count as obstacles (``xy``: a pair of x and y
+        slices, the mask of those columns only)."""
         if unknown_as not in ("free", "occupied"):
             raise InputError(f"unknown_as must be 'free' or 'occupied', got {unknown_as!r}")
+        lo = self.logodds if xy is None else self.logodds[xy[0], xy[1]]
         if unknown_as == "free":
-            return self.logodds > self.l_occ
-        return self.logodds >= self.l_free
+            return lo > self.l_occ
+        return lo >= self.l_free
 
     def counts(self) -> dict:
         """Number of occupied / free / unknown voxels."""

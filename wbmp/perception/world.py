@@ -1,52 +1,41 @@
-"""``build_world``: the occupancy map and SDF a problem implies.
+"""The perceived world: the maps a problem implies, as one value (:class:`World`).
 
-Sources, applied in this order to one log-odds grid over ``world.bounds``:
+A :class:`World` is what perception hands the planner: the log-odds occupancy grid,
+its signed distance field, the base costmap when a map file carried one, and the
+ground-truth primitives (for reports only; the planner never reads them). It is
+frozen: nothing is attached to it from outside. What is *derived* from it lives in
+objects with one owner each: the planner's per-world index
+(:class:`wbmp.planning.index.WorldIndex`: costmap, verifier mesh, contexts) and a
+run's incremental fusion state (:class:`wbmp.perception.incremental.MapFusion`,
+the only thing that changes the grid and SDF values in place during a run).
+:func:`wbmp.perception.build.build_world` builds a world from a problem.
 
-1. ``occupancy_map`` (ROS map_server): occupied cells extruded to ``wall_height``,
-   free cells free columns (a prior).
-2. ``obstacles`` with ``sensing.mode``:
-   * ``exact``: every voxel whose centre lies inside a primitive is occupied and,
-     when there is no ROS map (whose unknown cells stay unknown), every other
-     voxel is free;
-   * ``kinect`` (default): the robot stands at each view (``robot.home(base=view)``,
-     the start base when no view is given), a noisy Kinect frame of the
-     primitives and the floor is rendered from ``robot.camera_pose(q)`` and
-     integrated; the robot's own volume at each view is marked free. The robot
-     does not see itself. Skipped when there are no
-     obstacles (nothing to simulate; real data is not overwritten).
-3. ``depth_frames`` (real files, optical-frame poses in world), then
-   ``point_clouds`` (sensor-frame points, sensor pose in world).
-
-Floor rule: the base drives on z = 0, so returns with world ``z < floor_height``
-(default 0.05 m, one 5 cm voxel layer; Kinect floor noise at 4 m stays within
-~2 cm vertically) are not inserted as hits (their rays still clear space), and in
-the SDF mask the voxels with centre below ``floor_height`` count as obstacles
-only when they are known occupied, never because they are unknown.
+Floor rule: the base drives on z = 0, so in the SDF mask the voxels with centre
+below ``floor_height`` (default 0.05 m) count as obstacles only when they are
+known occupied, never because they are unknown (:func:`sdf_mask`).
 """
 
 from __future__ import annotations
 
-import logging
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from wbmp.perception.camera import KinectIntrinsics, KinectNoise, backproject
-from wbmp.perception.occupancy import OccupancyGrid, OccupancyParams
-from wbmp.perception.primitives import primitives_from_problem, world_aabb
+from wbmp.perception.occupancy import OccupancyGrid
+from wbmp.perception.primitives import world_aabb
 from wbmp.perception.sdf import SignedDistanceField
-from wbmp.perception.simulate import render_depth
-from wbmp.transforms import pose_wxyz_to_matrix
 
-log = logging.getLogger("wbmp")
-
+#: voxels with centre below this height (m) count as obstacles only when known occupied
 FLOOR_HEIGHT = 0.05
 
 
-@dataclass
+@dataclass(frozen=True, eq=False)
 class World:
-    """The perceived world handed to the planner.
+    """The perceived world handed to the planner (a value: its fields are never reassigned).
+
+    The arrays of ``grid`` and ``sdf`` change in place only through a run's
+    :class:`wbmp.perception.incremental.MapFusion`; everything derived from them (the
+    planner's costmap, verifier mesh and contexts) is kept by its owner, not here.
 
     Attributes
     ----------
@@ -58,9 +47,9 @@ class World:
     clouds : list of (N, 3) world point arrays (simulated and real)
     timings : dict, s per stage
     unknown_as : str
-    costmap : wbmp.planning.core.costmap.BaseCostmap or None
+    costmap : wbmp.perception.costmap.BaseCostmap or None
         The base costmap, when it came with the world (a map file); else the
-        planner builds it.
+        planner's index builds it.
     wall_height : float or None
         Height of the extruded ROS map walls, m (None without a ROS map).
     """
@@ -75,23 +64,6 @@ class World:
     unknown_as: str = "free"
     costmap: object = None
     wall_height: float | None = None
-
-    def integrate_depth(self, frame, pose, intrinsics=None, truncation=None, shadow=0.0):
-        """Fuse a depth frame (H, W) m seen from ``pose`` and update the SDF where it changed.
-
-        ``pose`` is the optical-frame pose in world, (4, 4) or ``[x, y, z, qw, qx, qy, qz]``.
-        From the first call on the SDF is truncated to ``[-D, D]`` (``truncation``, m)
-        and updated only near voxels that changed state
-        (:mod:`wbmp.perception.incremental`). Returns the
-        :class:`~wbmp.perception.incremental.ChangedRegion`. ``shadow`` (m): also
-        count that depth behind each return as (weakly) occupied until seen free.
-        """
-        from wbmp.perception.incremental import integrate_frame
-
-        T = np.asarray(pose, float)
-        if T.shape == (7,):
-            T = pose_wxyz_to_matrix(T)
-        return integrate_frame(self, frame, T, intrinsics, truncation=truncation, shadow=shadow)
 
 
 def voxelise(grid: OccupancyGrid, prims) -> np.ndarray:
@@ -133,160 +105,17 @@ def _upright(prim) -> bool:
     return kind in ("Box", "Cylinder") and R[2, 0] == R[2, 1] == R[0, 2] == R[1, 2] == 0.0
 
 
-def sdf_mask(grid: OccupancyGrid, unknown_as="free", floor_height=FLOOR_HEIGHT) -> np.ndarray:
-    """Obstacle mask for the SDF: ``unknown_as`` above the floor layer, known-occupied below."""
-    mask = grid.occupied_mask(unknown_as)
+def sdf_mask(
+    grid: OccupancyGrid, unknown_as="free", floor_height=FLOOR_HEIGHT, xy=None
+) -> np.ndarray:
+    """Obstacle mask for the SDF: ``unknown_as`` above the floor layer, known-occupied below.
+
+    ``xy``: a pair of slices of the grid's x and y axes (the mask of those columns only);
+    None: the whole grid, (nx, ny, nz).
+    """
+    mask = grid.occupied_mask(unknown_as, xy)
     low = grid.axis_centres(2) < floor_height
     if low.any():
-        mask[:, :, low] = grid.logodds[:, :, low] > grid.l_occ
+        lo = grid.logodds if xy is None else grid.logodds[xy[0], xy[1]]
+        mask[:, :, low] = lo[:, :, low] > grid.l_occ
     return mask
-
-
-def _intrinsics_for(robot) -> KinectIntrinsics:
-    return KinectIntrinsics.from_any(getattr(robot, "kinect", None))
-
-
-def free_robot_volume(grid, robot, q, margin: float = 0.15) -> None:
-    """Mark voxels within ``margin`` m of the robot's spheres at ``q`` free (it stood there)."""
-    c = np.asarray(robot.sphere_centres(q), float)
-    r = np.asarray(robot.sphere_radii, float) + margin
-    res = grid.resolution
-    lo = np.clip(np.floor((c.min(0) - r.max() - grid.origin) / res).astype(int), 0, grid.shape)
-    hi = np.clip(np.ceil((c.max(0) + r.max() - grid.origin) / res).astype(int), 0, grid.shape)
-    if np.any(hi <= lo):
-        return
-    axes = [grid.axis_centres(a)[lo[a] : hi[a]] for a in range(3)]
-    X, Y, Z = np.meshgrid(*axes, indexing="ij")
-    p = np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
-    inside = np.zeros(len(p), bool)
-    for ci, ri in zip(c, r, strict=True):
-        inside |= np.sum((p - ci) ** 2, axis=1) <= ri**2
-    sub = grid.logodds[lo[0] : hi[0], lo[1] : hi[1], lo[2] : hi[2]]
-    sub[inside.reshape(X.shape)] = grid.l_min
-
-
-def simulate_views(
-    grid, prims, robot, views, seed=0, floor_height=FLOOR_HEIGHT, noise=True, progress=None
-):
-    """Render and integrate one Kinect frame per base view; returns the world clouds.
-
-    The volume of the robot's collision spheres at each view is marked free
-    (the robot stood there), so that ``unknown: occupied`` does not put the
-    robot inside an obstacle. ``progress(stage, fraction, info)`` is told after
-    each frame.
-    """
-    intr = _intrinsics_for(robot)
-    clouds = []
-    for i, view in enumerate(views):
-        q = robot.home(base=tuple(float(v) for v in view))
-        T = robot.camera_pose(q)
-        depth = render_depth(prims, T, intr, noise=KinectNoise() if noise else None, seed=seed + i)
-        grid.integrate_depth(depth, intr, T, floor_height=floor_height)
-        free_robot_volume(grid, robot, q)
-        clouds.append(backproject(depth, intr, T))
-        if progress is not None:
-            progress("map", (i + 1) / len(views), f"Kinect frame {i + 1}/{len(views)} fused")
-    return clouds
-
-
-def integrate_depth_frames(grid, specs, floor_height=FLOOR_HEIGHT, progress=None) -> list:
-    """Integrate problem ``depth_frames`` (DepthFrameSpec); returns the world clouds."""
-    from wbmp.perception.io import read_depth
-
-    clouds = []
-    for spec in specs:
-        depth = read_depth(spec.depth, spec.depth_scale)
-        intr = KinectIntrinsics.from_any(spec.intrinsics)
-        intr = intr.replace(height=depth.shape[0], width=depth.shape[1])
-        T = pose_wxyz_to_matrix(spec.pose)
-        grid.integrate_depth(depth, intr, T, floor_height=floor_height)
-        clouds.append(backproject(depth, intr, T))
-        if progress is not None:
-            k = len(clouds)
-            progress("map", k / len(specs), f"depth frame {k}/{len(specs)} fused")
-    return clouds
-
-
-def integrate_point_clouds(grid, specs, floor_height=FLOOR_HEIGHT) -> list:
-    """Integrate problem ``point_clouds`` (PointCloudSpec); returns the world clouds."""
-    from wbmp.perception.io import read_point_cloud
-
-    clouds = []
-    for spec in specs:
-        T = pose_wxyz_to_matrix(spec.pose)
-        pts = read_point_cloud(spec.file) @ T[:3, :3].T + T[:3, 3]
-        grid.integrate_cloud(pts, T[:3, 3], floor_height=floor_height)
-        clouds.append(pts)
-    return clouds
-
-
-def build_world(
-    problem, robot=None, params: OccupancyParams | None = None, noise=True, progress=None
-) -> World:
-    """Build the occupancy grid and SDF of ``problem`` (see the module docstring).
-
-    Parameters
-    ----------
-    problem : wbmp.problem.Problem
-    robot : wbmp.robot.Robot, optional
-        Needed for simulated Kinect views; loaded from ``problem.robot`` if None.
-    params : OccupancyParams, optional
-    noise : bool
-        Add the Kinect noise model to simulated frames (seeded by ``options.seed``).
-    progress : callable(stage, fraction, info), optional
-        Told after each fused Kinect / depth frame.
-
-    Returns
-    -------
-    World
-    """
-    t_all = time.perf_counter()
-    w = problem.world
-    if getattr(w, "map", None) is not None:
-        from wbmp.perception.mapfile import load_map
-
-        world = load_map(w.map, primitives_from_problem(problem))
-        world.timings = {"load": time.perf_counter() - t_all}
-        world.timings["total"] = world.timings["load"]
-        return world
-    grid = OccupancyGrid.from_bounds(w.bounds, w.resolution, params)
-    prims = primitives_from_problem(problem)
-    timings, clouds = {}, []
-    if w.occupancy_map is not None:
-        from wbmp.perception.rosmap import extrude_into, read_map
-
-        t = time.perf_counter()
-        extrude_into(grid, read_map(w.occupancy_map), w.wall_height)
-        timings["occupancy_map"] = time.perf_counter() - t
-    t = time.perf_counter()
-    if w.sensing.mode == "exact":
-        if w.occupancy_map is None:  # nothing wrote the grid yet: every voxel is known free
-            grid.logodds.fill(grid.l_min)
-        grid.set_occupied(voxelise(grid, prims))
-    elif prims:
-        if robot is None:
-            from wbmp.robot import load_robot
-
-            robot = load_robot(problem.robot_path)
-        views = w.sensing.views or (np.asarray(problem.start.base, float),)
-        seed = int(getattr(problem.options, "seed", 0))
-        clouds += simulate_views(
-            grid, prims, robot, views, seed=seed, noise=noise, progress=progress
-        )
-    timings["sensing"] = time.perf_counter() - t
-    t = time.perf_counter()
-    clouds += integrate_depth_frames(grid, w.depth_frames, progress=progress)
-    clouds += integrate_point_clouds(grid, w.point_clouds)
-    timings["data_files"] = time.perf_counter() - t
-    t = time.perf_counter()
-    sdf = SignedDistanceField.from_occupancy(
-        sdf_mask(grid, w.unknown), grid.origin, grid.resolution
-    )
-    timings["sdf"] = time.perf_counter() - t
-    timings["total"] = time.perf_counter() - t_all
-    if log.isEnabledFor(logging.INFO):
-        log.info("world %s built in %.3f s: %s", grid.shape, timings["total"], grid.counts())
-    wall = w.wall_height if w.occupancy_map is not None else None
-    return World(
-        grid.bounds, grid.resolution, grid, sdf, prims, clouds, timings, w.unknown, wall_height=wall
-    )

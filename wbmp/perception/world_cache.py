@@ -18,6 +18,7 @@ import logging
 import time
 from collections import OrderedDict
 
+from wbmp.perception.build import build_world
 from wbmp.perception.mapfile import file_sha256, source_files
 
 log = logging.getLogger("wbmp")
@@ -65,8 +66,6 @@ class WorldCache:
 
     def get(self, problem, robot=None, progress=None):
         """``(world, built)``: the world of ``problem``, built only when not cached."""
-        from wbmp.perception.world import build_world
-
         key = world_key(problem)
         if key in self._worlds:
             self._worlds.move_to_end(key)

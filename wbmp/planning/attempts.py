@@ -20,7 +20,7 @@ import time
 from dataclasses import dataclass
 
 from wbmp.planning import profiling
-from wbmp.solution import Solution, StageTiming, Status
+from wbmp.solution import Solution, StageTiming, Status, VerifiedMotion
 
 log = logging.getLogger("wbmp")
 
@@ -176,7 +176,7 @@ def finish_motion(problem, robot, verifier, limits, Q, goal, clock, verify_step=
     """TOPP-RA, slip bound, verification and Solution for geometric knots Q (K, 9).
 
     A failure is a Solution with status ``infeasible``; when the verification
-    found contact its depth (m) is in the attribute ``penetration``.
+    found contact its depth (m) is in ``penetration``.
     """
     from wbmp.planning.outputs import build_solution
     from wbmp.planning.timing.robust import time_parameterise_robust
@@ -199,6 +199,6 @@ def finish_motion(problem, robot, verifier, limits, Q, goal, clock, verify_step=
         return sol
     sol = build_solution(problem, robot, timed, report, goal, stage_timing(clock))
     if sol.trajectory is not None:
-        # (motion, step, dense samples) checked, for the truth report of the same motion
-        sol.verified_samples = (sol.trajectory.q, float(verify_step), report.samples)
+        # the dense samples checked, for the truth report of the same motion
+        sol.verified = VerifiedMotion(sol.trajectory.q, float(verify_step), report.samples)
     return sol

@@ -33,11 +33,6 @@ JOINT_NAMES = (
 )
 
 
-#: the Kinect v1 depth camera of the model (Table 3.1): the perception package's validated
-#: intrinsics type, so the robot and the camera model share one definition
-KinectSpec = KinectIntrinsics
-
-
 def _collision_names(urdf_path: Path) -> dict:
     """Map pinocchio's ``<link>_<k>`` geometry names to the URDF element names."""
     out = {}
@@ -105,7 +100,7 @@ class Robot:
             base.get("encoder_quadrature", 4)
         )
         k = spec["kinect"]
-        self.kinect = KinectSpec(**{f: k[f] for f in KinectSpec.__dataclass_fields__})
+        self.kinect = KinectIntrinsics(**{f: k[f] for f in KinectIntrinsics.__dataclass_fields__})
         self.kinect_frame = k["frame"]
         self.sonars = np.array([[*s["xyz"], s["yaw"]] for s in spec["sonars"]], float)
         self.tool_frame = spec["tool_frame"]

@@ -54,7 +54,7 @@ class Handover:
 
 def first_collision(t, per, base, threshold: float) -> tuple[float, str]:
     """Time (s) of the first of the checked samples (times ``t`` (K,), clearances ``per``
-    (K,) m, base closest ``base`` (K,) bool: :meth:`wbmp.run.check.MotionCheck.clearances`)
+    (K,) m, base closest ``base`` (K,) bool: :meth:`wbmp.run.motion_check.MotionCheck.clearances`)
     closer than ``threshold`` to the map, and what is closest there (``"base"`` or
     ``"arm"``); ``(inf, "")`` when none is."""
     bad = np.flatnonzero(np.asarray(per) < threshold)

@@ -6,9 +6,9 @@ Timeline (simulated time ``t``, DESIGN.md §3.2 / §4.1):
    The planner only ever sees the map: the run hands it a world without ground truth.
 2. Every ``1 / sensing.rate`` s the robot takes a Kinect frame from its own camera
    pose (the commanded configuration at that time) of the *true* scene at that
-   time (events applied, Kinect noise), fuses it (:meth:`World.integrate_depth`)
+   time (events applied, Kinect noise), fuses it (:class:`wbmp.perception.incremental.MapFusion`)
    and checks the rest of the commanded motion against the updated map with the
-   optimiser's geometry (:class:`wbmp.run.check.MotionCheck`: spheres in the SDF,
+   optimiser's geometry (:class:`wbmp.run.motion_check.MotionCheck`: spheres in the SDF,
    the base's footprint in the costmap of its height band).
 3. When some part comes closer than ``TRIGGER_CLEARANCE`` to the map (a mere graze,
    less than ``GRAZE_DEPTH`` deep, only within ``GRAZE_HORIZON`` s), it replans
@@ -31,11 +31,18 @@ import time
 
 import numpy as np
 
-from wbmp.run.check import MotionCheck
+from wbmp.perception.build import build_world
+from wbmp.perception.incremental import MapFusion
+from wbmp.planning.core.kin import planner_kinematics
+from wbmp.planning.index import WorldIndex
+from wbmp.planning.planner import Planner
+from wbmp.problem import load_problem
 from wbmp.run.handover import Handover, first_collision, handover
+from wbmp.run.motion_check import MotionCheck
+from wbmp.run.replan import replan
 from wbmp.run.result import ReplanRecord, RunResult, replan_stages
-from wbmp.run.scene import TrueScene, robot_frame
 from wbmp.run.stitch import join, sample_index
+from wbmp.run.true_scene import TrueScene, robot_frame
 
 log = logging.getLogger("wbmp")
 
@@ -43,7 +50,7 @@ log = logging.getLogger("wbmp")
 #: by up to a voxel into the planned 0.05 m clearance) makes the rest of the motion collide
 TRIGGER_CLEARANCE = -0.025
 #: depth (m) behind each Kinect return counted as occupied until seen free (the unseen
-#: back of a box that appeared; ``World.integrate_depth(shadow=...)``)
+#: back of a box that appeared; ``MapFusion.integrate(shadow=...)``)
 SHADOW_DEPTH = 0.25
 #: a rest of the motion that only grazes the map (no deeper than this, m) triggers a replan
 #: only once it is within ``GRAZE_HORIZON`` s: later frames from closer (less Kinect
@@ -66,10 +73,7 @@ def _hit_dominant(grid) -> None:
     neighbour and stays unknown, which ``unknown: free`` counts as free: the robot
     would drive into a box it saw once. While moving, one hit is enough to avoid.
     """
-    from wbmp.perception.occupancy import logit
-
-    grid.params = dataclasses.replace(grid.params, p_hit=RUN_P_HIT, p_miss=RUN_P_MISS)
-    grid.l_hit, grid.l_miss = logit(RUN_P_HIT), logit(RUN_P_MISS)
+    grid.use_sensor_model(RUN_P_HIT, RUN_P_MISS)
 
 
 def run(
@@ -99,30 +103,27 @@ def run(
     -------
     RunResult
     """
-    from wbmp.perception import build_world
-    from wbmp.planning.core.kin import planner_kinematics
-    from wbmp.planning.planner import Planner
-
     if not hasattr(problem, "world"):
-        from wbmp.problem import load_problem
-
         problem = load_problem(problem)
     planner = planner or Planner()
-    robot = planner._robot_for(problem)
+    robot = planner.robot_for(problem)
     t_wall = time.perf_counter()
     # one-off set-up, as a robot's start-up: the NLP of every knot count and the solvers of
     # a replan's rounds (else the first replan with a new knot count pays ~0.1-0.3 s)
     planner.prepare(problem, replans=True)
-    world = build_world(problem, robot, progress=progress)
-    world.primitives = []  # the planner decides from the map only
+    # the planner decides from the map only: the run's world has no ground truth
+    world = dataclasses.replace(build_world(problem, robot, progress=progress), primitives=[])
     _hit_dominant(world.grid)
-    sol = planner.plan(problem, progress=progress, world=world)
+    index = WorldIndex(world)  # the run's: told below whenever a frame changes the map
+    sol = planner.plan(problem, progress=progress, index=index)
     scene = TrueScene(problem.world)
     result = RunResult(problem, sol)
     if not sol.success:
         result.finish(robot, scene, sol.status, sol.message, time.perf_counter() - t_wall)
         return result
     check = MotionCheck(robot, planner_kinematics(robot), world)
+    index.use_costmap(check.costmap)
+    fusion = MapFusion(world)
     period = 1.0 / float(problem.world.sensing.rate)
     limits = problem.options.limits.apply(robot.limits)
     dt = float(problem.options.sample_dt)
@@ -135,9 +136,11 @@ def run(
         i = sample_index(traj, tk)
         depth, T = robot_frame(scene, robot, traj.q[i], tk, seed=seed + 1000 + k, noise=noise)
         t0 = time.perf_counter()
-        region = world.integrate_depth(depth, T, shadow=SHADOW_DEPTH)
+        region = fusion.integrate(depth, T, shadow=SHADOW_DEPTH)
         t1 = time.perf_counter()
         check.update(region)
+        if region.changed:  # the planner's costmap, verifier mesh and contexts are stale
+            index.map_changed(check.costmap)
         rows = np.arange(i, len(traj.t), check_stride)
         per, base = check.clearances(traj.q[rows])
         j = int(np.argmin(per))
@@ -168,8 +171,15 @@ def run(
         h = hand.index
         current = dataclasses.replace(current, trajectory=traj)
         current.problem_spec = problem
-        new = planner.replan(
-            current, world, float(traj.t[h]), traj.q[h], traj.qd[h], stop=hand.stop
+        new = replan(
+            planner,
+            current,
+            world,
+            float(traj.t[h]),
+            traj.q[h],
+            traj.qd[h],
+            stop=hand.stop,
+            index=index,
         )
         # DESIGN §4.1: from the frame that revealed the change (its fusion and the check
         # included) to the new motion being ready

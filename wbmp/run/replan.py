@@ -16,9 +16,10 @@ motion (the latency is reported, not replayed).
 The new motion is warm-started from the rest of the old one
 (:meth:`wbmp.planning.planner.Planner.plan_warm`): first the optimiser from the
 rest of the old path with its blocked stretch replaced by a local base route
-(:func:`wbmp.run.warmstart.seed_from_rest`: no goal search, no whole-route
+(:func:`wbmp.planning.seed.repair.seed_from_rest`: no goal search, no whole-route
 search), then a lattice seed to the old final configuration, and only then new
-goal configurations.
+goal configurations. That planning half (what a replan demands and reuses) is
+:mod:`wbmp.planning.replan`; this module only stops, asks and stitches.
 """
 
 from __future__ import annotations
@@ -28,64 +29,22 @@ import time
 
 import numpy as np
 
-from wbmp.planning.warm import WarmStart
+from wbmp.planning.replan import WarmStart, goal_clearance
+from wbmp.planning.seed.repair import seed_from_rest
 from wbmp.run.braking import brake_along
 from wbmp.run.stitch import make_trajectory, sample_index
-from wbmp.run.warmstart import seed_from_rest
 from wbmp.solution import Solution
 
 log = logging.getLogger("wbmp")
-
-
-#: a replan keeps at least this clearance (m) near the target (see :func:`goal_clearance`)
-MIN_GOAL_CLEARANCE = 0.02
-#: the arm keeps at least this clearance (m) over the final approach to the old goal
-MIN_END_CLEARANCE = 0.005
-#: tool spheres: those within this distance (m) of the tool point
-TOOL_RADIUS = 0.15
 
 
 def _problem_from(problem, q):
     return problem.with_start(base=np.asarray(q[:3], float), arm=np.asarray(q[3:], float))
 
 
-def goal_clearance(robot, world, problem, q_goal) -> tuple[float, float | None]:
-    """The clearances (m) a replan demands: (whole motion, final approach or None).
-
-    The whole motion keeps the problem's clearance, or what the map leaves at the tool
-    spheres of the old goal configuration ``q_goal`` (less 5 mm) when that is less, at
-    least :data:`MIN_GOAL_CLEARANCE`; the arm's final approach to the old goal keeps
-    what the map leaves there less 5 mm, at least :data:`MIN_END_CLEARANCE` (None when
-    that is the whole motion's).
-
-    The target is often a point just above a surface. The robot's frames add Kinect
-    noise to that surface (one hit makes a voxel occupied during a run; far from the
-    camera the noise is centimetres), so a target planned with 5 cm of clearance may
-    keep only millimetres in the updated map, and every motion to it would be
-    infeasible. The motion that is being replaced is itself only replanned when it
-    comes within ``TRIGGER_CLEARANCE`` of the map; the replan keeps to the old goal
-    with what it still has, like an allowed touch at the goal in MoveIt, and later
-    frames from closer (less noise) check it again.
-    """
-    from wbmp.planning.core.kin import planner_kinematics
-
-    c = float(problem.options.clearance)
-    kin = planner_kinematics(robot)
-    q_goal = np.asarray(q_goal, float)
-    C = kin.sphere_centres_batch(q_goal[None])[0]
-    tool = np.asarray(kin.tool_pose(q_goal))[:3, 3]
-    near = np.linalg.norm(C - tool, axis=1) < TOOL_RADIUS
-    if not near.any():
-        return c, None
-    d = float((world.sdf.query(C[near]) - np.asarray(robot.sphere_radii, float)[near]).min())
-    if d >= c:
-        return c, None
-    whole = max(MIN_GOAL_CLEARANCE, min(c, d - 0.005))
-    end = max(MIN_END_CLEARANCE, d - 0.005)
-    return whole, (end if end < whole else None)
-
-
-def replan(planner, solution, world, t: float, q, qd, problem=None, stop=None) -> Solution:
+def replan(
+    planner, solution, world, t: float, q, qd, problem=None, stop=None, index=None
+) -> Solution:
     """A Solution that starts at state (``q``, ``qd``) at time ``t`` of ``solution``.
 
     Parameters
@@ -102,6 +61,8 @@ def replan(planner, solution, world, t: float, q, qd, problem=None, stop=None) -
         Current commanded state (the sample at ``t``).
     stop : dict, optional
         :func:`wbmp.run.braking.brake_along` from the sample at ``t``, when known.
+    index : wbmp.planning.index.WorldIndex, optional
+        The index of ``world`` the caller keeps up to date (a run's).
 
     Returns
     -------
@@ -113,7 +74,7 @@ def replan(planner, solution, world, t: float, q, qd, problem=None, stop=None) -
         :meth:`wbmp.planning.planner.Planner.plan_warm`).
     """
     problem = problem or solution.problem_spec
-    robot = planner._robot_for(problem)
+    robot = planner.robot_for(problem)
     limits = problem.options.limits.apply(robot.limits)
     dt = float(problem.options.sample_dt)
     traj = solution.trajectory
@@ -140,7 +101,7 @@ def replan(planner, solution, world, t: float, q, qd, problem=None, stop=None) -
         sub = sub.with_options(clearance=c)
     t0 = time.perf_counter()
     warm = WarmStart(goal=rest_q[-1], seed=seed_from_rest(rest_q), end_clearance=end)
-    new = planner.plan_warm(sub, world, warm)
+    new = planner.plan_warm(sub, world, warm, index=index)
     latency = time.perf_counter() - t0
     extra = {
         "brake_time_s": float(brake.duration),

@@ -89,7 +89,7 @@ class RunResult:
     def finish(self, robot, scene, status, message, wall_time_s, stride: int = 2) -> None:
         """Set the final status, check the motion against the true scene, simulate tracking."""
         from wbmp.planning.execute.tracking import simulate_execution
-        from wbmp.run.truth import true_clearances
+        from wbmp.run.true_clearance import true_clearances
 
         self.status, self.message, self.wall_time_s = status, message, float(wall_time_s)
         if self.trajectory is None:

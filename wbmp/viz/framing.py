@@ -61,7 +61,7 @@ def start_of(solution, robot) -> np.ndarray:
     problem = getattr(solution, "problem_spec", None)
     if problem is None:
         return robot.home()
-    from wbmp.planning.planner import start_configuration
+    from wbmp.planning.pipeline import start_configuration
 
     return start_configuration(problem, robot)
 

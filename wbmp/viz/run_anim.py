@@ -15,7 +15,7 @@ def save_run_html(result, path, fps: float = 25.0) -> Path:
     from meshcat.animation import Animation
 
     from wbmp.robot import load_robot
-    from wbmp.run.scene import TrueScene
+    from wbmp.run.true_scene import TrueScene
     from wbmp.viz.animation import resample
     from wbmp.viz.map_geom import draw_primitives
     from wbmp.viz.robot_geom import RobotGeometry

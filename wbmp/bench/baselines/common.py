@@ -30,6 +30,14 @@ import numpy as np
 import pinocchio as pin
 from scipy import ndimage
 
+from wbmp.perception.build import build_world
+from wbmp.planning.attempts import StageClock, fail, finish_motion, goal_candidates, try_candidates
+from wbmp.planning.index import WorldIndex
+from wbmp.planning.pipeline import goal_spec, start_configuration
+from wbmp.planning.planner import PlannerOptions
+from wbmp.planning.verify.coal_check import bounding_radius, densify, voxel_mesh
+from wbmp.planning.verify.truth import add_truth_report
+from wbmp.robot import load_robot
 from wbmp.solution import Solution
 
 log = logging.getLogger("wbmp")
@@ -52,7 +60,6 @@ class CoalChecker:
     """
 
     def __init__(self, robot, mask, origin, resolution, margin: float = 0.0, verifier=None):
-        from wbmp.planning.verify.coal_check import _bounding_radius, voxel_mesh
 
         self.robot, self.margin = robot, float(margin)
         self.origin, self.res = np.asarray(origin, float), float(resolution)
@@ -68,7 +75,7 @@ class CoalChecker:
             )
         self.gm = robot.collision_model
         self.gd = pin.GeometryData(self.gm)
-        self.radius = np.array([_bounding_radius(g.geometry) for g in self.gm.geometryObjects])
+        self.radius = np.array([bounding_radius(g.geometry) for g in self.gm.geometryObjects])
         self.req = coal.CollisionRequest()
         self.req.security_margin = self.margin
         self.req.num_max_contacts = 1
@@ -110,7 +117,6 @@ class CoalChecker:
 
     def motion_valid(self, Q, step: float = 0.03) -> bool:
         """True when the linear motion through Q (K, 9), densified to ``step`` m, is valid."""
-        from wbmp.planning.verify.coal_check import densify
 
         S = densify(self.robot, Q, step)
         return all(self.valid(q) for q in S)
@@ -127,36 +133,34 @@ class Setup:
     """Start, goal spec, planning context, verifier and stage clock of one problem.
 
     The planning context and the verifier are wbmp's own per-world index
-    (:func:`wbmp.planning.planner.world_index`: the map and self-collision only).
+    (:class:`wbmp.planning.index.WorldIndex`: the map and self-collision only), shared
+    with the other planners when the caller hands it (``index``).
     """
 
-    def __init__(self, problem, robot, world, clock=None):
-        from wbmp.planning.attempts import StageClock
-        from wbmp.planning.planner import goal_spec, start_configuration, world_index
-
+    def __init__(self, problem, robot, world, clock=None, index=None):
         self.problem, self.robot, self.world = problem, robot, world
+        self.index = index if index is not None else WorldIndex(world)
         self.clock = clock if clock is not None else StageClock()
         opts = problem.options
         self.limits = opts.limits.apply(robot.limits)
         with self.clock.stage("map"):  # built once per world, by whichever planner comes first
-            self.ctx, self.verifier = world_index(world, robot, opts.clearance)
+            self.ctx, self.verifier = self.index.context(robot, opts.clearance)
         self.mask = self.verifier.mask
         self.origin, self.res = world.grid.origin, world.grid.resolution
         self.q_start = start_configuration(problem, robot)
         self.goal = goal_spec(problem)
 
     @classmethod
-    def for_plan(cls, robot, problem, world):
+    def for_plan(cls, robot, problem, world, index=None):
         """(robot, Setup) at the top of a baseline's ``plan``: the robot loaded and the world
-        built when not given (the world's build is not timed)."""
-        from wbmp.robot import load_robot
-
+        built when not given (the world's build is not timed); ``index``: the world's
+        :class:`~wbmp.planning.index.WorldIndex` when the caller keeps one."""
         robot = robot or load_robot(problem.robot_path)
-        if world is None:
-            from wbmp.perception import build_world
-
+        if index is not None:
+            world = index.world
+        elif world is None:
             world = build_world(problem, robot)
-        return robot, cls(problem, robot, world)
+        return robot, cls(problem, robot, world, index=index)
 
     def checker(self, margin: float) -> CoalChecker:
         """A :class:`CoalChecker` on this problem's map sharing the verifier's mesh."""
@@ -166,9 +170,6 @@ class Setup:
         """wbmp's goal-candidate policy with a baseline's ``attempt(candidate, variant)``
         (:func:`wbmp.planning.attempts.try_candidates`: the same candidates in the same
         order, the same count, the problem's time limit), then the truth report."""
-        from wbmp.planning.attempts import goal_candidates, try_candidates
-        from wbmp.planning.planner import PlannerOptions
-        from wbmp.planning.verify.truth import add_truth_report
 
         defaults = PlannerOptions()
         cands = goal_candidates(self.ctx, self.q_start, self.goal, defaults.goal)
@@ -181,15 +182,14 @@ class Setup:
             variants=variants,
             time_limit=self.problem.options.time_limit,
         )
-        add_truth_report(sol, self.world, self.robot, defaults.verify_step)
+        verifier = self.index.truth_verifier(self.robot)
+        add_truth_report(sol, self.world, self.robot, defaults.verify_step, verifier=verifier)
         return sol
 
     def finish(self, Q) -> Solution:
         """wbmp's finish for the geometric knots Q (K, 9): TOPP-RA (still joints snapped, a
         denser retry), the slip bound, verification, Solution
         (:func:`wbmp.planning.attempts.finish_motion`)."""
-        from wbmp.planning.attempts import finish_motion
-        from wbmp.planning.planner import PlannerOptions
 
         return finish_motion(
             self.problem,
@@ -203,7 +203,6 @@ class Setup:
         )
 
     def fail(self, status, message) -> Solution:
-        from wbmp.planning.attempts import fail
 
         return fail(self.problem, status, message, self.clock)
 

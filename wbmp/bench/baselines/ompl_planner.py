@@ -100,9 +100,10 @@ class OmplPlanner:
         self.attempts = int(attempts)
         self.check_resolution = float(check_resolution)
 
-    def plan(self, problem, world=None, progress=None) -> Solution:
-        """Plan ``problem`` in ``world`` (built when None); never raises on planning failure."""
-        robot, su = Setup.for_plan(self.robot, problem, world)
+    def plan(self, problem, world=None, progress=None, index=None) -> Solution:
+        """Plan ``problem`` in ``world`` (built when None; ``index``: its
+        :class:`~wbmp.planning.index.WorldIndex`); never raises on planning failure."""
+        robot, su = Setup.for_plan(self.robot, problem, world, index)
         checker = su.checker(problem.options.clearance)
         if not checker.valid(su.q_start):
             # the margin can make a tight start invalid: search without it

@@ -97,9 +97,10 @@ class SequentialPlanner:
         self.robot = robot
         self.arm_rrt_time = float(arm_rrt_time)
 
-    def plan(self, problem, world=None, progress=None) -> Solution:
-        """Plan ``problem`` in ``world`` (built when None); never raises on planning failure."""
-        robot, su = Setup.for_plan(self.robot, problem, world)
+    def plan(self, problem, world=None, progress=None, index=None) -> Solution:
+        """Plan ``problem`` in ``world`` (built when None; ``index``: its
+        :class:`~wbmp.planning.index.WorldIndex`); never raises on planning failure."""
+        robot, su = Setup.for_plan(self.robot, problem, world, index)
         checker = su.checker(0.0)
         if not checker.valid(su.q_start):
             return su.fail(Status.START_IN_COLLISION, "the start configuration collides")
@@ -107,7 +108,7 @@ class SequentialPlanner:
 
     def _attempt(self, su, checker, q_goal):
         """Base route to the parking pose of ``q_goal`` (9,), then the arm; Solution or Outcome."""
-        from wbmp.planning.core.costmap import footprint_clearance
+        from wbmp.perception.costmap import footprint_clearance
 
         robot, clr = su.robot, su.problem.options.clearance
         cm, circles = su.ctx.costmap, robot.footprint_circles

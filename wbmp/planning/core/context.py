@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.sparse.csgraph import dijkstra
 
-from wbmp.planning.core.costmap import BaseCostmap, free_components
+from wbmp.perception.costmap import BaseCostmap, free_components
 from wbmp.planning.core.grid_graph import free_cell_graph, route_cells
 from wbmp.planning.core.kin import PlannerKinematics
 from wbmp.robot import Robot

@@ -25,8 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from wbmp.perception.costmap import footprint_points
 from wbmp.planning.core.context import PlanningContext
-from wbmp.planning.core.costmap import footprint_points
 from wbmp.planning.goal.poses import candidate_poses, route_lengths
 from wbmp.planning.goal.qp import solve_step
 from wbmp.planning.goal.reach import reach_kinematics

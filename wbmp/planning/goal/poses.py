@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from wbmp.perception.costmap import footprint_clearance
 from wbmp.planning.core.context import FOOTPRINT_CENTRE_X
-from wbmp.planning.core.costmap import footprint_clearance
 
 #: shoulder (arm mount) ahead of base_link, m
 SHOULDER_X = 0.30

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wbmp.perception.costmap import footprint_points
 from wbmp.planning.core.context import PlanningContext
-from wbmp.planning.core.costmap import footprint_points
 
 #: self-collision clearance (m) the optimiser keeps between capsule pairs
 SELF_MARGIN = 0.01

@@ -15,7 +15,7 @@ search does not flood the space in front of a gap it cannot turn into. The
 search ends with an analytic rotate–drive–rotate connection to the exact goal
 pose, tried near the goal and, from nodes facing towards or away from it,
 within :data:`SHOT_RADIUS`. Every pose returned but the start is checked with
-:func:`~wbmp.planning.core.costmap.footprint_clearance`.
+:func:`~wbmp.perception.costmap.footprint_clearance`.
 """
 
 from __future__ import annotations
@@ -27,8 +27,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wbmp.perception.costmap import footprint_clearance
 from wbmp.planning.core.context import FOOTPRINT_CENTRE_X, PlanningContext
-from wbmp.planning.core.costmap import footprint_clearance
 from wbmp.planning.seed.heading_field import COARSEN, MAX_STATES, HeadingField
 
 log = logging.getLogger("wbmp")

@@ -1,7 +1,7 @@
 """Why no base route exists: the narrowest passage, or no free pose near the target.
 
 The base can pass where its inscribed circle (radius ``r``) fits: cells of the
-base costmap with distance > r (:func:`wbmp.planning.core.costmap.free_components`).
+base costmap with distance > r (:func:`wbmp.perception.costmap.free_components`).
 When start and target lie in different components, the best any route can do is
 the *maximin* (bottleneck) clearance: the largest ``d`` for which cells with
 distance > ``d`` still connect them. It is found by bisection on ``d`` with one

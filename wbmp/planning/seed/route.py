@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from wbmp.planning.core.costmap import footprint_clearance
+from wbmp.perception.costmap import footprint_clearance
 
 #: spacing of the route points tried as polyline vertices, m
 VERTEX_SPACING = 0.2

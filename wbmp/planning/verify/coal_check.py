@@ -186,7 +186,7 @@ class MotionVerifier:
             self._edt = self.edt
         self.prims = [primitive_geometry(p) for p in primitives]
         self.prim_spheres = [
-            (np.asarray(p.T, float)[:3, 3], _bounding_radius(g))
+            (np.asarray(p.T, float)[:3, 3], bounding_radius(g))
             for p, (g, _) in zip(primitives, self.prims, strict=True)
         ]
         self.has_truth = len(self.prims) > 0
@@ -194,7 +194,7 @@ class MotionVerifier:
         self._prim_radii = np.array([r for _, r in self.prim_spheres], float)
         self.gm = robot.collision_model
         self.gd = pin.GeometryData(self.gm)
-        self.radius = np.array([_bounding_radius(g.geometry) for g in self.gm.geometryObjects])
+        self.radius = np.array([bounding_radius(g.geometry) for g in self.gm.geometryObjects])
         self.kin = BatchKinematics(robot)
         self._pairs = np.array(
             [(p.first, p.second) for p in self.gm.collisionPairs], np.int64
@@ -388,7 +388,7 @@ class MotionVerifier:
 _EYE = coal.Transform3s()
 
 
-def _bounding_radius(shape) -> float:
+def bounding_radius(shape) -> float:
     if isinstance(shape, coal.Box):
         return float(np.linalg.norm(shape.halfSide))
     if isinstance(shape, coal.Capsule):

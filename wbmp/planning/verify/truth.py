@@ -60,27 +60,31 @@ class TruthReport:
 
 
 def truth_verifier(world, robot) -> MotionVerifier | None:
-    """A verifier of the true primitives alone (no map), cached on ``world``; None without any."""
+    """A verifier of the true primitives alone (no map); None without any.
+
+    Built anew on each call; :meth:`wbmp.planning.index.WorldIndex.truth_verifier` keeps
+    one per world.
+    """
     prims = list(getattr(world, "primitives", None) or [])
     if not prims:
         return None
-    cache = world.__dict__.setdefault("_wbmp_index", {})
-    key = ("truth", robot.model_yaml, tuple(id(p) for p in prims))
-    if key not in cache:
-        g = world.grid
-        empty = np.zeros((1, 1, 1), bool)  # no map: only the primitives are measured
-        cache[key] = MotionVerifier(robot, empty, g.origin, g.resolution, prims, check_self=False)
-    return cache[key]
+    g = world.grid
+    empty = np.zeros((1, 1, 1), bool)  # no map: only the primitives are measured
+    return MotionVerifier(robot, empty, g.origin, g.resolution, prims, check_self=False)
 
 
-def truth_report(world, robot, Q, max_step: float = 0.02, samples=None) -> TruthReport | None:
+def truth_report(
+    world, robot, Q, max_step: float = 0.02, samples=None, verifier=None
+) -> TruthReport | None:
     """Measure the motion through Q (M, 9) against the true primitives; None without any.
 
     ``max_step`` (m): largest travel of any robot point between checked samples;
     ``samples`` (S, 9), optional: Q already resampled at ``max_step`` (the planner's
-    verification samples), reused instead of resampling again.
+    verification samples), reused instead of resampling again; ``verifier``: the
+    world's :func:`truth_verifier` when the caller keeps one.
     """
-    verifier = truth_verifier(world, robot)
+    if verifier is None:
+        verifier = truth_verifier(world, robot)
     if verifier is None:
         return None
     t0 = time.perf_counter()
@@ -92,21 +96,24 @@ def truth_report(world, robot, Q, max_step: float = 0.02, samples=None) -> Truth
     return TruthReport(d, missed, rep.n_samples, time.perf_counter() - t0)
 
 
-def add_truth_report(solution, world, robot, max_step: float = 0.02) -> TruthReport | None:
+def add_truth_report(
+    solution, world, robot, max_step: float = 0.02, verifier=None
+) -> TruthReport | None:
     """Measure a solved ``solution``'s trajectory against the truth and record it in place.
 
     Sets ``metrics.min_clearance_truth_m``, lowers ``metrics.min_clearance_m`` to it
-    when smaller (DESIGN.md §4: map and ground truth), and on contact sets
+    when smaller (docs/design.md §4: map and ground truth), and on contact sets
     ``metrics.map_missed_obstacle_m`` and appends the warning to ``solution.warnings``.
     The check's time goes to ``timing_s.extra["truth_report"]`` (not in ``total``).
+    ``verifier``: the world's :func:`truth_verifier` when the caller keeps one.
     """
     if not solution.success:
         return None
     Q = solution.trajectory.q
     # the planner's verification samples of this very motion (see finish_motion)
-    seen = getattr(solution, "verified_samples", None)
-    samples = seen[2] if seen is not None and seen[0] is Q and seen[1] == max_step else None
-    rep = truth_report(world, robot, Q, max_step, samples=samples)
+    seen = solution.verified
+    samples = seen.samples if seen is not None and seen.q is Q and seen.step == max_step else None
+    rep = truth_report(world, robot, Q, max_step, samples=samples, verifier=verifier)
     if rep is None:
         return None
     m = solution.metrics

@@ -1,7 +1,7 @@
 """Independent check of a run: the commanded motion against the obstacles present at each time.
 
 coal measures the exact distance between the URDF collision geometry and every
-true primitive present at the sample's time (:class:`wbmp.run.scene.TrueScene`);
+true primitive present at the sample's time (:class:`wbmp.run.true_scene.TrueScene`);
 nothing here uses the map, the SDF or the optimiser's spheres.
 """
 

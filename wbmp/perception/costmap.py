@@ -15,6 +15,24 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
+from wbmp.perception.world import sdf_mask
+
+#: the base's height band, m: a voxel of the SDF mask with its centre in it blocks the base
+Z_BAND = (0.03, 0.50)
+
+
+def band_blocked(grid, unknown_as: str, xy=(slice(None), slice(None))) -> np.ndarray:
+    """Blocked cells (bool, the ``xy`` slices of the grid's columns) of the base band.
+
+    The rule of :meth:`BaseCostmap.from_mask3d` on ``sdf_mask(grid, unknown_as)``, for the
+    columns ``xy`` only: a column is blocked when one voxel of :data:`Z_BAND` is in the
+    SDF's obstacle mask. A run keeps its costmap up to date with this over the region a
+    frame changed (:class:`wbmp.run.motion_check.MotionCheck`).
+    """
+    zc = grid.axis_centres(2)
+    band = (zc >= Z_BAND[0]) & (zc <= Z_BAND[1])
+    return sdf_mask(grid, unknown_as, xy=xy)[:, :, band].any(axis=2)
+
 
 @dataclass(frozen=True)
 class BaseCostmap:
@@ -39,7 +57,7 @@ class BaseCostmap:
     blocked: np.ndarray
 
     @classmethod
-    def from_mask3d(cls, mask, origin, resolution, z_band=(0.03, 0.50)) -> BaseCostmap:
+    def from_mask3d(cls, mask, origin, resolution, z_band=Z_BAND) -> BaseCostmap:
         """Project a 3-D occupied mask (nx, ny, nz) over ``z_band`` (m) and build the field.
 
         Cells outside the map count as blocked (the map bounds are walls).

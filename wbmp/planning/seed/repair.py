@@ -20,6 +20,11 @@ import time
 
 import numpy as np
 
+from wbmp.perception.costmap import footprint_clearance
+from wbmp.planning.seed.base_route import base_route
+from wbmp.planning.seed.knots import knots_for
+from wbmp.planning.seed.lattice import SeedOptions
+
 log = logging.getLogger("wbmp")
 
 #: depth (m) in the map from which a row of the old path is blocked (as the run's trigger:
@@ -59,8 +64,6 @@ def resample(Q, n: int) -> np.ndarray:
 def blocked_rows(ctx, Q, depth: float = BLOCKED_DEPTH) -> np.ndarray:
     """Bool (K,): rows of Q (K, 9) whose footprint (costmap) or spheres (SDF) are more than
     ``depth`` m inside the map."""
-    from wbmp.planning.core.costmap import footprint_clearance
-
     base = footprint_clearance(ctx.costmap, ctx.robot.footprint_circles, Q[:, :3])
     C = ctx.kin.sphere_centres_batch(Q)
     radii = np.asarray(ctx.robot.sphere_radii, float)
@@ -77,9 +80,6 @@ def repair(ctx, rest_q, margin: float = MARGIN, search_time: float = REPAIR_TIME
         Dense configurations from ``rest_q[0]`` to ``rest_q[-1]``; None when no base
         route joins the two ends of the stretch within ``search_time`` s.
     """
-    from wbmp.planning.seed.base_route import base_route
-    from wbmp.planning.seed.lattice import SeedOptions
-
     Q = np.asarray(rest_q, float)
     bad = np.flatnonzero(blocked_rows(ctx, Q))
     if bad.size == 0:
@@ -106,13 +106,11 @@ def repair(ctx, rest_q, margin: float = MARGIN, search_time: float = REPAIR_TIME
 
 
 def seed_from_rest(rest_q, n_knots: int | None = None):
-    """A seed function ``f(ctx) -> (N, 9) or None`` for :class:`wbmp.planning.warm.WarmStart`.
+    """A seed function ``f(ctx) -> (N, 9) or None`` for :class:`wbmp.planning.replan.WarmStart`.
 
     ``n_knots`` None: the knot count of the repaired path's length
     (:func:`wbmp.planning.seed.knots.knots_for`).
     """
-    from wbmp.planning.seed.knots import knots_for
-
     rest_q = np.asarray(rest_q, float)
 
     def seed(ctx):

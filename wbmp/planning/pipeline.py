@@ -1,0 +1,360 @@
+"""The planning pipeline: the stages of one request and the one place that orders them.
+
+A request is an :class:`Attempt`, a frozen value (the problem, its planning context and
+verifier, the limits, start, goal, options and the stage clock); every stage takes it
+and plain data and returns plain data (arrays, a :class:`~wbmp.solution.Solution` or an
+:class:`~wbmp.planning.attempts.Outcome`)::
+
+    plan:       early checks -> goal candidates x seed variants -> [seed -> optimise -> finish
+                (-> refine on small contact)]
+    plan_warm:  early checks -> warm seed (-> optimise -> finish) -> old goal / new goals as
+                plan
+
+:func:`plan_attempt` and :func:`plan_warm_attempt` are those two orders;
+:class:`wbmp.planning.planner.Planner` builds the Attempt and calls them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+import time
+from dataclasses import dataclass
+from types import SimpleNamespace
+
+import numpy as np
+
+from wbmp.perception.costmap import footprint_clearance
+from wbmp.planning.attempts import (
+    Outcome,
+    StageClock,
+    fail,
+    finish_motion,
+    goal_candidates,
+    try_candidates,
+)
+from wbmp.planning.core.context import PlanningContext
+from wbmp.planning.execute.tracking import simulate_execution
+from wbmp.planning.optimise.nlp import compiled_nlp
+from wbmp.planning.optimise.trajopt import GoalSpec, TrajectoryOptimiser
+from wbmp.planning.replan import REPLAN_MAX_ITER, REPLAN_STALL_RATIO, WARM_ROUNDS, WarmStart
+from wbmp.planning.replan import old_goal as warm_old_goal
+from wbmp.planning.seed.passage import unreachable_reason
+from wbmp.planning.seed.plan import plan_seed_split
+from wbmp.planning.verify.coal_check import MotionVerifier
+from wbmp.robot.limits import RobotLimits
+from wbmp.solution import Solution, Status
+from wbmp.transforms import quat_wxyz_to_matrix
+
+log = logging.getLogger("wbmp")
+
+#: highest tool point the arm reaches (shoulder 0.73 m + reach 1.03 m), m
+MAX_TOOL_HEIGHT = 1.75
+#: farthest horizontal distance from the base's footprint centre to a reachable target, m
+MAX_HORIZONTAL_REACH = 1.35
+#: contact (m) between evaluation points found by the exact check that is re-optimised with
+#: the clearance raised by it (more is not a near miss)
+REFINE_PENETRATION = 0.05
+
+
+@dataclass(frozen=True)
+class Attempt:
+    """One planning request, as every stage reads it (a value; stages never change it).
+
+    Attributes
+    ----------
+    problem : wbmp.problem.Problem
+    ctx : PlanningContext
+        The robot, its kinematics and the map's fields at the requested clearance.
+    verifier : MotionVerifier
+        The exact check of the map and self-collision.
+    limits : RobotLimits
+        The problem's limits applied to the robot's.
+    q_start : ndarray (9,)
+    goal : GoalSpec
+    options : wbmp.planning.planner.PlannerOptions
+    clock : StageClock
+        Seconds per stage and the progress callback (the one accumulator the stages share).
+    """
+
+    problem: object
+    ctx: PlanningContext
+    verifier: MotionVerifier
+    limits: RobotLimits
+    q_start: np.ndarray
+    goal: GoalSpec
+    options: object
+    clock: StageClock
+
+    @property
+    def robot(self):
+        return self.ctx.robot
+
+
+def start_configuration(problem, robot) -> np.ndarray:
+    """Start configuration (9,) of a problem: its base pose and arm (``home`` or 6 angles)."""
+    arm = problem.start.arm
+    base = np.asarray(problem.start.base, float)
+    if isinstance(arm, str):
+        return robot.home(base)
+    return np.concatenate([base, np.asarray(arm, float)])
+
+
+def goal_spec(problem) -> GoalSpec:
+    """The optimiser's :class:`GoalSpec` of a problem (quaternion wxyz -> rotation matrix)."""
+    ee = problem.goal.end_effector
+    base = problem.goal.base
+    base = None if base is None else tuple(None if v is None else float(v) for v in base)
+    if ee is None:
+        return GoalSpec(None, None, 0.05, base)
+    R = None if ee.orientation is None else quat_wxyz_to_matrix(ee.orientation)
+    return GoalSpec(np.asarray(ee.position, float), R, float(ee.orientation_tolerance), base)
+
+
+def make_attempt(problem, robot, index, options, clock) -> Attempt:
+    """The Attempt of ``problem`` in the world of ``index`` (a
+    :class:`wbmp.planning.index.WorldIndex`; its context is the ``map`` stage)."""
+    opts = problem.options
+    limits = opts.limits.apply(robot.limits)
+    with clock.stage("map", "indexing the map (costmap, verifier mesh)"):
+        ctx, verifier = index.context(robot, opts.clearance)
+    q_start = start_configuration(problem, robot)
+    return Attempt(problem, ctx, verifier, limits, q_start, goal_spec(problem), options, clock)
+
+
+# ---------------------------------------------------------------------- the two orders
+def plan_attempt(att: Attempt) -> Solution:
+    """``plan``'s order: the early checks, then goal candidates × seed variants."""
+    early = early_status(att)
+    if early is not None:
+        return fail(att.problem, early[0], early[1], att.clock)
+    cands = goal_candidates(att.ctx, att.q_start, att.goal, att.options.goal)
+    return _try(att, cands, max_candidates=att.options.max_candidates)
+
+
+def plan_warm_attempt(att: Attempt, warm: WarmStart) -> tuple[Solution, str]:
+    """``plan_warm``'s order: ``(Solution, step)`` (``"early"``, ``"seed"``, ``"old_goal"``
+    or ``"new_goal"``, see :meth:`wbmp.planning.planner.Planner.plan_warm`).
+
+    The replan's optimiser gives up on stalled linearisations and keeps its rounds short;
+    no execution check (a replan is timed).
+    """
+    trajopt = dataclasses.replace(
+        att.options.trajopt, stall_ratio=REPLAN_STALL_RATIO, max_iter=REPLAN_MAX_ITER
+    )
+    att = dataclasses.replace(
+        att, options=dataclasses.replace(att.options, trajopt=trajopt, execution_check=False)
+    )
+    early = early_status(att)
+    if early is not None:
+        return fail(att.problem, early[0], early[1], att.clock), "early"
+    seedable, first = warm_old_goal(warm, att.ctx, att.verifier)
+    warm_failed = False
+    if seedable and warm.seed is not None:
+        out = warm_seed(att, warm)
+        if isinstance(out, Solution) and out.success:
+            return out, "seed"
+        if out is not None:
+            log.debug("replan: the warm seed gave %s (%s)", out.status, out.message)
+            warm_failed = True  # its final approach is the old goal's: a new goal first
+    new = goal_candidates(att.ctx, att.q_start, att.goal, att.options.goal)
+    tried = []
+
+    def cands():
+        if warm_failed:
+            c = next(new, None)
+            if c is not None:
+                tried.append("new_goal")
+                yield c
+        for c in first:
+            tried.append("old_goal")
+            yield c
+        for c in new:
+            tried.append("new_goal")
+            yield c
+
+    sol = _try(att, cands(), max_candidates=att.options.max_candidates + len(first))
+    return sol, (tried[-1] if tried else "new_goal")
+
+
+def _try(att: Attempt, cands, max_candidates: int) -> Solution:
+    """:func:`try_candidates` with :func:`seed_and_optimise` per candidate and variant."""
+    return try_candidates(
+        att.problem,
+        cands,
+        att.clock,
+        lambda cand, unfold: seed_and_optimise(att, cand, unfold),
+        max_candidates=max_candidates,
+        variants=(att.options.seed.unfold_fraction, 0.8),
+        time_limit=att.problem.options.time_limit,
+    )
+
+
+# ---------------------------------------------------------------------- the stages
+def early_status(att: Attempt):
+    """(status, message) for problems decided without planning, else None."""
+    ctx, goal, q_start = att.ctx, att.goal, att.q_start
+    robot = ctx.robot
+    dm, _, ds = att.verifier.clearances(q_start)  # the map and the robot only
+    if dm < -1e-3:
+        return Status.START_IN_COLLISION, f"the start configuration collides (map {dm:.3f} m)"
+    if ds < -1e-3:
+        return Status.START_IN_COLLISION, "the start configuration collides with itself"
+    if not robot.within_limits(q_start):
+        return Status.START_IN_COLLISION, "the start arm configuration is outside joint limits"
+    if goal.position is not None:
+        p = np.asarray(goal.position)
+        if ctx.sdf.query(p[None])[0] < 0.04:
+            return Status.GOAL_IN_COLLISION, "the target point lies inside an obstacle"
+        if p[2] > MAX_TOOL_HEIGHT:
+            return Status.UNREACHABLE_GOAL, f"the target is higher than {MAX_TOOL_HEIGHT} m"
+        why = unreachable_reason(ctx, q_start, p[:2], MAX_HORIZONTAL_REACH)
+        if why is not None:
+            return Status.UNREACHABLE_GOAL, why
+    if goal.base is not None:
+        x, y, th = goal.base
+        ths = [th] if th is not None else np.linspace(-np.pi, np.pi, 16, endpoint=False)
+        clr = max(
+            footprint_clearance(ctx.costmap, robot.footprint_circles, [[x, y, t]])[0] for t in ths
+        )
+        if clr < 0:
+            return Status.GOAL_IN_COLLISION, "the goal base pose collides with the map"
+        why = unreachable_reason(ctx, q_start, ctx.footprint_centre([x, y, ths[0]]), 0.5)
+        if why is not None:
+            return Status.UNREACHABLE_GOAL, why
+    return None
+
+
+def seed_and_optimise(att: Attempt, cand, unfold: float):
+    """One try towards goal candidate ``cand``: seed (arm unfolding over the last
+    ``unfold`` of the route), then :func:`optimise`; an Outcome when there is no route."""
+    opts, clock = att.problem.options, att.clock
+    N = None if opts.knots is None else int(opts.knots)  # None: by route length
+    with clock.stage("seed", "lattice search for the base route"):
+        seed_opts = dataclasses.replace(att.options.seed, unfold_fraction=unfold)
+        deadline = clock.t0 + opts.time_limit
+        prefix, seed = plan_seed_split(
+            att.ctx, att.q_start, cand.q, N, seed_opts, deadline=deadline
+        )
+    if seed is None:
+        return Outcome(Status.UNREACHABLE_GOAL, "no base route to the goal configuration", True)
+    return optimise(att, seed, prefix, end_clearance=getattr(cand, "end_clearance", None))
+
+
+def warm_seed(att: Attempt, warm: WarmStart):
+    """The optimiser from ``warm.seed`` (:data:`WARM_ROUNDS` rounds): a Solution, or None
+    when there is no seed, or the failure (an Outcome or failed Solution)."""
+    with att.clock.stage("seed", "the old motion repaired around the change"):
+        seed = warm.seed(att.ctx)
+    if seed is None:
+        return None
+    trajopt = dataclasses.replace(att.options.trajopt, max_rounds=WARM_ROUNDS)
+    att = dataclasses.replace(att, options=dataclasses.replace(att.options, trajopt=trajopt))
+    return optimise(att, seed, None, end_clearance=warm.end_clearance)
+
+
+def optimise(att: Attempt, seed, prefix=None, end_clearance=None):
+    """Optimisation from ``seed`` (N, 9), :func:`finish`, and one :func:`refine` on small
+    contact; ``prefix`` (P, 9) or None: a base-only drive before the seed;
+    ``end_clearance`` (m) or None: the arm's clearance over the final approach
+    (:class:`wbmp.planning.replan.WarmStart`)."""
+    opts, clock = att.problem.options, att.clock
+    ensure_nlp(att.robot, len(seed), att.options.trajopt.compiled, clock)
+    left = opts.time_limit - clock.elapsed()
+    with clock.stage("optimise", "trajectory optimisation (IPOPT)"):
+        res = TrajectoryOptimiser(att.ctx, len(seed), att.options.trajopt).solve(
+            seed,
+            att.goal,
+            time_limit=max(0.5, left),
+            progress=clock.progress,
+            end_clearance=end_clearance,
+        )
+    if not res.ok:
+        return Outcome(
+            Status.INFEASIBLE,
+            f"trajectory optimisation: IPOPT {res.status}, "
+            f"largest collision-constraint violation {res.max_violation:.3f} m",
+        )
+    # a long drive: its base-only part, then the optimised whole-body window
+    Q = res.Q if prefix is None else np.vstack([prefix[:-1], res.Q])
+    sol = finish(att, Q)
+    if prefix is None and 0.0 < sol.penetration <= REFINE_PENETRATION:
+        sol = refine(att, res.Q, sol, end_clearance=end_clearance)
+    return sol
+
+
+def refine(att: Attempt, Q, sol: Solution, end_clearance=None) -> Solution:
+    """One more optimisation from ``Q`` with the clearance raised by the contact found
+    between evaluation points by the exact check (spheres are constrained only at knots
+    and midpoints); ``end_clearance`` (final approach) raised as much."""
+    more = sol.penetration + 0.02
+    att = dataclasses.replace(
+        att, ctx=dataclasses.replace(att.ctx, clearance=att.ctx.clearance + more)
+    )
+    end = None if end_clearance is None else end_clearance + more
+    log.debug(
+        "re-optimising with clearance %.3f m after %.3f m of contact",
+        att.ctx.clearance,
+        sol.penetration,
+    )
+    clock = att.clock
+    with clock.stage("optimise", "trajectory optimisation (IPOPT), more clearance"):
+        res = TrajectoryOptimiser(att.ctx, len(Q), att.options.trajopt).solve(
+            Q,
+            att.goal,
+            time_limit=max(0.5, att.problem.options.time_limit - clock.elapsed()),
+            end_clearance=end,
+        )
+    if not res.ok:
+        return sol
+    return finish(att, res.Q)
+
+
+def finish(att: Attempt, Q) -> Solution:
+    """TOPP-RA, slip bound, verification, Solution (:func:`finish_motion`), then the
+    execution check (when the options ask for it)."""
+    robot = att.robot
+    sol = finish_motion(
+        att.problem,
+        robot,
+        att.verifier,
+        att.limits,
+        Q,
+        att.goal,
+        att.clock,
+        att.options.verify_step,
+    )
+    if sol.success and att.options.execution_check:
+        t0 = time.perf_counter()
+        add_execution_check(sol, robot, att.problem.options.seed)
+        # an evaluation, not planning: timed apart (``timing_s.extra``), as the truth report
+        sol.timing_s.extra["execution_check"] = time.perf_counter() - t0
+    return sol
+
+
+def ensure_nlp(robot, n_knots: int, compiled: bool, clock) -> None:
+    """Set up the NLP of ``n_knots`` knots on first use (cached by :func:`compiled_nlp`),
+    timed as ``nlp_build``: one-off process set-up, outside the stages, the total and
+    ``options.time_limit`` (the clock's start moves on by its duration)."""
+    t0 = time.perf_counter()
+    compiled_nlp(robot, int(n_knots), compiled=compiled)
+    dt = time.perf_counter() - t0
+    if dt > 1e-3:
+        clock.times["nlp_build"] = clock.times.get("nlp_build", 0.0) + dt
+        clock.t0 += dt
+
+
+def add_execution_check(sol: Solution, robot, seed) -> None:
+    """Simulate executing ``sol``'s trajectory (encoder odometry + Kanayama tracking,
+    :func:`simulate_execution`) and record it in ``metrics.extra`` (``execution_*``)."""
+    tr = sol.trajectory
+    timed = SimpleNamespace(ok=True, status="solved", t=tr.t, q=tr.q)
+    rep = simulate_execution(timed, robot, seed=int(seed))
+    sol.metrics.extra.update(
+        {
+            "execution_ok": bool(rep.ok),
+            "execution_max_base_error_m": float(rep.max_base_error_m),
+            "execution_rms_base_error_m": float(rep.rms_base_error_m),
+            "execution_final_tool_error_m": float(rep.final_tool_error_m),
+        }
+    )
