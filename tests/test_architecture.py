@@ -56,6 +56,10 @@ PENDING = {
 
 MAX_LINES = 500
 
+#: the one helper that sets a frozen dataclass's field, called by the object itself
+#: (``setattr_frozen(self, ...)`` in its ``__post_init__``)
+SETTERS = {("wbmp.schemas.checks", "obj")}
+
 
 def _modules() -> dict[str, Path]:
     out = {}
@@ -171,10 +175,12 @@ def test_every_module_is_in_a_layer():
 def test_no_import_cycle_between_modules():
     edges = collections.defaultdict(set)
     for imp in IMPORTS:
-        # a package's __init__ re-exporting its own modules is not a cycle of the package
-        if imp.source != imp.target and not imp.target.startswith(imp.source + "."):
+        # a package's __init__ counts as a module: a module importing its own package's
+        # __init__ while that re-exports the module is a cycle
+        if imp.source != imp.target:
             edges[imp.source].add(imp.target)
-    assert _cycles(edges) == []
+    cycles = _cycles(edges)
+    assert not cycles, "\n".join(" <-> ".join(c) for c in cycles)
 
 
 @pytest.mark.parametrize("depth", [2, 3])
@@ -189,7 +195,8 @@ def test_no_import_cycle_between_packages(depth):
             continue
         if not _is_within(a, b):
             edges[a].add(b)
-    assert _cycles(edges) == []
+    cycles = _cycles(edges)
+    assert not cycles, "\n".join(" <-> ".join(c) for c in cycles)
 
 
 def test_no_upward_import():
@@ -199,7 +206,7 @@ def test_no_upward_import():
         for i in IMPORTS
         if i.target != "wbmp" and _layer(i.target) > _layer(i.source)
     ]
-    assert bad == []
+    assert not bad, "\n".join(bad)
 
 
 def test_no_private_name_across_modules():
@@ -226,10 +233,10 @@ def test_no_private_name_across_modules():
             v = node.value
             if isinstance(v, ast.Name) and v.id in ("self", "cls"):
                 continue
-            if isinstance(v, ast.Name) and v.id == "args" and mod in ("wbmp.cli",):
+            if isinstance(v, ast.Name) and v.id == "args" and mod.startswith(("wbmp.cli", "wbmp.commands")):
                 continue  # the argparse namespace the CLI itself fills (set_defaults)
             bad.append(f"{mod}:{node.lineno} {ast.unparse(node)}")
-    assert bad == []
+    assert not bad, "\n".join(bad)
 
 
 def test_no_dict_tricks_or_attributes_set_from_outside():
@@ -246,11 +253,11 @@ def test_no_dict_tricks_or_attributes_set_from_outside():
             if isinstance(node, ast.Call):
                 f = node.func
                 name = ast.unparse(f)
-                if name in ("setattr", "object.__setattr__") and node.args:
-                    target = ast.unparse(node.args[0])
-                    if target != "self":
+                if name in ("setattr", "object.__setattr__", "setattr_frozen", "_set"):
+                    target = ast.unparse(node.args[0]) if node.args else ""
+                    if target != "self" and (mod, target) not in SETTERS:
                         bad.append(f"{mod}:{node.lineno} {name}({target}, ...)")
-    assert bad == []
+    assert not bad, "\n".join(bad)
 
 
 def test_files_under_500_lines():
@@ -259,7 +266,7 @@ def test_files_under_500_lines():
         for mod, path in MODULES.items()
         if (n := len(path.read_text().splitlines())) >= MAX_LINES
     }
-    assert long == {}
+    assert not long, long
 
 
 def test_imports_at_module_level_unless_lazy_for_a_reason():
@@ -273,4 +280,6 @@ def test_imports_at_module_level_unless_lazy_for_a_reason():
                 before = lines[node.lineno - 2] if node.lineno >= 2 else ""
                 if "# lazy" not in text and "# lazy" not in before:
                     bad.append(f"{mod}:{node.lineno} {ast.unparse(node)}")
-    assert bad == [], f"{len(bad)} imports inside functions without a '# lazy: why' comment"
+    assert not bad, f"{len(bad)} imports inside functions without a '# lazy: why' comment:\n" + (
+        "\n".join(bad)
+    )

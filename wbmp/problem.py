@@ -25,12 +25,12 @@ from wbmp.errors import InputError
 from wbmp.schemas import checks as io
 from wbmp.schemas.checks import Spec, as_path, check_keys, integer, number, prefixed, vector
 from wbmp.schemas.checks import setattr_frozen as _setattr
+from wbmp.schemas.obstacle import ObstacleSpec
 from wbmp.schemas.world import (
     IDENTITY_POSE,
     KINECT_V1,
     CameraIntrinsics,
     DepthFrameSpec,
-    ObstacleSpec,
     PointCloudSpec,
     SensingSpec,
     WorldSpec,

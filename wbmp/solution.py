@@ -295,18 +295,10 @@ class StageTiming(_WithExtra):
 
 @dataclass(frozen=True)
 class VerifiedMotion:
-    """The samples the planner's exact check went through (runtime only, never in JSON).
-
-    Attributes
-    ----------
-    q : ndarray (N, 9)
-        The checked trajectory's configurations (the very array of ``Solution.trajectory.q``).
-    step : float
-        Largest travel of any robot point between checked samples, m.
-    samples : ndarray (S, 9)
-        ``q`` resampled at ``step``: the truth report reuses them. ``metrics.verified_samples``
-        is their count S.
-    """
+    """The samples the planner's exact check went through (runtime only, never in JSON):
+    ``q`` (N, 9) the checked ``Solution.trajectory.q`` (that very array), ``step`` (m) the
+    largest travel of any robot point between samples, ``samples`` (S, 9) ``q`` resampled
+    at ``step`` (the truth report reuses them; ``metrics.verified_samples`` is S)."""
 
     q: np.ndarray
     step: float

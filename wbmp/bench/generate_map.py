@@ -127,7 +127,7 @@ def _site_ok(site, xy, normal, offset, rng):
     return (base, centre) if clr >= APPROACH_CLEARANCE else None
 
 
-def _start(site, approach, rng, route=(MIN_ROUTE, np.inf)):
+def start_on_route(site, approach, rng, route=(MIN_ROUTE, np.inf)):
     """A start pose (3,) ``route`` m (obstacle-aware) from the approach pose, or None.
 
     The base must be able to drive from it to the approach pose along the 2-D route
@@ -176,7 +176,7 @@ def map_problem(site, seed: int, index: int, out_dir, route=(MIN_ROUTE, np.inf),
         target = np.r_[xy, z]
         if site.sdf.query(target[None])[0] < offset - 0.5 * cm.resolution:
             continue
-        start, length = _start(site, ok[0], rng, route)
+        start, length = start_on_route(site, ok[0], rng, route)
         if start is None:
             continue
         return _problem(site, seed, index, out_dir, target, offset, start, length, ok[0], name)

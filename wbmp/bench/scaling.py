@@ -110,7 +110,7 @@ def house_cases() -> list:
     Route series: one target (with its roomy approach) and starts drawn at each route
     length, so only the drive grows. Area series: the ~5 m case in growing windows.
     """
-    from wbmp.bench.generate_map import _start, index_map, map_problem
+    from wbmp.bench.generate_map import start_on_route, index_map, map_problem
 
     site = index_map(HOUSE_MAP)
     far = map_problem(site, 3, 0, HOUSE_MAP.parent, route=ROUTES[-1])
@@ -121,7 +121,7 @@ def house_cases() -> list:
     for k, (lo, hi) in enumerate(ROUTES):
         d = copy.deepcopy(far.data)
         d["world"]["occupancy_map"] = str(HOUSE_MAP.resolve())
-        start, route = _start(site, approach, np.random.default_rng([3, k]), (lo, hi))
+        start, route = start_on_route(site, approach, np.random.default_rng([3, k]), (lo, hi))
         if start is None:
             continue
         d["start"]["base"] = [round(float(v), 3) for v in start]

@@ -15,15 +15,9 @@ from wbmp.errors import InputError
 from wbmp.schemas import checks as io
 from wbmp.schemas.checks import Spec, number, pose7
 from wbmp.schemas.checks import setattr_frozen as _set
+from wbmp.schemas.obstacle import ObstacleSpec, obstacle_name
 
 _KINDS = ("add", "remove", "move")
-
-
-def obstacle_name(value, name: str) -> str:
-    """A non-empty obstacle name (text)."""
-    if not isinstance(value, str) or not value.strip():
-        raise InputError(f"expected an obstacle name (text), got {io.describe(value)}", field=name)
-    return value
 
 
 @dataclass(frozen=True, eq=False)
@@ -60,8 +54,6 @@ class EventSpec(Spec):
     move: object = None
 
     def __post_init__(self):
-        from wbmp.schemas.world import ObstacleSpec
-
         _set(self, "at", number(self.at, "at", minimum=0.0))
         given = [k for k in _KINDS if getattr(self, k) is not None]
         if len(given) != 1:

@@ -14,7 +14,8 @@ from wbmp.errors import InputError
 from wbmp.schemas import checks as io
 from wbmp.schemas.checks import Spec, choice, existing_file, number, pose7, vector
 from wbmp.schemas.checks import setattr_frozen as _set
-from wbmp.schemas.events import check_event_names, obstacle_name, parse_events
+from wbmp.schemas.events import check_event_names, parse_events
+from wbmp.schemas.obstacle import ObstacleSpec
 
 IDENTITY_POSE = (0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
 
@@ -50,61 +51,6 @@ def _intrinsics(value) -> CameraIntrinsics:
         f"expected 'kinect_v1' or a mapping {{fx, fy, cx, cy}}, got {io.describe(value)}",
         field="intrinsics",
     )
-
-
-@dataclass(frozen=True, eq=False)
-class ObstacleSpec(Spec):
-    """A ground-truth primitive: box {size}, cylinder {radius, height} or sphere {radius}.
-
-    Attributes
-    ----------
-    type : str
-        ``"box"``, ``"cylinder"`` or ``"sphere"``.
-    pose : ndarray, shape (7,)
-        World pose ``[x, y, z, qw, qx, qy, qz]`` of the centre (quaternion normalised).
-    size : ndarray, shape (3,), optional
-        Box edge lengths in m.
-    radius, height : float, optional
-        Cylinder / sphere radius and cylinder height in m (axis along local z).
-    name : str, optional
-        Name that ``world.events`` refer to (unique).
-    """
-
-    type: str
-    pose: object
-    size: object = None
-    radius: float | None = None
-    height: float | None = None
-    name: str | None = None
-
-    _PARAMS = {"box": ("size",), "cylinder": ("radius", "height"), "sphere": ("radius",)}
-
-    def __post_init__(self):
-        kind = choice(self.type, "type", tuple(self._PARAMS))
-        if self.name is not None:
-            obstacle_name(self.name, "name")
-        _set(self, "pose", pose7(self.pose, "pose"))
-        wanted = self._PARAMS[kind]
-        for name in ("size", "radius", "height"):
-            value = getattr(self, name)
-            if name not in wanted:
-                if value is not None:
-                    raise InputError(
-                        f"a {kind} has no {name}; expected {', '.join(wanted)}", field=name
-                    )
-            elif value is None:
-                raise InputError(f"missing: a {kind} needs {', '.join(wanted)}", field=name)
-            elif name == "size":
-                _set(self, name, vector(value, 3, name, positive=True))
-            else:
-                _set(self, name, number(value, name, positive=True))
-
-    def to_dict(self) -> dict:
-        d = {"type": self.type, "pose": io.plain(self.pose)}
-        d.update({k: io.plain(getattr(self, k)) for k in self._PARAMS[self.type]})
-        if self.name is not None:
-            d["name"] = self.name
-        return d
 
 
 @dataclass(frozen=True, eq=False)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import meshcat.geometry as g
 import numpy as np
 
-from wbmp.viz.robot_geom import _Y_TO_Z, rgba_to_material
+from wbmp.viz.robot_geom import Y_TO_Z, rgba_to_material
 
 # (z fraction, RGB) stops of a blue -> cyan -> green -> yellow -> red height map
 _STOPS = np.array([0.0, 0.25, 0.5, 0.75, 1.0])
@@ -159,7 +159,7 @@ def primitive_parts(prim) -> list[tuple[object, np.ndarray]]:
     if getattr(prim, "size", None) is not None:
         return [(g.Box(list(np.asarray(prim.size, float).reshape(3))), T)]
     if getattr(prim, "height", None) is not None:
-        return [(g.Cylinder(float(prim.height), float(prim.radius)), T @ _Y_TO_Z)]
+        return [(g.Cylinder(float(prim.height), float(prim.radius)), T @ Y_TO_Z)]
     if getattr(prim, "radius", None) is not None:
         return [(g.Sphere(float(prim.radius)), T)]
     raise TypeError(f"not a Box / Cylinder / Sphere primitive: {prim!r}")

@@ -18,7 +18,7 @@ import pinocchio as pin
 log = logging.getLogger("wbmp")
 
 #: Rotation taking meshcat's cylinder axis (y) onto coal's (z): R_x(+90 deg).
-_Y_TO_Z = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
+Y_TO_Z = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
 
 
 def rgba_to_material(rgba, opacity: float | None = None) -> g.MeshPhongMaterial:
@@ -46,11 +46,11 @@ def shape_parts(shape) -> list[tuple[str, object, np.ndarray]]:
     if isinstance(shape, coal.Sphere):
         return [("sphere", g.Sphere(float(shape.radius)), np.eye(4))]
     if isinstance(shape, coal.Cylinder):
-        return [("cyl", g.Cylinder(2.0 * float(shape.halfLength), float(shape.radius)), _Y_TO_Z)]
+        return [("cyl", g.Cylinder(2.0 * float(shape.halfLength), float(shape.radius)), Y_TO_Z)]
     if isinstance(shape, coal.Capsule):
         r, h = float(shape.radius), float(shape.halfLength)
         return [
-            ("cyl", g.Cylinder(2.0 * h, r), _Y_TO_Z),
+            ("cyl", g.Cylinder(2.0 * h, r), Y_TO_Z),
             ("top", g.Sphere(r), _translate_z(h)),
             ("bottom", g.Sphere(r), _translate_z(-h)),
         ]

@@ -52,7 +52,7 @@ TURNING_RADIUS = 0.2
 RS_KNOT_STEP = 0.05
 
 
-def _ompl():
+def ompl_modules():
     from ompl import base as ob
     from ompl import geometric as og
     from ompl import util as ou
@@ -64,7 +64,7 @@ def _ompl():
 _SEEDED = []
 
 
-def _seed_once(ou, seed: int) -> None:
+def seed_ompl_once(ou, seed: int) -> None:
     """Seed OMPL's RNG (allowed once per process; later planners draw from that stream)."""
     if not _SEEDED:
         ou.RNG.setSeed(max(1, int(seed) + 1))
@@ -139,8 +139,8 @@ class OmplPlanner:
     # ----------------------------------------------------------------------------------
     def _search(self, su, checker, q_goal, seed):
         """RRTConnect + simplification: (waypoints (K, 9), path, space) or None."""
-        ob, og, ou = _ompl()
-        _seed_once(ou, seed)
+        ob, og, ou = ompl_modules()
+        seed_ompl_once(ou, seed)
         lo, hi = np.asarray(su.world.bounds[0], float), np.asarray(su.world.bounds[1], float)
         robot = su.robot
         base = self._base_space(ob)

@@ -174,10 +174,10 @@ class SequentialPlanner:
         return self._arm_rrt(su, checker, qa, qb)
 
     def _arm_rrt(self, su, checker, qa, qb):
-        from wbmp.bench.baselines.ompl_planner import CHECK_RESOLUTION, _ompl, _seed_once
+        from wbmp.bench.baselines.ompl_planner import CHECK_RESOLUTION, ompl_modules, seed_ompl_once
 
-        ob, og, ou = _ompl()
-        _seed_once(ou, int(su.problem.options.seed))
+        ob, og, ou = ompl_modules()
+        seed_ompl_once(ou, int(su.problem.options.seed))
         robot = su.robot
         space = ob.RealVectorStateSpace(6)
         b = ob.RealVectorBounds(6)

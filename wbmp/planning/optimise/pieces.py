@@ -155,16 +155,14 @@ def sx_pieces(robot, layout: PointLayout, pairs) -> dict:
 
 def cache_key(robot, layout: PointLayout) -> dict:
     """Everything the compiled pieces depend on."""
-    import wbmp
-
-    root = Path(wbmp.__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parents[3]  # the folder holding the wbmp package
     src = hashlib.sha256()
     for rel in _SOURCES:
         src.update((root / rel).read_bytes())
     model = hashlib.sha256(Path(robot.model_yaml).read_bytes())
     model.update(Path(robot.urdf_path).read_bytes())
     return {
-        "wbmp": wbmp.__version__,
+        "wbmp": __version__,
         "casadi": ca.__version__,
         "cflags": list(cache.CFLAGS),
         "model": model.hexdigest(),

@@ -42,7 +42,7 @@ def knots_for(route, arm_travel: float) -> int:
     return KNOT_COUNTS[-1]
 
 
-def _pieces(route) -> list:
+def route_pieces(route) -> list:
     """Index ranges [(i0, i1)] of the route's pieces: turns in place, straights, arcs.
 
     A new piece starts where the motion changes kind (turning only, driving
@@ -71,7 +71,7 @@ def piecewise_knots(route, n_knots: int):
     """
     r = np.asarray(route, float).copy()
     r[:, 2] = np.unwrap(r[:, 2])
-    pieces = _pieces(r)
+    pieces = route_pieces(r)
     m = n_knots - 1
     if not pieces or len(pieces) > m:
         return None

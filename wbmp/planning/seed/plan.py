@@ -162,12 +162,12 @@ def _prefix_knots(route, q_start) -> np.ndarray:
     meets a turn in place or a straight over the adjacent interval, and over a whole
     0.5 m arc of the lattice that left 6 cm of sideways slip (dyn_1_014).
     """
-    from wbmp.planning.seed.knots import _pieces, piece_knots
+    from wbmp.planning.seed.knots import route_pieces, piece_knots
 
     r = np.asarray(route, float).copy()
     r[:, 2] = np.unwrap(r[:, 2])
     out = [r[:1]]
-    for a, b in _pieces(r):
+    for a, b in route_pieces(r):
         seg = r[a : b + 1]
         dd = np.diff(seg, axis=0)
         arc = np.hypot(dd[:, 0], dd[:, 1]).sum() > 1e-9 and np.abs(dd[:, 2]).sum() > 1e-9
