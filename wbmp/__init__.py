@@ -15,6 +15,7 @@ logging.getLogger("wbmp").addHandler(logging.NullHandler())
 
 def plan(problem, **kwargs):
     """Plan a whole-body reaching motion for ``problem`` (see :func:`wbmp.planning.plan`)."""
+    # lazy: `import wbmp` stays light; the planning stack loads on first use
     from wbmp.planning import plan as _plan
 
     return _plan(problem, **kwargs)

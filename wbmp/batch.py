@@ -21,7 +21,11 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from wbmp.bench.executor import run_tasks
 from wbmp.errors import InputError
+from wbmp.perception.world_cache import world_key
+from wbmp.planning import Planner
+from wbmp.problem import load_problem
 
 log = logging.getLogger("wbmp")
 
@@ -29,8 +33,6 @@ _STATE: dict = {"planner": None}
 
 
 def _load(path, overrides: dict | None):
-    from wbmp.problem import load_problem
-
     problem = load_problem(path)
     if overrides:
         try:
@@ -60,8 +62,6 @@ def solve_file(path, overrides: dict | None = None) -> dict:
         ``world_key``, ``world_reused`` and
         ``solution`` (the solution JSON text).
     """
-    from wbmp.perception.world_cache import world_key
-    from wbmp.planning import Planner
 
     problem = _load(path, overrides)
     if _STATE["planner"] is None:
@@ -143,7 +143,6 @@ def solve_batch(paths, out_dir=None, overrides=None, executor=None, on_done=None
     InputError
         A problem file is invalid (before anything is planned).
     """
-    from wbmp.bench.executor import run_tasks
 
     paths = [str(p) for p in paths]
     names = output_names(paths)

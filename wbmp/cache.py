@@ -34,6 +34,7 @@ def cache_dir() -> Path:
     env = os.environ.get("WBMP_CACHE_DIR")
     if env:
         return Path(env).expanduser()
+    # lazy: platformdirs loads only without $WBMP_CACHE_DIR
     import platformdirs
 
     return Path(platformdirs.user_cache_dir("wbmp"))

@@ -22,6 +22,7 @@ log = logging.getLogger("wbmp")
 
 def _command_names() -> list[str]:
     """Names of the command modules (each module's ``NAME`` is its file name), no imports."""
+    # lazy: the CLI imports every command at start; this loads on use
     import wbmp.commands as pkg
 
     names = sorted(info.name for info in pkgutil.iter_modules(pkg.__path__))

@@ -8,6 +8,8 @@ a ``status`` in the :class:`wbmp.solution.Solution`.
 
 from __future__ import annotations
 
+import importlib
+
 
 class WbmpError(Exception):
     """Base class of every wbmp exception."""
@@ -87,7 +89,6 @@ def require(module: str, extra: str | None = None, purpose: str | None = None):
     MissingDependency
         When the import fails (the package is absent or hidden).
     """
-    import importlib
 
     top = module.split(".")[0]
     known_extra, known_purpose = OPTIONAL.get(top, ("dev", None))

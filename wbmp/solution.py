@@ -471,6 +471,7 @@ class Solution:
 
 @functools.lru_cache(maxsize=1)
 def _validator():
+    # lazy: jsonschema loads only when a document is validated
     import jsonschema
 
     schema = json.loads(SCHEMA_PATH.read_text())
@@ -485,6 +486,7 @@ def validate_solution_json(obj) -> None:
     InputError
         With the JSON path of the first error (e.g. ``trajectory.q[3]``).
     """
+    # lazy: jsonschema loads only when a document is validated
     import jsonschema
 
     errors = list(_validator().iter_errors(obj))

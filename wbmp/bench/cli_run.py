@@ -8,9 +8,18 @@
 
 from __future__ import annotations
 
+import json
 import logging
 import sys
 from pathlib import Path
+
+from wbmp.bench.executor import add_executor_arguments, options_from_args
+from wbmp.bench.report import json_safe, machine_info, package_versions, render_tables
+from wbmp.bench.runner import run_bench
+from wbmp.bench.scaling import render_scaling, run_scaling
+from wbmp.errors import InputError
+from wbmp.paths import problems_dir
+from wbmp.planning import profiling
 
 
 def add_run_arguments(parser, positional: bool = True, output: bool = True) -> None:
@@ -32,7 +41,6 @@ def add_run_arguments(parser, positional: bool = True, output: bool = True) -> N
         help="comma-separated planners (wbmp, ompl, ompl_rs, sequential)",
     )
     parser.add_argument("--repeat", type=int, default=1, help="timed runs per problem and planner")
-    from wbmp.bench.executor import add_executor_arguments
 
     add_executor_arguments(parser)
     if output:
@@ -56,7 +64,6 @@ def add_run_arguments(parser, positional: bool = True, output: bool = True) -> N
 
 def default_paths() -> list:
     """``problems/bench`` when it exists, else ``problems/``."""
-    from wbmp.paths import problems_dir
 
     root = Path(problems_dir())
     bench = root / "bench"
@@ -65,9 +72,8 @@ def default_paths() -> list:
 
 def run_from_args(args) -> int:
     """Run the benchmark selected by ``args``; 0 when it ran (whatever the success rates)."""
+    # lazy: rich loads only for terminal output
     from rich.console import Console
-
-    from wbmp.errors import InputError
 
     if not getattr(args, "debug", False):
         logging.getLogger("wbmp").setLevel(logging.ERROR)
@@ -75,25 +81,15 @@ def run_from_args(args) -> int:
     if args.repeat < 1 or args.workers < 1:
         raise InputError("--repeat and --workers must be >= 1")
     if args.scaling:
-        from wbmp.bench.scaling import render_scaling, run_scaling
-
         rows = run_scaling(progress=not args.no_progress)
         render_scaling(rows, console)
         if args.output:
-            import json
-
-            from wbmp.bench.report import json_safe, machine_info, package_versions
-
             doc = {"machine": machine_info(), "versions": package_versions(), "scaling": rows}
             Path(args.output).write_text(json.dumps(json_safe(doc), indent=2))
         return 0
-    from wbmp.bench.executor import options_from_args
-    from wbmp.bench.report import render_tables
-    from wbmp.bench.runner import run_bench
 
     planners = [p.strip() for p in args.planners.split(",") if p.strip()]
     paths = getattr(args, "paths", None) or default_paths()
-    from wbmp.planning import profiling
 
     if args.profile:
         profiling.enable()

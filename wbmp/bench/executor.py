@@ -35,9 +35,10 @@ from __future__ import annotations
 import concurrent.futures as cf
 import logging
 import multiprocessing as mp
+import uuid
 from dataclasses import dataclass
 
-from wbmp.errors import InputError
+from wbmp.errors import InputError, require
 
 log = logging.getLogger("wbmp")
 
@@ -198,8 +199,6 @@ def _suspicious(dask_scheduler=None, keys=()):
 
 
 def _dask(fn, args, options, on_done):
-    from wbmp.errors import require
-
     require("dask", "dask", "--executor dask")
     distributed = require("distributed", "dask", "--executor dask")
     if not log.isEnabledFor(logging.DEBUG):  # the scheduler's INFO chatter, unless --debug
@@ -223,8 +222,6 @@ def _dask(fn, args, options, on_done):
 
 
 def _dask_run(client, distributed, fn, args, options, on_done):
-    import uuid
-
     tag = uuid.uuid4().hex[:8]  # keys unique on a shared cluster
     futs = [
         client.submit(fn, *a, key=f"{fn.__name__}-{tag}-{i}", pure=False, retries=options.retries)

@@ -30,10 +30,15 @@ import tracemalloc
 
 import numpy as np
 
+from wbmp.bench.generate_map import index_map, map_problem, start_on_route
 from wbmp.bench.report import STAGES
 from wbmp.bench.runner import EVALUATIONS
 from wbmp.paths import problems_dir
+from wbmp.perception import build_world
+from wbmp.planning import Planner
 from wbmp.planning.index import WorldIndex
+from wbmp.problem import Problem
+from wbmp.robot import load_robot
 
 log = logging.getLogger("wbmp")
 
@@ -110,7 +115,6 @@ def house_cases() -> list:
     Route series: one target (with its roomy approach) and starts drawn at each route
     length, so only the drive grows. Area series: the ~5 m case in growing windows.
     """
-    from wbmp.bench.generate_map import start_on_route, index_map, map_problem
 
     site = index_map(HOUSE_MAP)
     far = map_problem(site, 3, 0, HOUSE_MAP.parent, route=ROUTES[-1])
@@ -155,9 +159,6 @@ def scaling_cases() -> list:
 
 def run_case(problem_dict, planner) -> dict:
     """Time and memory figures of one generated problem (see the module docstring)."""
-    from wbmp.perception import build_world
-    from wbmp.problem import Problem
-    from wbmp.robot import load_robot
 
     problem = Problem.from_dict(problem_dict)
     robot = load_robot(problem.robot_path)
@@ -200,11 +201,11 @@ def run_case(problem_dict, planner) -> dict:
 
 def run_scaling(progress: bool = True) -> list:
     """Run both series with one wbmp planner (warmed up on the first case); list of rows."""
+    # lazy: rich loads only for terminal output
     from rich.console import Console
-    from rich.progress import Progress
 
-    from wbmp.planning import Planner
-    from wbmp.problem import Problem
+    # lazy: rich loads only for terminal output
+    from rich.progress import Progress
 
     cases = scaling_cases()
     planner = Planner()
@@ -224,7 +225,10 @@ def run_scaling(progress: bool = True) -> list:
 
 def render_scaling(rows, console=None) -> None:
     """Print the scaling rows as a rich table."""
+    # lazy: rich loads only for terminal output
     from rich.console import Console
+
+    # lazy: rich loads only for terminal output
     from rich.table import Table
 
     console = console or Console()

@@ -30,7 +30,10 @@ def is_batch(args) -> bool:
 
 def run_batch(args) -> int:
     """Plan every problem of ``args.problem``; returns the exit code."""
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.batch import solve_batch
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.bench.executor import options_from_args
 
     for flag in ("csv", "html", "view"):

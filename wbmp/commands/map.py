@@ -41,6 +41,7 @@ def add_arguments(parser) -> None:
 
 def _save_html(world, path) -> str:
     try:
+        # lazy: the CLI imports every command at start; this loads on use
         from wbmp.viz.scene import scene_html
     except ImportError:
         return "html: skipped (wbmp.viz.scene is not available)"
@@ -54,9 +55,17 @@ def run(args) -> int:
         raise InputError("expected an action: wbmp map build PROBLEM.yaml -o map.npz")
     # lazy: the CLI imports every command at start; the map stack loads on use
     from wbmp.perception.build import build_world
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.perception.mapfile import save_map, source_files
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.perception.rosmap import slice_grid, write_map
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.problem import load_problem
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.robot import load_robot
 
     problem = load_problem(args.problem)

@@ -14,6 +14,7 @@ platform's user cache dir) so that the first plan does not wait for it;
 from __future__ import annotations
 
 import math
+import time
 from pathlib import Path
 
 import numpy as np
@@ -70,7 +71,10 @@ def run(args) -> int:
 
 # ----------------------------------------------------------------- build
 def _build(args) -> int:
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.paths import models_dir
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.robot import model_gen
 
     if args.clear_cache or args.solver_cache:
@@ -93,15 +97,18 @@ def _build(args) -> int:
 
 def _solver_cache(args) -> int:
     """``--clear-cache`` and/or ``--solver-cache``: delete, then (re)build the compiled pieces."""
-    import time
 
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp import cache
 
     if args.clear_cache:
         print(f"removed {cache.clear()}")
     if not args.solver_cache:
         return 0
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.planning.optimise.nlp import SlotLayout, compiled_nlp
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.robot import load_robot
 
     t0 = time.perf_counter()
@@ -116,6 +123,7 @@ def _solver_cache(args) -> int:
 # ------------------------------------------------------------------ info
 def link_lengths() -> list[tuple[str, float]]:
     """Non-zero MDH lengths of Table 2.1 as ``(symbol, metres)``, in table order."""
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.robot import thesis
 
     out, k = [], 0
@@ -144,6 +152,7 @@ def arm_reach(robot, samples: int = 20000, seed: int = 0) -> float:
 
 
 def _info(args) -> int:
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.robot import load_robot
 
     robot = load_robot(args.robot)

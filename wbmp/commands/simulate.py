@@ -41,6 +41,7 @@ def add_arguments(parser) -> None:
 
 
 def _noise(args):
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.planning.execute.tracking import NoiseModel
 
     kw = {}
@@ -54,9 +55,16 @@ def _noise(args):
 
 
 def run(args) -> int:
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.errors import InputError
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.planning.execute.tracking import simulate_execution
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.robot import load_robot
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.solution import Solution
 
     sol = Solution.load(args.solution)

@@ -32,6 +32,7 @@ def add_arguments(parser) -> None:
 
 def load_solution(path: Path):
     """(Solution, problem_file or None) from a solution JSON; InputError when invalid."""
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.solution import Solution
 
     try:
@@ -66,14 +67,20 @@ def _problem_path(args, problem_file) -> Path | None:
 
 def run(args) -> int:
     """Load, rebuild the world, then write HTML / PNG or serve; returns the exit code."""
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.robot import load_robot
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.viz import save_html, screenshot_html, serve
 
     solution, problem_file = load_solution(args.solution)
     problem_path = _problem_path(args, problem_file)
     world, robot = None, None
     if problem_path is not None:
+        # lazy: the CLI imports every command at start; this loads on use
         from wbmp.perception import build_world
+
+        # lazy: the CLI imports every command at start; this loads on use
         from wbmp.problem import load_problem
 
         problem = load_problem(problem_path)

@@ -20,6 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from wbmp.errors import InputError
+from wbmp.perception.camera import SLAMBOOK_INTRINSICS, backproject
+from wbmp.perception.io import read_depth, read_pose_list, write_pose_list
 
 
 def fit_plane_ransac(points, threshold=0.02, iters=300, seed=0, normal_hint=None, max_angle=0.5):
@@ -117,7 +119,6 @@ def level_frame_from_frames(depths, poses, intr, margin=0.5, floor_threshold=0.0
     T_level_world : (4, 4)
     plane : (n (3,), d) in the data's world frame (n pointing up)
     """
-    from wbmp.perception.camera import backproject
 
     poses = np.asarray(poses, float)
     cloud = np.vstack([backproject(d, intr, T) for d, T in zip(depths, poses, strict=True)])
@@ -131,9 +132,6 @@ def level_frame_from_frames(depths, poses, intr, margin=0.5, floor_threshold=0.0
 
 
 def _main(folder) -> int:
-    from wbmp.perception.camera import SLAMBOOK_INTRINSICS
-    from wbmp.perception.io import read_depth, read_pose_list, write_pose_list
-
     folder = Path(folder)
     poses, _ = read_pose_list(folder / "pose.txt")
     depths = [read_depth(folder / "depth" / f"{i + 1}.pgm") for i in range(len(poses))]

@@ -9,12 +9,14 @@ maintained, numpy-native).
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
 
 from wbmp.errors import InputError
-from wbmp.transforms import pose_xyzw_to_matrix
+from wbmp.perception.camera import KinectIntrinsics
+from wbmp.transforms import matrix_to_quat_wxyz, pose_xyzw_to_matrix, wxyz_to_xyzw
 
 
 def read_pgm(path) -> np.ndarray:
@@ -71,6 +73,7 @@ def read_image(path) -> np.ndarray:
         raise InputError("file not found", file=path)
     if path.suffix.lower() in (".pgm", ".pnm"):
         return read_pgm(path)
+    # lazy: Pillow loads only for images
     from PIL import Image
 
     with Image.open(path) as im:
@@ -147,7 +150,6 @@ def read_pose_list(path) -> tuple[np.ndarray, np.ndarray | None]:
 
 def write_pose_list(path, poses) -> None:
     """Write camera-to-world transforms (N, 4, 4) as ``tx ty tz qx qy qz qw`` lines."""
-    from wbmp.transforms import matrix_to_quat_wxyz, wxyz_to_xyzw
 
     lines = []
     for T in np.asarray(poses, float):
@@ -182,9 +184,6 @@ def read_redwood_log(path) -> tuple[np.ndarray, np.ndarray]:
 
 def read_open3d_intrinsics(path):
     """Read an Open3D ``camera_*.json`` (column-major ``intrinsic_matrix``) as KinectIntrinsics."""
-    import json
-
-    from wbmp.perception.camera import KinectIntrinsics
 
     d = json.loads(Path(path).read_text())
     K = np.array(d["intrinsic_matrix"], float).reshape(3, 3, order="F")
@@ -205,11 +204,13 @@ def read_point_cloud(path) -> np.ndarray:
         raise InputError("file not found", file=path)
     ext = path.suffix.lower()
     if ext == ".ply":
+        # lazy: plyfile loads only for .ply files
         from plyfile import PlyData
 
         v = PlyData.read(str(path))["vertex"]
         pts = np.stack([v["x"], v["y"], v["z"]], axis=1).astype(float)
     elif ext == ".pcd":
+        # lazy: pypcd4 loads only for .pcd files
         from pypcd4 import PointCloud
 
         pc = PointCloud.from_path(path)

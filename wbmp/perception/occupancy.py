@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wbmp.errors import InputError
+from wbmp.perception.camera import backproject, valid_mask
 
 
 def logit(p: float) -> float:
@@ -226,7 +227,6 @@ class OccupancyGrid:
         a real but too noisy return: with ``clear_beyond_range`` its ray is
         cleared up to ``max_range`` and no hit is inserted.
         """
-        from wbmp.perception.camera import backproject, valid_mask
 
         depth = np.asarray(depth, float)
         valid = valid_mask(depth, intr)

@@ -22,6 +22,7 @@ import numpy as np
 from scipy import ndimage
 
 from wbmp.errors import InputError
+from wbmp.perception.column_sdf import column_signed_distance
 
 
 def _edt(mask) -> np.ndarray:
@@ -88,7 +89,6 @@ class SignedDistanceField:
             return cls(np.full(mask.shape, big), origin, res)
         if mask.all():
             return cls(np.full(mask.shape, -big), origin, res)
-        from wbmp.perception.column_sdf import column_signed_distance
 
         vals = column_signed_distance(mask, res)  # extruded maps: 2-D transforms only
         if vals is not None:
@@ -178,6 +178,7 @@ class SignedDistanceField:
             ``x (3) -> sdf (1)``; values are trilinear on the same samples as
             :meth:`query`. Cropping keeps the build cost and the table small.
         """
+        # lazy: CasADi is heavy; loaded on first use
         import casadi as ca
 
         f = (

@@ -20,6 +20,9 @@ import time
 from dataclasses import dataclass
 
 from wbmp.planning import profiling
+from wbmp.planning.goal.ik import iter_goal_configurations
+from wbmp.planning.outputs import build_solution
+from wbmp.planning.timing.robust import time_parameterise_robust
 from wbmp.solution import Solution, StageTiming, Status, VerifiedMotion
 
 log = logging.getLogger("wbmp")
@@ -113,7 +116,6 @@ class Outcome:
 def goal_candidates(ctx, q_start, goal, options):
     """Lazy goal configurations (``iter_goal_configurations``) of a :class:`GoalSpec`,
     ranked as every planner tries them; ``options`` a :class:`GoalOptions`."""
-    from wbmp.planning.goal.ik import iter_goal_configurations
 
     return iter_goal_configurations(
         ctx,
@@ -178,8 +180,6 @@ def finish_motion(problem, robot, verifier, limits, Q, goal, clock, verify_step=
     A failure is a Solution with status ``infeasible``; when the verification
     found contact its depth (m) is in ``penetration``.
     """
-    from wbmp.planning.outputs import build_solution
-    from wbmp.planning.timing.robust import time_parameterise_robust
 
     with clock.stage("time_parameterise", "TOPP-RA"):
         timed = time_parameterise_robust(Q, limits, robot, problem.options.sample_dt)

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import yaml
@@ -424,7 +425,6 @@ def build_model_yaml() -> str:
 
 def write_models(folder) -> list:
     """Write ``robuter_ulm.urdf`` and ``robuter_ulm.yaml`` into ``folder``; return the paths."""
-    from pathlib import Path
 
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
@@ -436,7 +436,6 @@ def write_models(folder) -> list:
 
 def stale_models(folder) -> list:
     """Paths in ``folder`` whose contents differ from freshly generated ones."""
-    from pathlib import Path
 
     folder = Path(folder)
     fresh = {"robuter_ulm.urdf": build_urdf(), "robuter_ulm.yaml": build_model_yaml()}

@@ -8,6 +8,9 @@ from pathlib import Path
 
 import numpy as np
 
+from wbmp.planning.execute.tracking import simulate_execution
+from wbmp.planning.outputs import motion_metrics
+from wbmp.run.true_clearance import true_clearances
 from wbmp.solution import EndEffectorResult, Metrics, Solution, StageTiming, Status
 
 
@@ -88,8 +91,6 @@ class RunResult:
 
     def finish(self, robot, scene, status, message, wall_time_s, stride: int = 2) -> None:
         """Set the final status, check the motion against the true scene, simulate tracking."""
-        from wbmp.planning.execute.tracking import simulate_execution
-        from wbmp.run.true_clearance import true_clearances
 
         self.status, self.message, self.wall_time_s = status, message, float(wall_time_s)
         if self.trajectory is None:
@@ -111,7 +112,6 @@ class RunResult:
 
     def solution(self) -> Solution:
         """The run as a :class:`Solution` (stitched trajectory, final status)."""
-        from wbmp.planning.outputs import motion_metrics
 
         tr = self.trajectory
         last = next((r.solution for r in reversed(self.replans) if r.solution.success), self.first)

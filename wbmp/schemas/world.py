@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wbmp.errors import InputError
+from wbmp.perception.mapfile import read_meta
 from wbmp.schemas import checks as io
 from wbmp.schemas.checks import Spec, choice, existing_file, number, pose7, vector
 from wbmp.schemas.checks import setattr_frozen as _set
@@ -193,7 +194,6 @@ class WorldSpec(Spec):
 
     def _take_from_map(self):
         """Bounds and resolution from the ``map`` file; other map sources are refused."""
-        from wbmp.perception.mapfile import read_meta
 
         path = existing_file(self.map, "map")
         _set(self, "map", path)

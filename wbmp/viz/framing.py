@@ -21,6 +21,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from wbmp.planning.pipeline import start_configuration
+from wbmp.viz.robot_geom import RobotGeometry, rgba_to_material
+
 #: meshcat's default camera: three.js PerspectiveCamera(75°, aspect, 0.01, 100)
 FOV_Y_DEG = 75.0
 #: the narrowest window we frame for (width / height); wider windows show more
@@ -61,7 +64,6 @@ def start_of(solution, robot) -> np.ndarray:
     problem = getattr(solution, "problem_spec", None)
     if problem is None:
         return robot.home()
-    from wbmp.planning.pipeline import start_configuration
 
     return start_configuration(problem, robot)
 
@@ -170,9 +172,8 @@ def place_camera(vis, centre, offset, root: str = "wbmp") -> None:
 
 def draw_floor(vis, bounds, rgb=(0.90, 0.90, 0.88), path: str = "wbmp/floor") -> None:
     """A 1 cm slab just below z = 0 over the (2, 3) ``bounds`` (m)."""
+    # lazy: meshcat loads only for views
     import meshcat.geometry as g
-
-    from wbmp.viz.robot_geom import rgba_to_material
 
     b = np.asarray(bounds, float).reshape(2, 3)
     size = [float(b[1, 0] - b[0, 0]), float(b[1, 1] - b[0, 1]), 0.01]
@@ -184,7 +185,6 @@ def draw_floor(vis, bounds, rgb=(0.90, 0.90, 0.88), path: str = "wbmp/floor") ->
 
 def draw_ghosts(vis, robot, configs: dict, opacity: float = 0.3, rgba=None) -> int:
     """Translucent robots, one per ``{name: q (9,)}``, under ``wbmp/ghosts/<name>``."""
-    from wbmp.viz.robot_geom import RobotGeometry
 
     n = 0
     for name, q in configs.items():

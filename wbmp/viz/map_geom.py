@@ -11,6 +11,7 @@ from __future__ import annotations
 import meshcat.geometry as g
 import numpy as np
 
+from wbmp.transforms import pose_wxyz_to_matrix
 from wbmp.viz.robot_geom import Y_TO_Z, rgba_to_material
 
 # (z fraction, RGB) stops of a blue -> cyan -> green -> yellow -> red height map
@@ -196,7 +197,6 @@ def polyline(points, color=0x202020) -> g.Line:
 
 def target_marker(vis, target, prefix="wbmp/target", scale=0.2) -> None:
     """A triad at ``target`` ((3,) position or (7,) pose [x y z qw qx qy qz]) plus a dot."""
-    from wbmp.transforms import pose_wxyz_to_matrix
 
     t = np.asarray(target, float).reshape(-1)
     T = np.eye(4)

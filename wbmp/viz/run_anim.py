@@ -9,17 +9,18 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from wbmp.robot import load_robot
+from wbmp.run.true_scene import TrueScene
+from wbmp.viz.animation import resample
+from wbmp.viz.map_geom import draw_primitives
+from wbmp.viz.robot_geom import RobotGeometry
+from wbmp.viz.static import static_visualizer
+
 
 def save_run_html(result, path, fps: float = 25.0) -> Path:
     """Write the animation of ``result`` (a :class:`wbmp.run.RunResult`) to ``path``; returns it."""
+    # lazy: meshcat loads only for views
     from meshcat.animation import Animation
-
-    from wbmp.robot import load_robot
-    from wbmp.run.true_scene import TrueScene
-    from wbmp.viz.animation import resample
-    from wbmp.viz.map_geom import draw_primitives
-    from wbmp.viz.robot_geom import RobotGeometry
-    from wbmp.viz.static import static_visualizer
 
     problem, tr = result.problem, result.trajectory
     vis = static_visualizer()

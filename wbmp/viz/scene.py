@@ -14,7 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from wbmp.errors import InputError
+from wbmp.errors import InputError, require
+from wbmp.robot import load_robot
 from wbmp.viz import framing, map_geom
 from wbmp.viz.animation import robot_animation
 from wbmp.viz.robot_geom import RobotGeometry
@@ -265,8 +266,6 @@ def build_scene(
     rg = None
     if draw_robot:
         if robot is None:
-            from wbmp.robot import load_robot
-
             robot = load_robot()
         rg = RobotGeometry(robot, rgba=opts.robot_rgba)
         info["robot_parts"] = rg.draw(vis)
@@ -358,7 +357,6 @@ def show(solution=None, world=None, robot=None, vis=None, height: int = 500, **k
     if vis is not None:
         build_scene(vis, solution, world, robot, **kwargs)
         return vis
-    from wbmp.errors import require
 
     HTML = require("IPython.display").HTML
 

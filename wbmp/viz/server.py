@@ -12,14 +12,17 @@ import contextlib
 import io
 import logging
 import os
+import signal
 import subprocess
 import sys
+import threading
 import time
 from urllib.parse import urlparse
 
 import meshcat
 
 from wbmp.errors import WbmpError
+from wbmp.viz.scene import build_scene
 
 log = logging.getLogger("wbmp")
 
@@ -116,7 +119,6 @@ def serve(solution=None, world=None, robot=None, block: bool = True, **kwargs):
     -------
     str or LocalServer
     """
-    from wbmp.viz.scene import build_scene
 
     server = LocalServer(port=kwargs.pop("port", None))
     try:
@@ -145,8 +147,6 @@ def _interrupt_on_signals():
     A process started in the background by a shell inherits an ignored SIGINT,
     and service managers stop with SIGTERM: both must still shut the server down.
     """
-    import signal
-    import threading
 
     if threading.current_thread() is not threading.main_thread():
         return lambda: None

@@ -53,8 +53,13 @@ RS_KNOT_STEP = 0.05
 
 
 def ompl_modules():
+    # lazy: OMPL is an optional extra (bench baselines)
     from ompl import base as ob
+
+    # lazy: OMPL is an optional extra (bench baselines)
     from ompl import geometric as og
+
+    # lazy: OMPL is an optional extra (bench baselines)
     from ompl import util as ou
 
     ou.setLogLevel(ou.LOG_ERROR)

@@ -27,8 +27,10 @@ import logging
 import numpy as np
 
 from wbmp.bench.baselines.common import Setup, convert_checked, wrap
+from wbmp.perception.costmap import footprint_clearance
 from wbmp.planning.attempts import Outcome
 from wbmp.planning.core.grid_graph import free_cell_graph, route_cells
+from wbmp.planning.goal.ik import READY_ARM
 from wbmp.solution import Solution, Status
 
 log = logging.getLogger("wbmp")
@@ -108,7 +110,6 @@ class SequentialPlanner:
 
     def _attempt(self, su, checker, q_goal):
         """Base route to the parking pose of ``q_goal`` (9,), then the arm; Solution or Outcome."""
-        from wbmp.perception.costmap import footprint_clearance
 
         robot, clr = su.robot, su.problem.options.clearance
         cm, circles = su.ctx.costmap, robot.footprint_circles
@@ -151,7 +152,6 @@ class SequentialPlanner:
 
     def _arm_motion(self, su, checker, q_park, q_goal):
         """Arm-only knots (K, 9) from ``q_park`` (arm tucked) to the reaching arm, or None."""
-        from wbmp.planning.goal.ik import READY_ARM
 
         qa = q_park.copy()
         qb = q_park.copy()
@@ -174,6 +174,7 @@ class SequentialPlanner:
         return self._arm_rrt(su, checker, qa, qb)
 
     def _arm_rrt(self, su, checker, qa, qb):
+        # lazy: needs OMPL, an optional extra
         from wbmp.bench.baselines.ompl_planner import CHECK_RESOLUTION, ompl_modules, seed_ompl_once
 
         ob, og, ou = ompl_modules()

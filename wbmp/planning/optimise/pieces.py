@@ -25,8 +25,10 @@ import casadi as ca
 import numpy as np
 
 from wbmp import cache
+from wbmp.planning.core.kin import box_signed_distance
 from wbmp.planning.core.selfcollision import capsule_clearances
 from wbmp.robot.casadi_kin import frame_transforms
+from wbmp.version import __version__
 
 log = logging.getLogger("wbmp")
 
@@ -89,7 +91,6 @@ class PointLayout:
 
 def point_expressions(robot, layout: PointLayout, pairs, kind: str):
     """SX (q, p, g) of one point of ``kind`` (see the NLP module docstring for the rows)."""
-    from wbmp.planning.core.kin import box_signed_distance
 
     q = ca.SX.sym("q", 9)
     p = ca.SX.sym("p", layout.n_params(kind))

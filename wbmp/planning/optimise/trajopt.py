@@ -42,6 +42,7 @@ from wbmp.planning.optimise.linearise import (  # noqa: F401 (re-exported)
     pack_parameters,
 )
 from wbmp.planning.optimise.nlp import compiled_nlp
+from wbmp.transforms import rotation_angle
 
 log = logging.getLogger("wbmp")
 
@@ -250,8 +251,6 @@ class TrajectoryOptimiser:
         if goal.position is not None and np.linalg.norm(T[:3, 3] - goal.position) > 1e-4:
             return False
         if goal.rotation is not None:
-            from wbmp.transforms import rotation_angle
-
             if rotation_angle(goal.rotation, T[:3, :3]) > goal.orientation_tolerance:
                 return False
         if goal.base is not None:

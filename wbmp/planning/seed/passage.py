@@ -18,6 +18,7 @@ import numpy as np
 from scipy import ndimage
 
 from wbmp.planning.core.context import INSCRIBED_RADIUS
+from wbmp.planning.core.grid_graph import free_cell_graph, route_cells
 
 
 @dataclass(frozen=True)
@@ -77,7 +78,6 @@ def narrowest_passage(costmap, a_xy, b_xy, radius: float) -> Passage | None:
 
 def _route_cells(free, res, a, b) -> np.ndarray:
     """Cells (K, 2) of the shortest 8-connected route from cell ``a`` to ``b`` over ``free``."""
-    from wbmp.planning.core.grid_graph import free_cell_graph, route_cells
 
     return route_cells(*free_cell_graph(free, res), a, b)
 

@@ -8,7 +8,13 @@ import numpy as np
 
 from wbmp.planning.core.context import PlanningContext
 from wbmp.planning.seed.base_route import base_route
-from wbmp.planning.seed.knots import knots_for, piecewise_knots, route_length
+from wbmp.planning.seed.knots import (
+    knots_for,
+    piece_knots,
+    piecewise_knots,
+    route_length,
+    route_pieces,
+)
 from wbmp.planning.seed.lattice import SeedOptions
 
 
@@ -162,7 +168,6 @@ def _prefix_knots(route, q_start) -> np.ndarray:
     meets a turn in place or a straight over the adjacent interval, and over a whole
     0.5 m arc of the lattice that left 6 cm of sideways slip (dyn_1_014).
     """
-    from wbmp.planning.seed.knots import route_pieces, piece_knots
 
     r = np.asarray(route, float).copy()
     r[:, 2] = np.unwrap(r[:, 2])

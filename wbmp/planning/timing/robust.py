@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from wbmp.planning.timing.path import build_path, unwrap_and_dedup
+
 #: factor on the default gridpoint count of the retry
 RETRY_GRID_FACTOR = 1.37
 #: samples per knot segment of the geometric path (``build_path``'s default ``n_sub``)
@@ -56,7 +58,7 @@ def time_parameterise_robust(Q, limits, robot, sample_dt: float, backend: str = 
     -------
     wbmp.planning.timing.topp.TimingResult
     """
-    from wbmp.planning.timing.path import build_path, unwrap_and_dedup
+    # lazy: toppra's first import takes ~0.3 s
     from wbmp.planning.timing.topp import default_gridpoints, time_parameterise
 
     Q = snap_still_joints(Q)

@@ -25,7 +25,10 @@ class _LazyPyplot(types.ModuleType):
 
 def _import():
     if "matplotlib.pyplot" in sys.modules or "toppra" in sys.modules:
+        # lazy: toppra's first import takes ~0.3 s
         import toppra
+
+        # lazy: toppra's first import takes ~0.3 s
         import toppra.algorithm
 
         return toppra
@@ -39,7 +42,10 @@ def _import():
         stubs["matplotlib"] = parent
     sys.modules.update(stubs)
     try:
+        # lazy: toppra's first import takes ~0.3 s
         import toppra
+
+        # lazy: toppra's first import takes ~0.3 s
         import toppra.algorithm
     finally:
         for name, mod in stubs.items():
