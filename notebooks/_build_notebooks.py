@@ -58,7 +58,7 @@ wheel-speed profiles and the base route over the map.
     md("""
 ## 1. Load a problem
 
-A problem is a YAML file (DESIGN.md §3): start pose, goal (a tool position here),
+A problem is a YAML file (docs/design.md §3): start pose, goal (a tool position here),
 the world (bounds, voxel size, obstacles) and planner options. This one uses
 `sensing: exact` — the obstacles are voxelised directly, no simulated Kinect —
 so it plans in a few seconds. `load_problem` checks every field and raises an
@@ -533,7 +533,7 @@ failure is reported.
     md("""
 ## 1. A problem built in code
 
-The same structure as a YAML file (DESIGN.md §3), as frozen, validated
+The same structure as a YAML file (docs/design.md §3), as frozen, validated
 dataclasses: `Start`, `Goal` / `EndEffectorGoal`, `WorldSpec` with `ObstacleSpec`
 primitives (poses `[x, y, z, qw, qx, qy, qz]`), `PlanOptions`. A 6 × 4 m room
 with a table and a pillar between the robot and the target; `sensing: exact`
@@ -639,7 +639,7 @@ fig.tight_layout()
 plt.show()"""),
     md("""
 The trajectory can be written for other tools: `sol_b.save("motion.json")`
-(DESIGN.md §4), `sol_b.to_csv("motion.csv")` (one row per 10 ms sample), and read
+(docs/design.md §4), `sol_b.to_csv("motion.csv")` (one row per 10 ms sample), and read
 back with `Solution.load`:
 """),
     code("""

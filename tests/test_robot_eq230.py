@@ -1,6 +1,6 @@
 """The thesis' printed closed form eq. 2.30 against the product of the MDH matrices.
 
-DESIGN.md §2: the matrices win. Findings (stated in the README model notes):
+docs/design.md §2: the matrices win. Findings (stated in the README model notes):
 
 * Eq. 2.24 prints ^2_3 T with third row ``0 0 0 0``; eq. 2.21 with alpha_2 = -90°,
   theta = 0 gives ``0 -1 0 0``.

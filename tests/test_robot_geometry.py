@@ -76,7 +76,7 @@ def test_capsules_are_loaded_as_capsules(robot):
 
 
 def test_capsules_span_consecutive_joint_origins(robot):
-    """Each arm capsule's axis runs between the joint origins of its link (DESIGN §2)."""
+    """Each arm capsule's axis runs between the joint origins of its link (docs/design.md §2)."""
     rng = np.random.default_rng(5)
     q = np.r_[1.0, -2.0, 0.3, rng.uniform(robot.lower[3:], robot.upper[3:])]
     pin.updateGeometryPlacements(

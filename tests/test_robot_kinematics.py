@@ -23,7 +23,7 @@ TABLE_2_1 = [
 ]
 # Table 2.1 joint limits, degrees
 LIMITS_DEG = [(-95, 96), (-24, 88), (-2, 160), (-50, 107), (-73, 40), (-91, 91)]
-MOUNT = (0.30, 0.0, 0.44)  # base_link -> ulm_base, m (DESIGN §2)
+MOUNT = (0.30, 0.0, 0.44)  # base_link -> ulm_base, m (docs/design.md §2)
 
 
 def mdh(alpha, d, theta, a):

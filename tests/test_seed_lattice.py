@@ -10,7 +10,7 @@ from wbmp.planning.seed.heading_field import heading_free
 from wbmp.planning.seed.lattice import LatticeSearch, SeedOptions
 from wbmp.robot import load_robot
 
-#: base box in base_link (DESIGN.md §2), m
+#: base box in base_link (docs/design.md §2), m
 BOX_X, BOX_Y = (-0.44, 0.585), (-0.34, 0.34)
 RES, CLEARANCE, GAP = 0.05, 0.05, 1.1
 

@@ -16,7 +16,7 @@ from wbmp.robot import load_robot
 
 ROOT = Path(__file__).parent.parent
 DATA = Path(__file__).parent / "data"
-#: base box in base_link (DESIGN.md §2), m
+#: base box in base_link (docs/design.md §2), m
 BOX_X, BOX_Y = (-0.44, 0.585), (-0.34, 0.34)
 
 

@@ -1,4 +1,4 @@
-"""The planner plans on the map only; the ground truth is measured afterwards (DESIGN.md §3).
+"""The planner plans on the map only; the ground truth is measured afterwards (docs/design.md §3).
 
 On the Kinect-sensed ``sim_kinect_room``: removing the true primitives from the
 world does not change what the planner returns, and a true obstacle the map

@@ -1,7 +1,7 @@
 """wbmp: whole-body motion planning for the RobuTER/ULM mobile manipulator.
 
 Data flows forward: ``Problem -> World/SDF -> seed -> trajopt -> timing ->
-verify -> Solution``. See ``README.md`` and ``DESIGN.md`` for the contracts.
+verify -> Solution``. See ``README.md`` and ``docs/design.md`` for the contracts.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Reaching problems: the YAML schema of DESIGN.md §3, its loader and validation.
+"""Reaching problems: the YAML schema of docs/design.md §3, its loader and validation.
 
 Every spec is a frozen dataclass validated in ``__post_init__``, so a problem
 built in Python is checked exactly like one read from a file. Any mistake raises
@@ -226,7 +226,7 @@ class Goal(Spec):
 
 @dataclass(frozen=True, eq=False)
 class Problem(Spec):
-    """A reaching problem (DESIGN.md §3).
+    """A reaching problem (docs/design.md §3).
 
     Attributes
     ----------
@@ -312,7 +312,7 @@ class Problem(Spec):
         Parameters
         ----------
         d : mapping
-            Top-level mapping of DESIGN.md §3.
+            Top-level mapping of docs/design.md §3.
         source : path-like, optional
             The file ``d`` came from: names the problem by default, anchors relative
             paths and is named in errors.

@@ -1,7 +1,7 @@
-"""The planning result (DESIGN.md §4) and its JSON / CSV forms.
+"""The planning result (docs/design.md §4) and its JSON / CSV forms.
 
 A :class:`Solution` holds NumPy arrays (``q`` of shape (N, 9)); ``to_json``
-writes exactly the document of DESIGN.md §4, ``from_json`` reads it back and
+writes exactly the document of docs/design.md §4, ``from_json`` reads it back and
 checks it against ``wbmp/schemas/solution.schema.json``. Runtime attributes
 (``world``, ``problem_spec`` or anything else you attach) never go to JSON.
 """
@@ -36,7 +36,7 @@ __all__ = [
     "validate_solution_json",
 ]
 
-#: The 9-vector order of DESIGN.md §2.
+#: The 9-vector order of docs/design.md §2.
 JOINT_NAMES = ("base_x", "base_y", "base_theta", *(f"ulm_q{i}" for i in range(1, 7)))
 SCHEMA_PATH = Path(__file__).resolve().parent / "schemas" / "solution.schema.json"
 _CMD = ("v", "omega", "wheel_left", "wheel_right")
@@ -136,7 +136,7 @@ class Trajectory:
     t : ndarray, shape (M,)
         Sample times in s, from 0 every ``sample_dt``.
     q, qd, qdd : ndarray, shape (M, 9)
-        Positions (m, rad), velocities and accelerations in DESIGN order.
+        Positions (m, rad), velocities and accelerations in the order of docs/design.md §2.
     base_cmd : BaseCommand
     """
 
@@ -307,7 +307,7 @@ class VerifiedMotion:
 
 @dataclass
 class Solution:
-    """Result of :func:`wbmp.planning.plan` (DESIGN.md §4).
+    """Result of :func:`wbmp.planning.plan` (docs/design.md §4).
 
     Attributes
     ----------
@@ -392,7 +392,7 @@ class Solution:
         return cls(problem=problem_name, status=status, message=message, timing_s=timing, **kwargs)
 
     def to_dict(self) -> dict:
-        """The JSON document of DESIGN.md §4 as plain data."""
+        """The JSON document of docs/design.md §4 as plain data."""
         return {
             "wbmp_version": self.wbmp_version,
             "problem": self.problem,

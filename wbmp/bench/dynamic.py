@@ -2,7 +2,7 @@
 
 ``wbmp bench generate --dynamic`` takes the generated rooms of
 :mod:`wbmp.bench.generate`, plans each one, and puts a box down on the planned
-base route while the robot drives (a ``world.events`` add, DESIGN.md §3.2), far
+base route while the robot drives (a ``world.events`` add, docs/design.md §3.2), far
 enough ahead for the Kinect (≥ ``AHEAD`` m of route). A problem is kept only when
 it is feasible by construction: the same problem with the box present from the
 start is solved (and the solution clears the true obstacles) — the witness.

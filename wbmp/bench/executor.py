@@ -3,7 +3,7 @@
 ``run_tasks(fn, args, options)`` calls ``fn(*a)`` for every ``a`` in ``args``
 and returns one :class:`Outcome` per task, in input order, whatever happened:
 a task that raises becomes an outcome with ``error`` set and never stops the
-others (DESIGN.md §5). ``fn`` must be a module-level function taking and
+others (docs/design.md §5). ``fn`` must be a module-level function taking and
 returning picklable plain data (paths, names, numbers, dicts): e.g.
 :func:`wbmp.bench.runner.run_problem` or :func:`wbmp.batch.solve_file`.
 

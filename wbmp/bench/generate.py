@@ -75,7 +75,7 @@ class GeneratedProblem:
     ----------
     name : str
     data : dict
-        The problem as it is written to YAML (DESIGN.md §3).
+        The problem as it is written to YAML (docs/design.md §3).
     header : str
         Comment lines for the top of the file.
     approach : tuple

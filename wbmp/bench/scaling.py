@@ -62,7 +62,7 @@ def _box(size, x, y, yaw=0.0):
 
 
 def room_problem(width, height, n_boxes=0, seed=0, name=None) -> dict:
-    """Problem dict (DESIGN §3) of a generated room with one reach; exact sensing."""
+    """Problem dict (docs/design.md §3) of a generated room with one reach; exact sensing."""
     rng = np.random.default_rng(seed)
     W, H = float(width), float(height)
     obs = [

@@ -14,7 +14,7 @@ HELP = "validate a problem YAML file and print a summary of robot, world and goa
 
 def add_arguments(parser) -> None:
     """Register the positional ``problem`` argument."""
-    parser.add_argument("problem", help="problem YAML file (DESIGN.md §3)")
+    parser.add_argument("problem", help="problem YAML file (docs/design.md §3)")
 
 
 def run(args) -> int:

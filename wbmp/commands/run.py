@@ -1,5 +1,5 @@
 """``wbmp run PROBLEM.yaml -o run.json``: plan, then execute in simulation while the scene
-changes (DESIGN.md §3.2, §4.1), replanning from the robot's own Kinect frames.
+changes (docs/design.md §3.2, §4.1), replanning from the robot's own Kinect frames.
 
 Exit codes as ``wbmp solve``: 0 the goal was reached, 1 not (the status says why),
 2 bad input.
@@ -20,7 +20,7 @@ HELP = "plan and execute a problem in simulation while its scene changes (world.
 
 def add_arguments(parser) -> None:
     """Register the options of ``wbmp run``."""
-    parser.add_argument("problem", help="problem YAML file (DESIGN.md §3, with world.events)")
+    parser.add_argument("problem", help="problem YAML file (docs/design.md §3, with world.events)")
     parser.add_argument("-o", "--output", type=Path, help="write run.json here")
     parser.add_argument("--html", type=Path, help="write a meshcat HTML animation of the run")
     parser.add_argument("--json", action="store_true", help="print run.json on stdout (only that)")

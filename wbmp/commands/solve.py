@@ -1,7 +1,7 @@
 """``wbmp solve PROBLEM.yaml``: plan a reaching motion and write the solution.
 
 Progress goes to stderr; the result table to stdout (to stderr with ``--json``,
-which keeps stdout for the JSON document alone). Exit codes (DESIGN.md §4):
+which keeps stdout for the JSON document alone). Exit codes (docs/design.md §4):
 0 solved, 1 no solution found (the status says why), 2 bad input.
 
 Several problems (or ``-o`` naming a folder: an existing one or ending in ``/``)
@@ -32,7 +32,7 @@ def add_arguments(parser) -> None:
         "problem",
         nargs="+",
         metavar="PROBLEM",
-        help="problem YAML file(s) (DESIGN.md §3); several: a batch, -o names a folder",
+        help="problem YAML file(s) (docs/design.md §3); several: a batch, -o names a folder",
     )
     parser.add_argument(
         "-o", "--output", help="write the solution JSON here (a batch: into this folder)"

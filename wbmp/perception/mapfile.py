@@ -1,4 +1,4 @@
-"""A world built once: the versioned ``.npz`` map file of DESIGN.md §3.1 (``world.map``).
+"""A world built once: the versioned ``.npz`` map file of docs/design.md §3.1 (``world.map``).
 
 ``wbmp map build P.yaml -o house.npz`` writes, in one ``numpy.savez_compressed``
 archive:

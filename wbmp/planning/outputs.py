@@ -1,4 +1,4 @@
-"""Turn a timed, verified motion into a :class:`wbmp.solution.Solution` (DESIGN.md §4)."""
+"""Turn a timed, verified motion into a :class:`wbmp.solution.Solution` (docs/design.md §4)."""
 
 from __future__ import annotations
 

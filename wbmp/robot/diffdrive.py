@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 WHEEL_RADIUS = 0.125  # m, 0.25 m wheel diameter (Table 1.2)
-HALF_TRACK = 0.28  # m, assumed (DESIGN.md §2)
+HALF_TRACK = 0.28  # m, assumed (docs/design.md §2)
 ENCODER_LINES = 500  # points per revolution (Table 3.4)
 QUADRATURE = 4  # x4 decoding, assumed
 COUNTS_PER_REV = ENCODER_LINES * QUADRATURE  # 2000 counts per wheel revolution

@@ -1,4 +1,4 @@
-"""Velocity and acceleration limits of the RobuTER/ULM (DESIGN.md §2)."""
+"""Velocity and acceleration limits of the RobuTER/ULM (docs/design.md §2)."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Generate ``models/robuter_ulm.urdf`` and ``models/robuter_ulm.yaml`` from the thesis.
 
-The URDF is a 9-DoF chain (DESIGN.md §2): prismatic ``base_x``, prismatic
+The URDF is a 9-DoF chain (docs/design.md §2): prismatic ``base_x``, prismatic
 ``base_y``, revolute ``base_theta`` (all about world axes), then ``base_link``
 (R_B), the fixed mount of ``ulm_base`` (R_M) and the ULM arm from Table 2.1 in
 Modified Denavit–Hartenberg form (Craig 1986; thesis eq. 2.21):
@@ -31,13 +31,13 @@ import yaml
 from wbmp.robot import thesis
 from wbmp.robot.limits import RobotLimits
 
-#: base_link -> ulm_base (DESIGN.md §2), m.
+#: base_link -> ulm_base (docs/design.md §2), m.
 ULM_MOUNT = (0.30, 0.0, 0.44)
-#: base box in base_link, m (Table 1.2 placed as DESIGN.md §2).
+#: base box in base_link, m (Table 1.2 placed as docs/design.md §2).
 BASE_BOX_LO = (-0.44, -0.34, 0.0)
 BASE_BOX_HI = (0.585, 0.34, 0.44)
 WHEEL_RADIUS = thesis.WHEEL_DIAMETER_MM / 2000.0
-HALF_TRACK = 0.28  # assumed (DESIGN.md §2)
+HALF_TRACK = 0.28  # assumed (docs/design.md §2)
 #: kinect_link in base_link: position (m) and pitch (rad, positive = down).
 KINECT_XYZ = (0.50, 0.0, 0.90)
 KINECT_PITCH = math.radians(20.0)

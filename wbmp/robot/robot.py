@@ -57,7 +57,7 @@ def _group(name: str) -> str:
 
 
 class Robot:
-    """The 9-DoF RobuTER/ULM (DESIGN.md §2).
+    """The 9-DoF RobuTER/ULM (docs/design.md §2).
 
     Parameters
     ----------
@@ -87,7 +87,7 @@ class Robot:
         self.data = self.model.createData()
         self.joint_names = tuple(spec["joint_names"])
         if tuple(n for n in self.model.names[1:]) != self.joint_names:
-            raise InputError("URDF joints are not in the DESIGN.md order", file=self.urdf_path)
+            raise InputError("URDF joints are not in the docs/design.md order", file=self.urdf_path)
         self.nq = self.model.nq
         self._init_limits(spec)
         self._init_spheres(spec)

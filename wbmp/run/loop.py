@@ -1,6 +1,6 @@
 """``run()``: plan, then execute in simulation while the scene changes, replanning on the way.
 
-Timeline (simulated time ``t``, DESIGN.md §3.2 / §4.1):
+Timeline (simulated time ``t``, docs/design.md §3.2 / §4.1):
 
 1. The world is built from the problem at t = 0 and the first motion planned in it.
    The planner only ever sees the map: the run hands it a world without ground truth.
@@ -181,7 +181,7 @@ def run(
             stop=hand.stop,
             index=index,
         )
-        # DESIGN §4.1: from the frame that revealed the change (its fusion and the check
+        # docs/design.md §4.1: from the frame that revealed the change (its fusion and the check
         # included) to the new motion being ready
         lat = time.perf_counter() - t0
         stages = replan_stages(new, **result.timings[-1], latency_s=lat)

@@ -1,4 +1,4 @@
-"""The result of a run and its ``run.json`` (DESIGN.md §4.1)."""
+"""The result of a run and its ``run.json`` (docs/design.md §4.1)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Scene events of ``world.events`` (DESIGN.md §3.2): obstacles added, removed, moved at times.
+"""Scene events of ``world.events`` (docs/design.md §3.2): obstacles added, removed, moved at times.
 
 The planner is never told about them: ``wbmp run`` simulates the robot's Kinect
 frames of the true scene at each time, and ``wbmp solve`` plans in the scene at

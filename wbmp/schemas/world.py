@@ -1,4 +1,4 @@
-"""The ``world:`` part of the problem schema (DESIGN.md §3): bounds, obstacles, data files.
+"""The ``world:`` part of the problem schema (docs/design.md §3): bounds, obstacles, data files.
 
 Re-exported by :mod:`wbmp.problem`; see there for the loader.
 """
@@ -109,7 +109,7 @@ class SensingSpec(Spec):
         Base poses ``[x, y, theta]`` where frames are taken; empty: the planner chooses
         (the start pose at least).
     rate : float
-        Hz of the robot's own Kinect frames during ``wbmp run`` (DESIGN.md §3.2).
+        Hz of the robot's own Kinect frames during ``wbmp run`` (docs/design.md §3.2).
     """
 
     mode: str = "kinect"
@@ -144,9 +144,9 @@ class WorldSpec(Spec):
     unknown : str
         ``"free"`` or ``"occupied"``: how unseen voxels count.
     events : tuple of EventSpec
-        Scene changes during ``wbmp run`` (DESIGN.md §3.2); ignored by ``wbmp solve``.
+        Scene changes during ``wbmp run`` (docs/design.md §3.2); ignored by ``wbmp solve``.
     map : Path or None
-        A prebuilt map file (``wbmp map build``, DESIGN.md §3.1) used instead of
+        A prebuilt map file (``wbmp map build``, docs/design.md §3.1) used instead of
         ``occupancy_map`` / ``depth_frames`` / ``point_clouds`` / sensed obstacles;
         ``obstacles`` then only serve as ground truth.
     """

@@ -1,5 +1,5 @@
 """A run as a meshcat animation: the robot follows the commanded motion and obstacles
-appear, move and disappear at their event times (DESIGN.md §3.2).
+appear, move and disappear at their event times (docs/design.md §3.2).
 
 Each interval of constant scene (between event times) gets its own group of
 obstacle nodes; the animation makes a group visible only during its interval.

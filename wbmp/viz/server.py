@@ -1,4 +1,4 @@
-"""A live meshcat viewer bound to 127.0.0.1 (DESIGN.md §5: never every interface).
+"""A live meshcat viewer bound to 127.0.0.1 (docs/design.md §5: never every interface).
 
 :class:`LocalServer` runs :mod:`wbmp.viz._server_main` as a child process (its
 own session, killed on :meth:`LocalServer.close`, on context exit and at

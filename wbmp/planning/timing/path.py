@@ -325,7 +325,7 @@ def build_path(path_q, half_track=0.28, n_sub=8, arm_scale=ARM_SCALE) -> Geometr
     Parameters
     ----------
     path_q : array_like, shape (K, 9)
-        Knots in DESIGN order; K ≥ 2 distinct knots.
+        Knots in the order of docs/design.md §2; K ≥ 2 distinct knots.
     half_track : float
         l in m (weights turning in the path parameter).
     n_sub : int

@@ -225,7 +225,7 @@ def time_parameterise(
     Parameters
     ----------
     path_q : array_like, shape (K, 9)
-        Optimised knots (DESIGN order); θ may wrap, duplicates are removed.
+        Optimised knots (the order of docs/design.md §2); θ may wrap, duplicates are removed.
     limits : wbmp.robot.limits.RobotLimits
         Speed/acceleration bounds (forward, yaw, wheel rim, arm).
     half_track : float

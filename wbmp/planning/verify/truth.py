@@ -1,4 +1,4 @@
-"""After planning: how the motion fares against the ground-truth obstacles (DESIGN.md §3).
+"""After planning: how the motion fares against the ground-truth obstacles (docs/design.md §3).
 
 The planner decides everything from the map it perceived (occupancy, SDF,
 costmap) and its own self-collision model, never from ``world.primitives``:
