@@ -10,7 +10,7 @@ from wbmp.cli import main
 from wbmp.perception.costmap import BaseCostmap, footprint_clearance, free_components
 from wbmp.perception.occupancy import OccupancyGrid
 from wbmp.perception.primitives import primitives_from_problem
-from wbmp.perception.world import voxelise
+from wbmp.perception.world_map import voxelise
 from wbmp.problem import load_problem
 from wbmp.robot import load_robot
 

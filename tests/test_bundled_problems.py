@@ -7,7 +7,7 @@ import pytest
 
 from wbmp.perception.build import build_world
 from wbmp.perception.costmap import BaseCostmap, footprint_clearance
-from wbmp.perception.world import sdf_mask
+from wbmp.perception.world_map import sdf_mask
 from wbmp.problem import load_problem
 from wbmp.robot import load_robot
 

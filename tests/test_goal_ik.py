@@ -93,7 +93,7 @@ def test_step_qp_is_optimal_and_soft_only_when_infeasible():
 
 
 def _occupied_centres(world) -> np.ndarray:
-    from wbmp.perception.world import sdf_mask
+    from wbmp.perception.world_map import sdf_mask
 
     g = world.grid
     idx = np.argwhere(sdf_mask(g, world.unknown_as))

@@ -10,7 +10,7 @@ from wbmp.perception.incremental import MapFusion, update_sdf
 from wbmp.perception.primitives import primitive_from_spec, primitives_from_problem
 from wbmp.perception.sdf import SignedDistanceField
 from wbmp.perception.simulate import render_depth
-from wbmp.perception.world import sdf_mask
+from wbmp.perception.world_map import sdf_mask
 from wbmp.problem import ObstacleSpec, Problem
 
 

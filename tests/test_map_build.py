@@ -15,7 +15,7 @@ from wbmp.perception.column_sdf import column_types
 from wbmp.perception.occupancy import OccupancyGrid
 from wbmp.perception.primitives import Box, Cylinder, Sphere, inside_any
 from wbmp.perception.sdf import SignedDistanceField
-from wbmp.perception.world import voxelise
+from wbmp.perception.world_map import voxelise
 from wbmp.planning.verify.coal_check import voxel_mesh
 
 RES = 0.05

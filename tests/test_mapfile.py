@@ -12,8 +12,8 @@ from wbmp.errors import InputError
 from wbmp.perception import build_world
 from wbmp.perception.costmap import BaseCostmap
 from wbmp.perception.mapfile import load_map
-from wbmp.perception.world import sdf_mask
 from wbmp.perception.world_cache import WorldCache, world_key
+from wbmp.perception.world_map import sdf_mask
 from wbmp.problem import load_problem
 
 DATA = Path(__file__).parent / "data"

@@ -85,7 +85,7 @@ def test_world_of_a_ros_map_problem_uses_the_exact_field():
     from pathlib import Path
 
     from wbmp.perception import build_world
-    from wbmp.perception.world import sdf_mask
+    from wbmp.perception.world_map import sdf_mask
 
     problem = load_problem(Path(__file__).parent / "data/perception_problems/ros_map.yaml")
     world = build_world(problem)

@@ -13,7 +13,7 @@ from wbmp.perception.occupancy import OccupancyGrid
 from wbmp.perception.primitives import Box, Sphere
 from wbmp.perception.simulate import render_depth
 from wbmp.perception.sonar import integrate_sonar, simulate_sonar, sonar_points
-from wbmp.perception.world import voxelise
+from wbmp.perception.world_map import voxelise
 from wbmp.transforms import make_transform, planar_pose_matrix
 
 DATA = Path(__file__).parent / "data"

@@ -14,7 +14,7 @@ from wbmp.perception.projective import apply_frame, frame_voxels
 from wbmp.perception.sdf import SignedDistanceField
 from wbmp.perception.simulate import render_depth
 from wbmp.perception.truncated_edt import truncated_sq_edt
-from wbmp.perception.world import sdf_mask
+from wbmp.perception.world_map import sdf_mask
 from wbmp.problem import Problem
 from wbmp.transforms import make_transform
 

@@ -17,7 +17,7 @@ from wbmp.perception.costmap import BaseCostmap, band_blocked
 from wbmp.perception.incremental import MapFusion
 from wbmp.perception.primitives import Box
 from wbmp.perception.simulate import render_depth
-from wbmp.perception.world import sdf_mask
+from wbmp.perception.world_map import sdf_mask
 from wbmp.planning.core.kin import planner_kinematics
 from wbmp.planning.index import WorldIndex
 from wbmp.planning.pipeline import start_configuration
@@ -105,7 +105,7 @@ def test_repaired_path_keeps_the_old_path_outside_the_blocked_stretch(world, rob
     box = Box([0.5, 0.5, 0.6], T)
     g = world.grid
     inside = np.zeros(g.shape, bool)
-    from wbmp.perception.world import voxelise
+    from wbmp.perception.world_map import voxelise
 
     inside |= voxelise(g, [box])
     g.logodds[inside] = 3.0

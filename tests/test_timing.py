@@ -10,7 +10,7 @@ from wbmp.planning.timing.constraints import (
     BaseArmVelocityConstraint,
 )
 from wbmp.planning.timing.path import build_path
-from wbmp.planning.timing.reach import solve_stages
+from wbmp.planning.timing.reachability import solve_stages
 from wbmp.planning.timing.stage_rows import toppra_rows
 from wbmp.planning.timing.topp import (
     default_gridpoints,

@@ -22,7 +22,7 @@ class VoxelObstacles:
     """Occupied voxels of ``world`` as cubes, with a k-d tree of their centres."""
 
     def __init__(self, world):
-        from wbmp.perception.world import sdf_mask
+        from wbmp.perception.world_map import sdf_mask
 
         g = world.grid
         mask = sdf_mask(g, world.unknown_as)

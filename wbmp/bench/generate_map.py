@@ -132,10 +132,10 @@ def start_on_route(site, approach, rng, route=(MIN_ROUTE, np.inf)):
 
     The base must be able to drive from it to the approach pose along the 2-D route
     (turn in place and drive straight, every pose clear of the map by the default
-    clearance: :func:`wbmp.planning.seed.route.route_poses`).
+    clearance: :func:`wbmp.planning.seed.base_route.route_poses`).
     """
     from wbmp.perception.costmap import footprint_clearance
-    from wbmp.planning.seed.route import route_poses
+    from wbmp.planning.seed.base_route import route_poses
 
     ctx, cm = site.ctx, site.ctx.costmap
     approach_centre = ctx.footprint_centre(approach)

@@ -15,7 +15,7 @@ from wbmp.perception.occupancy import OccupancyGrid
 from wbmp.perception.primitives import Box, Cylinder, Sphere
 from wbmp.perception.sdf import SignedDistanceField
 from wbmp.perception.simulate import render_depth
-from wbmp.perception.world import sdf_mask
+from wbmp.perception.world_map import sdf_mask
 from wbmp.transforms import make_transform, rot_y, rot_z
 
 

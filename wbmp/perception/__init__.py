@@ -32,7 +32,7 @@ from wbmp.perception.rosmap import extrude_into, read_map, slice_grid, write_map
 from wbmp.perception.sdf import SignedDistanceField
 from wbmp.perception.simulate import render_depth
 from wbmp.perception.sonar import integrate_sonar, sonar_points
-from wbmp.perception.world import World
+from wbmp.perception.world_map import World
 
 __all__ = [
     "Box",

@@ -40,7 +40,7 @@ from wbmp.perception.primitives import primitives_from_problem
 from wbmp.perception.rosmap import extrude_into, read_map
 from wbmp.perception.sdf import SignedDistanceField
 from wbmp.perception.simulate import render_depth
-from wbmp.perception.world import FLOOR_HEIGHT, World, sdf_mask, voxelise
+from wbmp.perception.world_map import FLOOR_HEIGHT, World, sdf_mask, voxelise
 from wbmp.transforms import pose_wxyz_to_matrix
 
 log = logging.getLogger("wbmp")

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
-from wbmp.perception.world import sdf_mask
+from wbmp.perception.world_map import sdf_mask
 
 #: the base's height band, m: a voxel of the SDF mask with its centre in it blocks the base
 Z_BAND = (0.03, 0.50)

@@ -32,7 +32,7 @@ from scipy import ndimage
 from wbmp.perception.camera import KinectIntrinsics
 from wbmp.perception.projective import apply_frame, frame_voxels
 from wbmp.perception.truncated_edt import clipped_signed_box, reach
-from wbmp.perception.world import FLOOR_HEIGHT, sdf_mask
+from wbmp.perception.world_map import FLOOR_HEIGHT, sdf_mask
 from wbmp.transforms import pose_wxyz_to_matrix
 
 #: default truncation of the SDF kept during a run, m (largest sphere 0.084 + clearance + margin)

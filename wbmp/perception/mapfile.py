@@ -29,7 +29,7 @@ from wbmp.errors import InputError
 from wbmp.perception.costmap import BaseCostmap
 from wbmp.perception.occupancy import OccupancyGrid, OccupancyParams
 from wbmp.perception.sdf import SignedDistanceField
-from wbmp.perception.world import World, sdf_mask
+from wbmp.perception.world_map import World, sdf_mask
 from wbmp.version import __version__
 
 FORMAT = "wbmp-map"

@@ -21,8 +21,8 @@ import time
 from collections import OrderedDict
 
 from wbmp.perception.build import build_world
-from wbmp.perception.world import sdf_mask
 from wbmp.perception.world_cache import world_key
+from wbmp.perception.world_map import sdf_mask
 from wbmp.planning.core.context import PlanningContext
 from wbmp.planning.core.kin import planner_kinematics
 from wbmp.planning.verify.coal_check import MotionVerifier

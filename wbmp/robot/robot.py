@@ -163,9 +163,7 @@ class Robot:
 
     def fk(self, q, frame: str = "ulm_tool") -> np.ndarray:
         """World pose (4, 4) of ``frame`` at configuration ``q`` (9,)."""
-        q = self._check_q(q)
-        pin.framesForwardKinematics(self.model, self.data, q)
-        return self.data.oMf[self.frame_id(frame)].homogeneous.copy()
+        return frame_pose(self.model, self.data, self._check_q(q), self.frame_id(frame))
 
     def tool_pose(self, q) -> np.ndarray:
         """World pose (4, 4) of ``ulm_tool`` (R_E)."""
@@ -277,3 +275,10 @@ def resolve_model(name_or_path) -> Path:
 def load_robot(name_or_path="robuter_ulm") -> Robot:
     """Load (and cache) a robot by model name or model YAML path."""
     return _load_cached(str(resolve_model(name_or_path)))
+
+
+def frame_pose(model, data, q, frame_id: int) -> np.ndarray:
+    """World pose (4, 4) of frame ``frame_id`` at ``q`` (9,), computed in pinocchio ``data``
+    (the one forward-kinematics pass every numeric pose of the robot goes through)."""
+    pin.framesForwardKinematics(model, data, q)
+    return data.oMf[frame_id].homogeneous.copy()

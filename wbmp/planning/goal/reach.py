@@ -16,6 +16,7 @@ import numpy as np
 import pinocchio as pin
 
 from wbmp.planning.core.kin import planner_kinematics
+from wbmp.robot.robot import frame_pose
 
 
 @dataclass(frozen=True)
@@ -72,9 +73,8 @@ class ReachKinematics:
         self._self = _self_distance_function(robot)
 
     def tool_pose(self, q) -> np.ndarray:
-        """World tool pose (4, 4) at q (9,)."""
-        pin.framesForwardKinematics(self.model, self.data, np.asarray(q, float))
-        return self.data.oMf[self.tool_id].homogeneous.copy()
+        """World tool pose (4, 4) at q (9,) (in this object's own pinocchio data)."""
+        return frame_pose(self.model, self.data, np.asarray(q, float), self.tool_id)
 
     def state(self, q) -> ReachState:
         """All of :class:`ReachState` at q (9,)."""

@@ -1,6 +1,6 @@
 """The two TOPP-RA backends of :func:`wbmp.planning.timing.topp.time_parameterise`.
 
-``solve_reach`` (default): :mod:`wbmp.planning.timing.reach`, each stage's two-variable
+``solve_reach`` (default): :mod:`wbmp.planning.timing.reachability`, each stage's two-variable
 LP in closed form in NumPy, on every spline piece split in :data:`REACH_SPLIT` stages,
 under the rows of :mod:`wbmp.planning.timing.stage_rows`. ``solve_toppra``: toppra's
 seidel solver with the constraint objects of :mod:`wbmp.planning.timing.constraints`.
@@ -21,7 +21,7 @@ from wbmp.planning.timing.constraints import (
     BaseArmVelocityConstraint,
 )
 from wbmp.planning.timing.path import GeometricPath
-from wbmp.planning.timing.reach import solve_stages
+from wbmp.planning.timing.reachability import solve_stages
 from wbmp.planning.timing.stage_rows import limit_rows, toppra_rows
 from wbmp.planning.timing.toppra_import import algo, toppra
 
@@ -138,7 +138,7 @@ def solve_reach(
     extra_constraints=(),
     gridpoints=None,
 ):
-    """Reachability TOPP-RA in NumPy (:mod:`~wbmp.planning.timing.reach`), rest to rest,
+    """Reachability TOPP-RA in NumPy (:mod:`~wbmp.planning.timing.reachability`), rest to rest,
     under the rows of :func:`~wbmp.planning.timing.stage_rows.limit_rows`.
 
     Same arguments and returns as :func:`solve_toppra` (``n_grid`` None: the breakpoints);

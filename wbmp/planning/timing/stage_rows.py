@@ -1,4 +1,4 @@
-"""Stage rows A u + B x ≤ G for :mod:`wbmp.planning.timing.reach`.
+"""Stage rows A u + B x ≤ G for :mod:`wbmp.planning.timing.reachability`.
 
 On stage i (s_i … s_{i+1}, length Δ) the parameterisation has u = s̈ constant and
 x(s) = ṡ² = x_i + 2 u (s − s_i), so at the point s = s_i + f Δ:

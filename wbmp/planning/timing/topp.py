@@ -4,7 +4,7 @@ The path (``wbmp.planning.timing.path.build_path``) is parameterised by
 reachability analysis (TOPP-RA, Pham & Pham, IEEE T-RO 2018) under the exact
 base and wheel constraints, rest to rest, by one of two backends:
 
-* ``"reach"`` (default): :mod:`wbmp.planning.timing.reach`, each stage's
+* ``"reach"`` (default): :mod:`wbmp.planning.timing.reachability`, each stage's
   two-variable LP in closed form in NumPy, on a grid of every spline piece split
   in :data:`REACH_SPLIT` (rows of :mod:`wbmp.planning.timing.stage_rows`);
 * ``"toppra"``: toppra's seidel solver with the constraint objects of
