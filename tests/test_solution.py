@@ -120,9 +120,12 @@ def test_runtime_attributes_stay_out_of_json():
     sol = _solution()
     sol.world = object()
     sol.problem_spec = load_problem(MINIMAL)
-    sol.anything_else = "runtime"
+    sol.penetration = 0.01
     doc = json.loads(sol.to_json())
-    assert "world" not in doc and "problem_spec" not in doc and "anything_else" not in doc
+    assert not {"world", "problem_spec", "penetration", "verified"} & set(doc)
+    # a Solution carries only the fields it declares
+    with pytest.raises(AttributeError):
+        sol.anything_else = "runtime"
     assert doc["problem"] == "minimal"
 
 

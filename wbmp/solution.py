@@ -305,7 +305,7 @@ class VerifiedMotion:
     samples: np.ndarray
 
 
-@dataclass
+@dataclass(slots=True)
 class Solution:
     """Result of :func:`wbmp.planning.plan` (docs/design.md §4).
 

@@ -65,6 +65,8 @@ class RunResult:
     executed : dict
         ``t`` (K,) and ``q`` (K, 9): the simulated robot's tracked poses (encoder odometry,
         Kanayama controller, wheel slip), arm as commanded.
+    world : World or None
+        The run's map at its end (runtime only, never in ``run.json``).
     """
 
     problem: object
@@ -77,6 +79,7 @@ class RunResult:
     true_clearance: np.ndarray = field(default_factory=lambda: np.zeros(0))
     executed: dict = field(default_factory=dict)
     wall_time_s: float = 0.0
+    world: object = field(default=None, repr=False)
 
     @property
     def success(self) -> bool:
