@@ -13,8 +13,10 @@ is ``solved`` **and** the check passes.
 
 Planners are looked up by name in :data:`PLANNERS` (``wbmp``, ``ompl``,
 ``ompl_rs``, ``sequential``); :func:`register_planner` adds more (a factory
-``robot -> object with plan(problem, world=...) -> Solution``). A planner
-given as ``(name, factory)`` is used without registering.
+``robot -> object with plan(problem, world=...) -> Solution``; a planner whose
+``plan`` also takes ``index=`` gets the world's shared
+:class:`~wbmp.planning.index.WorldIndex`). A planner given as ``(name, factory)`` is
+used without registering.
 
 Parallel and distributed runs go through :func:`wbmp.bench.executor.run_tasks`:
 one task per problem, the unit of work being :func:`run_problem`
@@ -29,6 +31,7 @@ died has ``retried > 0`` in its records.
 
 from __future__ import annotations
 
+import inspect
 import logging
 import time
 from dataclasses import dataclass, field
@@ -275,14 +278,16 @@ def run_problem(path, planners=DEFAULT_PLANNERS, repeat: int = 1, warmup=True):
     out = []
     for name, factory in _resolve(planners):
         planner, key = _planner(name, factory, robot)
+        takes_index = "index" in inspect.signature(planner.plan).parameters
+        shared = {"index": index} if takes_index else {}
         if warmup and hasattr(planner, "prepare"):
             planner.prepare(problem)  # untimed: the NLP of each knot count, once per process
         if warmup and key not in _CACHE["warm"]:
-            planner.plan(problem, world=world, index=index)  # untimed warm-up
+            planner.plan(problem, world=world, **shared)  # untimed warm-up
             _CACHE["warm"].add(key)
         for k in range(int(repeat)):
             t0 = time.perf_counter()
-            sol = planner.plan(problem, world=world, index=index)
+            sol = planner.plan(problem, world=world, **shared)
             wall = time.perf_counter() - t0
             chk = independent_check(problem, world, robot, sol)
             ts = sol.timing_s
