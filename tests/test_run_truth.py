@@ -14,7 +14,7 @@ from wbmp.perception.primitives import primitive_from_spec
 from wbmp.planning.verify.coal_check import MotionVerifier
 from wbmp.problem import load_problem
 from wbmp.robot import load_robot
-from wbmp.run.truth import CONTACT_TOL, contact_warning
+from wbmp.run.true_clearance import CONTACT_TOL, contact_warning
 from wbmp.schemas.events import obstacles_at
 
 BOX = Path(__file__).resolve().parents[1] / "problems" / "dynamic" / "box_dropped.yaml"

@@ -7,7 +7,7 @@ import pytest
 
 from wbmp.perception import build_world
 from wbmp.planning import Planner
-from wbmp.planning.planner import world_index
+from wbmp.planning.index import WorldIndex
 from wbmp.planning.seed.base_route import base_route
 from wbmp.planning.seed.lattice import SeedOptions
 from wbmp.planning.seed.plan import plan_seed
@@ -16,7 +16,7 @@ from wbmp.robot import load_robot
 
 ROOT = Path(__file__).parent.parent
 DATA = Path(__file__).parent / "data"
-#: base box in base_link (DESIGN.md §2), m
+#: base box in base_link (docs/design.md §2), m
 BOX_X, BOX_Y = (-0.44, 0.585), (-0.34, 0.34)
 
 
@@ -41,7 +41,7 @@ def house(robot):
         }
     )
     world = build_world(problem, robot)
-    ctx, _ = world_index(world, robot, 0.05)
+    ctx, _ = WorldIndex(world).context(robot, 0.05)
     return ctx
 
 

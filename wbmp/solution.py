@@ -1,7 +1,7 @@
-"""The planning result (DESIGN.md §4) and its JSON / CSV forms.
+"""The planning result (docs/design.md §4) and its JSON / CSV forms.
 
 A :class:`Solution` holds NumPy arrays (``q`` of shape (N, 9)); ``to_json``
-writes exactly the document of DESIGN.md §4, ``from_json`` reads it back and
+writes exactly the document of docs/design.md §4, ``from_json`` reads it back and
 checks it against ``wbmp/schemas/solution.schema.json``. Runtime attributes
 (``world``, ``problem_spec`` or anything else you attach) never go to JSON.
 """
@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from wbmp import __version__
 from wbmp.errors import InputError
+from wbmp.version import __version__
 
 __all__ = [
     "JOINT_NAMES",
@@ -31,11 +31,12 @@ __all__ = [
     "Status",
     "StageTiming",
     "Trajectory",
+    "VerifiedMotion",
     "read_csv",
     "validate_solution_json",
 ]
 
-#: The 9-vector order of DESIGN.md §2.
+#: The 9-vector order of docs/design.md §2.
 JOINT_NAMES = ("base_x", "base_y", "base_theta", *(f"ulm_q{i}" for i in range(1, 7)))
 SCHEMA_PATH = Path(__file__).resolve().parent / "schemas" / "solution.schema.json"
 _CMD = ("v", "omega", "wheel_left", "wheel_right")
@@ -135,7 +136,7 @@ class Trajectory:
     t : ndarray, shape (M,)
         Sample times in s, from 0 every ``sample_dt``.
     q, qd, qdd : ndarray, shape (M, 9)
-        Positions (m, rad), velocities and accelerations in DESIGN order.
+        Positions (m, rad), velocities and accelerations in the order of docs/design.md §2.
     base_cmd : BaseCommand
     """
 
@@ -292,9 +293,21 @@ class StageTiming(_WithExtra):
     extra: dict = field(default_factory=dict)
 
 
-@dataclass
+@dataclass(frozen=True)
+class VerifiedMotion:
+    """The samples the planner's exact check went through (runtime only, never in JSON):
+    ``q`` (N, 9) the checked ``Solution.trajectory.q`` (that very array), ``step`` (m) the
+    largest travel of any robot point between samples, ``samples`` (S, 9) ``q`` resampled
+    at ``step`` (the truth report reuses them; ``metrics.verified_samples`` is S)."""
+
+    q: np.ndarray
+    step: float
+    samples: np.ndarray
+
+
+@dataclass(slots=True)
 class Solution:
-    """Result of :func:`wbmp.planning.plan` (DESIGN.md §4).
+    """Result of :func:`wbmp.planning.plan` (docs/design.md §4).
 
     Attributes
     ----------
@@ -310,8 +323,16 @@ class Solution:
     warnings : list of str
         Things the user must know about a result, e.g. that the motion enters a true
         obstacle the map missed (:mod:`wbmp.planning.verify.truth`); written only when any.
+    problem_file : str or None
+        The problem's YAML file, when it came from one (in the JSON).
     world, problem_spec : object
-        Runtime only (the World and the Problem), never serialised.
+        Runtime only (the World planned in and the Problem object whose name is
+        ``problem``), never serialised.
+    penetration : float
+        Runtime only: depth (m, >= 0) of the contact the exact check found when it
+        rejected the motion (0 otherwise); the planner re-optimises a small one.
+    verified : VerifiedMotion or None
+        Runtime only: the samples the exact check went through (see VerifiedMotion).
     """
 
     problem: str
@@ -329,6 +350,8 @@ class Solution:
     warnings: list = field(default_factory=list)
     world: object = field(default=None, repr=False, compare=False)
     problem_spec: object = field(default=None, repr=False, compare=False)
+    penetration: float = field(default=0.0, repr=False, compare=False)
+    verified: VerifiedMotion | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
         if self.status not in Status.ALL:
@@ -369,7 +392,7 @@ class Solution:
         return cls(problem=problem_name, status=status, message=message, timing_s=timing, **kwargs)
 
     def to_dict(self) -> dict:
-        """The JSON document of DESIGN.md §4 as plain data."""
+        """The JSON document of docs/design.md §4 as plain data."""
         return {
             "wbmp_version": self.wbmp_version,
             "problem": self.problem,
@@ -448,6 +471,7 @@ class Solution:
 
 @functools.lru_cache(maxsize=1)
 def _validator():
+    # lazy: jsonschema loads only when a document is validated
     import jsonschema
 
     schema = json.loads(SCHEMA_PATH.read_text())
@@ -462,6 +486,7 @@ def validate_solution_json(obj) -> None:
     InputError
         With the JSON path of the first error (e.g. ``trajectory.q[3]``).
     """
+    # lazy: jsonschema loads only when a document is validated
     import jsonschema
 
     errors = list(_validator().iter_errors(obj))

@@ -3,7 +3,7 @@
 ``run_tasks(fn, args, options)`` calls ``fn(*a)`` for every ``a`` in ``args``
 and returns one :class:`Outcome` per task, in input order, whatever happened:
 a task that raises becomes an outcome with ``error`` set and never stops the
-others (DESIGN.md §5). ``fn`` must be a module-level function taking and
+others (docs/design.md §5). ``fn`` must be a module-level function taking and
 returning picklable plain data (paths, names, numbers, dicts): e.g.
 :func:`wbmp.bench.runner.run_problem` or :func:`wbmp.batch.solve_file`.
 
@@ -35,9 +35,10 @@ from __future__ import annotations
 import concurrent.futures as cf
 import logging
 import multiprocessing as mp
+import uuid
 from dataclasses import dataclass
 
-from wbmp.errors import InputError
+from wbmp.errors import InputError, require
 
 log = logging.getLogger("wbmp")
 
@@ -198,8 +199,6 @@ def _suspicious(dask_scheduler=None, keys=()):
 
 
 def _dask(fn, args, options, on_done):
-    from wbmp.errors import require
-
     require("dask", "dask", "--executor dask")
     distributed = require("distributed", "dask", "--executor dask")
     if not log.isEnabledFor(logging.DEBUG):  # the scheduler's INFO chatter, unless --debug
@@ -223,8 +222,6 @@ def _dask(fn, args, options, on_done):
 
 
 def _dask_run(client, distributed, fn, args, options, on_done):
-    import uuid
-
     tag = uuid.uuid4().hex[:8]  # keys unique on a shared cluster
     futs = [
         client.submit(fn, *a, key=f"{fn.__name__}-{tag}-{i}", pure=False, retries=options.retries)

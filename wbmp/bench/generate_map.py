@@ -2,7 +2,7 @@
 
 The map is extruded to ``wall_height`` over its whole extent (unknown cells count
 as occupied: they are walls or unexplored space) and indexed exactly as the
-planner does (:func:`wbmp.planning.planner.world_index`: base costmap, the
+planner does (:class:`wbmp.planning.index.WorldIndex`: base costmap, the
 components where the base's inscribed circle fits, obstacle-aware distances).
 Each problem is drawn from ``numpy.random.default_rng([seed, index])``:
 
@@ -78,7 +78,7 @@ def map_world(map_yaml, bounds=None, unknown="occupied") -> dict:
 def index_map(map_yaml, bounds=None, unknown="occupied", robot=None) -> MapSite:
     """Build and index the world of ``map_yaml`` once (see the module docstring)."""
     from wbmp.perception import build_world
-    from wbmp.planning.planner import world_index
+    from wbmp.planning.index import WorldIndex
     from wbmp.problem import Problem
     from wbmp.robot import load_robot
 
@@ -90,7 +90,7 @@ def index_map(map_yaml, bounds=None, unknown="occupied", robot=None) -> MapSite:
         {"start": {"base": [*mid, 0.0]}, "goal": {"base": [*mid, 0.0]}, "world": world}
     )
     w = build_world(problem, robot)
-    ctx, _ = world_index(w, robot, 0.05)
+    ctx, _ = WorldIndex(w).context(robot, 0.05)
     counts = np.bincount(ctx.labels.ravel())
     counts[0] = 0
     return MapSite(Path(map_yaml), world, ctx, w.sdf, int(np.argmax(counts)))
@@ -110,7 +110,7 @@ def _flat_face_targets(site, offset):
 
 def _site_ok(site, xy, normal, offset, rng):
     """(approach pose (3,), approach centre (2,)) when the face at ``xy`` is roomy, else None."""
-    from wbmp.planning.core.costmap import footprint_clearance
+    from wbmp.perception.costmap import footprint_clearance
 
     ctx, cm = site.ctx, site.ctx.costmap
     tangent = np.array([-normal[1], normal[0]])
@@ -127,15 +127,15 @@ def _site_ok(site, xy, normal, offset, rng):
     return (base, centre) if clr >= APPROACH_CLEARANCE else None
 
 
-def _start(site, approach, rng, route=(MIN_ROUTE, np.inf)):
+def start_on_route(site, approach, rng, route=(MIN_ROUTE, np.inf)):
     """A start pose (3,) ``route`` m (obstacle-aware) from the approach pose, or None.
 
     The base must be able to drive from it to the approach pose along the 2-D route
     (turn in place and drive straight, every pose clear of the map by the default
-    clearance: :func:`wbmp.planning.seed.route.route_poses`).
+    clearance: :func:`wbmp.planning.seed.base_route.route_poses`).
     """
-    from wbmp.planning.core.costmap import footprint_clearance
-    from wbmp.planning.seed.route import route_poses
+    from wbmp.perception.costmap import footprint_clearance
+    from wbmp.planning.seed.base_route import route_poses
 
     ctx, cm = site.ctx, site.ctx.costmap
     approach_centre = ctx.footprint_centre(approach)
@@ -176,7 +176,7 @@ def map_problem(site, seed: int, index: int, out_dir, route=(MIN_ROUTE, np.inf),
         target = np.r_[xy, z]
         if site.sdf.query(target[None])[0] < offset - 0.5 * cm.resolution:
             continue
-        start, length = _start(site, ok[0], rng, route)
+        start, length = start_on_route(site, ok[0], rng, route)
         if start is None:
             continue
         return _problem(site, seed, index, out_dir, target, offset, start, length, ok[0], name)

@@ -30,9 +30,15 @@ import tracemalloc
 
 import numpy as np
 
+from wbmp.bench.generate_map import index_map, map_problem, start_on_route
 from wbmp.bench.report import STAGES
 from wbmp.bench.runner import EVALUATIONS
 from wbmp.paths import problems_dir
+from wbmp.perception import build_world
+from wbmp.planning import Planner
+from wbmp.planning.index import WorldIndex
+from wbmp.problem import Problem
+from wbmp.robot import load_robot
 
 log = logging.getLogger("wbmp")
 
@@ -56,7 +62,7 @@ def _box(size, x, y, yaw=0.0):
 
 
 def room_problem(width, height, n_boxes=0, seed=0, name=None) -> dict:
-    """Problem dict (DESIGN §3) of a generated room with one reach; exact sensing."""
+    """Problem dict (docs/design.md §3) of a generated room with one reach; exact sensing."""
     rng = np.random.default_rng(seed)
     W, H = float(width), float(height)
     obs = [
@@ -109,7 +115,6 @@ def house_cases() -> list:
     Route series: one target (with its roomy approach) and starts drawn at each route
     length, so only the drive grows. Area series: the ~5 m case in growing windows.
     """
-    from wbmp.bench.generate_map import _start, index_map, map_problem
 
     site = index_map(HOUSE_MAP)
     far = map_problem(site, 3, 0, HOUSE_MAP.parent, route=ROUTES[-1])
@@ -120,7 +125,7 @@ def house_cases() -> list:
     for k, (lo, hi) in enumerate(ROUTES):
         d = copy.deepcopy(far.data)
         d["world"]["occupancy_map"] = str(HOUSE_MAP.resolve())
-        start, route = _start(site, approach, np.random.default_rng([3, k]), (lo, hi))
+        start, route = start_on_route(site, approach, np.random.default_rng([3, k]), (lo, hi))
         if start is None:
             continue
         d["start"]["base"] = [round(float(v), 3) for v in start]
@@ -154,29 +159,25 @@ def scaling_cases() -> list:
 
 def run_case(problem_dict, planner) -> dict:
     """Time and memory figures of one generated problem (see the module docstring)."""
-    from wbmp.perception import build_world
-    from wbmp.problem import Problem
-    from wbmp.robot import load_robot
 
     problem = Problem.from_dict(problem_dict)
     robot = load_robot(problem.robot_path)
     tracemalloc.start()
     t0 = time.perf_counter()
     world = build_world(problem, robot)
-    from wbmp.planning.planner import world_index
-
-    world_index(world, robot, problem.options.clearance)  # the per-world index is the world's
+    index = WorldIndex(world)
+    index.context(robot, problem.options.clearance)  # the per-world index, built once
     map_s = time.perf_counter() - t0
     map_peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     planner.prepare(problem)  # untimed: the NLP of each knot count, once per process
     t0 = time.perf_counter()
-    sol = planner.plan(problem, world=world)
+    sol = planner.plan(problem, world=world, index=index)
     # as the bench: the post-planning evaluations (truth report, execution check) left out
     evaluations = sum(float((sol.timing_s.extra or {}).get(k, 0.0)) for k in EVALUATIONS)
     plan_s = time.perf_counter() - t0 - evaluations
     tracemalloc.start()
-    planner.plan(problem, world=world)
+    planner.plan(problem, world=world, index=index)
     plan_peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     ts = sol.timing_s
@@ -200,11 +201,11 @@ def run_case(problem_dict, planner) -> dict:
 
 def run_scaling(progress: bool = True) -> list:
     """Run both series with one wbmp planner (warmed up on the first case); list of rows."""
+    # lazy: rich loads only for terminal output
     from rich.console import Console
-    from rich.progress import Progress
 
-    from wbmp.planning import Planner
-    from wbmp.problem import Problem
+    # lazy: rich loads only for terminal output
+    from rich.progress import Progress
 
     cases = scaling_cases()
     planner = Planner()
@@ -224,7 +225,10 @@ def run_scaling(progress: bool = True) -> list:
 
 def render_scaling(rows, console=None) -> None:
     """Print the scaling rows as a rich table."""
+    # lazy: rich loads only for terminal output
     from rich.console import Console
+
+    # lazy: rich loads only for terminal output
     from rich.table import Table
 
     console = console or Console()

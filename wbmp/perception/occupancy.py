@@ -22,11 +22,15 @@ sonar readings are ray-sampled at half-voxel spacing.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
 from wbmp.errors import InputError
+from wbmp.perception.camera import backproject, valid_mask
+from wbmp.perception.heap import retain_heap
+from wbmp.perception.projective import apply_frame, frame_voxels
 
 
 def logit(p: float) -> float:
@@ -101,6 +105,12 @@ class OccupancyGrid:
                 )
             self.logodds = logodds
 
+    def use_sensor_model(self, p_hit: float, p_miss: float) -> None:
+        """From now on fuse returns with these hit / miss probabilities (the log-odds so far
+        are kept; ``params`` says the model in use)."""
+        self.params = dataclasses.replace(self.params, p_hit=p_hit, p_miss=p_miss)
+        self.l_hit, self.l_miss = logit(p_hit), logit(p_miss)
+
     @classmethod
     def from_bounds(cls, bounds, resolution, params=None) -> OccupancyGrid:
         """Grid covering ``bounds`` ((3,), (3,)) m, rounded up to whole voxels."""
@@ -139,13 +149,15 @@ class OccupancyGrid:
         s[self.logodds < self.l_free] = 0
         return s
 
-    def occupied_mask(self, unknown_as: str = "free") -> np.ndarray:
-        """Bool (nx, ny, nz) of voxels that count as obstacles."""
+    def occupied_mask(self, unknown_as: str = "free", xy=None) -> np.ndarray:
+        """Bool (nx, ny, nz) of voxels that count as obstacles (``xy``: a pair of x and y
+        slices, the mask of those columns only)."""
         if unknown_as not in ("free", "occupied"):
             raise InputError(f"unknown_as must be 'free' or 'occupied', got {unknown_as!r}")
+        lo = self.logodds if xy is None else self.logodds[xy[0], xy[1]]
         if unknown_as == "free":
-            return self.logodds > self.l_occ
-        return self.logodds >= self.l_free
+            return lo > self.l_occ
+        return lo >= self.l_free
 
     def counts(self) -> dict:
         """Number of occupied / free / unknown voxels."""
@@ -261,9 +273,6 @@ class OccupancyGrid:
         if not clear_beyond_range:
             self.integrate_depth_raycast(depth, intr, T_world_cam, floor_height, False)
             return
-        from wbmp.perception.heap import retain_heap
-        from wbmp.perception.projective import apply_frame, frame_voxels
-
         retain_heap()  # see wbmp.perception.heap: a frame's temporaries stay mapped
         T = np.asarray(T_world_cam, float)
         apply_frame(self, frame_voxels(self, depth, intr, T, floor_height))
@@ -273,8 +282,6 @@ class OccupancyGrid:
     ) -> None:
         """:meth:`integrate_depth` in float64: per-point hits (back-projected returns) and
         misses over one whole frustum box; the reference the projective fusion is tested on."""
-        from wbmp.perception.camera import backproject, valid_mask
-
         depth = np.asarray(depth, float)
         valid = valid_mask(depth, intr)
         d = np.where(valid, depth, 0.0)

@@ -22,6 +22,7 @@ import numpy as np
 from scipy import ndimage
 
 from wbmp.errors import InputError
+from wbmp.perception.column_sdf import column_signed_distance
 from wbmp.perception.truncated_edt import truncated_sq_edt
 
 
@@ -114,7 +115,6 @@ class SignedDistanceField:
             return cls(np.full(mask.shape, big), origin, res)
         if mask.all():
             return cls(np.full(mask.shape, -big), origin, res)
-        from wbmp.perception.column_sdf import column_signed_distance
 
         vals = column_signed_distance(mask, res)  # extruded maps: 2-D transforms only
         if vals is not None:
@@ -204,6 +204,7 @@ class SignedDistanceField:
             ``x (3) -> sdf (1)``; values are trilinear on the same samples as
             :meth:`query`. Cropping keeps the build cost and the table small.
         """
+        # lazy: CasADi is heavy; loaded on first use
         import casadi as ca
 
         f = (

@@ -18,12 +18,11 @@ checked samples, less than half a 5 cm voxel.
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 
 import numpy as np
 
-#: floor layer left out of the swept volume, m (as wbmp.perception.world.FLOOR_HEIGHT)
+#: floor layer left out of the swept volume, m (as wbmp.perception.world_map.FLOOR_HEIGHT)
 FLOOR_HEIGHT = 0.05
 
 
@@ -168,30 +167,3 @@ def unseen_swept(grid, robot, t, Q, stride: int = 2) -> UnseenReport:
     return UnseenReport(
         float(swept.sum() * vox), float(unseen.sum() * vox), first_t, first_xyz, box_lo, box_hi
     )
-
-
-def sensed_map(problem) -> bool:
-    """True when the problem's map comes from sensors (simulated Kinect views of its
-    primitives, depth frames, point clouds or a ROS bag), not from exact geometry."""
-    w = problem.world
-    if getattr(w, "map", None) is not None:
-        return False
-    kinect = getattr(w.sensing, "mode", "kinect") == "kinect" and bool(w.obstacles)
-    recorded = bool(w.depth_frames) or bool(w.point_clouds) or getattr(w, "rosbag", None)
-    return bool(kinect or recorded)
-
-
-def add_unseen_report(solution, world, robot, problem) -> UnseenReport | None:
-    """For a solved motion in a sensed map: record the unseen swept volume in
-    ``solution.metrics.extra`` and, when some is swept, one line in ``solution.warnings``
-    (its time in ``timing_s.extra["unseen_report"]``, outside the total)."""
-    if not solution.success or not sensed_map(problem) or len(solution.trajectory.t) == 0:
-        return None
-    t0 = time.perf_counter()
-    tr = solution.trajectory
-    rep = unseen_swept(world.grid, robot, tr.t, tr.q)
-    solution.metrics.extra.update(rep.metrics())
-    solution.timing_s.extra["unseen_report"] = time.perf_counter() - t0
-    if rep.warning:
-        solution.warnings.append(rep.warning)
-    return rep

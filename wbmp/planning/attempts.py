@@ -20,7 +20,10 @@ import time
 from dataclasses import dataclass
 
 from wbmp.planning import profiling
-from wbmp.solution import Solution, StageTiming, Status
+from wbmp.planning.goal.ik import iter_goal_configurations
+from wbmp.planning.outputs import build_solution
+from wbmp.planning.timing.robust import time_parameterise_robust
+from wbmp.solution import Solution, StageTiming, Status, VerifiedMotion
 
 log = logging.getLogger("wbmp")
 
@@ -113,7 +116,6 @@ class Outcome:
 def goal_candidates(ctx, q_start, goal, options):
     """Lazy goal configurations (``iter_goal_configurations``) of a :class:`GoalSpec`,
     ranked as every planner tries them; ``options`` a :class:`GoalOptions`."""
-    from wbmp.planning.goal.ik import iter_goal_configurations
 
     return iter_goal_configurations(
         ctx,
@@ -176,10 +178,8 @@ def finish_motion(problem, robot, verifier, limits, Q, goal, clock, verify_step=
     """TOPP-RA, slip bound, verification and Solution for geometric knots Q (K, 9).
 
     A failure is a Solution with status ``infeasible``; when the verification
-    found contact its depth (m) is in the attribute ``penetration``.
+    found contact its depth (m) is in ``penetration``.
     """
-    from wbmp.planning.outputs import build_solution
-    from wbmp.planning.timing.robust import time_parameterise_robust
 
     with clock.stage("time_parameterise", "TOPP-RA"):
         timed = time_parameterise_robust(Q, limits, robot, problem.options.sample_dt)
@@ -199,6 +199,6 @@ def finish_motion(problem, robot, verifier, limits, Q, goal, clock, verify_step=
         return sol
     sol = build_solution(problem, robot, timed, report, goal, stage_timing(clock))
     if sol.trajectory is not None:
-        # (motion, step, dense samples) checked, for the truth report of the same motion
-        sol.verified_samples = (sol.trajectory.q, float(verify_step), report.samples)
+        # the dense samples checked, for the truth report of the same motion
+        sol.verified = VerifiedMotion(sol.trajectory.q, float(verify_step), report.samples)
     return sol

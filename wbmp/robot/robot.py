@@ -33,11 +33,6 @@ JOINT_NAMES = (
 )
 
 
-#: the Kinect v1 depth camera of the model (Table 3.1): the perception package's validated
-#: intrinsics type, so the robot and the camera model share one definition
-KinectSpec = KinectIntrinsics
-
-
 def _collision_names(urdf_path: Path) -> dict:
     """Map pinocchio's ``<link>_<k>`` geometry names to the URDF element names."""
     out = {}
@@ -62,7 +57,7 @@ def _group(name: str) -> str:
 
 
 class Robot:
-    """The 9-DoF RobuTER/ULM (DESIGN.md §2).
+    """The 9-DoF RobuTER/ULM (docs/design.md §2).
 
     Parameters
     ----------
@@ -92,7 +87,7 @@ class Robot:
         self.data = self.model.createData()
         self.joint_names = tuple(spec["joint_names"])
         if tuple(n for n in self.model.names[1:]) != self.joint_names:
-            raise InputError("URDF joints are not in the DESIGN.md order", file=self.urdf_path)
+            raise InputError("URDF joints are not in the docs/design.md order", file=self.urdf_path)
         self.nq = self.model.nq
         self._init_limits(spec)
         self._init_spheres(spec)
@@ -105,7 +100,7 @@ class Robot:
             base.get("encoder_quadrature", 4)
         )
         k = spec["kinect"]
-        self.kinect = KinectSpec(**{f: k[f] for f in KinectSpec.__dataclass_fields__})
+        self.kinect = KinectIntrinsics(**{f: k[f] for f in KinectIntrinsics.__dataclass_fields__})
         self.kinect_frame = k["frame"]
         self.sonars = np.array([[*s["xyz"], s["yaw"]] for s in spec["sonars"]], float)
         self.tool_frame = spec["tool_frame"]
@@ -168,9 +163,7 @@ class Robot:
 
     def fk(self, q, frame: str = "ulm_tool") -> np.ndarray:
         """World pose (4, 4) of ``frame`` at configuration ``q`` (9,)."""
-        q = self._check_q(q)
-        pin.framesForwardKinematics(self.model, self.data, q)
-        return self.data.oMf[self.frame_id(frame)].homogeneous.copy()
+        return frame_pose(self.model, self.data, self._check_q(q), self.frame_id(frame))
 
     def tool_pose(self, q) -> np.ndarray:
         """World pose (4, 4) of ``ulm_tool`` (R_E)."""
@@ -282,3 +275,10 @@ def resolve_model(name_or_path) -> Path:
 def load_robot(name_or_path="robuter_ulm") -> Robot:
     """Load (and cache) a robot by model name or model YAML path."""
     return _load_cached(str(resolve_model(name_or_path)))
+
+
+def frame_pose(model, data, q, frame_id: int) -> np.ndarray:
+    """World pose (4, 4) of frame ``frame_id`` at ``q`` (9,), computed in pinocchio ``data``
+    (the one forward-kinematics pass every numeric pose of the robot goes through)."""
+    pin.framesForwardKinematics(model, data, q)
+    return data.oMf[frame_id].homogeneous.copy()

@@ -1,14 +1,14 @@
 """``run()``: plan, then execute in simulation while the scene changes, replanning on the way.
 
-Timeline (simulated time ``t``, DESIGN.md §3.2 / §4.1):
+Timeline (simulated time ``t``, docs/design.md §3.2 / §4.1):
 
 1. The world is built from the problem at t = 0 and the first motion planned in it.
    The planner only ever sees the map: the run hands it a world without ground truth.
 2. Every ``1 / sensing.rate`` s the robot takes a Kinect frame from its own camera
    pose (the commanded configuration at that time) of the *true* scene at that
-   time (events applied, Kinect noise), fuses it (:meth:`World.integrate_depth`)
+   time (events applied, Kinect noise), fuses it (:class:`wbmp.perception.incremental.MapFusion`)
    and checks the rest of the commanded motion against the updated map with the
-   optimiser's geometry (:class:`wbmp.run.check.MotionCheck`: spheres in the SDF,
+   optimiser's geometry (:class:`wbmp.run.motion_check.MotionCheck`: spheres in the SDF,
    the base's footprint in the costmap of its height band). The sonar ring's firings
    since the last frame, each posed along the motion at its own time, update that
    costmap first (:mod:`wbmp.run.sonar`); the stretch driven since the last frame is
@@ -34,12 +34,19 @@ import time
 
 import numpy as np
 
-from wbmp.run.check import MotionCheck
+from wbmp.perception.build import build_world
+from wbmp.perception.incremental import MapFusion
+from wbmp.planning.core.kin import planner_kinematics
+from wbmp.planning.index import WorldIndex
+from wbmp.planning.planner import Planner
+from wbmp.problem import load_problem
 from wbmp.run.handover import Handover, first_collision, handover
+from wbmp.run.motion_check import MotionCheck
+from wbmp.run.replan import replan
 from wbmp.run.result import ReplanRecord, RunResult, replan_stages
-from wbmp.run.scene import TrueScene, robot_frame
 from wbmp.run.sonar import RunSonar
 from wbmp.run.stitch import join, sample_index
+from wbmp.run.true_scene import TrueScene, robot_frame
 from wbmp.run.unseen import UnseenSteps
 
 log = logging.getLogger("wbmp")
@@ -48,7 +55,7 @@ log = logging.getLogger("wbmp")
 #: by up to a voxel into the planned 0.05 m clearance) makes the rest of the motion collide
 TRIGGER_CLEARANCE = -0.025
 #: depth (m) behind each Kinect return counted as occupied until seen free (the unseen
-#: back of a box that appeared; ``World.integrate_depth(shadow=...)``)
+#: back of a box that appeared; ``MapFusion.integrate(shadow=...)``)
 SHADOW_DEPTH = 0.25
 #: a rest of the motion that only grazes the map (no deeper than this, m) triggers a replan
 #: only once it is within ``GRAZE_HORIZON`` s: later frames from closer (less Kinect
@@ -71,10 +78,7 @@ def _hit_dominant(grid) -> None:
     neighbour and stays unknown, which ``unknown: free`` counts as free: the robot
     would drive into a box it saw once. While moving, one hit is enough to avoid.
     """
-    from wbmp.perception.occupancy import logit
-
-    grid.params = dataclasses.replace(grid.params, p_hit=RUN_P_HIT, p_miss=RUN_P_MISS)
-    grid.l_hit, grid.l_miss = logit(RUN_P_HIT), logit(RUN_P_MISS)
+    grid.use_sensor_model(RUN_P_HIT, RUN_P_MISS)
 
 
 def run(
@@ -104,30 +108,27 @@ def run(
     -------
     RunResult
     """
-    from wbmp.perception import build_world
-    from wbmp.planning.core.kin import planner_kinematics
-    from wbmp.planning.planner import Planner
-
     if not hasattr(problem, "world"):
-        from wbmp.problem import load_problem
-
         problem = load_problem(problem)
     planner = planner or Planner()
-    robot = planner._robot_for(problem)
+    robot = planner.robot_for(problem)
     t_wall = time.perf_counter()
     # one-off set-up, as a robot's start-up: the NLP of every knot count and the solvers of
     # a replan's rounds (else the first replan with a new knot count pays ~0.1-0.3 s)
     planner.prepare(problem, replans=True)
-    world = build_world(problem, robot, progress=progress)
-    world.primitives = []  # the planner decides from the map only
+    # the planner decides from the map only: the run's world has no ground truth
+    world = dataclasses.replace(build_world(problem, robot, progress=progress), primitives=[])
     _hit_dominant(world.grid)
-    sol = planner.plan(problem, progress=progress, world=world)
+    index = WorldIndex(world)  # the run's: told below whenever a frame changes the map
+    sol = planner.plan(problem, progress=progress, index=index)
     scene = TrueScene(problem.world)
     result = RunResult(problem, sol)
     if not sol.success:
         result.finish(robot, scene, sol.status, sol.message, time.perf_counter() - t_wall)
         return result
     check = MotionCheck(robot, planner_kinematics(robot), world)
+    index.use_costmap(check.costmap)
+    fusion = MapFusion(world)
     sonar = RunSonar(robot, world, check, scene, int(problem.options.seed))
     unseen = UnseenSteps(robot, world.grid, sonar.band, sol.trajectory.q[0])
     period = 1.0 / float(problem.world.sensing.rate)
@@ -143,10 +144,12 @@ def run(
         unseen.advance(traj, i)  # the stretch driven since the last frame, on the map then
         depth, T = robot_frame(scene, robot, traj.q[i], tk, seed=seed + 1000 + k, noise=noise)
         t0 = time.perf_counter()
-        region = world.integrate_depth(depth, T, shadow=SHADOW_DEPTH)
+        region = fusion.integrate(depth, T, shadow=SHADOW_DEPTH)
         t1 = time.perf_counter()
         check.update(region)
-        sonar.advance(traj, tk)  # the ring's firings since the last frame, into the costmap
+        heard = sonar.advance(traj, tk)  # the ring's firings since the last frame, into the costmap
+        if region.changed or heard:  # the planner's costmap, verifier mesh and contexts are stale
+            index.map_changed(check.costmap)
         rows = np.arange(i, len(traj.t), check_stride)
         per, base = check.clearances(traj.q[rows])
         j = int(np.argmin(per))
@@ -177,10 +180,17 @@ def run(
         h = hand.index
         current = dataclasses.replace(current, trajectory=traj)
         current.problem_spec = problem
-        new = planner.replan(
-            current, world, float(traj.t[h]), traj.q[h], traj.qd[h], stop=hand.stop
+        new = replan(
+            planner,
+            current,
+            world,
+            float(traj.t[h]),
+            traj.q[h],
+            traj.qd[h],
+            stop=hand.stop,
+            index=index,
         )
-        # DESIGN §4.1: from the frame that revealed the change (its fusion and the check
+        # docs/design.md §4.1: from the frame that revealed the change (its fusion and the check
         # included) to the new motion being ready
         lat = time.perf_counter() - t0
         stages = replan_stages(new, **result.timings[-1], latency_s=lat)

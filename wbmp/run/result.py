@@ -1,4 +1,4 @@
-"""The result of a run and its ``run.json`` (DESIGN.md §4.1)."""
+"""The result of a run and its ``run.json`` (docs/design.md §4.1)."""
 
 from __future__ import annotations
 
@@ -8,6 +8,9 @@ from pathlib import Path
 
 import numpy as np
 
+from wbmp.planning.execute.tracking import simulate_execution
+from wbmp.planning.outputs import motion_metrics
+from wbmp.run.true_clearance import contact_warning, has_truth, true_clearances
 from wbmp.solution import EndEffectorResult, Metrics, Solution, StageTiming, Status
 
 
@@ -69,7 +72,9 @@ class RunResult:
         space the motion entered (:meth:`wbmp.run.unseen.UnseenSteps.summary`), copied
         into ``metrics.extra``.
     warnings : list of str
-        A contact with the true scene (:func:`wbmp.run.truth.contact_warning`).
+        A contact with the true scene (:func:`wbmp.run.true_clearance.contact_warning`).
+    world : World or None
+        The run's map at its end (runtime only, never in ``run.json``).
     """
 
     problem: object
@@ -84,6 +89,7 @@ class RunResult:
     wall_time_s: float = 0.0
     sensing: dict = field(default_factory=dict)
     warnings: list = field(default_factory=list)
+    world: object = field(default=None, repr=False)
 
     @property
     def success(self) -> bool:
@@ -102,8 +108,6 @@ class RunResult:
         A motion that enters an obstacle present at its time is not a success: a warning,
         status ``infeasible`` (when it had reached the goal) and the contact in the message.
         """
-        from wbmp.planning.execute.tracking import simulate_execution
-        from wbmp.run.truth import contact_warning, has_truth, true_clearances
 
         self.status, self.message, self.wall_time_s = status, message, float(wall_time_s)
         if self.trajectory is None:
@@ -134,7 +138,6 @@ class RunResult:
 
     def solution(self) -> Solution:
         """The run as a :class:`Solution` (stitched trajectory, final status)."""
-        from wbmp.planning.outputs import motion_metrics
 
         tr = self.trajectory
         last = next((r.solution for r in reversed(self.replans) if r.solution.success), self.first)

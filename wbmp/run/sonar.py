@@ -3,10 +3,10 @@
 Between two Kinect frames the run asks :meth:`RunSonar.advance` to fire every
 group due since the last call (:meth:`wbmp.perception.sonar.SonarModel.firings`):
 each firing is posed at the commanded configuration at its own time and
-measures the *true* scene at that time (:class:`wbmp.run.scene.TrueScene`:
+measures the *true* scene at that time (:class:`wbmp.run.true_scene.TrueScene`:
 events applied), with seeded range noise. The readings go into the sonar
 evidence of the base's height band (:class:`wbmp.perception.sonar_map.SonarBand`),
-whose blocked columns the run's :class:`~wbmp.run.check.MotionCheck` ORs into
+whose blocked columns the run's :class:`~wbmp.run.motion_check.MotionCheck` ORs into
 the base costmap, so the rest-of-motion check, a replan's seed and its
 optimiser all see what only the sonars heard (a box lower than the Kinect's
 view). The check itself runs at the Kinect frame rate (the run's tick): a
@@ -21,7 +21,7 @@ import numpy as np
 
 from wbmp.perception.sonar import SonarModel, ring_ranges, sonar_axes, sonar_origins
 from wbmp.perception.sonar_map import SonarBand
-from wbmp.run.check import Z_BAND
+from wbmp.perception.costmap import Z_BAND
 from wbmp.run.stitch import sample_index
 
 #: offset of the sonar noise seeds from ``options.seed`` (the Kinect frames use + 1000)
@@ -37,9 +37,9 @@ class RunSonar:
         Its ``sonars`` table (S, 4).
     world : wbmp.perception.World
         The robot's map; its planning index is dropped when the sonars change the costmap.
-    check : wbmp.run.check.MotionCheck
+    check : wbmp.run.motion_check.MotionCheck
         Receives the sonar's blocked columns (:meth:`MotionCheck.set_overlay`).
-    scene : wbmp.run.scene.TrueScene
+    scene : wbmp.run.true_scene.TrueScene
     seed : int
     model : SonarModel, optional
     """
@@ -85,7 +85,6 @@ class RunSonar:
         self.t_done = max(self.t_done, float(t_now))
         changed = self.check.set_overlay(self.band.blocked())
         if changed:
-            self.world.forget_index()
             self.changes += 1
             if self.first_block_t is None and self.check.overlay.any():
                 self.first_block_t = float(t_now)

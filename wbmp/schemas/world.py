@@ -1,4 +1,4 @@
-"""The ``world:`` part of the problem schema (DESIGN.md §3): bounds, obstacles, data files.
+"""The ``world:`` part of the problem schema (docs/design.md §3): bounds, obstacles, data files.
 
 Re-exported by :mod:`wbmp.problem`; see there for the loader.
 """
@@ -11,10 +11,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wbmp.errors import InputError
+from wbmp.perception.mapfile import read_meta
 from wbmp.schemas import checks as io
 from wbmp.schemas.checks import Spec, choice, existing_file, number, pose7, vector
 from wbmp.schemas.checks import setattr_frozen as _set
-from wbmp.schemas.events import check_event_names, obstacle_name, parse_events
+from wbmp.schemas.events import check_event_names, parse_events
+from wbmp.schemas.obstacle import ObstacleSpec
 from wbmp.schemas.rosbag import RosbagSpec
 
 IDENTITY_POSE = (0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
@@ -51,61 +53,6 @@ def _intrinsics(value) -> CameraIntrinsics:
         f"expected 'kinect_v1' or a mapping {{fx, fy, cx, cy}}, got {io.describe(value)}",
         field="intrinsics",
     )
-
-
-@dataclass(frozen=True, eq=False)
-class ObstacleSpec(Spec):
-    """A ground-truth primitive: box {size}, cylinder {radius, height} or sphere {radius}.
-
-    Attributes
-    ----------
-    type : str
-        ``"box"``, ``"cylinder"`` or ``"sphere"``.
-    pose : ndarray, shape (7,)
-        World pose ``[x, y, z, qw, qx, qy, qz]`` of the centre (quaternion normalised).
-    size : ndarray, shape (3,), optional
-        Box edge lengths in m.
-    radius, height : float, optional
-        Cylinder / sphere radius and cylinder height in m (axis along local z).
-    name : str, optional
-        Name that ``world.events`` refer to (unique).
-    """
-
-    type: str
-    pose: object
-    size: object = None
-    radius: float | None = None
-    height: float | None = None
-    name: str | None = None
-
-    _PARAMS = {"box": ("size",), "cylinder": ("radius", "height"), "sphere": ("radius",)}
-
-    def __post_init__(self):
-        kind = choice(self.type, "type", tuple(self._PARAMS))
-        if self.name is not None:
-            obstacle_name(self.name, "name")
-        _set(self, "pose", pose7(self.pose, "pose"))
-        wanted = self._PARAMS[kind]
-        for name in ("size", "radius", "height"):
-            value = getattr(self, name)
-            if name not in wanted:
-                if value is not None:
-                    raise InputError(
-                        f"a {kind} has no {name}; expected {', '.join(wanted)}", field=name
-                    )
-            elif value is None:
-                raise InputError(f"missing: a {kind} needs {', '.join(wanted)}", field=name)
-            elif name == "size":
-                _set(self, name, vector(value, 3, name, positive=True))
-            else:
-                _set(self, name, number(value, name, positive=True))
-
-    def to_dict(self) -> dict:
-        d = {"type": self.type, "pose": io.plain(self.pose)}
-        d.update({k: io.plain(getattr(self, k)) for k in self._PARAMS[self.type]})
-        if self.name is not None:
-            d["name"] = self.name
-        return d
 
 
 @dataclass(frozen=True, eq=False)
@@ -163,7 +110,7 @@ class SensingSpec(Spec):
         Base poses ``[x, y, theta]`` where frames are taken; empty: the planner chooses
         (the start pose at least).
     rate : float
-        Hz of the robot's own Kinect frames during ``wbmp run`` (DESIGN.md §3.2).
+        Hz of the robot's own Kinect frames during ``wbmp run`` (docs/design.md §3.2).
     """
 
     mode: str = "kinect"
@@ -198,13 +145,13 @@ class WorldSpec(Spec):
     unknown : str
         ``"free"`` or ``"occupied"``: how unseen voxels count.
     events : tuple of EventSpec
-        Scene changes during ``wbmp run`` (DESIGN.md §3.2); ignored by ``wbmp solve``.
+        Scene changes during ``wbmp run`` (docs/design.md §3.2); ignored by ``wbmp solve``.
     map : Path or None
-        A prebuilt map file (``wbmp map build``, DESIGN.md §3.1) used instead of
+        A prebuilt map file (``wbmp map build``, docs/design.md §3.1) used instead of
         ``occupancy_map`` / ``depth_frames`` / ``point_clouds`` / sensed obstacles;
         ``obstacles`` then only serve as ground truth.
     rosbag : RosbagSpec or None
-        Depth images and camera poses from a ROS recording (DESIGN.md §3.3),
+        Depth images and camera poses from a ROS recording (docs/design.md §3.3),
         fused like ``depth_frames``.
     """
 
@@ -254,7 +201,6 @@ class WorldSpec(Spec):
 
     def _take_from_map(self):
         """Bounds and resolution from the ``map`` file; other map sources are refused."""
-        from wbmp.perception.mapfile import read_meta
 
         path = existing_file(self.map, "map")
         _set(self, "map", path)

@@ -11,7 +11,8 @@ from __future__ import annotations
 import meshcat.geometry as g
 import numpy as np
 
-from wbmp.viz.robot_geom import _Y_TO_Z, rgba_to_material
+from wbmp.transforms import pose_wxyz_to_matrix
+from wbmp.viz.robot_geom import Y_TO_Z, rgba_to_material
 
 # (z fraction, RGB) stops of a blue -> cyan -> green -> yellow -> red height map
 _STOPS = np.array([0.0, 0.25, 0.5, 0.75, 1.0])
@@ -159,7 +160,7 @@ def primitive_parts(prim) -> list[tuple[object, np.ndarray]]:
     if getattr(prim, "size", None) is not None:
         return [(g.Box(list(np.asarray(prim.size, float).reshape(3))), T)]
     if getattr(prim, "height", None) is not None:
-        return [(g.Cylinder(float(prim.height), float(prim.radius)), T @ _Y_TO_Z)]
+        return [(g.Cylinder(float(prim.height), float(prim.radius)), T @ Y_TO_Z)]
     if getattr(prim, "radius", None) is not None:
         return [(g.Sphere(float(prim.radius)), T)]
     raise TypeError(f"not a Box / Cylinder / Sphere primitive: {prim!r}")
@@ -196,7 +197,6 @@ def polyline(points, color=0x202020) -> g.Line:
 
 def target_marker(vis, target, prefix="wbmp/target", scale=0.2) -> None:
     """A triad at ``target`` ((3,) position or (7,) pose [x y z qw qx qy qz]) plus a dot."""
-    from wbmp.transforms import pose_wxyz_to_matrix
 
     t = np.asarray(target, float).reshape(-1)
     T = np.eye(4)

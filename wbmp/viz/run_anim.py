@@ -1,5 +1,5 @@
 """A run as a meshcat animation: the robot follows the commanded motion and obstacles
-appear, move and disappear at their event times (DESIGN.md §3.2).
+appear, move and disappear at their event times (docs/design.md §3.2).
 
 Each interval of constant scene (between event times) gets its own group of
 obstacle nodes; the animation makes a group visible only during its interval.
@@ -9,17 +9,18 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from wbmp.robot import load_robot
+from wbmp.run.true_scene import TrueScene
+from wbmp.viz.animation import resample
+from wbmp.viz.map_geom import draw_primitives
+from wbmp.viz.robot_geom import RobotGeometry
+from wbmp.viz.static import static_visualizer
+
 
 def save_run_html(result, path, fps: float = 25.0) -> Path:
     """Write the animation of ``result`` (a :class:`wbmp.run.RunResult`) to ``path``; returns it."""
+    # lazy: meshcat loads only for views
     from meshcat.animation import Animation
-
-    from wbmp.robot import load_robot
-    from wbmp.run.scene import TrueScene
-    from wbmp.viz.animation import resample
-    from wbmp.viz.map_geom import draw_primitives
-    from wbmp.viz.robot_geom import RobotGeometry
-    from wbmp.viz.static import static_visualizer
 
     problem, tr = result.problem, result.trajectory
     vis = static_visualizer()

@@ -52,9 +52,14 @@ TURNING_RADIUS = 0.2
 RS_KNOT_STEP = 0.05
 
 
-def _ompl():
+def ompl_modules():
+    # lazy: OMPL is an optional extra (bench baselines)
     from ompl import base as ob
+
+    # lazy: OMPL is an optional extra (bench baselines)
     from ompl import geometric as og
+
+    # lazy: OMPL is an optional extra (bench baselines)
     from ompl import util as ou
 
     ou.setLogLevel(ou.LOG_ERROR)
@@ -64,7 +69,7 @@ def _ompl():
 _SEEDED = []
 
 
-def _seed_once(ou, seed: int) -> None:
+def seed_ompl_once(ou, seed: int) -> None:
     """Seed OMPL's RNG (allowed once per process; later planners draw from that stream)."""
     if not _SEEDED:
         ou.RNG.setSeed(max(1, int(seed) + 1))
@@ -100,9 +105,10 @@ class OmplPlanner:
         self.attempts = int(attempts)
         self.check_resolution = float(check_resolution)
 
-    def plan(self, problem, world=None, progress=None) -> Solution:
-        """Plan ``problem`` in ``world`` (built when None); never raises on planning failure."""
-        robot, su = Setup.for_plan(self.robot, problem, world)
+    def plan(self, problem, world=None, progress=None, index=None) -> Solution:
+        """Plan ``problem`` in ``world`` (built when None; ``index``: its
+        :class:`~wbmp.planning.index.WorldIndex`); never raises on planning failure."""
+        robot, su = Setup.for_plan(self.robot, problem, world, index)
         checker = su.checker(problem.options.clearance)
         if not checker.valid(su.q_start):
             # the margin can make a tight start invalid: search without it
@@ -138,8 +144,8 @@ class OmplPlanner:
     # ----------------------------------------------------------------------------------
     def _search(self, su, checker, q_goal, seed):
         """RRTConnect + simplification: (waypoints (K, 9), path, space) or None."""
-        ob, og, ou = _ompl()
-        _seed_once(ou, seed)
+        ob, og, ou = ompl_modules()
+        seed_ompl_once(ou, seed)
         lo, hi = np.asarray(su.world.bounds[0], float), np.asarray(su.world.bounds[1], float)
         robot = su.robot
         base = self._base_space(ob)

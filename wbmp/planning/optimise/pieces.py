@@ -25,8 +25,10 @@ import casadi as ca
 import numpy as np
 
 from wbmp import cache
+from wbmp.planning.core.kin import box_signed_distance
 from wbmp.planning.core.selfcollision import capsule_clearances
 from wbmp.robot.casadi_kin import frame_transforms
+from wbmp.version import __version__
 
 log = logging.getLogger("wbmp")
 
@@ -89,7 +91,6 @@ class PointLayout:
 
 def point_expressions(robot, layout: PointLayout, pairs, kind: str):
     """SX (q, p, g) of one point of ``kind`` (see the NLP module docstring for the rows)."""
-    from wbmp.planning.core.kin import box_signed_distance
 
     q = ca.SX.sym("q", 9)
     p = ca.SX.sym("p", layout.n_params(kind))
@@ -155,16 +156,14 @@ def sx_pieces(robot, layout: PointLayout, pairs) -> dict:
 
 def cache_key(robot, layout: PointLayout) -> dict:
     """Everything the compiled pieces depend on."""
-    import wbmp
-
-    root = Path(wbmp.__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parents[3]  # the folder holding the wbmp package
     src = hashlib.sha256()
     for rel in _SOURCES:
         src.update((root / rel).read_bytes())
     model = hashlib.sha256(Path(robot.model_yaml).read_bytes())
     model.update(Path(robot.urdf_path).read_bytes())
     return {
-        "wbmp": wbmp.__version__,
+        "wbmp": __version__,
         "casadi": ca.__version__,
         "cflags": list(cache.CFLAGS),
         "model": model.hexdigest(),

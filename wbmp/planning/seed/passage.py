@@ -1,7 +1,7 @@
 """Why no base route exists: the narrowest passage, or no free pose near the target.
 
 The base can pass where its inscribed circle (radius ``r``) fits: cells of the
-base costmap with distance > r (:func:`wbmp.planning.core.costmap.free_components`).
+base costmap with distance > r (:func:`wbmp.perception.costmap.free_components`).
 When start and target lie in different components, the best any route can do is
 the *maximin* (bottleneck) clearance: the largest ``d`` for which cells with
 distance > ``d`` still connect them. It is found by bisection on ``d`` with one
@@ -18,6 +18,7 @@ import numpy as np
 from scipy import ndimage
 
 from wbmp.planning.core.context import INSCRIBED_RADIUS
+from wbmp.planning.core.grid_graph import free_cell_graph, route_cells
 
 
 @dataclass(frozen=True)
@@ -77,7 +78,6 @@ def narrowest_passage(costmap, a_xy, b_xy, radius: float) -> Passage | None:
 
 def _route_cells(free, res, a, b) -> np.ndarray:
     """Cells (K, 2) of the shortest 8-connected route from cell ``a`` to ``b`` over ``free``."""
-    from wbmp.planning.core.grid_graph import free_cell_graph, route_cells
 
     return route_cells(*free_cell_graph(free, res), a, b)
 

@@ -8,7 +8,13 @@ import numpy as np
 
 from wbmp.planning.core.context import PlanningContext
 from wbmp.planning.seed.base_route import base_route
-from wbmp.planning.seed.knots import knots_for, piecewise_knots, route_length
+from wbmp.planning.seed.knots import (
+    knots_for,
+    piece_knots,
+    piecewise_knots,
+    route_length,
+    route_pieces,
+)
 from wbmp.planning.seed.lattice import SeedOptions
 
 
@@ -162,12 +168,11 @@ def _prefix_knots(route, q_start) -> np.ndarray:
     meets a turn in place or a straight over the adjacent interval, and over a whole
     0.5 m arc of the lattice that left 6 cm of sideways slip (dyn_1_014).
     """
-    from wbmp.planning.seed.knots import _pieces, piece_knots
 
     r = np.asarray(route, float).copy()
     r[:, 2] = np.unwrap(r[:, 2])
     out = [r[:1]]
-    for a, b in _pieces(r):
+    for a, b in route_pieces(r):
         seg = r[a : b + 1]
         dd = np.diff(seg, axis=0)
         arc = np.hypot(dd[:, 0], dd[:, 1]).sum() > 1e-9 and np.abs(dd[:, 2]).sum() > 1e-9

@@ -1,4 +1,4 @@
-"""``build_world``: the occupancy map and SDF a problem implies.
+"""``build_world``: the occupancy map and SDF a problem implies (a :class:`World`).
 
 Sources, applied in this order to one log-odds grid over ``world.bounds``:
 
@@ -27,126 +27,25 @@ only when they are known occupied, never because they are unknown.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import time
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from wbmp.perception.camera import KinectIntrinsics, KinectNoise, backproject
+from wbmp.perception.io import read_depth, read_point_cloud
+from wbmp.perception.mapfile import load_map
 from wbmp.perception.occupancy import OccupancyGrid, OccupancyParams
-from wbmp.perception.primitives import primitives_from_problem, world_aabb
+from wbmp.perception.primitives import primitives_from_problem
+from wbmp.perception.rosbag import iter_bag_frames
+from wbmp.perception.rosmap import extrude_into, read_map
 from wbmp.perception.sdf import SignedDistanceField
 from wbmp.perception.simulate import render_depth
+from wbmp.perception.world_map import FLOOR_HEIGHT, World, sdf_mask, voxelise
 from wbmp.transforms import pose_wxyz_to_matrix
 
 log = logging.getLogger("wbmp")
-
-FLOOR_HEIGHT = 0.05
-
-
-@dataclass
-class World:
-    """The perceived world handed to the planner.
-
-    Attributes
-    ----------
-    bounds : (2, 3) array, m
-    resolution : float, m
-    grid : OccupancyGrid
-    sdf : SignedDistanceField
-    primitives : list of Box / Cylinder / Sphere (ground truth)
-    clouds : list of (N, 3) world point arrays (simulated and real)
-    timings : dict, s per stage
-    unknown_as : str
-    costmap : wbmp.planning.core.costmap.BaseCostmap or None
-        The base costmap, when it came with the world (a map file); else the
-        planner builds it.
-    wall_height : float or None
-        Height of the extruded ROS map walls, m (None without a ROS map).
-    """
-
-    bounds: np.ndarray
-    resolution: float
-    grid: OccupancyGrid
-    sdf: SignedDistanceField
-    primitives: list = field(default_factory=list)
-    clouds: list = field(default_factory=list)
-    timings: dict = field(default_factory=dict)
-    unknown_as: str = "free"
-    costmap: object = None
-    wall_height: float | None = None
-
-    def integrate_depth(self, frame, pose, intrinsics=None, truncation=None, shadow=0.0):
-        """Fuse a depth frame (H, W) m seen from ``pose`` and update the SDF where it changed.
-
-        ``pose`` is the optical-frame pose in world, (4, 4) or ``[x, y, z, qw, qx, qy, qz]``.
-        From the first call on the SDF is truncated to ``[-D, D]`` (``truncation``, m)
-        and updated only near voxels that changed state
-        (:mod:`wbmp.perception.incremental`). Returns the
-        :class:`~wbmp.perception.incremental.ChangedRegion`. ``shadow`` (m): also
-        count that depth behind each return as (weakly) occupied until seen free.
-        """
-        from wbmp.perception.incremental import integrate_frame
-
-        T = np.asarray(pose, float)
-        if T.shape == (7,):
-            T = pose_wxyz_to_matrix(T)
-        return integrate_frame(self, frame, T, intrinsics, truncation=truncation, shadow=shadow)
-
-    def forget_index(self) -> None:
-        """Drop what planning derived from this map (its planning context with the costmap,
-        its verifier): call after changing ``costmap`` or ``grid`` other than by
-        :meth:`integrate_depth` (which does it itself)."""
-        self.__dict__.pop("_wbmp_index", None)
-
-
-def voxelise(grid: OccupancyGrid, prims) -> np.ndarray:
-    """Bool (nx, ny, nz): voxels whose centre lies inside a primitive.
-
-    An upright box or cylinder (local z along world ±z, any yaw) is a 2-D
-    footprint extruded over a z range: its footprint is tested on one layer of
-    centres and its z range on one column, instead of every voxel of its box.
-    """
-    mask = np.zeros(grid.shape, bool)
-    res, n = grid.resolution, np.array(grid.shape)
-    for prim in prims:
-        lo, hi = world_aabb(prim)
-        i0 = np.clip(np.floor((lo - grid.origin) / res).astype(int), 0, n)
-        i1 = np.clip(np.ceil((hi - grid.origin) / res).astype(int) + 1, 0, n)
-        if np.any(i1 <= i0):
-            continue
-        axes = [grid.axis_centres(a)[i0[a] : i1[a]] for a in range(3)]
-        R, p = prim.T[:3, :3], prim.T[:3, 3]
-        sub = mask[i0[0] : i1[0], i0[1] : i1[1], i0[2] : i1[2]]
-        if _upright(prim):
-            X, Y = np.meshgrid(axes[0], axes[1], indexing="ij")
-            layer = np.stack([X, Y, np.full(X.shape, p[2])], axis=-1)  # at the centre height
-            foot = prim.local_inside((layer - p) @ R)  # (x, y) inside the footprint
-            hz = prim.half_extents[2]
-            span = np.abs((axes[2] - p[2]) * R[2, 2]) <= hz
-            sub |= foot[:, :, None] & span[None, None, :]
-            continue
-        X, Y, Z = np.meshgrid(*axes, indexing="ij")
-        pts = np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
-        sub |= prim.local_inside((pts - p) @ R).reshape(X.shape)
-    return mask
-
-
-def _upright(prim) -> bool:
-    """A box or cylinder whose local z axis is the world's ±z (rotated about z only)."""
-    R = prim.T[:3, :3]
-    kind = type(prim).__name__
-    return kind in ("Box", "Cylinder") and R[2, 0] == R[2, 1] == R[0, 2] == R[1, 2] == 0.0
-
-
-def sdf_mask(grid: OccupancyGrid, unknown_as="free", floor_height=FLOOR_HEIGHT) -> np.ndarray:
-    """Obstacle mask for the SDF: ``unknown_as`` above the floor layer, known-occupied below."""
-    mask = grid.occupied_mask(unknown_as)
-    low = grid.axis_centres(2) < floor_height
-    if low.any():
-        mask[:, :, low] = grid.logodds[:, :, low] > grid.l_occ
-    return mask
 
 
 def _intrinsics_for(robot) -> KinectIntrinsics:
@@ -185,8 +84,6 @@ def simulate_views(
 
 def integrate_depth_frames(grid, specs, floor_height=FLOOR_HEIGHT, progress=None) -> list:
     """Integrate problem ``depth_frames`` (DepthFrameSpec); returns the world clouds."""
-    from wbmp.perception.io import read_depth
-
     clouds = []
     for spec in specs:
         depth = read_depth(spec.depth, spec.depth_scale)
@@ -203,8 +100,6 @@ def integrate_depth_frames(grid, specs, floor_height=FLOOR_HEIGHT, progress=None
 
 def integrate_rosbag(grid, spec, floor_height=FLOOR_HEIGHT, progress=None) -> list:
     """Integrate the depth images of a ``world.rosbag`` (RosbagSpec); returns the world clouds."""
-    from wbmp.perception.rosbag import iter_bag_frames
-
     clouds = []
     for frame in iter_bag_frames(spec):
         grid.integrate_depth(frame.depth, frame.intrinsics, frame.pose, floor_height=floor_height)
@@ -216,8 +111,6 @@ def integrate_rosbag(grid, spec, floor_height=FLOOR_HEIGHT, progress=None) -> li
 
 def integrate_point_clouds(grid, specs, floor_height=FLOOR_HEIGHT) -> list:
     """Integrate problem ``point_clouds`` (PointCloudSpec); returns the world clouds."""
-    from wbmp.perception.io import read_point_cloud
-
     clouds = []
     for spec in specs:
         T = pose_wxyz_to_matrix(spec.pose)
@@ -236,7 +129,8 @@ def build_world(
     ----------
     problem : wbmp.problem.Problem
     robot : wbmp.robot.Robot, optional
-        Needed for simulated Kinect views; loaded from ``problem.robot`` if None.
+        The robot whose Kinect takes the simulated views (``sensing.mode: kinect`` with
+        obstacles); not needed otherwise.
     params : OccupancyParams, optional
     noise : bool
         Add the Kinect noise model to simulated frames (seeded by ``options.seed``).
@@ -250,18 +144,13 @@ def build_world(
     t_all = time.perf_counter()
     w = problem.world
     if getattr(w, "map", None) is not None:
-        from wbmp.perception.mapfile import load_map
-
         world = load_map(w.map, primitives_from_problem(problem))
-        world.timings = {"load": time.perf_counter() - t_all}
-        world.timings["total"] = world.timings["load"]
-        return world
+        t_load = time.perf_counter() - t_all
+        return dataclasses.replace(world, timings={"load": t_load, "total": t_load})
     grid = OccupancyGrid.from_bounds(w.bounds, w.resolution, params)
     prims = primitives_from_problem(problem)
     timings, clouds = {}, []
     if w.occupancy_map is not None:
-        from wbmp.perception.rosmap import extrude_into, read_map
-
         t = time.perf_counter()
         extrude_into(grid, read_map(w.occupancy_map), w.wall_height)
         timings["occupancy_map"] = time.perf_counter() - t
@@ -272,9 +161,7 @@ def build_world(
         grid.set_occupied(voxelise(grid, prims))
     elif prims:
         if robot is None:
-            from wbmp.robot import load_robot
-
-            robot = load_robot(problem.robot_path)
+            raise ValueError("build_world: simulated Kinect views need the robot (robot=...)")
         views = w.sensing.views or (np.asarray(problem.start.base, float),)
         seed = int(getattr(problem.options, "seed", 0))
         clouds += simulate_views(
