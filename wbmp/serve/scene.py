@@ -93,12 +93,12 @@ def view_job(state: dict, body: bytes, plan) -> dict:
         build_scene(vis, sol, sol.world, planner.robot)
         reply["solution"] = sol.to_json(indent=None)
     else:
-        from wbmp.planning.planner import start_configuration
+        from wbmp.planning.pipeline import start_configuration
         from wbmp.robot import load_robot
 
         robot = load_robot(problem.robot_path)
-        world, _ = planner.worlds.get(problem, robot)
-        build_scene(vis, None, world, robot, q=start_configuration(problem, robot))
+        index, _ = planner.worlds.get(problem, robot)
+        build_scene(vis, None, index.world, robot, q=start_configuration(problem, robot))
         ee = problem.goal.end_effector
         if ee is not None:
             target_marker(vis, ee.position)
