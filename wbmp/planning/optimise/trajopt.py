@@ -75,6 +75,10 @@ class TrajoptOptions:
         (replans use 0.9, :mod:`wbmp.run.replan`). None: run all ``max_rounds``.
     max_iter : int or None
         IPOPT iterations per round at most; None: ``IPOPT_OPTIONS``' 200.
+    backend : str
+        The solver of each round: ``"ipopt"`` (IPOPT + MUMPS on the NLP of
+        :mod:`~wbmp.planning.optimise.nlp`) or ``"fatrop"`` (FATROP on the same problem
+        in stage form, :mod:`~wbmp.planning.optimise.stage_nlp`; primal warm start only).
     """
 
     max_rounds: int = 6
@@ -87,8 +91,11 @@ class TrajoptOptions:
     compiled: bool = True
     stall_ratio: float | None = None
     max_iter: int | None = None
+    backend: str = "ipopt"
 
     def __post_init__(self):
+        if self.backend not in BACKENDS:
+            raise ValueError(f"TrajoptOptions.backend must be one of {BACKENDS}, got {self.backend!r}")
         if self.stall_ratio is not None and not 0.0 < self.stall_ratio <= 1.0:
             r = self.stall_ratio
             raise ValueError(f"TrajoptOptions.stall_ratio must be in (0, 1], got {r}")
@@ -140,6 +147,8 @@ class GoalSpec:
 
 
 _IPOPT_OK = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+#: the solvers a round can use (:attr:`TrajoptOptions.backend`)
+BACKENDS = ("ipopt", "fatrop")
 #: knots of the final approach that :meth:`TrajectoryOptimiser.solve`'s ``end_clearance`` relaxes
 END_KNOTS = 3
 #: violation (m) below which a round never counts as stalled (:attr:`TrajoptOptions.stall_ratio`)
@@ -154,6 +163,11 @@ class TrajectoryOptimiser:
         self.ctx, self.N = ctx, int(n_knots)
         self.opts = opts or TrajoptOptions()
         self.nlp = compiled_nlp(ctx.robot, self.N, compiled=self.opts.compiled)
+        self.stage = None
+        if self.opts.backend == "fatrop":
+            from wbmp.planning.optimise.stage_nlp import stage_nlp
+
+            self.stage = stage_nlp(self.nlp, self.opts.max_iter)
 
     def _bounds(self, Q_lin, start):
         """Variable bounds: joint limits, the map's extent for the base, the start held, and
@@ -201,16 +215,21 @@ class TrajectoryOptimiser:
             lbx, ubx = self._bounds(Q, seed[0])
             ts = time.perf_counter()
             args = dict(x0=Q.ravel(), p=params, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
-            warm = sol is not None and self.opts.warm_start
-            solver = self.nlp.solver_with(warm, self.opts.max_iter)
-            if warm:
-                args.update(lam_x0=sol["lam_x"], lam_g0=sol["lam_g"])
-            sol = solver(**args)
+            if self.stage is not None:
+                out = self.stage.solve(**args)
+                stats = {"iter_count": out["iterations"]}
+                status = "Solve_Succeeded" if out["success"] else f"fatrop_{out['status']}"
+            else:
+                warm = sol is not None and self.opts.warm_start
+                solver = self.nlp.solver_with(warm, self.opts.max_iter)
+                if warm:
+                    args.update(lam_x0=sol["lam_x"], lam_g0=sol["lam_g"])
+                out = sol = solver(**args)
+                stats = solver.stats()
+                status = stats.get("return_status", "unknown")
             solve_t += time.perf_counter() - ts
-            stats = solver.stats()
             iters += int(stats.get("iter_count", 0))
-            status = stats.get("return_status", "unknown")
-            Q_new = np.asarray(sol["x"]).reshape(self.N, 9)
+            Q_new = np.asarray(out["x"]).reshape(self.N, 9)
             fields = FieldData.at(self.ctx, Q_new)
             viol = _violation(fields.slacks(self.ctx), start, self.nlp, end)
             step = float(np.abs(Q_new - Q).max())
