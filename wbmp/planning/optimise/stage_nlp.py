@@ -36,7 +36,8 @@ log = logging.getLogger("wbmp")
 
 #: FATROP options of every solve (iterations capped: an infeasible round must end fast)
 FATROP_OPTIONS = (("tol", 1e-4), ("max_iter", 200), ("print_level", 0), ("mu_init", 1e-1))
-_OK = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+#: FATROP options added in the rounds after the first (primal warm start only)
+FATROP_WARM_OPTIONS = (("mu_init", 1e-3), ("bound_push", 1e-4), ("bound_frac", 1e-4))
 
 
 def _stage_cost(weights) -> tuple:
@@ -80,21 +81,18 @@ class StageNlp:
         self._build(pieces, weights, pt)
         self._row_maps()
         opts = dict(FATROP_OPTIONS) | ({} if max_iter is None else {"max_iter": int(max_iter)})
-        self.solver = ca.nlpsol(
-            "wbmp_trajopt_fatrop",
-            "fatrop",
-            self._nlp,
-            {
-                "structure_detection": "manual",
-                "N": N - 1,
-                "nx": [18] * N,
-                "nu": [9] * (N - 1) + [0],
-                "ng": [self.rk - 18] * (N - 1) + [self.nk + GOAL_ROWS],
-                "fatrop": opts,
-                "print_time": False,
-                "cache": self._cache,
-            },
-        )
+        self._solver_opts = {
+            "structure_detection": "manual",
+            "N": N - 1,
+            "nx": [18] * N,
+            "nu": [9] * (N - 1) + [0],
+            "ng": [self.rk - 18] * (N - 1) + [self.nk + GOAL_ROWS],
+            "fatrop": opts,
+            "print_time": False,
+            "cache": self._cache,
+        }
+        self.solver = ca.nlpsol("wbmp_trajopt_fatrop", "fatrop", self._nlp, self._solver_opts)
+        self._warm = None
         self.build_time = time.perf_counter() - t0
 
     # ----------------------------------------------------------------- build
@@ -213,16 +211,28 @@ class StageNlp:
                 w[27 * k + 18 : 27 * k + 27] = D[k]
         return w
 
-    def solve(self, x0, p, lbx, ubx, lbg, ubg) -> dict:
-        """FATROP solve in the original layout: ``{"x", "f", "g", "status", "iterations"}``."""
+    @property
+    def solver_warm(self):
+        """The same problem with :data:`FATROP_WARM_OPTIONS` (a small barrier parameter):
+        the SCP rounds after the first, started from the last round's knots."""
+        if self._warm is None:
+            o = dict(self._solver_opts)
+            o["fatrop"] = {**o["fatrop"], **dict(FATROP_WARM_OPTIONS)}
+            self._warm = ca.nlpsol("wbmp_trajopt_fatrop_warm", "fatrop", self._nlp, o)
+        return self._warm
+
+    def solve(self, x0, p, lbx, ubx, lbg, ubg, warm: bool = False) -> dict:
+        """FATROP solve in the original layout: ``{"x", "f", "g", "status", "success",
+        "iterations"}``; ``warm``: with :attr:`solver_warm`."""
         sel = self.row_of >= 0
         slbg, subg = np.zeros(len(self.row_of)), np.zeros(len(self.row_of))
         slbg[sel], subg[sel] = lbg[self.row_of[sel]], ubg[self.row_of[sel]]
         wl, wu = np.full(self.nw, -np.inf), np.full(self.nw, np.inf)
         wl[self.q_index], wu[self.q_index] = lbx, ubx
         wl[9:18] = wu[9:18] = 0.0
-        sol = self.solver(x0=self.to_stage(x0), p=p, lbx=wl, ubx=wu, lbg=slbg, ubg=subg)
-        st = self.solver.stats()
+        solver = self.solver_warm if warm else self.solver
+        sol = solver(x0=self.to_stage(x0), p=p, lbx=wl, ubx=wu, lbg=slbg, ubg=subg)
+        st = solver.stats()
         w = np.asarray(sol["x"]).ravel()
         g = np.zeros(self.base.ng)
         g[self.row_of[sel]] = np.asarray(sol["g"]).ravel()[sel]

@@ -95,7 +95,9 @@ class TrajoptOptions:
 
     def __post_init__(self):
         if self.backend not in BACKENDS:
-            raise ValueError(f"TrajoptOptions.backend must be one of {BACKENDS}, got {self.backend!r}")
+            raise ValueError(
+                f"TrajoptOptions.backend must be one of {BACKENDS}, got {self.backend!r}"
+            )
         if self.stall_ratio is not None and not 0.0 < self.stall_ratio <= 1.0:
             r = self.stall_ratio
             raise ValueError(f"TrajoptOptions.stall_ratio must be in (0, 1], got {r}")
@@ -216,7 +218,8 @@ class TrajectoryOptimiser:
             ts = time.perf_counter()
             args = dict(x0=Q.ravel(), p=params, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
             if self.stage is not None:
-                out = self.stage.solve(**args)
+                out = self.stage.solve(**args, warm=sol is not None and self.opts.warm_start)
+                sol = out
                 stats = {"iter_count": out["iterations"]}
                 status = "Solve_Succeeded" if out["success"] else f"fatrop_{out['status']}"
             else:
