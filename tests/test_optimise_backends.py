@@ -83,8 +83,13 @@ def test_fatrop_motion_clears_the_map_drives_without_slip_and_reaches(case, fatr
 
 
 def test_fatrop_gives_the_same_motion_twice(case, fatrop_result):
+    """... also after another solve in between (CasADi's FATROP keeps state across calls)."""
     ctx, _, seed, goal = case
-    again = TrajectoryOptimiser(ctx, N, TrajoptOptions(backend="fatrop")).solve(seed, goal)
+    opt = TrajectoryOptimiser(ctx, N, TrajoptOptions(backend="fatrop"))
+    other = seed.copy()
+    other[1:, 3:] = other[-1, 3:]  # the arm unfolded from the start: another problem
+    opt.solve(other, goal)
+    again = opt.solve(seed, goal)
     assert again.ok and again.iterations == fatrop_result.iterations
     np.testing.assert_allclose(again.Q, fatrop_result.Q, atol=1e-9)
 

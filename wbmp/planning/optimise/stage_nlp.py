@@ -211,6 +211,13 @@ class StageNlp:
                 w[27 * k + 18 : 27 * k + 27] = D[k]
         return w
 
+    def reset(self) -> None:
+        """Fresh FATROP instances (≈ 30 ms): CasADi's FATROP keeps state between calls (a
+        problem solved after another took 49 iterations instead of 23), so every SCP run
+        starts from new ones and gives the same motion whatever was solved before."""
+        self.solver = ca.nlpsol("wbmp_trajopt_fatrop", "fatrop", self._nlp, self._solver_opts)
+        self._warm = None
+
     @property
     def solver_warm(self):
         """The same problem with :data:`FATROP_WARM_OPTIONS` (a small barrier parameter):

@@ -203,6 +203,8 @@ class TrajectoryOptimiser:
             # the same heading, unwrapped next to where the seed ends (no extra turn of 2π)
             th = seed[-1, 2] + np.angle(np.exp(1j * (goal.base[2] - seed[-1, 2])))
             goal = dataclasses.replace(goal, base=(goal.base[0], goal.base[1], float(th)))
+        if self.stage is not None:
+            self.stage.reset()
         start, end = self._start_relaxation(seed), self._end_allowance(end_clearance)
         relax = start.copy()
         for m in np.flatnonzero(end):
