@@ -181,8 +181,7 @@ class StageNlp:
 
     def _row_maps(self):
         """Index maps between the original rows / knots and the stage form's."""
-        N, nk, nm, rk = self.base.N, self.nk, self.nm, self.rk
-        b = self.base
+        N, b = self.base.N, self.base
         path = []  # stage row -> original row (-1: dynamics)
         for k in range(N - 1):
             path += [-1] * 18
@@ -192,9 +191,8 @@ class StageNlp:
         path += list(range(b.rows(2 * (N - 1)).start, b.rows(2 * (N - 1)).stop))
         path += list(range(b.ng - GOAL_ROWS, b.ng))
         self.row_of = np.array(path)
-        qi = np.concatenate([27 * k + np.arange(9) for k in range(N)])
-        self.q_index = qi
-        del nk, nm, rk
+        #: positions of the knots' q in the stage variables
+        self.q_index = np.concatenate([27 * k + np.arange(9) for k in range(N)])
 
     # ----------------------------------------------------------------- solve
     def to_stage(self, x):
