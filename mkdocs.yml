@@ -83,6 +83,11 @@ nav:
       - Verification: stages/verify.md
       - Execution check and wbmp run: stages/execute.md
       - Robot model: stages/robot.md
+  - Sensing in partly seen rooms: sensing.md
+  - Replanning policy: replanning.md
+  - The run page: run-page.md
+  - Optimiser back-ends: optimiser.md
+  - Performance (maps, sensing): performance.md
   - Judge (wbmp verify): judge.md
   - ROS bags: rosbag.md
   - Planning service (wbmp serve): serve.md
