@@ -9,8 +9,8 @@ start is solved (and the solution clears the true obstacles) — the witness.
 
 ``wbmp bench --dynamic`` runs each problem (:func:`wbmp.run.run`) and reports the
 frame fusion time (incl. the SDF update), the time to check the rest of the motion,
-the replan latencies, the success rate and the contacts with the true scene (the
-run's coal check against the obstacles present at each sample time).
+the replan latencies, the success rate and the contacts with the true scene, every
+run judged by :func:`wbmp.judge.judge` (the obstacles present at each sample time).
 """
 
 from __future__ import annotations
@@ -135,23 +135,40 @@ def generate_dynamic_problems(n: int, seed: int, progress=None) -> list:
 
 
 def run_dynamic_problem(path) -> dict:
-    """Run one problem file; plain data for the report (one worker's job)."""
+    """Run one problem file and judge the run; plain data for the report (one worker's job).
+
+    ``success`` is the judge's verdict (:func:`wbmp.judge.judge` on the ``run.json``
+    document: the stitched motion against the obstacles present at each sample time,
+    limits, continuity, rest, goal); ``stopped_safely`` a run that ended
+    ``unreachable_goal`` whose motion passed every check (the right outcome when the
+    way to the goal closes); ``contact`` a collision the judge found.
+    """
+    import json
+
+    from wbmp.judge import judge
     from wbmp.run import run
 
     t0 = time.perf_counter()
     r = run(Path(path))
+    wall = time.perf_counter() - t0
+    verdict = judge(r.problem, json.loads(r.to_json()))
+    clear = verdict.figures.get("min_clearance_truth_m")
     return {
         "problem": r.problem.name,
         "file": str(path),
         "status": r.status,
-        "success": bool(r.success),
-        "min_true_clearance_m": r.min_true_clearance,
-        "contact": bool(r.min_true_clearance <= 0.0),
+        "success": bool(verdict.ok),
+        "stopped_safely": bool(verdict.safe and r.status == "unreachable_goal"),
+        "judge_failures": verdict.lines(),
+        "judge_checks": list(verdict.checks),
+        "judge_cpu_s": verdict.figures.get("cpu_s"),
+        "min_true_clearance_m": float("inf") if clear is None else float(clear),
+        "contact": any(v.check.startswith("collision") for v in verdict.violations),
         "replans": [x.to_dict() for x in r.replans],
         "fuse_s": [x["fuse_s"] for x in r.timings],
         "check_s": [x["check_s"] for x in r.timings],
         "motion_time_s": float(r.trajectory.duration),
-        "wall_s": time.perf_counter() - t0,
+        "wall_s": wall,
     }
 
 
@@ -190,8 +207,10 @@ def summarise(records) -> dict:
     statuses = sorted({r["status"] for r in records})
     return {
         "problems": n,
-        "success_rate": sum(r["success"] and not r["contact"] for r in records) / n if n else 0.0,
+        "success_rate": sum(r["success"] for r in records) / n if n else 0.0,
+        "stopped_safely": sum(r.get("stopped_safely", False) for r in records),
         "contacts": sum(r["contact"] for r in records),
+        "judge_failures": _failures(records),
         "frames": len(fuse),
         "fuse_median_ms": None if not fuse else 1e3 * _pct(fuse, 50),
         "fuse_p95_ms": None if not fuse else 1e3 * _pct(fuse, 95),
@@ -204,6 +223,15 @@ def summarise(records) -> dict:
         "replan_steps": _steps(records),
         "statuses": {s: sum(r["status"] == s for r in records) for s in statuses},
     }
+
+
+def _failures(records) -> dict:
+    """How many runs failed each of the judge's checks (``judge_failures`` lines)."""
+    out = {}
+    for r in records:
+        for check in sorted({line.split(":")[0] for line in r.get("judge_failures", [])}):
+            out[check] = out.get(check, 0) + 1
+    return dict(sorted(out.items()))
 
 
 def _stage_medians(records) -> dict:
@@ -240,9 +268,11 @@ def summary_text(s: dict) -> str:
             f"  replan latency                   median "
             f"{f(s['replan_latency_median_s'], '.2f')} s, "
             f"p95 {f(s['replan_latency_p95_s'], '.2f')} s (targets 0.3 s / 1 s)",
-            f"  success {100 * s['success_rate']:.0f} % (goal reached, no contact; "
-            "target >= 95 %), "
-            f"contacts with the true scene: {s['contacts']}",
+            f"  success {100 * s['success_rate']:.0f} % (judged by wbmp verify: goal reached, "
+            "no contact, every limit; target >= 95 %), "
+            f"contacts with the true scene: {s['contacts']}, "
+            f"stopped safely (unreachable_goal): {s.get('stopped_safely', 0)}",
+            f"  judge failures (runs per check): {s.get('judge_failures', {})}",
             f"  statuses: {s['statuses']}",
             "  replan stages (median s): "
             + ", ".join(f"{k} {v:.3f}" for k, v in s.get("replan_stages_median_s", {}).items()),

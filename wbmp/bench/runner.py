@@ -7,9 +7,10 @@ process, :class:`wbmp.perception.world_cache.WorldCache`) and hands the same
 world to every planner. Each
 planner object lives for the whole process; before its first timed call it
 plans the first problem once untimed (warm-up: lazy CasADi builds, imports,
-OMPL's first allocation). Every result then goes through
-:func:`independent_check`, and a result counts as a success only if its status
-is ``solved`` **and** the check passes.
+OMPL's first allocation). Every result then goes through the judge
+(:func:`independent_check`, :mod:`wbmp.judge`), and a result counts as a
+success only when the judge's verdict is ok (its status is ``solved`` and every
+check passes).
 
 Planners are looked up by name in :data:`PLANNERS` (``wbmp``, ``ompl``,
 ``ompl_rs``, ``sequential``); :func:`register_planner` adds more (a factory
@@ -36,7 +37,6 @@ from pathlib import Path
 
 import numpy as np
 
-from wbmp.bench.check import CheckResult, check_solution
 from wbmp.bench.executor import ExecutorOptions, run_tasks
 from wbmp.bench.report import machine_info, package_versions
 
@@ -199,26 +199,35 @@ class BenchResults:
         return path
 
 
-def independent_check(problem, world, robot, solution) -> CheckResult:
-    """The bench's verdict on a solution, whatever planner produced it.
+def independent_check(problem, world, robot, solution, context=None):
+    """The judge's :class:`~wbmp.judge.Verdict` on a solution, whatever planner produced it.
 
-    :func:`wbmp.bench.check.check_solution` (code that shares nothing with the
-    planner's verifier: closed-form distances of the URDF collision geometry to the
-    true primitives, or to the map's voxels when there are none, on the densely
-    sampled timed motion; speeds, accelerations, wheel speeds, sideways slip, tool
-    error, start), plus the solution's own report of a true obstacle its map missed
-    (:mod:`wbmp.planning.verify.truth`).
+    :func:`wbmp.judge.judge` on ``solution.to_dict()``: code that shares nothing with
+    the planner's verifier (closed-form and exact distances of the URDF collision
+    geometry to the true primitives and to the map's cells, on the densely sampled
+    timed motion; limits, wheel speeds, sideways slip, continuity, start, rest, goal).
+    ``context`` (a :class:`~wbmp.judge.JudgeContext` for ``problem``) saves rebuilding
+    the judge's map; ``world`` is lent to it only for a problem without primitives.
     """
-    chk = check_solution(problem, world, robot, solution)
-    missed = solution.metrics.extra.get("map_missed_obstacle_m")
-    if missed:
-        failures = (*chk.failures, f"the map missed a true obstacle ({missed * 1000:.0f} mm)")
-        return CheckResult(False, failures, chk.figures)
-    return chk
+    from wbmp.judge import JudgeContext, judge
+
+    if context is None:
+        context = JudgeContext(problem, robot, world=world)
+    return judge(problem, solution.to_dict(), context=context)
+
+
+def _judge_context(path, problem, robot, world):
+    """The judge's context of one problem file, built once per process."""
+    from wbmp.judge import JudgeContext
+
+    key = (str(path), id(robot))
+    if key not in _CACHE["judges"]:
+        _CACHE["judges"][key] = JudgeContext(problem, robot, world=world)
+    return _CACHE["judges"][key]
 
 
 # ----------------------------------------------------------------------------
-_CACHE: dict = {"planners": {}, "warm": set(), "robots": {}, "worlds": None}
+_CACHE: dict = {"planners": {}, "warm": set(), "robots": {}, "worlds": None, "judges": {}}
 
 
 def _world(problem, robot):
@@ -261,17 +270,18 @@ def run_problem(path, planners=DEFAULT_PLANNERS, repeat: int = 1, warmup=True):
     str), ``success``, ``plan_time_s`` (wall time of the ``plan`` call less the post-planning
     evaluations :data:`EVALUATIONS`, which a robot without ground truth would not run),
     ``plan_wall_s`` (the whole call),
-    ``reported_total_s``, ``stages`` (dict s), ``map_time_s``, and the
-    independent check's figures (``motion_time_s``, ``base_path_length_m``,
-    ``arm_path_length_rad``, ``min_clearance_m``, ``tool_error_m``,
-    ``orientation_error_rad``, ``lateral_slip_m``, ``max_lateral_speed_mps``,
-    ``limit_ratio``, ``accel_ratio``), ``warnings`` (the solution's).
+    ``reported_total_s``, ``stages`` (dict s), ``map_time_s``, ``judge_checks``, and
+    the judge's figures (:data:`wbmp.judge.FIGURES`: ``motion_time_s``,
+    ``min_clearance_m``, ``min_clearance_map_m``, ``min_clearance_truth_m``,
+    ``tool_error_m``, ``lateral_slip_m``, ``limit_ratio``, ..., its CPU time as
+    ``judge_cpu_s``), ``warnings`` (the solution's). ``success`` is the verdict's ``ok``.
     """
     from wbmp.problem import load_problem
 
     problem = load_problem(path)
     robot = _robot(problem)
     world, map_time = _world(problem, robot)
+    ctx = _judge_context(path, problem, robot, world)
     out = []
     for name, factory in _resolve(planners):
         planner, key = _planner(name, factory, robot)
@@ -284,7 +294,7 @@ def run_problem(path, planners=DEFAULT_PLANNERS, repeat: int = 1, warmup=True):
             t0 = time.perf_counter()
             sol = planner.plan(problem, world=world)
             wall = time.perf_counter() - t0
-            chk = independent_check(problem, world, robot, sol)
+            chk = independent_check(problem, world, robot, sol, ctx)
             ts = sol.timing_s
             # the post-planning evaluations (truth report, execution check) are not planning
             dt = wall - sum(float((ts.extra or {}).get(k, 0.0)) for k in EVALUATIONS)
@@ -299,8 +309,9 @@ def run_problem(path, planners=DEFAULT_PLANNERS, repeat: int = 1, warmup=True):
                 "message": sol.message,
                 "claimed_success": bool(sol.success),
                 "check_ok": chk.ok,
-                "check_failures": list(chk.failures),
-                "success": bool(sol.success and chk.ok),
+                "check_failures": chk.lines(),
+                "judge_checks": list(chk.checks),
+                "success": bool(chk.ok),
                 "warnings": list(sol.warnings),
                 "plan_time_s": dt,
                 "plan_wall_s": wall,
@@ -309,6 +320,7 @@ def run_problem(path, planners=DEFAULT_PLANNERS, repeat: int = 1, warmup=True):
                 "stages": stages,
             }
             rec.update(chk.figures)
+            rec["judge_cpu_s"] = rec.pop("cpu_s")
             out.append(rec)
             log.info("%s / %s: %s, check %s, %.3f s", problem.name, name, sol.status, chk.ok, dt)
     return out

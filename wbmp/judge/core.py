@@ -189,3 +189,16 @@ def _self_pair(robot, q) -> str:
     k = int(np.argmin([r.min_distance for r in gd.distanceResults]))
     cp = gm.collisionPairs[k]
     return f"{gm.geometryObjects[cp.first].name} / {gm.geometryObjects[cp.second].name}"
+
+
+def json_safe(x):
+    """``x`` with non-finite floats as None and NumPy scalars as Python numbers."""
+    if isinstance(x, dict):
+        return {k: json_safe(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [json_safe(v) for v in x]
+    if isinstance(x, (np.floating, float)):
+        return float(x) if np.isfinite(x) else None
+    if isinstance(x, np.integer):
+        return int(x)
+    return x
