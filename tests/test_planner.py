@@ -7,7 +7,7 @@ sampled trajectory); nothing is read from ``solution.metrics``.
 Every bundled problem (``problems/*.yaml``, the perception ones included) is
 planned at the user's settings, with the options its file gives (time limit
 included), and must be solved and pass the bench's independent check
-(:func:`wbmp.bench.check.check_solution`). The synthetic problems built here get
+(:func:`wbmp.judge.judge`). The synthetic problems built here get
 a larger ``time_limit`` (``TIME_LIMIT``): they test what the planner returns,
 not how fast it is on a busy 2-core machine (``wbmp bench`` measures speed).
 """
@@ -186,13 +186,15 @@ def test_the_bundled_set_includes_the_perception_problems():
 
 @pytest.mark.parametrize("name", BUNDLED)
 def test_bundled_problem_solves_at_its_own_settings(solved, robot, name):
-    from wbmp.bench.check import check_solution
+    import json
+
+    from wbmp.judge import judge
 
     problem, sol = solved(name)
     assert problem.options.time_limit <= 10.0  # the user's setting, not a raised one
     assert sol.status == "solved", f"{name}: {sol.status} ({sol.message})"
-    chk = check_solution(problem, sol.world, robot, sol)
-    assert chk.ok, f"{name}: {chk.failures}"
+    chk = judge(problem, json.loads(sol.to_json()))
+    assert chk.ok, f"{name}: {chk.lines()}"
     assert not sol.warnings
 
 

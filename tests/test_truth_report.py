@@ -3,7 +3,7 @@
 On the Kinect-sensed ``sim_kinect_room``: removing the true primitives from the
 world does not change what the planner returns, and a true obstacle the map
 never saw, planted on the planned route, is reported (metric, warning, JSON)
-and counted as a failure by the bench's check.
+and counted as a failure by the bench's judge.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from wbmp.paths import problems_dir
 from wbmp.perception import build_world
 from wbmp.perception.primitives import Box
 from wbmp.planning import Planner
-from wbmp.problem import load_problem
+from wbmp.problem import Problem, load_problem
 from wbmp.robot import load_robot
 from wbmp.solution import Solution
 
@@ -95,7 +95,15 @@ def test_planted_true_obstacle_is_reported_and_fails_the_bench(setting):
     assert got.warnings and "map missed" in got.warnings[0]
     back = Solution.from_json(got.to_json())  # schema-valid, warning kept
     assert back.warnings == got.warnings
-    # and the bench counts it as a failure
-    chk = runner.independent_check(problem, planted, robot, got)
-    assert not chk.ok and any("collision" in f for f in chk.failures)
-    assert any("map missed" in f for f in chk.failures)
+    # and the bench (its judge, told of the same obstacle) counts it as a failure
+    spec = {
+        "type": "box",
+        "size": [float(v) for v in box.size],
+        "name": "planted",
+        "pose": [*map(float, box.T[:3, 3]), 1.0, 0.0, 0.0, 0.0],
+    }
+    d = problem.to_dict()
+    d["world"]["obstacles"] = [*d["world"]["obstacles"], spec]
+    told = Problem.from_dict(d, source=problem.source)
+    chk = runner.independent_check(told, planted, robot, got)
+    assert not chk.ok and any(v.part.endswith("/ planted") for v in chk.violations), chk.lines()

@@ -28,8 +28,13 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from wbmp.judge.shapes import SEGMENT_STEP, SURFACE_STEP, box_surface_points, probe_points
-from wbmp.judge.shapes import urdf_shape
+from wbmp.judge.shapes import (
+    SEGMENT_STEP,
+    SURFACE_STEP,
+    box_surface_points,
+    probe_points,
+    urdf_shape,
+)
 
 #: spacing of the coarse surface points of a box, m
 COARSE = 0.1

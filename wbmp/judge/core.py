@@ -48,7 +48,11 @@ FIGURES = (
 )
 
 
-def judge(problem, doc, options: JudgeOptions = JudgeOptions(), context=None, file=None):
+#: the default tolerances
+DEFAULT_OPTIONS = JudgeOptions()
+
+
+def judge(problem, doc, options: JudgeOptions = DEFAULT_OPTIONS, context=None, file=None):
     """The :class:`Verdict` on ``doc`` (a parsed solution or run JSON) for ``problem``.
 
     Parameters
@@ -71,17 +75,42 @@ def judge(problem, doc, options: JudgeOptions = JudgeOptions(), context=None, fi
     m = read_motion(doc, file)
     fig = dict.fromkeys(FIGURES)
     if not m.is_run and m.status != "solved":
-        v = Violation("status", None, "status", 0.0, 0.0,
-                      f"status: the solution says {m.status}; it claims no motion to judge")
+        v = Violation(
+            "status",
+            None,
+            "status",
+            0.0,
+            0.0,
+            f"status: the solution says {m.status}; it claims no motion to judge",
+        )
         return _verdict(m, [v], fig, ["status"], cpu)
     if len(m.t) == 0:
-        v = Violation("times", None, "trajectory", 0.0, 0.0,
-                      f"times: the {'run' if m.is_run else 'solution'} has no trajectory")
+        v = Violation(
+            "times",
+            None,
+            "trajectory",
+            0.0,
+            0.0,
+            f"times: the {'run' if m.is_run else 'solution'} has no trajectory",
+        )
         return _verdict(m, [v], fig, ["status", "times"], cpu)
     ctx = context or JudgeContext(problem, map_cells=options.map_cells)
     robot = ctx.robot
-    bad, ran = [], ["status", "times", "start", "rest", "joint_position", "velocity",
-                    "acceleration", "wheel_rim", "slip", "continuity"]
+    bad, ran = (
+        [],
+        [
+            "status",
+            "times",
+            "start",
+            "rest",
+            "joint_position",
+            "velocity",
+            "acceleration",
+            "wheel_rim",
+            "slip",
+            "continuity",
+        ],
+    )
     _motion_figures(m, fig)
     bad += kin.check_times(m)
     bad += kin.check_start(problem, robot, m, options)
@@ -95,9 +124,16 @@ def judge(problem, doc, options: JudgeOptions = JudgeOptions(), context=None, fi
         goal_bad, goal_ran = kin.check_goal(problem, robot, m, options, fig)
         bad, ran = bad + goal_bad, ran + goal_ran
     else:
-        bad.append(Violation("status", float(m.t[-1]), "status", 0.0, 0.0,
-                             f"status: the run ends {m.status} at t = {m.t[-1]:.2f} s; "
-                             "the goal is not reached"))
+        bad.append(
+            Violation(
+                "status",
+                float(m.t[-1]),
+                "status",
+                0.0,
+                0.0,
+                f"status: the run ends {m.status} at t = {m.t[-1]:.2f} s; the goal is not reached",
+            )
+        )
     col_bad, col_ran = _collisions(ctx, m, options, fig)
     bad, ran = bad + col_bad, ran + col_ran
     return _verdict(m, bad, fig, ran, cpu)
@@ -155,10 +191,18 @@ def _collisions(ctx: JudgeContext, m, opt, fig):
         if selfd[k] < -opt.contact:
             pair = _self_pair(ctx.robot, Q[k])
             inside = selfd < -opt.contact
-            bad.append(Violation("self_collision", float(t[k]), pair, float(-selfd[k]), opt.contact,
-                                 f"self_collision: t = {t[k]:.2f} s, {pair} "
-                                 f"{-selfd[k] * 1000:.1f} mm into each other "
-                                 f"({_span(t[inside])})"))
+            bad.append(
+                Violation(
+                    "self_collision",
+                    float(t[k]),
+                    pair,
+                    float(-selfd[k]),
+                    opt.contact,
+                    f"self_collision: t = {t[k]:.2f} s, {pair} "
+                    f"{-selfd[k] * 1000:.1f} mm into each other "
+                    f"({_span(t[inside])})",
+                )
+            )
     return bad, ran
 
 
@@ -174,8 +218,9 @@ def _contact(check, ob, name, t, d, k, where, opt) -> Violation:
         c = ob.cell_near(where)
         what = f"the map (cell at {c[0]:.3f}, {c[1]:.3f}, {c[2]:.3f} m)"
     part = f"{name} / {ob.name}"
-    msg = (f"{check}: t = {t[k]:.2f} s, {name} {depth * 1000:.1f} mm into {what} "
-           f"({_span(t[inside])})")
+    msg = (
+        f"{check}: t = {t[k]:.2f} s, {name} {depth * 1000:.1f} mm into {what} ({_span(t[inside])})"
+    )
     return Violation(check, float(t[k]), part, depth, opt.contact, msg)
 
 

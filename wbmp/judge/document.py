@@ -56,7 +56,9 @@ def _array(value, field, file, shape):
     try:
         a = np.asarray(value, float)
     except (TypeError, ValueError):
-        raise InputError(f"expected numbers of shape {_fmt(shape)}", file=file, field=field)
+        raise InputError(
+            f"expected numbers of shape {_fmt(shape)}", file=file, field=field
+        ) from None
     if a.ndim != len(shape) or any(s is not None and a.shape[i] != s for i, s in enumerate(shape)):
         raise InputError(
             f"expected an array of shape {_fmt(shape)}, got shape {a.shape}", file=file, field=field

@@ -33,14 +33,30 @@ def check_times(m) -> list:
     t = m.t
     bad = []
     if abs(t[0]) > 1e-9:
-        bad.append(Violation("times", float(t[0]), "t", float(t[0]), 0.0,
-                             f"times: the motion starts at t = {t[0]:.4f} s, not 0"))
+        bad.append(
+            Violation(
+                "times",
+                float(t[0]),
+                "t",
+                float(t[0]),
+                0.0,
+                f"times: the motion starts at t = {t[0]:.4f} s, not 0",
+            )
+        )
     dt = np.diff(t)
     if len(dt) and dt.min() <= 0:
         k = int(np.argmin(dt))
-        bad.append(Violation("times", float(t[k]), "t", float(dt[k]), 0.0,
-                             f"times: t = {t[k]:.4f} s is followed by t = {t[k + 1]:.4f} s "
-                             "(times must increase)"))
+        bad.append(
+            Violation(
+                "times",
+                float(t[k]),
+                "t",
+                float(dt[k]),
+                0.0,
+                f"times: t = {t[k]:.4f} s is followed by t = {t[k + 1]:.4f} s "
+                "(times must increase)",
+            )
+        )
     return bad
 
 
@@ -51,9 +67,17 @@ def check_start(problem, robot, m, opt) -> list:
     if err[k] <= opt.start:
         return []
     unit = "m" if k < 2 else "rad"
-    return [Violation("start", 0.0, JOINTS[k], float(err[k]), opt.start,
-                      f"start: t = 0 s, {JOINTS[k]} is {err[k]:.4f} {unit} from the start "
-                      f"(tolerance {opt.start:g})")]
+    return [
+        Violation(
+            "start",
+            0.0,
+            JOINTS[k],
+            float(err[k]),
+            opt.start,
+            f"start: t = 0 s, {JOINTS[k]} is {err[k]:.4f} {unit} from the start "
+            f"(tolerance {opt.start:g})",
+        )
+    ]
 
 
 def check_rest(m, opt) -> list:
@@ -66,9 +90,17 @@ def check_rest(m, opt) -> list:
         s = np.concatenate(speeds)
         k = int(np.argmax(s))
         if s[k] > opt.rest:
-            bad.append(Violation("rest", float(m.t[i]), parts[k], float(s[k]), opt.rest,
-                                 f"rest: t = {m.t[i]:.2f} s, the motion's {name} is not at rest: "
-                                 f"{parts[k]} speed {s[k]:.4f} (tolerance {opt.rest:g})"))
+            bad.append(
+                Violation(
+                    "rest",
+                    float(m.t[i]),
+                    parts[k],
+                    float(s[k]),
+                    opt.rest,
+                    f"rest: t = {m.t[i]:.2f} s, the motion's {name} is not at rest: "
+                    f"{parts[k]} speed {s[k]:.4f} (tolerance {opt.rest:g})",
+                )
+            )
     return bad
 
 
@@ -79,11 +111,18 @@ def check_joint_positions(robot, m, opt) -> list:
         over = np.maximum(m.q[:, j] - hi[j], lo[j] - m.q[:, j])
         k = int(np.argmax(over))
         if over[k] > opt.position_slack:
-            bad.append(Violation("joint_position", float(m.t[k]), JOINTS[j], float(m.q[k, j]),
-                                 float(hi[j] if m.q[k, j] > hi[j] else lo[j]),
-                                 f"joint_position: t = {m.t[k]:.2f} s, {JOINTS[j]} = "
-                                 f"{m.q[k, j]:.4f} rad is {over[k]:.4f} rad outside "
-                                 f"[{lo[j]:.4f}, {hi[j]:.4f}]"))
+            bad.append(
+                Violation(
+                    "joint_position",
+                    float(m.t[k]),
+                    JOINTS[j],
+                    float(m.q[k, j]),
+                    float(hi[j] if m.q[k, j] > hi[j] else lo[j]),
+                    f"joint_position: t = {m.t[k]:.2f} s, {JOINTS[j]} = "
+                    f"{m.q[k, j]:.4f} rad is {over[k]:.4f} rad outside "
+                    f"[{lo[j]:.4f}, {hi[j]:.4f}]",
+                )
+            )
     return bad
 
 
@@ -146,9 +185,17 @@ def _worst(check, parts, series, limits, slack, unit, fig_key, fig):
     for j, part in enumerate(parts):
         if part in best and best[part][0] > 1.0 + slack:
             r, tk, val, source = best[part]
-            bad.append(Violation(check, tk, part, abs(val), float(limits[j]),
-                                 f"{check}: t = {tk:.2f} s, {part} {abs(val):.3f} {unit} over "
-                                 f"the limit {limits[j]:.3f} ({r:.2f} x, from the {source})"))
+            bad.append(
+                Violation(
+                    check,
+                    tk,
+                    part,
+                    abs(val),
+                    float(limits[j]),
+                    f"{check}: t = {tk:.2f} s, {part} {abs(val):.3f} {unit} over "
+                    f"the limit {limits[j]:.3f} ({r:.2f} x, from the {source})",
+                )
+            )
     return bad
 
 
@@ -167,8 +214,13 @@ def check_rates(problem, robot, m, opt, fig) -> list:
         series_v.append((source, tt, V))
         series_w.append((source, tt, np.column_stack([v - b * w, v + b * w])))
     V = np.column_stack(rates["velocities"][1:])
-    series_a.append(("differences of the velocities", 0.5 * (m.t[1:] + m.t[:-1]),
-                     np.diff(V, axis=0) / np.diff(m.t)[:, None]))
+    series_a.append(
+        (
+            "differences of the velocities",
+            0.5 * (m.t[1:] + m.t[:-1]),
+            np.diff(V, axis=0) / np.diff(m.t)[:, None],
+        )
+    )
     series_a.append((f"positions over {ACCEL_WINDOW:g} s", *_window_accel(m)))
     if m.qdd is not None:
         th = m.q[:, 2]
@@ -176,12 +228,29 @@ def check_rates(problem, robot, m, opt, fig) -> list:
         series_a.append(("accelerations", m.t, acc))
     if m.wheels is not None:
         series_w.append(("wheel speeds", m.t, m.wheels * robot.wheel_radius))
-    bad = _worst("velocity", parts_v, series_v, vlim, opt.limit_slack, "(m/s or rad/s)",
-                 "limit_ratio", fig)
-    bad += _worst("acceleration", parts_v, series_a, alim, opt.limit_slack,
-                  "(m/s² or rad/s²)", "accel_ratio", fig)
-    bad += _worst("wheel_rim", ("left wheel rim", "right wheel rim"), series_w,
-                  np.full(2, lim.wheel_rim_speed), opt.limit_slack, "m/s", "wheel_ratio", fig)
+    bad = _worst(
+        "velocity", parts_v, series_v, vlim, opt.limit_slack, "(m/s or rad/s)", "limit_ratio", fig
+    )
+    bad += _worst(
+        "acceleration",
+        parts_v,
+        series_a,
+        alim,
+        opt.limit_slack,
+        "(m/s² or rad/s²)",
+        "accel_ratio",
+        fig,
+    )
+    bad += _worst(
+        "wheel_rim",
+        ("left wheel rim", "right wheel rim"),
+        series_w,
+        np.full(2, lim.wheel_rim_speed),
+        opt.limit_slack,
+        "m/s",
+        "wheel_ratio",
+        fig,
+    )
     return bad
 
 
@@ -204,13 +273,28 @@ def check_slip(m, opt, fig) -> list:
     fig["lateral_slip_m"], fig["max_lateral_speed_mps"] = slip, lat
     bad = []
     if slip > opt.slip:
-        bad.append(Violation("slip", None, "base", slip, opt.slip,
-                             f"slip: the base moves {slip:.3f} m sideways in all "
-                             f"(tolerance {opt.slip:g} m)"))
+        bad.append(
+            Violation(
+                "slip",
+                None,
+                "base",
+                slip,
+                opt.slip,
+                f"slip: the base moves {slip:.3f} m sideways in all (tolerance {opt.slip:g} m)",
+            )
+        )
     if lat > opt.lateral_speed:
-        bad.append(Violation("slip", t_lat, "base", lat, opt.lateral_speed,
-                             f"slip: t = {t_lat:.2f} s, the base moves sideways at {lat:.3f} m/s "
-                             f"(tolerance {opt.lateral_speed:g} m/s)"))
+        bad.append(
+            Violation(
+                "slip",
+                t_lat,
+                "base",
+                lat,
+                opt.lateral_speed,
+                f"slip: t = {t_lat:.2f} s, the base moves sideways at {lat:.3f} m/s "
+                f"(tolerance {opt.lateral_speed:g} m/s)",
+            )
+        )
     return bad
 
 
@@ -231,10 +315,18 @@ def check_continuity(m, opt, fig) -> list:
     fig["continuity_error"] = float(err[k, j])
     if err[k, j] <= opt.continuity:
         return []
-    return [Violation("continuity", float(m.t[k]), JOINTS[j], float(err[k, j]), opt.continuity,
-                      f"continuity: t = {m.t[k]:.2f} s to {m.t[k + 1]:.2f} s, {JOINTS[j]} moves "
-                      f"{dq[k, j]:.4f} where its velocities integrate to {integral[k, j]:.4f} "
-                      f"(gap {err[k, j]:.4f}, tolerance {opt.continuity:g})")]
+    return [
+        Violation(
+            "continuity",
+            float(m.t[k]),
+            JOINTS[j],
+            float(err[k, j]),
+            opt.continuity,
+            f"continuity: t = {m.t[k]:.2f} s to {m.t[k + 1]:.2f} s, {JOINTS[j]} moves "
+            f"{dq[k, j]:.4f} where its velocities integrate to {integral[k, j]:.4f} "
+            f"(gap {err[k, j]:.4f}, tolerance {opt.continuity:g})",
+        )
+    ]
 
 
 def check_goal(problem, robot, m, opt, fig) -> tuple:
@@ -249,10 +341,18 @@ def check_goal(problem, robot, m, opt, fig) -> tuple:
         tol = max(float(ee.position_tolerance), opt.tool)
         fig["tool_error_m"] = err
         if err > tol:
-            bad.append(Violation("goal_position", t_end, "tool", err, tol,
-                                 f"goal_position: t = {t_end:.2f} s, the tool ends "
-                                 f"{err * 1000:.1f} mm from the target (tolerance "
-                                 f"{tol * 1000:.1f} mm)"))
+            bad.append(
+                Violation(
+                    "goal_position",
+                    t_end,
+                    "tool",
+                    err,
+                    tol,
+                    f"goal_position: t = {t_end:.2f} s, the tool ends "
+                    f"{err * 1000:.1f} mm from the target (tolerance "
+                    f"{tol * 1000:.1f} mm)",
+                )
+            )
         if ee.orientation is not None:
             ran.append("goal_orientation")
             R = quat_wxyz_to_matrix(ee.orientation)
@@ -261,24 +361,48 @@ def check_goal(problem, robot, m, opt, fig) -> tuple:
             fig["orientation_error_rad"] = ori
             otol = float(ee.orientation_tolerance)
             if ori > otol:
-                bad.append(Violation("goal_orientation", t_end, "tool", ori, otol,
-                                     f"goal_orientation: t = {t_end:.2f} s, the tool ends "
-                                     f"{ori:.3f} rad from the target orientation (tolerance "
-                                     f"{otol:.3f} rad)"))
+                bad.append(
+                    Violation(
+                        "goal_orientation",
+                        t_end,
+                        "tool",
+                        ori,
+                        otol,
+                        f"goal_orientation: t = {t_end:.2f} s, the tool ends "
+                        f"{ori:.3f} rad from the target orientation (tolerance "
+                        f"{otol:.3f} rad)",
+                    )
+                )
     gb = problem.goal.base
     if gb is not None:
         ran.append("base_goal")
         d = float(np.hypot(q_end[0] - gb[0], q_end[1] - gb[1]))
         fig["base_goal_error_m"] = d
         if d > opt.base_position:
-            bad.append(Violation("base_goal", t_end, "base", d, opt.base_position,
-                                 f"base_goal: t = {t_end:.2f} s, the base ends {d:.3f} m from "
-                                 f"the goal base (tolerance {opt.base_position:g} m)"))
+            bad.append(
+                Violation(
+                    "base_goal",
+                    t_end,
+                    "base",
+                    d,
+                    opt.base_position,
+                    f"base_goal: t = {t_end:.2f} s, the base ends {d:.3f} m from "
+                    f"the goal base (tolerance {opt.base_position:g} m)",
+                )
+            )
         if gb[2] is not None:
             e = abs(float(wrap(q_end[2] - gb[2])))
             if e > opt.base_heading:
-                bad.append(Violation("base_goal", t_end, "base_theta", e, opt.base_heading,
-                                     f"base_goal: t = {t_end:.2f} s, the base heading ends "
-                                     f"{e:.3f} rad from the goal's (tolerance "
-                                     f"{opt.base_heading:g} rad)"))
+                bad.append(
+                    Violation(
+                        "base_goal",
+                        t_end,
+                        "base_theta",
+                        e,
+                        opt.base_heading,
+                        f"base_goal: t = {t_end:.2f} s, the base heading ends "
+                        f"{e:.3f} rad from the goal's (tolerance "
+                        f"{opt.base_heading:g} rad)",
+                    )
+                )
     return bad, ran

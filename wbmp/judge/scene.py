@@ -26,8 +26,9 @@ from wbmp.judge.voxels import VoxelObstacles
 def has_map_data(problem) -> bool:
     """The problem gives map data besides its primitives."""
     w = problem.world
-    return bool(w.map is not None or w.occupancy_map is not None or w.depth_frames
-                or w.point_clouds)
+    return bool(
+        w.map is not None or w.occupancy_map is not None or w.depth_frames or w.point_clouds
+    )
 
 
 def _map_cells(problem, robot, mode: str, world=None):
@@ -56,7 +57,7 @@ def _primitives(problem):
     names = {}
     for i, o in enumerate(w.obstacles):
         names[o] = o.name or f"obstacle {i} ({o.type})"
-    for i, e in enumerate(w.events):
+    for e in w.events:
         if e.add is not None:
             names[e.add] = e.add.name or f"obstacle added at t = {e.at:g} s ({e.add.type})"
     times = [0.0, *[t for t in event_times(w.events) if t > 0.0]]

@@ -24,8 +24,9 @@ CHECKS = (
     "self_collision",
 )
 #: the checks about the motion itself (not about reaching the goal or the claim)
-MOTION_CHECKS = tuple(c for c in CHECKS if c not in ("status", "goal_position",
-                                                        "goal_orientation", "base_goal"))
+MOTION_CHECKS = tuple(
+    c for c in CHECKS if c not in ("status", "goal_position", "goal_orientation", "base_goal")
+)
 
 
 @dataclass(frozen=True)

@@ -47,9 +47,11 @@ class VoxelObstacles:
         # distance (m) from each voxel centre to the nearest occupied centre (scipy's exact
         # Euclidean distance transform): cheap lower bounds, so only points near a cell
         # go to the k-d tree
-        self.edt = distance_transform_edt(~np.asarray(mask, bool), sampling=self.res) if len(
-            self.centres
-        ) else None
+        self.edt = (
+            distance_transform_edt(~np.asarray(mask, bool), sampling=self.res)
+            if len(self.centres)
+            else None
+        )
 
     def __len__(self) -> int:
         return len(self.centres)

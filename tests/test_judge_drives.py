@@ -1,22 +1,29 @@
-"""The bench's independent check catches each planted violation, and measures distances right.
+"""The judge on hand-made drives, and its distances and contact tests against coal.
 
 A 5 x 4 m room (exact sensing) with one 0.8 m box; hand-made trajectories of the
 robot driving along +x with a trapezoidal speed profile (the reference passes
-every check), and one violation planted in each copy: a drive through the box,
-too fast, a speed jump (acceleration), a sideways slide, the tool off its target,
-a start elsewhere. Distances are compared with coal on the URDF geometry.
+every check), and one violation planted in each copy: a drive through the box
+(checked against the primitive and against the map's cells), too fast, a speed
+jump (acceleration), a sideways slide, the tool off its target, a start
+elsewhere. Distances, and the exact contact tests of :mod:`wbmp.judge.exact`,
+are compared with coal on random shapes. (Real solutions: tests/test_judge.py.)
 """
 
 from __future__ import annotations
-
-import dataclasses
 
 import coal
 import numpy as np
 import pinocchio as pin
 import pytest
 
-from wbmp.bench.check import check_solution
+from wbmp.judge import JudgeOptions, judge
+from wbmp.judge.exact import (
+    Polytope,
+    box_box_separation,
+    box_polytope_separation,
+    segment_clearance,
+)
+from wbmp.judge.shapes import Shape
 from wbmp.perception import build_world
 from wbmp.problem import Problem
 from wbmp.robot import load_robot
@@ -86,6 +93,17 @@ def setting():
     return robot, problem, world, ref
 
 
+def check_solution(problem, world, robot, solution, map_cells="auto"):
+    """The judge's verdict on a Solution object (as its JSON document)."""
+    import json
+
+    return judge(problem, json.loads(solution.to_json()), JudgeOptions(map_cells=map_cells))
+
+
+def failures(v) -> list:
+    return [x.check for x in v.violations]
+
+
 def coal_min_distance(robot, world, Q) -> float:
     """Smallest coal distance between the URDF geometry and the true primitives over Q."""
     gm = robot.collision_model
@@ -110,7 +128,7 @@ def coal_min_distance(robot, world, Q) -> float:
 def test_reference_passes_and_its_clearance_matches_coal(setting):
     robot, problem, world, ref = setting
     chk = check_solution(problem, world, robot, ref)
-    assert chk.ok, chk.failures
+    assert chk.ok, chk.lines()
     d = chk.figures["min_clearance_m"]
     ref_coal = coal_min_distance(robot, world, ref.trajectory.q[::5])
     assert 0.1 < d < 0.5
@@ -118,32 +136,33 @@ def test_reference_passes_and_its_clearance_matches_coal(setting):
     assert chk.figures["accel_ratio"] == pytest.approx(1.0 / 2.5, rel=0.05)  # 1 of 2.5 m/s²
 
 
-@pytest.mark.parametrize("primitives", [True, False], ids=["truth", "map"])
-def test_collision_is_caught(setting, primitives):
+@pytest.mark.parametrize("cells", ["auto", "always"], ids=["truth", "truth_and_map"])
+def test_collision_is_caught(setting, cells):
     robot, problem, world, _ = setting
-    if not primitives:  # no ground truth: the occupied voxels are the obstacles
-        world = dataclasses.replace(world, primitives=[])
     through = drive(robot, y_shift=1.0)  # along y = 2.0, straight through the box
-    assert coal_min_distance(robot, setting[2], through.trajectory.q[::10]) < 0
-    chk = check_solution(problem, world, robot, through)
-    assert not chk.ok and any(f.startswith("collision") for f in chk.failures)
-    assert chk.figures["min_clearance_m"] < -0.1
+    assert coal_min_distance(robot, world, through.trajectory.q[::10]) < 0
+    chk = check_solution(problem, world, robot, through, map_cells=cells)
+    assert not chk.ok and "collision_truth" in failures(chk)
+    assert chk.figures["min_clearance_truth_m"] < -0.1
+    if cells == "always":  # the map the box implies (its voxels as cubes) is checked too
+        assert "collision_map" in failures(chk)
+        assert chk.figures["min_clearance_map_m"] < -0.02  # depth into one 5 cm cell
 
 
 def test_speed_is_caught(setting):
     robot, problem, world, _ = setting
     fast = drive(robot, vmax=1.3, acc=2.0)  # 1.3 m/s > 1 m/s (accelerations within limits)
     chk = check_solution(problem, world, robot, fast)
-    assert [f for f in chk.failures if f.startswith("speed")], chk.failures
-    assert not any(f.startswith("acceleration") for f in chk.failures)
+    assert "velocity" in failures(chk), chk.lines()
+    assert "acceleration" not in failures(chk)
 
 
 def test_acceleration_is_caught(setting):
     robot, problem, world, _ = setting
     jerky = drive(robot, vmax=0.5, acc=10.0)  # 10 m/s² > 2.5 m/s², speeds fine
     chk = check_solution(problem, world, robot, jerky)
-    assert [f for f in chk.failures if f.startswith("acceleration")], chk.failures
-    assert not any(f.startswith("speed") for f in chk.failures)
+    assert "acceleration" in failures(chk), chk.lines()
+    assert "velocity" not in failures(chk)
 
 
 def test_velocities_that_hide_a_jump_are_caught(setting):
@@ -153,14 +172,14 @@ def test_velocities_that_hide_a_jump_are_caught(setting):
     q[len(q) // 2 :, 0] += 0.05  # a 5 cm jump in one sample; the velocities say nothing
     chk = check_solution(problem, world, robot, solution_of(robot, tr.t, q, np.array(tr.qd)))
     assert not chk.ok
-    assert any(f.startswith(("speed", "acceleration")) for f in chk.failures)
+    assert {"velocity", "continuity"} <= set(failures(chk))
 
 
 def test_sideways_slip_is_caught(setting):
     robot, problem, world, _ = setting
     slide = drive(robot, dist=0.3, vmax=0.2, acc=0.5, lateral=True)  # θ = 0, moving along y
     chk = check_solution(problem, world, robot, slide)
-    assert [f for f in chk.failures if "sideways" in f], chk.failures
+    assert "slip" in failures(chk), chk.lines()
     assert chk.figures["lateral_slip_m"] == pytest.approx(0.3, abs=1e-6)
 
 
@@ -169,7 +188,7 @@ def test_tool_error_is_caught(setting):
     off = problem.goal.end_effector.position
     shifted = make_problem(robot, np.asarray(off) + [0.0, 0.0, 0.05])
     chk = check_solution(shifted, world, robot, ref)
-    assert [f for f in chk.failures if f.startswith("tool position")], chk.failures
+    assert failures(chk) == ["goal_position"], chk.lines()
     assert chk.figures["tool_error_m"] == pytest.approx(0.05, abs=1e-6)
 
 
@@ -177,10 +196,59 @@ def test_wrong_start_is_caught(setting):
     robot, problem, world, _ = setting
     elsewhere = drive(robot, y_shift=0.1)
     chk = check_solution(problem, world, robot, elsewhere)
-    assert [f for f in chk.failures if "start" in f], chk.failures
+    assert "start" in failures(chk), chk.lines()
 
 
 def test_a_failure_is_never_ok(setting):
     robot, problem, world, _ = setting
     chk = check_solution(problem, world, robot, Solution.failure("x", "timeout", "slow"))
-    assert not chk.ok and chk.failures == ("status timeout",)
+    assert not chk.ok and failures(chk) == ["status"]
+
+
+# ----------------------------------------------------------------------------
+def _rot(rng):
+    q = rng.normal(size=4)
+    q /= np.linalg.norm(q)
+    return pin.Quaternion(*q).toRotationMatrix()
+
+
+def _coal_signed(a, Ta, b, Tb) -> float:
+    req = coal.DistanceRequest()
+    req.enable_signed_distance = True
+    tf = [coal.Transform3s(R.copy(), p.copy()) for R, p in (Ta, Tb)]
+    return coal.distance(a, tf[0], b, tf[1], req, coal.DistanceResult())
+
+
+def test_exact_contact_tests_agree_with_coal():
+    """Box-box and box-cylinder: the separating-axis value is minus the penetration depth
+    when they overlap; capsule-box: the golden-section clearance has coal's sign, and its
+    value when apart."""
+    rng = np.random.default_rng(0)
+    for _ in range(60):
+        hA, hB = rng.uniform(0.05, 0.5, 3), rng.uniform(0.05, 0.5, 3)
+        A = (_rot(rng), rng.normal(size=3) * 0.3)
+        B = (_rot(rng), rng.normal(size=3) * 0.3 + [0.5, 0, 0])
+        s = box_box_separation(hA, A[0][None], A[1][None], hB, B[0][None], B[1][None])[0]
+        d = _coal_signed(coal.Box(*(2 * hA)), A, coal.Box(*(2 * hB)), B)
+        assert (s > 0) == (d > 0)
+        if d <= 0:
+            assert s == pytest.approx(d, abs=1e-9)
+        r, hh = rng.uniform(0.05, 0.4), rng.uniform(0.1, 0.5)
+        poly = Polytope.cylinder_prism(r, hh, B[0], B[1], 5e-5)
+        s = box_polytope_separation(hA, A[0][None], A[1][None], poly)[0]
+        d = _coal_signed(coal.Box(*(2 * hA)), A, coal.Cylinder(r, 2 * hh), B)
+        if d <= 0:
+            assert d - 1e-6 <= s <= d + 5e-5 + 1e-6  # the inscribed prism: <= 0.05 mm shallower
+        elif s > 0:
+            assert d > 0
+        cr, L = rng.uniform(0.02, 0.1), rng.uniform(0.05, 0.3)
+        box = Shape("box", hB)
+
+        def sdf(W, box=box, B=B):
+            return box.sdf((W - B[1]) @ B[0])
+
+        c = segment_clearance(sdf, A[1][None], A[0][:, 2][None], L, cr)[0]
+        d = _coal_signed(coal.Capsule(cr, 2 * L), A, coal.Box(*(2 * hB)), B)
+        assert (c > 0) == (d > 0)
+        if d > 0:
+            assert c == pytest.approx(d, abs=1e-7)
