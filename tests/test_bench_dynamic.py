@@ -51,8 +51,22 @@ def test_summary_counts_contacts_as_failures():
         "fuse_s": [0.01, 0.03],
         "check_s": [0.001],
     }
-    bad = dict(rec, contact=True, replans=[])
+    # the judge's verdict on a run with contact: not a success
+    line = "collision_truth: t = 2.10 s, base_box 12.0 mm into dropped_box (...)"
+    bad = dict(rec, success=False, contact=True, replans=[], judge_failures=[line])
     s = summarise([rec, bad])
     assert s["success_rate"] == 0.5 and s["contacts"] == 1
+    assert s["judge_failures"] == {"collision_truth": 1}
     assert s["replan_latency_median_s"] == 1.0
     assert s["fuse_median_ms"] == 20.0
+
+
+def test_a_run_is_judged_and_a_closed_door_is_a_safe_stop():
+    from wbmp.bench.dynamic import run_dynamic_problem
+    from wbmp.paths import problems_dir
+
+    rec = run_dynamic_problem(problems_dir() / "dynamic" / "door_closes.yaml")
+    assert rec["status"] == "unreachable_goal"
+    assert not rec["success"] and rec["stopped_safely"] and not rec["contact"]
+    assert "collision_truth" in rec["judge_checks"]
+    assert [line.split(":")[0] for line in rec["judge_failures"]] == ["status"]

@@ -34,6 +34,10 @@ from wbmp.solution import Solution
 
 log = logging.getLogger("wbmp")
 
+#: search variants per goal candidate of every baseline: as many as wbmp tries
+#: (:meth:`wbmp.planning.Planner.plan`: two arm-unfolding fractions per candidate)
+VARIANTS = 2
+
 
 class CoalChecker:
     """Boolean collision test of configurations against one occupancy mask.
@@ -210,6 +214,12 @@ class Setup:
     def remaining(self) -> float:
         """Seconds left of the problem's time limit."""
         return self.problem.options.time_limit - self.clock.elapsed()
+
+    def share(self, variant: int, variants: int = VARIANTS) -> float:
+        """Seconds for try ``variant`` (0-based) of ``variants`` on one goal candidate: the
+        time left split evenly between the tries still to come, so a failed first search
+        cannot use up the budget of the second."""
+        return max(0.0, self.remaining()) / max(1, int(variants) - int(variant))
 
 
 def wrap(a):

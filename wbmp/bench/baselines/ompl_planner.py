@@ -2,7 +2,8 @@
 
 Pipeline (wbmp's world, goal-candidate policy, finish and truth report, see
 :mod:`wbmp.bench.baselines.common`), for each goal candidate and each of
-``attempts`` searches:
+``attempts`` searches (as many as wbmp's variants, the time left split evenly
+between the searches still to come on a candidate):
 
 1. search: OMPL RRTConnect on (base space) × R⁶, state validity =
    :class:`CoalChecker` (coal ``collide`` with the problem clearance as security
@@ -22,7 +23,8 @@ Pipeline (wbmp's world, goal-candidate policy, finish and truth report, see
      :data:`TURNING_RADIUS` and straight lines), so the search itself knows the
      base drives like a car; the simplified path is sampled along its
      Reeds–Shepp curves (every :data:`RS_KNOT_STEP` of travel and at every
-     cusp), no conversion;
+     cusp), no conversion, and those knots densely re-checked with half the
+     clearance as margin (as ``ompl``'s conversion is);
 4. TOPP-RA, verification, Solution (:func:`wbmp.planning.attempts.finish_motion`).
 
 OMPL's RNG is seeded once per process (OMPL allows one seed) with the first problem's
@@ -35,7 +37,7 @@ import logging
 
 import numpy as np
 
-from wbmp.bench.baselines.common import Setup, convert_checked
+from wbmp.bench.baselines.common import VARIANTS, Setup, convert_checked
 from wbmp.planning.attempts import Outcome
 from wbmp.solution import Solution, Status
 
@@ -81,18 +83,22 @@ class OmplPlanner:
     simplify_time : float
         Seconds given to OMPL's simplifier.
     attempts : int
-        Searches (new samples) per goal candidate, as wbmp's two seeds per candidate.
+        Searches (new samples) per goal candidate, as many as wbmp's variants
+        (:data:`~wbmp.bench.baselines.common.VARIANTS`); each gets an even share of
+        the time left (:meth:`~wbmp.bench.baselines.common.Setup.share`).
     check_resolution : float
         OMPL's motion-check resolution (fraction of the space's extent).
     """
 
     name = "ompl"
+    #: what :meth:`_knots` makes (named when it collides)
+    knots_name = "rotate-drive-rotate path"
 
     def __init__(
         self,
         robot=None,
         simplify_time: float = 1.0,
-        attempts: int = 2,
+        attempts: int = VARIANTS,
         check_resolution: float = CHECK_RESOLUTION,
     ):
         self.robot = robot
@@ -114,13 +120,13 @@ class OmplPlanner:
         def attempt(cand, k):
             q_goal = cand.q
             chk = checker if checker.valid(q_goal) else su.checker(0.0)
-            found = self._search(su, chk, q_goal, seed + k)
+            found = self._search(su, chk, q_goal, seed + k, su.share(k, self.attempts))
             if found is None:
                 return Outcome(Status.INFEASIBLE, "RRTConnect found no path")
             with su.clock.stage("optimise", "simplified path to drivable knots"):
                 K = self._knots(su, chk, q_goal, found)
             if K is None:
-                return Outcome(Status.INFEASIBLE, "the rotate-drive-rotate path collides")
+                return Outcome(Status.INFEASIBLE, f"the {self.knots_name} collides")
             return su.finish(K)
 
         return su.run(attempt, range(self.attempts))
@@ -136,8 +142,9 @@ class OmplPlanner:
         return convert_checked(W, q_goal[2], su.checker(0.5 * checker.margin))
 
     # ----------------------------------------------------------------------------------
-    def _search(self, su, checker, q_goal, seed):
-        """RRTConnect + simplification: (waypoints (K, 9), path, space) or None."""
+    def _search(self, su, checker, q_goal, seed, budget):
+        """RRTConnect + simplification within ``budget`` s: (waypoints (K, 9), path, space)
+        or None."""
         ob, og, ou = _ompl()
         _seed_once(ou, seed)
         lo, hi = np.asarray(su.world.bounds[0], float), np.asarray(su.world.bounds[1], float)
@@ -166,13 +173,14 @@ class OmplPlanner:
         q_to_state(q_goal, goal)
         ss.setStartAndGoalStates(start, goal)
         ss.setPlanner(og.RRTConnect(si))
+        simplify = min(self.simplify_time, 0.25 * budget)
         with su.clock.stage("seed", "OMPL RRTConnect"):
-            status = ss.solve(float(max(0.05, su.remaining() - self.simplify_time)))
+            status = ss.solve(float(max(0.05, budget - simplify)))
         if not ss.haveExactSolutionPath():
             log.info("%s: %s", self.name, status)
             return None
         with su.clock.stage("optimise", "OMPL path simplification"):
-            ss.simplifySolution(self.simplify_time)
+            ss.simplifySolution(max(0.01, simplify))
             path = ss.getSolutionPath()
             W = np.array([state_to_q(path.getState(k)) for k in range(path.getStateCount())])
         W[0], W[-1] = su.q_start, q_goal
@@ -189,6 +197,7 @@ class OmplReedsSheppPlanner(OmplPlanner):
     """
 
     name = "ompl_rs"
+    knots_name = "Reeds-Shepp path"
 
     def __init__(self, robot=None, turning_radius: float = TURNING_RADIUS, **kw):
         super().__init__(robot, **kw)
@@ -198,10 +207,14 @@ class OmplReedsSheppPlanner(OmplPlanner):
         return ob.ReedsSheppStateSpace(self.turning_radius)
 
     def _knots(self, su, checker, q_goal, found):
+        """The Reeds–Shepp knots, densely re-checked with half the clearance as margin
+        (as the ``ompl`` conversion is), or None when a piece collides."""
         _, path, (space, base, _) = found
         K = reeds_shepp_knots(space, base, path, RS_KNOT_STEP, self.turning_radius)
         K[:, 2] += 2 * np.pi * np.round((su.q_start[2] - K[0, 2]) / (2 * np.pi))
         K[0] = su.q_start
+        if not su.checker(0.5 * checker.margin).motion_valid(K):
+            return None
         return K
 
 

@@ -1,12 +1,14 @@
 """``sequential`` baseline: the thesis' approach — drive the base to a parking pose, then reach.
 
 Pipeline (wbmp's world, goal-candidate policy, finish and truth report, see
-:mod:`wbmp.bench.baselines.common`), for each goal candidate in wbmp's order:
+:mod:`wbmp.bench.baselines.common`), for each goal candidate in wbmp's order and
+each of wbmp's number of variants (:data:`~wbmp.bench.baselines.common.VARIANTS`):
 
 1. parking pose = base of the goal candidate;
 2. base route: navfn-like Dijkstra on the 2-D costmap of the base's height
    band (8-connected cells whose distance to the nearest obstacle exceeds the
-   inscribed radius plus half the clearance, each step's cost inflated near
+   inscribed radius plus half the clearance — all of it in the second variant —,
+   each step's cost inflated near
    obstacles up to the circumscribed radius), from the start to the parking pose;
 3. greedy line-of-sight shortening checked with the footprint circles on the
    costmap (clearance kept), rotate–drive–rotate conversion with each piece
@@ -15,7 +17,9 @@ Pipeline (wbmp's world, goal-candidate policy, finish and truth report, see
 4. arm alone, base parked, with 0.8 × the clearance as margin when the goal
    configuration allows it: joint-space straight line from the tucked arm to the
    reaching configuration; when it collides, a via posture (the ready posture or
-   a raised one) and, failing that, an OMPL RRTConnect in the 6-D arm space;
+   a raised one) and, failing that, an OMPL RRTConnect in the 6-D arm space
+   (inside the problem's time limit: an even share of the time left, at most
+   ``arm_rrt_time``);
 5. TOPP-RA on the concatenation (base first, then arm), coal verification, Solution
    (:func:`wbmp.planning.attempts.finish_motion`).
 """
@@ -26,7 +30,7 @@ import logging
 
 import numpy as np
 
-from wbmp.bench.baselines.common import Setup, convert_checked, wrap
+from wbmp.bench.baselines.common import VARIANTS, Setup, convert_checked, wrap
 from wbmp.planning.attempts import Outcome
 from wbmp.planning.core.grid_graph import free_cell_graph, route_cells
 from wbmp.solution import Solution, Status
@@ -103,16 +107,23 @@ class SequentialPlanner:
         checker = su.checker(0.0)
         if not checker.valid(su.q_start):
             return su.fail(Status.START_IN_COLLISION, "the start configuration collides")
-        return su.run(lambda cand, _: self._attempt(su, checker, cand.q), (0,))
+        return su.run(lambda cand, k: self._attempt(su, checker, cand.q, k), range(VARIANTS))
 
-    def _attempt(self, su, checker, q_goal):
-        """Base route to the parking pose of ``q_goal`` (9,), then the arm; Solution or Outcome."""
+    def _attempt(self, su, checker, q_goal, variant=0):
+        """Base route to the parking pose of ``q_goal`` (9,), then the arm; Solution or Outcome.
+
+        Variant k keeps (1 + k) / 2 of the clearance between the route and the obstacles
+        (k = 0: half, as before; k = 1: all of it, a route further from the walls), and
+        the arm's RRTConnect fallback gets an even share of the time left
+        (:meth:`~wbmp.bench.baselines.common.Setup.share`), at most ``arm_rrt_time``.
+        """
         from wbmp.planning.core.costmap import footprint_clearance
 
         robot, clr = su.robot, su.problem.options.clearance
         cm, circles = su.ctx.costmap, robot.footprint_circles
+        inflate = 0.5 * (1 + int(variant)) * clr
         with su.clock.stage("seed", "grid route of the base"):
-            route = grid_route(cm, su.q_start[:2], q_goal[:2], INSCRIBED + 0.5 * clr)
+            route = grid_route(cm, su.q_start[:2], q_goal[:2], INSCRIBED + inflate)
         if route is None:
             return Outcome(Status.UNREACHABLE_GOAL, "no base route to the parking pose", True)
         route[0], route[-1] = su.q_start[:2], q_goal[:2]
@@ -141,14 +152,15 @@ class SequentialPlanner:
             for margin in (0.8 * clr, 0.0):  # keep a margin for the arm where the goal allows
                 arm_chk = su.checker(margin)
                 if arm_chk.valid(q_goal) or margin == 0.0:
-                    arm_knots = self._arm_motion(su, arm_chk, base_knots[-1], q_goal)
+                    rrt_time = min(self.arm_rrt_time, su.share(variant))
+                    arm_knots = self._arm_motion(su, arm_chk, base_knots[-1], q_goal, rrt_time)
                 if arm_knots is not None:
                     break
         if arm_knots is None:
             return Outcome(Status.INFEASIBLE, "no collision-free arm motion at the parking pose")
         return su.finish(np.concatenate([base_knots, arm_knots[1:]]))
 
-    def _arm_motion(self, su, checker, q_park, q_goal):
+    def _arm_motion(self, su, checker, q_park, q_goal, rrt_time):
         """Arm-only knots (K, 9) from ``q_park`` (arm tucked) to the reaching arm, or None."""
         from wbmp.planning.goal.ik import READY_ARM
 
@@ -170,9 +182,9 @@ class SequentialPlanner:
             K = np.array([qa, via, qb])
             if checker.motion_valid(K):
                 return K
-        return self._arm_rrt(su, checker, qa, qb)
+        return self._arm_rrt(su, checker, qa, qb, rrt_time)
 
-    def _arm_rrt(self, su, checker, qa, qb):
+    def _arm_rrt(self, su, checker, qa, qb, rrt_time):
         from wbmp.bench.baselines.ompl_planner import CHECK_RESOLUTION, _ompl, _seed_once
 
         ob, og, ou = _ompl()
@@ -200,10 +212,12 @@ class SequentialPlanner:
             st[i], gl[i] = float(qa[3 + i]), float(qb[3 + i])
         ss.setStartAndGoalStates(st, gl)
         ss.setPlanner(og.RRTConnect(si))
-        ss.solve(self.arm_rrt_time)
+        if rrt_time <= 0.05:  # the time limit is used up
+            return None
+        ss.solve(float(0.8 * rrt_time))
         if not ss.haveExactSolutionPath():
             return None
-        ss.simplifySolution(0.5)
+        ss.simplifySolution(float(0.2 * rrt_time))
         path = ss.getSolutionPath()
         out = []
         for k in range(path.getStateCount()):
