@@ -252,3 +252,69 @@ def test_exact_contact_tests_agree_with_coal():
         assert (c > 0) == (d > 0)
         if d > 0:
             assert c == pytest.approx(d, abs=1e-7)
+
+
+def _coal_clearances(robot, R, p, g, shapes):
+    """coal signed distance (n,) of URDF geometry g posed at (R, p) to [(shape, T)]."""
+    geo = robot.collision_model.geometryObjects[g].geometry
+    out = np.full(len(R), 0.5)
+    for i in range(len(R)):
+        for shape, T in shapes:
+            out[i] = min(out[i], _coal_signed(geo, (R[i], p[i]), shape, (T[:3, :3], T[:3, 3])))
+    return out
+
+
+def _agree(d, ref, tol=2e-4, error=0.0):
+    """The judge's clearances d and coal's ref agree on contact and bound it from above."""
+    assert not np.any((ref < -tol) & (d >= -tol + error)), "a contact the judge missed"
+    assert not np.any((d < -tol + error) & (ref >= 0.0)), "a contact that is not there"
+    apart = (ref > 0) & (ref < 0.15)
+    assert np.all(d[apart] >= ref[apart] - 2e-6)  # sampling only over-estimates ...
+    assert np.all(d[apart] <= ref[apart] + 0.0145)  # ... by at most its covering radius
+
+
+def test_judge_clearances_agree_with_coal_on_random_poses():
+    from wbmp.judge.collision import RobotGeometry, clearance
+    from wbmp.judge.obstacles import PrimitiveObstacle
+    from wbmp.judge.voxels import VoxelObstacles
+    from wbmp.perception.primitives import Box, Cylinder, Sphere
+
+    robot = load_robot()
+    geom = RobotGeometry(robot)
+    rng = np.random.default_rng(5)
+    Q = np.array([robot.random_configuration(rng) for _ in range(60)])
+    Q[:, :2] = rng.uniform(-1.0, 1.0, (60, 2))
+    R, p, _ = geom.placements(Q)
+    T = np.eye(4)
+    T[:3, :3] = pin.utils.rpyToMatrix(0.0, 0.0, 0.4)
+    T[:3, 3] = [0.1, -0.1, 0.5]
+    prims = [
+        (Box(np.array([0.5, 0.3, 0.6]), T), coal.Box(0.5, 0.3, 0.6)),
+        (Cylinder(radius=0.2, height=0.8, T=T), coal.Cylinder(0.2, 0.8)),
+        (Sphere(radius=0.25, T=T), coal.Sphere(0.25)),
+    ]
+    contacts = 0
+    for prim, shape in prims:
+        ob = PrimitiveObstacle(prim, "x")
+        for g in range(len(geom.names)):
+            d = clearance(geom, g, ob, R[:, g], p[:, g], 2e-4, 0.5)
+            ref = _coal_clearances(robot, R[:, g], p[:, g], g, [(shape, T)])
+            _agree(d, ref, error=ob.error)
+            contacts += int((ref < 0).sum())
+    # map cells: a wall and a pillar of 5 cm cubes
+    mask = np.zeros((24, 24, 20), bool)
+    mask[14, :, :] = True
+    mask[6:8, 6:8, :14] = True
+    cells = VoxelObstacles(mask, np.array([-0.6, -0.6, 0.0]), 0.05)
+    cubes = []
+    for c in cells.centres:
+        Tc = np.eye(4)
+        Tc[:3, 3] = c
+        cubes.append((coal.Box(0.05, 0.05, 0.05), Tc))
+    Qm = Q[:12].copy()
+    Qm[:, :2] = rng.uniform(-0.4, 0.4, (12, 2))
+    R, p, _ = geom.placements(Qm)
+    for g in range(len(geom.names)):
+        d = clearance(geom, g, cells, R[:, g], p[:, g], 2e-4, 0.5)
+        _agree(d, _coal_clearances(robot, R[:, g], p[:, g], g, cubes))
+    assert contacts > 20

@@ -3,7 +3,8 @@
 Each occupied voxel is an axis-aligned cube of edge ``resolution``. Robot points
 (the probe points of :mod:`wbmp.judge.shapes`) are measured to the cubes around
 their nearest voxel centres (a k-d tree): exactly within 1.5 voxels, and
-otherwise by a lower bound (centre distance − half the cube's diagonal).
+otherwise (beyond the 0.25 m ``cutoff``) by a lower bound from a Euclidean distance
+transform of the cells.
 :meth:`VoxelObstacles.exact` decides contact exactly against every cube near a
 robot geometry (:mod:`wbmp.judge.exact`).
 """
@@ -66,7 +67,7 @@ class VoxelObstacles:
         e = self.edt[i[:, 0], i[:, 1], i[:, 2]]
         return e - np.linalg.norm(W - centre, axis=1) - 0.5 * self.res * np.sqrt(3.0)
 
-    def sdf(self, W, cutoff: float = 0.15) -> np.ndarray:
+    def sdf(self, W, cutoff: float = 0.25) -> np.ndarray:
         """Signed distance (N,) of world points W (N, 3) to the occupied cubes, m: exact
         up to ``cutoff`` (the nearest ``K_NEAREST`` cubes), a lower
         bound >= ``cutoff`` beyond."""
