@@ -168,7 +168,8 @@ def _window_accel(m):
 def _worst(check, parts, series, limits, slack, unit, fig_key, fig):
     """Violations (one per part) of |value| / limit > 1 + slack over every source.
 
-    ``series``: list of (source, times (n,), values (n, P)); ``limits`` (P,)."""
+    ``series``: list of (source, times (n,), values (n, P)); ``limits`` (P,); ``unit`` of
+    the forward speed and the wheels (``rad`` for the yaw and the arm joints)."""
     best = {}
     ratio_all = 0.0
     for source, tt, vals in series:
@@ -185,6 +186,7 @@ def _worst(check, parts, series, limits, slack, unit, fig_key, fig):
     for j, part in enumerate(parts):
         if part in best and best[part][0] > 1.0 + slack:
             r, tk, val, source = best[part]
+            u = unit if part.startswith(("base forward", "left", "right")) else "rad" + unit[1:]
             bad.append(
                 Violation(
                     check,
@@ -192,7 +194,7 @@ def _worst(check, parts, series, limits, slack, unit, fig_key, fig):
                     part,
                     abs(val),
                     float(limits[j]),
-                    f"{check}: t = {tk:.2f} s, {part} {abs(val):.3f} {unit} over "
+                    f"{check}: t = {tk:.2f} s, {part} {abs(val):.3f} {u} over "
                     f"the limit {limits[j]:.3f} ({r:.2f} x, from the {source})",
                 )
             )
@@ -228,16 +230,14 @@ def check_rates(problem, robot, m, opt, fig) -> list:
         series_a.append(("accelerations", m.t, acc))
     if m.wheels is not None:
         series_w.append(("wheel speeds", m.t, m.wheels * robot.wheel_radius))
-    bad = _worst(
-        "velocity", parts_v, series_v, vlim, opt.limit_slack, "(m/s or rad/s)", "limit_ratio", fig
-    )
+    bad = _worst("velocity", parts_v, series_v, vlim, opt.limit_slack, "m/s", "limit_ratio", fig)
     bad += _worst(
         "acceleration",
         parts_v,
         series_a,
         alim,
         opt.limit_slack,
-        "(m/s² or rad/s²)",
+        "m/s²",
         "accel_ratio",
         fig,
     )
