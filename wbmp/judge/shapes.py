@@ -1,22 +1,19 @@
-"""Analytic shapes for the bench's independent collision check (:mod:`wbmp.bench.check`).
+"""Closed-form shapes of the judge (:mod:`wbmp.judge`) and the points that sample them.
 
 Nothing here comes from the planner (no coal, no SDF, no spheres, no voxel mesh):
 every shape — the robot's URDF collision geometry (boxes, capsules, spheres) and
-the obstacles (true primitives, or the occupied voxels as cubes) — is a
-closed-form signed distance function of points in its own frame
-(Quílez's box and capsule formulas), and distances between two shapes are the
-smallest signed distance of *points sampled on one* to *the other*, both ways:
+the true primitives (boxes, cylinders, spheres) — is a closed-form signed
+distance function of points in its own frame (Quílez's box, capsule and
+cylinder formulas). The sampled clearance of a robot geometry is the smallest
+signed distance of its *probe points* to the obstacle, minus an offset:
 
-* a sphere is its centre (distance minus radius: exact);
-* a capsule is points along its segment every :data:`SEGMENT_STEP` (minus the
-  radius: exact up to the sampling of a convex function);
-* a box is points on its surface every :data:`SURFACE_STEP` (faces, edges,
-  corners), and the other shape's *features* (a box's edges and corners every
-  :data:`EDGE_STEP`, a cylinder's rims) are tested inside it, so an edge or corner
-  poking into a face between surface points is caught.
+* a sphere is its centre, minus its radius (exact);
+* a capsule is points along its segment every :data:`SEGMENT_STEP`, minus the
+  radius (within half a step of exact);
+* a box is points on its surface every :data:`SURFACE_STEP` (faces, edges, corners).
 
-Sampling can only miss distance, never invent contact: a reported penetration is
-real; a contact shallower than about half the sampling steps could be missed.
+Sampling can only over-estimate a clearance, by at most the points' covering
+radius; :mod:`wbmp.judge.exact` decides the poses where that matters.
 """
 
 from __future__ import annotations
@@ -29,8 +26,6 @@ import numpy as np
 SURFACE_STEP = 0.02
 #: spacing of points along a capsule's segment, m
 SEGMENT_STEP = 0.005
-#: spacing of points along an obstacle's edges and rims, m
-EDGE_STEP = 0.01
 
 
 @dataclass(frozen=True)
@@ -102,32 +97,10 @@ def box_surface_points(h, step=SURFACE_STEP) -> np.ndarray:
     return np.unique(np.round(np.concatenate(out), 12), axis=0)
 
 
-def box_edge_points(h, step=EDGE_STEP) -> np.ndarray:
-    """Points (P, 3) along the 12 edges of a box of half extents h (3,), corners included."""
-    out = []
-    for axis in range(3):
-        b, c = [a for a in range(3) if a != axis]
-        t = _grid(-h[axis], h[axis], step)
-        for sb in (-1.0, 1.0):
-            for sc in (-1.0, 1.0):
-                P = np.zeros((len(t), 3))
-                P[:, axis], P[:, b], P[:, c] = t, sb * h[b], sc * h[c]
-                out.append(P)
-    return np.concatenate(out)
-
-
 def segment_points(half_length, step=SEGMENT_STEP) -> np.ndarray:
     """Points (P, 3) on the local z axis from -half_length to +half_length."""
     z = _grid(-half_length, half_length, step)
     return np.stack([np.zeros_like(z), np.zeros_like(z), z], axis=1)
-
-
-def cylinder_rim_points(r, hh, step=EDGE_STEP) -> np.ndarray:
-    """Points (P, 3) on both rims of a cylinder (radius r, half height hh)."""
-    n = max(8, int(np.ceil(2 * np.pi * r / step)))
-    a = np.linspace(0, 2 * np.pi, n, endpoint=False)
-    ring = np.stack([r * np.cos(a), r * np.sin(a)], axis=1)
-    return np.concatenate([np.c_[ring, np.full(n, z)] for z in (-hh, hh)])
 
 
 def probe_points(shape: Shape) -> tuple[np.ndarray, float]:
@@ -141,19 +114,6 @@ def probe_points(shape: Shape) -> tuple[np.ndarray, float]:
     if k == "box":
         return box_surface_points(s), 0.0
     raise ValueError(f"no probe points for {k!r}")
-
-
-def feature_points(shape: Shape) -> tuple[np.ndarray, float]:
-    """(points (P, 3), offset m) of an obstacle's sharp features (edges, corners, rims; a
-    sphere's centre) to test inside the robot's boxes."""
-    k, s = shape.kind, shape.size
-    if k == "box":
-        return box_edge_points(s), 0.0
-    if k == "cylinder":
-        return cylinder_rim_points(s[0], s[1]), 0.0
-    if k == "sphere":
-        return np.zeros((1, 3)), float(s[0])
-    raise ValueError(f"no feature points for {k!r}")
 
 
 def primitive_shape(prim) -> Shape:
