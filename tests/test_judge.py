@@ -215,10 +215,9 @@ def test_wheel_rim_speed_is_caught(solved):
     planted = copy.deepcopy(doc)
     wheels = planted["trajectory"]["base_cmd"]["wheel_left"]
     k = len(wheels) // 2
-    wheels[k] = 1.3 / 0.0725  # a rim speed of about 1.3 m/s > 1.2 m/s
     from wbmp.robot import load_robot
 
-    wheels[k] = 1.3 / load_robot().wheel_radius
+    wheels[k] = 1.3 / load_robot().wheel_radius  # a rim speed of 1.3 m/s > 1.2 m/s
     v = judge(problem, planted)
     bad = [x for x in v.violations if x.check == "wheel_rim"]
     assert [x.part for x in bad] == ["left wheel rim"] and "wheel speeds" in bad[0].message
