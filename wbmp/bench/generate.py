@@ -98,7 +98,7 @@ class GeneratedProblem:
 
 
 # --------------------------------------------------------------------------- raster
-class _Raster:
+class Raster:
     """Boolean floor raster over [0, W] x [0, H] with cells of RESOLUTION m."""
 
     def __init__(self, width, height):
@@ -125,31 +125,31 @@ class _Raster:
         return (self.X - px) ** 2 + (self.Y - py) ** 2 <= half_width**2
 
 
-def _box(size, xyz, yaw=0.0):
+def box(size, xyz, yaw=0.0):
     q = [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
-    return {"type": "box", "size": [_r(v) for v in size], "pose": [_r(v) for v in xyz] + _rq(q)}
+    return {"type": "box", "size": [rnd(v) for v in size], "pose": [rnd(v) for v in xyz] + rquat(q)}
 
 
-def _cyl(radius, height, xy):
+def cyl(radius, height, xy):
     return {
         "type": "cylinder",
-        "radius": _r(radius),
-        "height": _r(height),
-        "pose": [_r(xy[0]), _r(xy[1]), _r(height / 2), 1.0, 0.0, 0.0, 0.0],
+        "radius": rnd(radius),
+        "height": rnd(height),
+        "pose": [rnd(xy[0]), rnd(xy[1]), rnd(height / 2), 1.0, 0.0, 0.0, 0.0],
     }
 
 
-def _r(v, nd=3):
+def rnd(v, nd=3):
     return float(round(float(v), nd)) + 0.0
 
 
-def _rq(q):
+def rquat(q):
     q = np.asarray(q, float)
     q = q / np.linalg.norm(q)
     return [float(round(v, 7)) + 0.0 for v in q]
 
 
-def _footprint_of(ob, raster):
+def footprint_of(ob, raster):
     """Floor cells of a primitive dict that reaches into the base band (z < 0.5 m)."""
     p = ob["pose"]
     if ob["type"] == "cylinder":
@@ -161,18 +161,18 @@ def _footprint_of(ob, raster):
     return raster.rect(p[:2], ob["size"][:2], yaw)
 
 
-def _walls(W, H):
+def walls(W, H):
     t, h = WALL_T, WALL_H
     return [
-        _box((W, t, h), (W / 2, t / 2, h / 2)),
-        _box((W, t, h), (W / 2, H - t / 2, h / 2)),
-        _box((t, H, h), (t / 2, H / 2, h / 2)),
-        _box((t, H, h), (W - t / 2, H / 2, h / 2)),
+        box((W, t, h), (W / 2, t / 2, h / 2)),
+        box((W, t, h), (W / 2, H - t / 2, h / 2)),
+        box((t, H, h), (t / 2, H / 2, h / 2)),
+        box((t, H, h), (W - t / 2, H / 2, h / 2)),
     ]
 
 
 # --------------------------------------------------------------------------- furniture
-def _table(rng, W, H):
+def table(rng, W, H):
     size = (rng.uniform(1.0, 1.6), rng.uniform(0.6, 0.9), rng.uniform(0.72, 0.75))
     yaw = float(rng.choice([0.0, math.pi / 2])) if rng.random() < 0.7 else rng.uniform(0, math.pi)
     m = 0.5 + max(size[:2]) / 2
@@ -180,11 +180,11 @@ def _table(rng, W, H):
     return c, size, yaw
 
 
-def _table_obstacle(c, size, yaw):
-    return _box(size, (c[0], c[1], size[2] / 2), yaw)
+def table_obstacle(c, size, yaw):
+    return box(size, (c[0], c[1], size[2] / 2), yaw)
 
 
-def _table_edges(c, size, yaw):
+def table_edges(c, size, yaw):
     """(midpoint, outward normal, tangent, edge length) of the 4 table edges."""
     R = np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]])
     out = []
@@ -200,7 +200,7 @@ def _table_edges(c, size, yaw):
     return out
 
 
-def _wall_frame(side, W, H, along):
+def wall_frame(side, W, H, along):
     """Point on the inner wall face, inward normal and tangent for wall ``side`` (0..3)."""
     t = WALL_T
     if side == 0:
@@ -212,13 +212,13 @@ def _wall_frame(side, W, H, along):
     return np.array([W - t, along]), np.array([-1.0, 0.0])
 
 
-def _shelf(rng, W, H, side=None, target_height=None):
+def shelf(rng, W, H, side=None, target_height=None):
     """A shelf against a wall: (obstacles, centre, normal, tangent, width, depth, compartment)."""
     side = int(rng.integers(4)) if side is None else side
     w, dp, hs = rng.uniform(0.85, 1.2), rng.uniform(0.35, 0.45), rng.uniform(1.6, 1.9)
     wall_len = W if side < 2 else H
     along = rng.uniform(0.4 + w / 2, wall_len - 0.4 - w / 2)
-    p, n = _wall_frame(side, W, H, along)
+    p, n = wall_frame(side, W, H, along)
     tng = np.array([-n[1], n[0]])
     c = p + n * (dp / 2 + 0.01)
     yaw = math.atan2(n[1], n[0])  # local x = inward normal, local y = tangent
@@ -226,16 +226,16 @@ def _shelf(rng, W, H, side=None, target_height=None):
     lo, hi = h_t - 0.2, h_t + 0.2  # compartment opening
     T = PANEL  # panels and boards at least one voxel thick, so exact voxelisation keeps them
     obs = [
-        _box((dp, T, hs), (*(c + tng * (w / 2 - T / 2)), hs / 2), yaw),
-        _box((dp, T, hs), (*(c - tng * (w / 2 - T / 2)), hs / 2), yaw),
-        _box((T, w, hs), (*(c - n * (dp / 2 - T / 2)), hs / 2), yaw),
-        _box((dp, w, T), (*c, T / 2), yaw),
-        _box((dp, w, T), (*c, lo - T / 2), yaw),
-        _box((dp, w, T), (*c, hi + T / 2), yaw),
-        _box((dp, w, T), (*c, hs - T / 2), yaw),
+        box((dp, T, hs), (*(c + tng * (w / 2 - T / 2)), hs / 2), yaw),
+        box((dp, T, hs), (*(c - tng * (w / 2 - T / 2)), hs / 2), yaw),
+        box((T, w, hs), (*(c - n * (dp / 2 - T / 2)), hs / 2), yaw),
+        box((dp, w, T), (*c, T / 2), yaw),
+        box((dp, w, T), (*c, lo - T / 2), yaw),
+        box((dp, w, T), (*c, hi + T / 2), yaw),
+        box((dp, w, T), (*c, hs - T / 2), yaw),
     ]
     if lo - 0.05 > 0.6:
-        obs.append(_box((dp, w, T), (*c, (lo + 0.05) / 2), yaw))
+        obs.append(box((dp, w, T), (*c, (lo + 0.05) / 2), yaw))
     return obs, c, n, tng, w, dp, (lo, hi)
 
 
@@ -243,14 +243,14 @@ def _shelf(rng, W, H, side=None, target_height=None):
 def _attempt(rng, seed, index, kind, oriented, kinect):
     W = float(rng.choice(np.arange(6.0, 10.01, 0.5)))
     H = float(rng.choice(np.arange(5.0, min(W, 8.0) + 0.01, 0.5)))
-    ras = _Raster(W, H)
-    obstacles = _walls(W, H)
+    ras = Raster(W, H)
+    obstacles = walls(W, H)
     interior = ras.rect((W / 2, H / 2), (W - 2 * WALL_T, H - 2 * WALL_T), 0.0)
     orient = None
     if kind == "table":
-        c, size, yaw = _table(rng, W, H)
-        target_obs = [_table_obstacle(c, size, yaw)]
-        edges = _table_edges(c, size, yaw)
+        c, size, yaw = table(rng, W, H)
+        target_obs = [table_obstacle(c, size, yaw)]
+        edges = table_edges(c, size, yaw)
         order = rng.permutation(4)
         edge = None
         for k in order:
@@ -279,7 +279,7 @@ def _attempt(rng, seed, index, kind, oriented, kinect):
             f" target {d_in:.2f} m inside its edge"
         )
     else:
-        target_obs, c, n, t, w, dp, (lo, hi) = _shelf(rng, W, H)
+        target_obs, c, n, t, w, dp, (lo, hi) = shelf(rng, W, H)
         m = c + n * dp / 2
         u = rng.uniform(-(w / 2 - PANEL - 0.22), w / 2 - PANEL - 0.22)
         d_in = rng.uniform(0.10, 0.15)
@@ -296,7 +296,7 @@ def _attempt(rng, seed, index, kind, oriented, kinect):
         return None
     blocked = ~interior
     for ob in target_obs:
-        blocked |= _footprint_of(ob, ras)
+        blocked |= footprint_of(ob, ras)
     if (approach & blocked).any():
         return None
 
@@ -339,20 +339,20 @@ def _attempt(rng, seed, index, kind, oriented, kinect):
         for _ in range(int(count)):
             for _try in range(20):
                 if kind_c == "table":
-                    obs = [_table_obstacle(*_table(rng, W, H))]
+                    obs = [table_obstacle(*table(rng, W, H))]
                 elif kind_c == "pillar":
                     r = rng.uniform(0.12, 0.3)
-                    obs = [_cyl(r, WALL_H, (rng.uniform(0.5, W - 0.5), rng.uniform(0.5, H - 0.5)))]
+                    obs = [cyl(r, WALL_H, (rng.uniform(0.5, W - 0.5), rng.uniform(0.5, H - 0.5)))]
                 elif kind_c == "box":
                     size = (rng.uniform(0.4, 1.0), rng.uniform(0.4, 0.6), rng.uniform(0.45, 1.8))
                     cxy = (rng.uniform(0.5, W - 0.5), rng.uniform(0.5, H - 0.5))
-                    obs = [_box(size, (*cxy, size[2] / 2), rng.uniform(0, math.pi))]
+                    obs = [box(size, (*cxy, size[2] / 2), rng.uniform(0, math.pi))]
                 else:
-                    obs = _shelf(rng, W, H)[0]
+                    obs = shelf(rng, W, H)[0]
                 fp = np.zeros_like(blocked)
                 for ob in obs:
-                    fp |= _footprint_of(ob, ras)
-                grown = _dilate(fp, 2)
+                    fp |= footprint_of(ob, ras)
+                grown = dilate(fp, 2)
                 if (grown & (reserved | (blocked & interior))).any() or (fp & ~interior).any():
                     continue
                 blocked |= fp
@@ -373,13 +373,13 @@ def _attempt(rng, seed, index, kind, oriented, kinect):
     if ls == 0 or ls != la:
         return None
 
-    target = [_r(xy[0]), _r(xy[1]), _r(z)]
+    target = [rnd(xy[0]), rnd(xy[1]), rnd(z)]
     ee = {"position": target}
     if orient is not None:
-        ee["orientation"] = _rq(orient)
+        ee["orientation"] = rquat(orient)
         ee["orientation_tolerance"] = 0.05
     if kinect:
-        views = [[_r(s[0]), _r(s[1]), _r(math.atan2(xy[1] - s[1], xy[0] - s[0]))]]
+        views = [[rnd(s[0]), rnd(s[1]), rnd(math.atan2(xy[1] - s[1], xy[0] - s[0]))]]
         pts = np.array(path, float)
         # 1-2 more views along the corridor, 1.6-2.6 m from the target, facing it
         seg = np.linspace(0, 1, 60)
@@ -389,7 +389,7 @@ def _attempt(rng, seed, index, kind, oriented, kinect):
         dist = np.linalg.norm(line - xy, axis=1)
         ok = line[(dist > 1.6) & (dist < 2.6)]
         for p in ok[:: max(1, len(ok) // 2)][: int(rng.integers(1, 3))]:
-            view = [_r(p[0]), _r(p[1]), _r(math.atan2(xy[1] - p[1], xy[0] - p[0]))]
+            view = [rnd(p[0]), rnd(p[1]), rnd(math.atan2(xy[1] - p[1], xy[0] - p[0]))]
             # the robot's own volume is cleared at a view: keep it well away from obstacles
             if footprint_clearance(cmap, FOOTPRINT, np.array([view]))[0] >= VIEW_CLEARANCE:
                 views.append(view)
@@ -400,7 +400,7 @@ def _attempt(rng, seed, index, kind, oriented, kinect):
     data = {
         "name": name,
         "robot": "robuter_ulm",
-        "start": {"base": [_r(s[0]), _r(s[1]), _r(heading)], "arm": "home"},
+        "start": {"base": [rnd(s[0]), rnd(s[1]), rnd(heading)], "arm": "home"},
         "goal": {"end_effector": ee},
         "world": {
             "bounds": [[0.0, 0.0, 0.0], [W, H, WALL_H]],
@@ -423,12 +423,18 @@ def _attempt(rng, seed, index, kind, oriented, kinect):
         f" ({a_centre[0]:.2f}, {a_centre[1]:.2f}), corridor {CORRIDOR_WIDTH} m wide"
         " from the start.\n"
     )
-    info = {"corridor": [[_r(v) for v in p] for p in path], "room": (W, H)}
+    info = {
+        "corridor": [[rnd(v) for v in p] for p in path],
+        "room": (W, H),
+        "target_obstacles": (4, 4 + len(target_obs)),
+        "table": (c, size, yaw) if kind == "table" else None,
+        "edge_normal": [float(v) for v in n],
+    }
     approach_t = (a_centre.copy(), np.array(APPROACH_SIZE), a_yaw)
     return GeneratedProblem(name, data, header, approach_t, kind, info)
 
 
-def _dilate(mask, cells):
+def dilate(mask, cells):
     from scipy import ndimage
 
     return ndimage.binary_dilation(mask, iterations=cells)
@@ -443,10 +449,23 @@ def generate_problem(seed: int, index: int) -> GeneratedProblem:
         If no feasible room was drawn in ``MAX_ATTEMPTS`` attempts (does not happen
         with the built-in ranges).
     """
+    return generate_room(seed, index)
+
+
+def generate_room(seed: int, index: int, kind=None, oriented=None, kinect=None):
+    """Like :func:`generate_problem`, with the target kind, orientation or sensing forced.
+
+    ``kind`` ("table" / "shelf"), ``oriented`` and ``kinect`` (bool) replace the drawn
+    values when given; the draws are made all the same, so with none given this is
+    :func:`generate_problem`.
+    """
     rng = np.random.default_rng([int(seed), int(index)])
-    kind = "shelf" if rng.random() < 0.35 else "table"
-    oriented = bool(rng.random() < (0.5 if kind == "shelf" else 0.3))
-    kinect = bool(rng.random() < 0.33)
+    drawn_kind = "shelf" if rng.random() < 0.35 else "table"
+    kind = drawn_kind if kind is None else kind
+    drawn_or = bool(rng.random() < (0.5 if kind == "shelf" else 0.3))
+    oriented = drawn_or if oriented is None else bool(oriented)
+    drawn_k = bool(rng.random() < 0.33)
+    kinect = drawn_k if kinect is None else bool(kinect)
     for _ in range(MAX_ATTEMPTS):
         gp = _attempt(rng, seed, index, kind, oriented, kinect)
         if gp is not None:
