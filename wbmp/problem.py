@@ -23,7 +23,7 @@ import numpy as np
 
 from wbmp.errors import InputError
 from wbmp.schemas import checks as io
-from wbmp.schemas.checks import Spec, as_path, check_keys, integer, number, prefixed, vector
+from wbmp.schemas.checks import Spec, as_path, check_keys, choice, integer, number, prefixed, vector
 from wbmp.schemas.checks import setattr_frozen as _setattr
 from wbmp.schemas.world import (
     IDENTITY_POSE,
@@ -241,6 +241,10 @@ class Problem(Spec):
         The problem file, when read from one.
     base_dir : Path
         Folder relative paths were resolved against.
+    expect : str or None
+        The outcome ``wbmp run`` is expected to end with when it is not reaching the
+        goal: a status word (e.g. ``unreachable_goal`` for a door that closes, the
+        robot stopping safely); None: the goal is to be reached.
     """
 
     start: object
@@ -251,6 +255,7 @@ class Problem(Spec):
     options: object = field(default_factory=PlanOptions)
     source: object = None
     base_dir: object = None
+    expect: str | None = None
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name.strip():
@@ -271,6 +276,10 @@ class Problem(Spec):
             _setattr(self, name, io.spec(getattr(self, name), name, cls))
         self._check_inside()
         self._check_arm()
+        if self.expect is not None:
+            from wbmp.solution import Status
+
+            choice(self.expect, "expect", tuple(s for s in Status.ALL if s != Status.SOLVED))
 
     def _check_inside(self):
         w = self.world
@@ -356,7 +365,7 @@ def _or_empty(value):
 
 
 def _problem_from_mapping(cls, d, source) -> Problem:
-    names = ("name", "robot", "start", "goal", "world", "options")
+    names = ("name", "robot", "start", "goal", "world", "options", "expect")
     check_keys(d, "", names, ("start", "goal", "world"))
     base_dir = source.resolve().parent if source is not None else Path.cwd()
     kw = {
@@ -369,6 +378,7 @@ def _problem_from_mapping(cls, d, source) -> Problem:
     return cls(
         name=d.get("name", default_name),
         robot=d.get("robot", "robuter_ulm"),
+        expect=d.get("expect"),
         source=source,
         base_dir=base_dir,
         **kw,

@@ -56,6 +56,12 @@ _OFFSET = {
     "kinect_free": 4,
     "kinect_occupied": 5,
     "real_map": 6,
+    "approach_box": 7,
+    "two_boxes": 8,
+    "moved_obstacle": 9,
+    "obstacle_removed": 10,
+    "box_past_door": 11,
+    "door_closes": 12,
 }
 
 
