@@ -140,11 +140,13 @@ def run_dynamic_problem(path) -> dict:
 
     t0 = time.perf_counter()
     r = run(Path(path))
+    expect = getattr(r.problem, "expect", None)  # e.g. a door that closes: unreachable_goal
     return {
         "problem": r.problem.name,
         "file": str(path),
         "status": r.status,
-        "success": bool(r.success),
+        "expected_status": expect,
+        "success": bool(r.success) if expect is None else r.status == expect,
         "min_true_clearance_m": r.min_true_clearance,
         "contact": bool(r.min_true_clearance <= 0.0),
         "replans": [x.to_dict() for x in r.replans],

@@ -43,7 +43,9 @@ def add_arguments(parser) -> None:
     parser.add_argument("--repeats", type=int, default=7, help="repeats per figure (median)")
     g = parser.add_argument_group("generate")
     g.add_argument("--rooms", type=int, default=30, help="number of problems (default 30)")
-    g.add_argument("--seed", type=int, default=1, help="generator seed (default 1)")
+    g.add_argument(
+        "--seed", type=int, default=None, help="generator seed (default 1; --fresh: required)"
+    )
     g.add_argument(
         "--map",
         action="append",
@@ -57,6 +59,34 @@ def add_arguments(parser) -> None:
         default=None,
         help="generate: output directory (default problems/bench); run: results JSON",
     )
+    f = parser.add_argument_group("test split drawn now (--fresh)")
+    f.add_argument(
+        "--fresh",
+        type=int,
+        default=None,
+        metavar="N",
+        help="draw N witnessed problems for --seed (a seed never used for tuning) and "
+        "benchmark them next to the dev split",
+    )
+    f.add_argument("--family", default=None, help="draw from this family only")
+    f.add_argument(
+        "--fresh-dir", default=None, help="folder of the drawn split (default: a temp folder)"
+    )
+    f.add_argument(
+        "--witness",
+        default="wbmp,ompl,ompl_rs,sequential",
+        help="planners asked for a witness, in order (default all)",
+    )
+    f.add_argument(
+        "--dev-results",
+        default=None,
+        metavar="JSON",
+        help="the dev split's results (wbmp bench [--dynamic] -o JSON) instead of running it",
+    )
+    f.add_argument("--no-dev", action="store_true", help="do not run the dev split")
+    f.add_argument(
+        "--allow-dev-seed", action="store_true", help="draw with a dev seed all the same"
+    )
     from wbmp.bench.cli_run import add_run_arguments
 
     add_run_arguments(
@@ -69,6 +99,12 @@ def run(args) -> int:
     targets = list(getattr(args, "targets", None) or [])
     if args.mapping:
         return run_mapping(args)
+    if getattr(args, "fresh", None) is not None:
+        from wbmp.commands._bench_fresh import run_fresh
+
+        return run_fresh(args, targets)
+    if args.seed is None:
+        args.seed = 1
     if targets and targets[0] == "generate":
         if len(targets) > 1:
             raise InputError(f"unexpected arguments after 'generate': {' '.join(targets[1:])}")
