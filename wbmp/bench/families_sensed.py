@@ -112,7 +112,11 @@ def kinect(seed, index, out_dir=None, unknown="free"):
         data = copy.deepcopy(gp.data)
         gp = g.GeneratedProblem(gp.name, data, gp.header, gp.approach, gp.kind, dict(gp.info))
         data["world"]["obstacles"] += _hidden_clutter(gp, rng, line)
-        data["world"]["sensing"] = {"mode": "kinect", "views": _views(gp, rng, line)}
+        views = _views(gp, rng, line)
+        # the robot starts at the first view, facing as it does there (its own volume is
+        # cleared at a view: with unknown occupied, it is what makes the start free)
+        data["start"]["base"][2] = views[0][2]
+        data["world"]["sensing"] = {"mode": "kinect", "views": views}
         data["world"]["unknown"] = unknown
         axis, sign, at = line
         gp.info["far_side"] = {"axis": axis, "sign": sign, "at": round(at, 3)}
