@@ -39,6 +39,7 @@ construction (checked on the base costmap) and the witness is the problem at t =
 from __future__ import annotations
 
 import copy
+import functools
 import math
 
 import numpy as np
@@ -56,11 +57,12 @@ TRIES = 12
 EARLIEST = 0.8
 
 
+@functools.lru_cache(maxsize=1)
 def v_max() -> float:
     """The model's base speed limit, m/s (the bound of the event times)."""
-    from wbmp.robot.limits import RobotLimits
+    from wbmp.robot import load_robot
 
-    return float(RobotLimits().base_speed)
+    return float(load_robot("robuter_ulm").limits.base_speed)
 
 
 def latest_time(start_xy, point, radius) -> float:
@@ -277,7 +279,8 @@ def box_past_door(seed, index, out_dir=None):
         if s > route_length(pts) - 0.5:
             continue
         p, tng = route_point(pts, s)
-        p = p + np.array([-tng[1], tng[0]]) * rng.uniform(-0.1, 0.1)
+        side = float(rng.choice([-1.0, 1.0]))
+        p = p + np.array([-tng[1], tng[0]]) * side * rng.uniform(0.2, 0.4)
         box = _box_at(rng, p, "dropped_box")
         t = _time(rng, start, p, _radius(box))
         if t is None:

@@ -111,7 +111,9 @@ def kinect(seed, index, out_dir=None, unknown="free"):
             continue
         data = copy.deepcopy(gp.data)
         gp = g.GeneratedProblem(gp.name, data, gp.header, gp.approach, gp.kind, dict(gp.info))
-        data["world"]["obstacles"] += _hidden_clutter(gp, rng, line)
+        hidden = _hidden_clutter(gp, rng, line)
+        data["world"]["obstacles"] += hidden
+        gp.info["hidden"] = len(hidden)
         views = _views(gp, rng, line)
         # the robot starts at the first view, facing as it does there (its own volume is
         # cleared at a view: with unknown occupied, it is what makes the start free)

@@ -57,13 +57,19 @@ def _dynamic(args, paths, dev_paths):
     from wbmp.bench.fresh_report import dynamic_figures, dynamic_table, read_dev_results
 
     workers = max(1, int(args.workers))
-    res = run_dynamic_bench(paths, workers=workers)
+
+    def tell(rec):
+        if not args.no_progress:
+            print(f"  {rec['problem']}: {rec['status']}, {len(rec['replans'])} replans", flush=True)
+
+    res = run_dynamic_bench(paths, workers=workers, progress=tell)
     test = dynamic_figures(res["problems"])
     dev = None
     if args.dev_results:
         dev = dynamic_figures(read_dev_results(args.dev_results, True))
     elif dev_paths is not None:
-        dev = dynamic_figures(run_dynamic_bench(dev_paths, workers=workers)["problems"])
+        dev_res = run_dynamic_bench(dev_paths, workers=workers, progress=tell)
+        dev = dynamic_figures(dev_res["problems"])
     print(dynamic_table(test, dev, args.seed))
     return {"problems": res["problems"], "test": test, "dev": dev}
 
