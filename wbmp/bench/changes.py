@@ -45,7 +45,7 @@ import math
 import numpy as np
 
 from wbmp.bench import generate as g
-from wbmp.bench.families import add_door, connected, family_room
+from wbmp.bench.families import add_door, connected, family_room, shortest_route
 
 #: route (m) the robot is at least away from a change when it happens
 AHEAD = 1.5
@@ -89,6 +89,24 @@ def route_length(pts) -> float:
     return float(np.linalg.norm(np.diff(np.asarray(pts, float), axis=0), axis=1).sum())
 
 
+def route(gp) -> np.ndarray:
+    """The base route (K, 2) the changes of ``gp`` are placed on.
+
+    The shortest path of the base's footprint centre through the room's free cells
+    (:func:`wbmp.bench.families.shortest_route`: planner-independent, deterministic);
+    the room's construction corridor when there is none. Which one is recorded in
+    ``gp.info["route_source"]``.
+    """
+    W, H = gp.info["room"]
+    start = gp.data["start"]["base"]
+    pts = shortest_route(gp.data["world"]["obstacles"], W, H, start, gp.approach[0])
+    if pts is not None:
+        gp.info["route_source"] = "shortest free route"
+        return pts
+    gp.info["route_source"] = "construction corridor"
+    return np.asarray(gp.info["corridor"], float)
+
+
 def _box_at(rng, p, name, size=None):
     size = size or (rng.uniform(0.3, 0.5), rng.uniform(0.3, 0.5), rng.uniform(0.4, 0.8))
     return {"name": name, **g.box(size, (p[0], p[1], size[2] / 2), rng.uniform(-math.pi, math.pi))}
@@ -121,7 +139,9 @@ def _finish(gp, family, seed, index, events, twin_obstacles, changes, note, expe
     twin["world"].pop("events")
     twin.pop("expect", None)
     twin["name"] = data["name"] + "_twin"
-    when = "; ".join(f"{c['what']} at t = {c['at']} s, >= {c['ahead_m']:.2f} m ahead" for c in changes)
+    when = "; ".join(
+        f"{c['what']} at t = {c['at']} s, >= {c['ahead_m']:.2f} m ahead" for c in changes
+    )
     header = (
         f"# wbmp bench --fresh --dynamic, family {family} (seed {seed}, index {index}): {note}\n"
         f"# {when} (route bound: distance from the start less v_max t).\n"
@@ -150,7 +170,8 @@ def approach_box(seed, index, out_dir=None):
     for k in range(TRIES):
         gp = family_room("approach_box", seed, index, k, kinect=False)
         a_c, _, a_yaw = gp.approach
-        p = a_c + np.array([math.cos(a_yaw), math.sin(a_yaw)]) * rng.uniform(-0.3, 0.3)
+        pts = route(gp)
+        p = pts[-1] + np.array([math.cos(a_yaw), math.sin(a_yaw)]) * rng.uniform(-0.2, 0.2)
         box = _box_at(rng, p, "dropped_box")
         start = gp.data["start"]["base"]
         t = _time(rng, start, p, _radius(box))
@@ -168,7 +189,7 @@ def two_boxes(seed, index, out_dir=None):
     rng = np.random.default_rng([int(seed), int(index), 202])
     for k in range(TRIES):
         gp = family_room("two_boxes", seed, index, k, kinect=False)
-        pts, start = gp.info["corridor"], gp.data["start"]["base"]
+        pts, start = route(gp), gp.data["start"]["base"]
         L = route_length(pts)
         s1, s2 = rng.uniform(0.4, 0.6) * L, rng.uniform(0.7, 0.85) * L
         if s2 - s1 < 1.0:
@@ -207,7 +228,7 @@ def moved_obstacle(seed, index, out_dir=None):
         if not movable:
             continue
         i = int(movable[int(rng.integers(len(movable)))])
-        pts, start = gp.info["corridor"], gp.data["start"]["base"]
+        pts, start = route(gp), gp.data["start"]["base"]
         p, tng = route_point(pts, rng.uniform(0.55, 0.85) * route_length(pts))
         p = p + np.array([-tng[1], tng[0]]) * rng.uniform(-0.15, 0.15)
         obs[i]["name"] = "moved_obstacle"
@@ -229,7 +250,7 @@ def obstacle_removed(seed, index, out_dir=None):
     rng = np.random.default_rng([int(seed), int(index), 206])
     for k in range(TRIES):
         gp = family_room("obstacle_removed", seed, index, k, kinect=False)
-        pts, start = gp.info["corridor"], gp.data["start"]["base"]
+        pts, start = route(gp), gp.data["start"]["base"]
         p, _ = route_point(pts, rng.uniform(0.5, 0.75) * route_length(pts))
         size = (rng.uniform(0.5, 0.8), rng.uniform(0.3, 0.5), rng.uniform(0.8, 1.2))
         box = _box_at(rng, p, "blocker", size)
@@ -240,7 +261,9 @@ def obstacle_removed(seed, index, out_dir=None):
         gp.data["world"]["obstacles"] = obs
         ch = [_change("box removed", t, p, _radius(box), start)]
         ev = [{"at": t, "remove": "blocker"}]
-        return _finish(gp, "obstacle_removed", seed, index, ev, obs, ch, "a box on the route removed")
+        return _finish(
+            gp, "obstacle_removed", seed, index, ev, obs, ch, "a box on the route removed"
+        )
     return None
 
 
@@ -253,9 +276,9 @@ def _door_room(family, seed, index, rng):
     return None
 
 
-def _door_arc(gp) -> float:
-    """Arc length (m) along the corridor of the door's point."""
-    pts = np.asarray(gp.info["corridor"], float)
+def _door_arc(gp, pts) -> float:
+    """Arc length (m) along the route ``pts`` of its point nearest the door."""
+    pts = np.asarray(pts, float)
     door = np.asarray(gp.info["door"]["point"], float)
     best, s0 = (np.inf, 0.0), 0.0
     for a, b in zip(pts[:-1], pts[1:], strict=False):
@@ -274,8 +297,8 @@ def box_past_door(seed, index, out_dir=None):
         gp = _door_room("box_past_door", seed, 1000 * j + index, rng)
         if gp is None:
             continue
-        pts, start = gp.info["corridor"], gp.data["start"]["base"]
-        s = _door_arc(gp) + rng.uniform(0.6, 1.0)
+        pts, start = route(gp), gp.data["start"]["base"]
+        s = _door_arc(gp, pts) + rng.uniform(0.6, 1.0)
         if s > route_length(pts) - 0.5:
             continue
         p, tng = route_point(pts, s)
@@ -289,7 +312,7 @@ def box_past_door(seed, index, out_dir=None):
         obs = gp.data["world"]["obstacles"]
         ev = [{"at": t, "add": box}]
         d = gp.info["door"]
-        note = f"door {d['width']:.2f} m wide, a box {s - _door_arc(gp):.2f} m past it"
+        note = f"door {d['width']:.2f} m wide, a box {s - _door_arc(gp, pts):.2f} m past it"
         return _finish(gp, "box_past_door", seed, index, ev, obs + [box], ch, note)
     return None
 
@@ -302,7 +325,9 @@ def door_closes(seed, index, out_dir=None):
         if gp is None:
             continue
         d, start = gp.info["door"], gp.data["start"]["base"]
-        size = (g.WALL_T, d["width"], g.WALL_H) if d["axis"] == 0 else (d["width"], g.WALL_T, g.WALL_H)
+        size = (
+            (g.WALL_T, d["width"], g.WALL_H) if d["axis"] == 0 else (d["width"], g.WALL_T, g.WALL_H)
+        )
         leaf = {"name": "door_leaf", **g.box(size, (*d["point"], g.WALL_H / 2))}
         t = _time(rng, start, d["point"], d["width"] / 2)
         if t is None:
@@ -314,7 +339,9 @@ def door_closes(seed, index, out_dir=None):
         ch = [_change("door closes", t, d["point"], d["width"] / 2, start)]
         ev = [{"at": t, "add": leaf}]
         note = f"the door ({d['width']:.2f} m) closes; expected: stop safely, unreachable_goal"
-        out = _finish(gp, "door_closes", seed, index, ev, obs + [leaf], ch, note, "unreachable_goal")
+        out = _finish(
+            gp, "door_closes", seed, index, ev, obs + [leaf], ch, note, "unreachable_goal"
+        )
         out.info["twin"] = copy.deepcopy(out.data)  # the witness: the problem at t = 0
         out.info["twin"]["world"].pop("events")
         out.info["twin"].pop("expect")

@@ -102,6 +102,54 @@ def connected(obstacles, W, H, start, goal_xy) -> bool:
     return bool(ls != 0 and ls == labels[tuple(cmap.cell_of(np.asarray(goal_xy)[None])[0])])
 
 
+def shortest_route(obstacles, W, H, start, goal_xy, step: int = 4):
+    """The shortest path (K, 2) of the base's footprint centre from ``start`` (x, y, theta)
+    to ``goal_xy``, m, through the cells where the base's inscribed circle fits (8-connected,
+    steps near obstacles cost up to 3 x), every ``step``-th cell; None when there is none."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    from wbmp.planning.core.costmap import BaseCostmap
+
+    _, blocked = blocked_mask(obstacles, W, H)
+    cmap = BaseCostmap.from_blocked(blocked, (0.0, 0.0), g.RESOLUTION)
+    free = cmap.dist >= g.INSCRIBED
+    nx, ny = free.shape
+    ids = np.arange(nx * ny).reshape(nx, ny)
+    weight = 1.0 + 2.0 * np.clip(0.6 - cmap.dist, 0.0, None) / 0.6
+    rows, cols, vals = [], [], []
+    for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):
+        a = free[max(0, -di) : nx - max(0, di), max(0, -dj) : ny - max(0, dj)]
+        b = free[max(0, di) :, max(0, dj) : ny + min(0, dj) or None][: a.shape[0], : a.shape[1]]
+        ia = ids[max(0, -di) : nx - max(0, di), max(0, -dj) : ny - max(0, dj)]
+        ib = ia + di * ny + dj
+        ok = a & b
+        wa = weight.ravel()[ia[ok]] + weight.ravel()[ib[ok]]
+        rows += [ia[ok]]
+        cols += [ib[ok]]
+        vals += [0.5 * wa * math.hypot(di, dj) * g.RESOLUTION]
+    r, c, v = (np.concatenate(x) for x in (rows, cols, vals))
+    graph = coo_matrix((np.r_[v, v], (np.r_[r, c], np.r_[c, r])), shape=(nx * ny,) * 2).tocsr()
+    th = float(start[2])
+    fc = np.asarray(start[:2], float) + g.FOOTPRINT_CENTRE_X * np.array(
+        [math.cos(th), math.sin(th)]
+    )
+    i0 = int(ids[tuple(cmap.cell_of(fc[None])[0])])
+    i1 = int(ids[tuple(cmap.cell_of(np.asarray(goal_xy, float)[None])[0])])
+    if not (free.ravel()[i0] and free.ravel()[i1]):
+        return None
+    dist, pred = dijkstra(graph, indices=i0, return_predecessors=True)
+    if not np.isfinite(dist[i1]):
+        return None
+    path = [i1]
+    while path[-1] != i0:
+        path.append(int(pred[path[-1]]))
+    path = path[::-1]
+    xs, ys = cmap.cell_centres()
+    pts = np.array([(xs[k // ny], ys[k % ny]) for k in path[::step] + [path[-1]]])
+    return np.vstack([fc, pts])
+
+
 def rename_problem(gp, family, seed, index, note):
     """Name ``gp`` after its family, seed and index; a header line with ``note``."""
     gp.name = f"{family}_s{seed}_{index:03d}"
@@ -152,7 +200,10 @@ def _door_at(gp, p, axis, width):
     a_c, a_size, a_yaw = gp.approach
     ras = g.Raster(W, H)
     pieces = []
-    for y0, y1, nm in ((0.0, centre - width / 2, "divider_a"), (centre + width / 2, span, "divider_b")):
+    for y0, y1, nm in (
+        (0.0, centre - width / 2, "divider_a"),
+        (centre + width / 2, span, "divider_b"),
+    ):
         mid, ln = (y0 + y1) / 2, y1 - y0
         xyz = (c, mid, g.WALL_H / 2) if axis == 0 else (mid, c, g.WALL_H / 2)
         size = (g.WALL_T, ln, g.WALL_H) if axis == 0 else (ln, g.WALL_T, g.WALL_H)
@@ -162,7 +213,9 @@ def _door_at(gp, p, axis, width):
         grown = dict(ob, size=[ob["size"][0] + 0.1, ob["size"][1] + 0.1, ob["size"][2]])
         band |= xy_footprint(grown, ras)
     near_door = ras.disc((c, centre) if axis == 0 else (centre, c), 1.0)
-    if (band & ras.rect(a_c, a_size, a_yaw)).any() or (band & ras.disc(start, g.START_RADIUS)).any():
+    if (band & ras.rect(a_c, a_size, a_yaw)).any() or (
+        band & ras.disc(start, g.START_RADIUS)
+    ).any():
         return None
     if any((band & xy_footprint(ob, ras)).any() for ob in obs[t0:t1]):
         return None
@@ -215,7 +268,9 @@ def clutter(seed, index, out_dir=None):
         gp = family_room("clutter", seed, index, k, kind="table", kinect=False)
         out = _add_clutter(gp, rng)
         if out is not None:
-            return rename_problem(out, "clutter", seed, index, f"{out.info['clutter']} objects round")
+            return rename_problem(
+                out, "clutter", seed, index, f"{out.info['clutter']} objects round"
+            )
     return None
 
 

@@ -12,7 +12,14 @@ from pathlib import Path
 import numpy as np
 
 from wbmp.bench import generate as g
-from wbmp.bench.families import FAR_DEPTH, VIEW_CONE, rename_problem, family_room, blocked_mask, xy_footprint
+from wbmp.bench.families import (
+    FAR_DEPTH,
+    VIEW_CONE,
+    blocked_mask,
+    family_room,
+    rename_problem,
+    xy_footprint,
+)
 
 _SITES: dict = {}
 
@@ -63,7 +70,7 @@ def _views(gp, rng, line):
     cmap = BaseCostmap.from_blocked(blocked, (0.0, 0.0), g.RESOLUTION)
     pts = np.array(gp.info["corridor"], float)
     seg = np.linspace(0, 1, 40)
-    line_pts = np.concatenate([a + (b - a) * seg[:, None] for a, b in zip(pts[:-1], pts[1:])])
+    line_pts = np.concatenate([a + (b - a) * seg[:, None] for a, b in zip(pts[:-1], pts[1:], strict=False)])
     ok = [
         p
         for p in line_pts

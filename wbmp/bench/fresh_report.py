@@ -95,9 +95,13 @@ def static_table(test: dict, dev: dict | None, seed: int) -> str:
     ]
     for name, t in test.items():
         d = (dev or {}).get(name)
-        dev_txt = "not run" if d is None else (
-            f"{d['solved']}/{d['problems']} ({100 * d['success_rate']:.0f} %), "
-            f"{_time_cell(d['plan_time_s'])}"
+        dev_txt = (
+            "not run"
+            if d is None
+            else (
+                f"{d['solved']}/{d['problems']} ({100 * d['success_rate']:.0f} %), "
+                f"{_time_cell(d['plan_time_s'])}"
+            )
         )
         lines.append(
             f"{name:<11} | {t['solved']}/{t['problems']} ({100 * t['success_rate']:.0f} %), "
