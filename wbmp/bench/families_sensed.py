@@ -70,7 +70,8 @@ def _views(gp, rng, line):
     cmap = BaseCostmap.from_blocked(blocked, (0.0, 0.0), g.RESOLUTION)
     pts = np.array(gp.info["corridor"], float)
     seg = np.linspace(0, 1, 40)
-    line_pts = np.concatenate([a + (b - a) * seg[:, None] for a, b in zip(pts[:-1], pts[1:], strict=False)])
+    legs = zip(pts[:-1], pts[1:], strict=False)
+    line_pts = np.concatenate([a + (b - a) * seg[:, None] for a, b in legs])
     ok = [
         p
         for p in line_pts
