@@ -10,7 +10,8 @@ from the start to the approach area, through the door in door rooms):
     a box put down on the final approach, where the reserved base pose was: the
     robot needs a new goal pose;
 ``two_boxes``
-    two boxes on the route, put down at different times;
+    two boxes on the route, put down at different times (the first from t = 0.3 s, the
+    second at least 0.3 s later);
 ``moved_obstacle``
     an obstacle of the room's clutter moved onto the route;
 ``box_past_door``
@@ -191,7 +192,7 @@ def two_boxes(seed, index, out_dir=None):
         gp = family_room("two_boxes", seed, index, k, kinect=False)
         pts, start = route(gp), gp.data["start"]["base"]
         L = route_length(pts)
-        s1, s2 = rng.uniform(0.4, 0.6) * L, rng.uniform(0.7, 0.85) * L
+        s1, s2 = rng.uniform(0.45, 0.6) * L, rng.uniform(0.75, 0.9) * L
         if s2 - s1 < 1.0:
             continue
         boxes, changes = [], []
@@ -199,7 +200,7 @@ def two_boxes(seed, index, out_dir=None):
             p, tng = route_point(pts, s)
             p = p + np.array([-tng[1], tng[0]]) * rng.uniform(-0.15, 0.15)
             boxes.append((p, _box_at(rng, p, nm)))
-        t1 = _time(rng, start, boxes[0][0], _radius(boxes[0][1]))
+        t1 = _time(rng, start, boxes[0][0], _radius(boxes[0][1]), earliest=0.3)
         t2_max = latest_time(start, boxes[1][0], _radius(boxes[1][1]))
         if t1 is None or t2_max < t1 + 0.3:
             continue
