@@ -15,7 +15,7 @@ from the start to the approach area, through the door in door rooms):
 ``moved_obstacle``
     an obstacle of the room's clutter moved onto the route;
 ``box_past_door``
-    a box put down 0.6-1.0 m past the door of a door room;
+    a box put down 1.0-1.4 m of route past the door of a door room, 0.25-0.45 m to one side;
 ``door_closes``
     the door of a door room closes (a leaf fills it): the goal side is sealed, so
     the expected outcome is that the robot stops safely with ``unreachable_goal``
@@ -299,12 +299,12 @@ def box_past_door(seed, index, out_dir=None):
         if gp is None:
             continue
         pts, start = route(gp), gp.data["start"]["base"]
-        s = _door_arc(gp, pts) + rng.uniform(0.6, 1.0)
+        s = _door_arc(gp, pts) + rng.uniform(1.0, 1.4)
         if s > route_length(pts) - 0.5:
             continue
         p, tng = route_point(pts, s)
         side = float(rng.choice([-1.0, 1.0]))
-        p = p + np.array([-tng[1], tng[0]]) * side * rng.uniform(0.2, 0.4)
+        p = p + np.array([-tng[1], tng[0]]) * side * rng.uniform(0.25, 0.45)
         box = _box_at(rng, p, "dropped_box")
         t = _time(rng, start, p, _radius(box))
         if t is None:

@@ -153,6 +153,7 @@ def run_dynamic_problem(path) -> dict:
         "fuse_s": [x["fuse_s"] for x in r.timings],
         "check_s": [x["check_s"] for x in r.timings],
         "motion_time_s": float(r.trajectory.duration),
+        "first_plan_s": float(r.first.timing_s.total or 0.0),
         "wall_s": time.perf_counter() - t0,
     }
 

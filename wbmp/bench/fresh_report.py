@@ -1,8 +1,9 @@
 """Figures of a test split next to the dev split's (``wbmp bench --fresh``).
 
 Static: per planner, success (solved and judged) and planning time (median, p95,
-max over the successful runs, s). Changing: success (the expected outcome, no
-contact), planning time of the first plan is not separated, so the figures are the
+max over the successful runs, s). Changing (``wbmp run``): success (the goal reached,
+or the expected outcome of a problem with ``expect``, and no contact), the first
+plan's time (``first_plan_s``; absent from results written before it existed), the
 replan latencies (median, p95, max, s) and the statuses.
 
 The dev split's figures come from a results JSON given with ``--dev-results``
@@ -45,7 +46,8 @@ def static_figures(records) -> dict:
 
 
 def dynamic_figures(records) -> dict:
-    """{problems, succeeded, success_rate, contacts, replan_latency_s, statuses}."""
+    """{problems, plan_time_s (the first plan), succeeded, success_rate, contacts,
+    replan_latency_s, statuses}."""
     n = len(records)
     ok = sum(bool(r["success"]) and not r["contact"] for r in records)
     lat = [x["latency_s"] for r in records for x in r["replans"]]
@@ -54,6 +56,7 @@ def dynamic_figures(records) -> dict:
         statuses[r["status"]] = statuses.get(r["status"], 0) + 1
     return {
         "problems": n,
+        "plan_time_s": _stats([r.get("first_plan_s") for r in records]),
         "succeeded": ok,
         "success_rate": ok / n if n else 0.0,
         "contacts": sum(bool(r["contact"]) for r in records),
@@ -115,16 +118,23 @@ def dynamic_table(test: dict, dev: dict | None, seed: int) -> str:
 
     def col(x):
         if x is None:
-            return ("not run",) * 4
+            return ("not run",) * 5
         return (
             f"{x['succeeded']}/{x['problems']} ({100 * x['success_rate']:.0f} %)",
+            _time_cell(x["plan_time_s"]),
             f"{x['contacts']}",
             f"{x['replans']}: {_time_cell(x['replan_latency_s'])}",
             str(x["statuses"]),
         )
 
     t, d = col(test), col(dev)
-    rows = ("success", "contacts", "replans: latency median/p95/max s", "statuses")
+    rows = (
+        "success",
+        "first plan median/p95/max s",
+        "contacts",
+        "replans: latency median/p95/max s",
+        "statuses",
+    )
     lines = [f"{'':<34} | test split (seed {seed}) | dev split"]
     lines += [f"{r:<34} | {a} | {b}" for r, a, b in zip(rows, t, d, strict=True)]
     return "\n".join(lines)
