@@ -31,7 +31,7 @@ def test_box_is_put_on_the_route_ahead_of_the_robot():
 
 def test_generated_problem_is_feasible_with_the_change_from_the_start():
     planner = Planner()
-    gp = generate_dynamic_problem(1, 0, planner)
+    gp = generate_dynamic_problem(1, 0, ("wbmp",))
     assert gp is not None
     p = Problem.from_dict(gp.data)  # validates the events
     (ev,) = p.world.events

@@ -1,11 +1,14 @@
 """Dynamic benchmark: generated problems whose scene changes, run with ``wbmp run``.
 
 ``wbmp bench generate --dynamic`` takes the generated rooms of
-:mod:`wbmp.bench.generate`, plans each one, and puts a box down on the planned
+:mod:`wbmp.bench.generate`, has each one solved by *any* planner of the bench
+(:func:`wbmp.bench.witness.witnessed`), and puts a box down on that solution's
 base route while the robot drives (a ``world.events`` add, DESIGN.md §3.2), far
 enough ahead for the Kinect (≥ ``AHEAD`` m of route). A problem is kept only when
-it is feasible by construction: the same problem with the box present from the
-start is solved (and the solution clears the true obstacles) — the witness.
+the same problem with the box present from the start is solved by some planner
+and the judge accepts the solution — the witness. (``problems/bench_dynamic`` was
+made before this rule, with wbmp as the only planner; the families of
+:mod:`wbmp.bench.changes` are the planner-independent generators.)
 
 ``wbmp bench --dynamic`` runs each problem (:func:`wbmp.run.run`) and reports the
 frame fusion time (incl. the SDF update), the time to check the rest of the motion,
@@ -76,61 +79,63 @@ def _box_on_route(rng, traj):
     return box, t_event
 
 
-def generate_dynamic_problem(seed: int, index: int, planner=None, max_rooms: int = 5):
+def generate_dynamic_problem(seed: int, index: int, planners=None, max_rooms: int = 5):
     """The dynamic problem number ``index`` of ``seed`` (deterministic), or None.
 
     Tries up to ``max_rooms`` generated rooms (``index * 100 + k``) and ``TRIES`` box
-    placements in each; returns a :class:`GeneratedProblem` whose ``info`` holds the
-    witness (status and time of the plan with the box present from the start).
+    placements in each; ``planners`` (names, default
+    :data:`wbmp.bench.witness.WITNESS_PLANNERS`) are asked for the route and the
+    witness. Returns a :class:`GeneratedProblem` whose ``info`` holds the witness
+    (planner and CPU time of the solve with the box present from the start).
     """
-    from wbmp.planning import Planner
+    from wbmp.bench.witness import WITNESS_PLANNERS, witnessed
 
-    planner = planner or Planner()
+    planners = tuple(planners or WITNESS_PLANNERS)
     rng = np.random.default_rng([int(seed), int(index), 7])
     for k in range(max_rooms):
         gp = generate_problem(seed, index * 100 + k)
         data = copy.deepcopy(gp.data)
         data["name"] = f"dyn_{seed}_{index:03d}"
         data["world"].setdefault("sensing", {})["rate"] = 5.0
-        first = planner.plan(_problem(data))
-        if not first.success:
+        first = witnessed(_problem(data), planners)
+        if not first.ok:
+            log.info("%s: room %s solved by no planner (%s)", data["name"], gp.name, first.tried)
             continue
         for _ in range(TRIES):
             placed = _box_on_route(rng, first.trajectory)
             if placed is None:
                 break
             box, t_event = placed
-            witness = copy.deepcopy(data)
-            witness["world"]["obstacles"] = [*witness["world"]["obstacles"], box]
-            t0 = time.perf_counter()
-            w = planner.plan(_problem(witness))
-            clear = w.metrics.extra.get("min_clearance_truth_m", 1.0)
-            if not (w.success and (clear is None or clear > 0.0)):
+            twin = copy.deepcopy(data)
+            twin["world"]["obstacles"] = [*twin["world"]["obstacles"], box]
+            w = witnessed(_problem(twin), planners)
+            if not w.ok:
                 continue
             data["world"]["events"] = [{"at": t_event, "add": box}]
             header = (
                 f"# Generated dynamic problem (seed {seed}, index {index}): room "
-                f"{gp.name}; at t = {t_event} s a box is put down on the planned base route.\n"
-                f"# Feasible by construction: with the box present from the start it is "
-                f"{w.status} ({time.perf_counter() - t0:.1f} s).\n"
+                f"{gp.name}; at t = {t_event} s a box is put down on the base route of "
+                f"{first.planner}'s solution.\n"
+                f"# Witness: with the box present from the start {w.planner} solves it "
+                f"(judged; {w.cpu_s:.1f} s CPU).\n"
             )
-            info = {"witness_status": w.status, "room": gp.name, "event_time_s": t_event}
+            info = {"witness": w.planner, "room": gp.name, "event_time_s": t_event}
             return GeneratedProblem(data["name"], data, header, gp.approach, gp.kind, info)
     return None
 
 
-def generate_dynamic_problems(n: int, seed: int, progress=None) -> list:
+def generate_dynamic_problems(n: int, seed: int, progress=None, planners=None) -> list:
     """``n`` dynamic problems of ``seed`` (indices 0, 1, ... skipping rooms without one)."""
-    from wbmp.planning import Planner
-
-    planner, out, index = Planner(), [], 0
+    out, index = [], 0
     while len(out) < n and index < 3 * n + 10:
-        gp = generate_dynamic_problem(seed, index, planner)
+        gp = generate_dynamic_problem(seed, index, planners)
         index += 1
         if gp is not None:
             out.append(gp)
             if progress is not None:
                 progress(len(out), n, gp.name)
+        elif progress is not None:
+            progress(len(out), n, f"index {index - 1}: no witnessed problem (dropped)")
     return out
 
 

@@ -41,6 +41,8 @@ class Witness:
         The witness's base positions ``((x, y), ...)`` in m (empty when none).
     cpu_s : float
         CPU seconds (``time.process_time``) spent on the solves and the judge.
+    trajectory : wbmp.solution.Trajectory or None
+        The witness's motion.
     """
 
     ok: bool
@@ -48,6 +50,7 @@ class Witness:
     tried: dict = field(default_factory=dict)
     base_route: tuple = ()
     cpu_s: float = 0.0
+    trajectory: object = None
 
 
 def judge_solution(problem, world, robot, solution) -> tuple:
@@ -115,5 +118,5 @@ def witnessed(problem, planners=WITNESS_PLANNERS, robot=None) -> Witness:
         xy = np.asarray(sol.trajectory.q, float)[:, :2]
         route = tuple((round(float(x), 3), round(float(y), 3)) for x, y in xy)
         log.info("%s witnessed by %s", problem.name, name)
-        return Witness(True, name, tried, route, time.process_time() - t0)
+        return Witness(True, name, tried, route, time.process_time() - t0, sol.trajectory)
     return Witness(False, None, tried, (), time.process_time() - t0)
