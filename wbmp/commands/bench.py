@@ -10,6 +10,9 @@ Modes (one function each):
 * ``wbmp bench generate --dynamic --rooms N --seed S -o DIR``: generated problems whose
   scene changes while the robot drives, and ``wbmp bench --dynamic [PATHS…]``: run them
   with ``wbmp run`` (:mod:`wbmp.bench.dynamic`);
+* ``wbmp bench --fresh N --seed S [--dynamic] [--family F]``: draw a test split now
+  (problems witnessed by any planner, a seed never used for tuning) and benchmark it
+  next to the dev split (:mod:`wbmp.bench.fresh`, ``docs/benchmarks-method.md``);
 * ``wbmp bench [PATHS…] [--planners wbmp,ompl,sequential] [--repeat K] [--workers W]
   [-o results.json] [--csv results.csv] [--scaling]``: the planner benchmark
   (:mod:`wbmp.bench.cli_run`, :mod:`wbmp.bench.runner`).
@@ -22,7 +25,8 @@ from wbmp.errors import InputError
 NAME = "bench"
 HELP = (
     "planner benchmark (PATHS, --planners, --scaling), --mapping, "
-    "and benchmark problems (generate --rooms N --seed S -o DIR)"
+    "benchmark problems (generate --rooms N --seed S -o DIR), "
+    "and a test split drawn now (--fresh N --seed S)"
 )
 
 
@@ -68,7 +72,12 @@ def add_arguments(parser) -> None:
         help="draw N witnessed problems for --seed (a seed never used for tuning) and "
         "benchmark them next to the dev split",
     )
-    f.add_argument("--family", default=None, help="draw from this family only")
+    f.add_argument(
+        "--family",
+        default=None,
+        help="draw from this family only (an unknown name lists them; "
+        "docs/benchmarks-method.md)",
+    )
     f.add_argument(
         "--fresh-dir", default=None, help="folder of the drawn split (default: a temp folder)"
     )
