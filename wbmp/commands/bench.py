@@ -75,8 +75,7 @@ def add_arguments(parser) -> None:
     f.add_argument(
         "--family",
         default=None,
-        help="draw from this family only (an unknown name lists them; "
-        "docs/benchmarks-method.md)",
+        help="draw from this family only (an unknown name lists them; docs/benchmarks-method.md)",
     )
     f.add_argument(
         "--fresh-dir", default=None, help="folder of the drawn split (default: a temp folder)"
