@@ -10,6 +10,7 @@ from wbmp.bench import changes, families
 from wbmp.bench.fresh import CHANGE_FAMILIES, DEV_SEEDS, STATIC_FAMILIES, draw_split
 from wbmp.bench.generate import write_problems
 from wbmp.cli import main
+from wbmp.errors import InputError
 from wbmp.perception import build_world
 from wbmp.problem import Problem, load_problem
 from wbmp.robot import load_robot
@@ -117,6 +118,8 @@ def test_door_closing_is_marked_unreachable_and_seals_the_goal_side(drawn):
     _, got = drawn
     gp = next(g for g in got["door_closes"] if g is not None)
     assert Problem.from_dict(gp.data).expect == "unreachable_goal"
+    with pytest.raises(InputError, match="expect"):
+        Problem.from_dict(dict(gp.data, expect="reached"))
     W, H = gp.info["room"]
     obs = gp.data["world"]["obstacles"]
     leaf = gp.data["world"]["events"][0]["add"]
@@ -173,6 +176,7 @@ def test_a_witnessed_door_room_is_kept_with_its_witness(tmp_path):
     assert len(d.kept) == 1
     e = json.loads((tmp_path / "manifest.json").read_text())["problems"][-1]
     assert e["status"] == "kept" and e["tried"][e["witness"]] == "accepted"
+    assert f"# Witness: {e['witness']} solves it, judged." in d.kept[0].read_text()
     assert len(e["witness_route"]) > 5
 
 

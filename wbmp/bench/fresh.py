@@ -201,7 +201,16 @@ def draw_split(
             gp.info["map_abs"] = str((out / gp.data["world"]["occupancy_map"]).resolve())
         path = _write(gp, out)
         w = witnessed(_witness_problem(gp, path), planners)
+        what = "its static twin" if "twin" in gp.info else "it"
+        if name == "door_closes":
+            what = "it at t = 0 (the closed door seals the goal side)"
+        gp.header += (
+            f"# Witness: {w.planner} solves {what}, judged.\n"
+            if w.ok
+            else f"# Unsolved: no planner solves {what} ({', '.join(planners) or 'none asked'}).\n"
+        )
         if w.ok:
+            path = _write(gp, out)
             draw.kept.append(path)
             draw.entries.append(_entry(gp, path, "kept", w))
         else:
