@@ -48,30 +48,8 @@ LAYERS = (
     ("commands", ("wbmp.commands", "wbmp.cli", "wbmp.serve", "wbmp")),
 )
 
-#: modules another branch is rewriting, and the checks they are exempt from until it is
-#: merged (then remove the entry and fix what the check reports)
-PENDING = {
-    # branch `judge` moves them to wbmp/judge/ and gives their caches an owner
-    "wbmp.bench.check": ("dict", "lazy"),
-    "wbmp.bench.check_geometry": ("lazy",),
-    "wbmp.bench.check_map": ("lazy",),
-    "wbmp.bench.runner": ("lazy",),
-    "wbmp.bench.dynamic": ("lazy",),
-    # branch `fresh`: the problem generators and `wbmp bench`
-    "wbmp.bench.generate": ("lazy",),
-    "wbmp.bench.generate_map": ("lazy",),
-    "wbmp.commands.bench": ("lazy",),
-    # branch `docs`: the benchmark report
-    "wbmp.bench.report": ("lazy",),
-    # branch `rosbag`: `wbmp solve` / `wbmp run` with --bag
-    "wbmp.commands.solve": ("lazy",),
-    "wbmp.commands.run": ("lazy",),
-    # branch `speed`: map loading, fusion and the NLP set-up
-    "wbmp.perception.mapfile": ("lazy",),
-    "wbmp.perception.projective": ("lazy",),
-    "wbmp.perception.simulate": ("lazy",),
-    "wbmp.planning.optimise.nlp": ("lazy",),
-}
+#: modules exempt from some checks while they are being rewritten (none now)
+PENDING: dict = {}
 
 MAX_LINES = 500
 
@@ -252,6 +230,8 @@ def test_no_private_name_across_modules():
             v = node.value
             if isinstance(v, ast.Name) and v.id in ("self", "cls"):
                 continue
+            if isinstance(v, ast.Name) and v.id in ("os", "sys"):
+                continue  # the standard library's own underscore API (os._exit)
             cli = mod.startswith(("wbmp.cli", "wbmp.commands"))
             if isinstance(v, ast.Name) and v.id == "args" and cli:
                 continue  # the argparse namespace the CLI itself fills (set_defaults)

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from wbmp.perception.world import build_world
+
 from wbmp.planning.attempts import goal_candidates
 from wbmp.planning.goal.ik import GoalOptions
 from wbmp.planning.optimise.linearise import eval_points

@@ -18,9 +18,9 @@ import yaml
 from bag_writer import DEPTH_TOPIC, INFO_TOPIC, Image, Transform, write_bag
 
 from wbmp.errors import InputError
+from wbmp.perception.build import build_world
 from wbmp.perception.io import read_image, read_pose_list, read_redwood_log
 from wbmp.perception.rosbag import iter_bag_frames
-from wbmp.perception.build import build_world
 from wbmp.problem import load_problem
 from wbmp.transforms import make_transform, matrix_to_pose_wxyz, rot_y, rot_z
 

@@ -9,6 +9,7 @@ a ``status`` in the :class:`wbmp.solution.Solution`.
 from __future__ import annotations
 
 import importlib
+from collections.abc import Mapping
 
 
 class WbmpError(Exception):
@@ -96,3 +97,19 @@ def require(module: str, extra: str | None = None, purpose: str | None = None):
         return importlib.import_module(module)
     except ImportError as exc:
         raise MissingDependency(top, extra or known_extra, purpose or known_purpose) from exc
+
+
+def describe(value) -> str:
+    """Short words for a wrong value in an error message."""
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, str):
+        return f"text {value[:40]!r}" + ("..." if len(value) > 40 else "")
+    if isinstance(value, Mapping):
+        return f"a mapping with keys {[str(k) for k in list(value)[:6]]}"
+    if isinstance(value, (list, tuple)):
+        return f"a list of {len(value)} items"
+    text = repr(value)
+    return text if len(text) <= 40 else text[:40] + "..."

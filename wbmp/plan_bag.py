@@ -206,7 +206,10 @@ def write_plan_bag(
     Path
         The bag folder.
     """
+    # lazy: rosbags loads only for bags
     from rosbags.rosbag2 import StoragePlugin, Writer
+
+    # lazy: rosbags loads only for bags
     from rosbags.typesys import Stores, get_typestore
 
     if len(trajectory) == 0:

@@ -35,6 +35,8 @@ from wbmp.schemas.world import (
     SensingSpec,
     WorldSpec,
 )
+from wbmp.schemas.yaml_io import read_yaml
+from wbmp.solution import Status
 
 __all__ = [
     "IDENTITY_POSE",
@@ -277,8 +279,6 @@ class Problem(Spec):
         self._check_inside()
         self._check_arm()
         if self.expect is not None:
-            from wbmp.solution import Status
-
             choice(self.expect, "expect", tuple(s for s in Status.ALL if s != Status.SOLVED))
 
     def _check_inside(self):
@@ -413,7 +413,7 @@ def load_problem(path) -> Problem:
         Naming the file, the field and what was expected.
     """
     path = as_path(path, "problem")
-    data = io.read_yaml(path)
+    data = read_yaml(path)
     return Problem.from_dict(data, source=path)
 
 

@@ -47,6 +47,7 @@ import numpy as np
 
 from wbmp.bench import generate as g
 from wbmp.bench.families import add_door, connected, family_room, shortest_route
+from wbmp.robot import load_robot
 
 #: route (m) the robot is at least away from a change when it happens
 AHEAD = 1.5
@@ -61,7 +62,6 @@ EARLIEST = 0.8
 @functools.lru_cache(maxsize=1)
 def v_max() -> float:
     """The model's base speed limit, m/s (the bound of the event times)."""
-    from wbmp.robot import load_robot
 
     return float(load_robot("robuter_ulm").limits.base_speed)
 

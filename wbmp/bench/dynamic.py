@@ -19,13 +19,20 @@ run judged by :func:`wbmp.judge.judge` (the obstacles present at each sample tim
 from __future__ import annotations
 
 import copy
+import json
 import logging
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
 from wbmp.bench.generate import GeneratedProblem, generate_problem
+from wbmp.bench.runner import problem_files
+from wbmp.bench.witness import WITNESS_PLANNERS, witnessed
+from wbmp.judge import judge
+from wbmp.problem import Problem
+from wbmp.run import run
 
 log = logging.getLogger("wbmp")
 
@@ -36,8 +43,6 @@ TRIES = 4
 
 
 def _problem(data):
-    from wbmp.problem import Problem
-
     return Problem.from_dict(data)
 
 
@@ -88,7 +93,6 @@ def generate_dynamic_problem(seed: int, index: int, planners=None, max_rooms: in
     witness. Returns a :class:`GeneratedProblem` whose ``info`` holds the witness
     (planner and CPU time of the solve with the box present from the start).
     """
-    from wbmp.bench.witness import WITNESS_PLANNERS, witnessed
 
     planners = tuple(planners or WITNESS_PLANNERS)
     rng = np.random.default_rng([int(seed), int(index), 7])
@@ -148,10 +152,6 @@ def run_dynamic_problem(path) -> dict:
     ``unreachable_goal`` whose motion passed every check (the right outcome when the
     way to the goal closes); ``contact`` a collision the judge found.
     """
-    import json
-
-    from wbmp.judge import judge
-    from wbmp.run import run
 
     t0 = time.perf_counter()
     r = run(Path(path))
@@ -165,7 +165,9 @@ def run_dynamic_problem(path) -> dict:
         "status": r.status,
         "expected_status": expect,
         # an expected outcome (a door that closes: unreachable_goal) succeeds when reached safely
-        "success": bool(verdict.ok) if expect is None else bool(verdict.safe and r.status == expect),
+        "success": bool(verdict.ok)
+        if expect is None
+        else bool(verdict.safe and r.status == expect),
         "stopped_safely": bool(verdict.safe and r.status == "unreachable_goal"),
         "judge_failures": verdict.lines(),
         "judge_checks": list(verdict.checks),
@@ -183,7 +185,6 @@ def run_dynamic_problem(path) -> dict:
 
 def run_dynamic_bench(paths, workers: int = 1, progress=None) -> dict:
     """Run every problem file (``*.yaml`` in folders) and summarise (see the module docstring)."""
-    from wbmp.bench.runner import problem_files
 
     files = problem_files(paths)
     records = []
@@ -193,8 +194,6 @@ def run_dynamic_bench(paths, workers: int = 1, progress=None) -> dict:
             if progress is not None:
                 progress(records[-1])
     else:
-        from concurrent.futures import ProcessPoolExecutor
-
         with ProcessPoolExecutor(max_workers=workers) as ex:
             for rec in ex.map(run_dynamic_problem, files):
                 records.append(rec)

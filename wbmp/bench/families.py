@@ -37,8 +37,11 @@ import copy
 import math
 
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
 
 from wbmp.bench import generate as g
+from wbmp.planning.core.costmap import BaseCostmap, footprint_clearance, free_components
 
 #: door width range, m
 DOOR_WIDTH = (0.95, 1.15)
@@ -89,7 +92,6 @@ def blocked_mask(obstacles, W, H):
 
 def connected(obstacles, W, H, start, goal_xy) -> bool:
     """The start footprint is clear and start and ``goal_xy`` share a free component."""
-    from wbmp.planning.core.costmap import BaseCostmap, footprint_clearance, free_components
 
     _, blocked = blocked_mask(obstacles, W, H)
     cmap = BaseCostmap.from_blocked(blocked, (0.0, 0.0), g.RESOLUTION)
@@ -106,10 +108,6 @@ def shortest_route(obstacles, W, H, start, goal_xy, step: int = 4):
     """The shortest path (K, 2) of the base's footprint centre from ``start`` (x, y, theta)
     to ``goal_xy``, m, through the cells where the base's inscribed circle fits (8-connected,
     steps near obstacles cost up to 3 x), every ``step``-th cell; None when there is none."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import dijkstra
-
-    from wbmp.planning.core.costmap import BaseCostmap
 
     _, blocked = blocked_mask(obstacles, W, H)
     cmap = BaseCostmap.from_blocked(blocked, (0.0, 0.0), g.RESOLUTION)

@@ -20,6 +20,9 @@ from wbmp.bench.families import (
     rename_problem,
     xy_footprint,
 )
+from wbmp.bench.generate_map import index_map, map_problem
+from wbmp.paths import problems_dir
+from wbmp.planning.core.costmap import BaseCostmap, footprint_clearance
 
 _SITES: dict = {}
 
@@ -52,7 +55,6 @@ def far_side_line(gp):
 
 def _views(gp, rng, line):
     """Kinect views on the near side facing away from ``line`` (yaw within VIEW_CONE)."""
-    from wbmp.planning.core.costmap import BaseCostmap, footprint_clearance
 
     axis, sign, at = line
     away = math.atan2(0.0, -sign) if axis == 0 else math.atan2(-sign, 0.0)
@@ -153,14 +155,12 @@ def kinect_occupied(seed, index, out_dir=None):
 # --------------------------------------------------------------------------- real maps
 def bundled_maps() -> list:
     """The ROS map YAMLs bundled in ``problems/maps`` (sorted)."""
-    from wbmp.paths import problems_dir
 
     return sorted(Path(problems_dir(), "maps").glob("*/*.yaml"))
 
 
 def real_map(seed, index, out_dir):
     """A reach on a bundled ROS map drawn for ``(seed, index)`` (or None)."""
-    from wbmp.bench.generate_map import index_map, map_problem
 
     maps = bundled_maps()
     rng = np.random.default_rng([int(seed), int(index), 106])

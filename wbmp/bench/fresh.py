@@ -24,6 +24,8 @@ from pathlib import Path
 from wbmp.bench import changes, families, families_sensed
 from wbmp.bench.generate import generate_problem
 from wbmp.bench.witness import WITNESS_PLANNERS, witnessed
+from wbmp.errors import InputError
+from wbmp.problem import Problem, load_problem
 
 log = logging.getLogger("wbmp")
 
@@ -126,8 +128,6 @@ def _write(gp, folder) -> Path:
 
 
 def _witness_problem(gp, path):
-    from wbmp.problem import Problem, load_problem
-
     twin = gp.info.get("twin")
     if twin is None:
         return load_problem(path)
@@ -172,7 +172,6 @@ def draw_split(
     progress : callable(str), optional
         Called with one line per draw.
     """
-    from wbmp.errors import InputError
 
     table = CHANGE_FAMILIES if dynamic else STATIC_FAMILIES
     if family is not None and family not in table:

@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
+from wbmp.errors import InputError
+
 
 def _stats(values) -> dict:
     v = np.asarray([x for x in values if x is not None and np.isfinite(x)], float)
@@ -69,7 +71,6 @@ def dynamic_figures(records) -> dict:
 def read_dev_results(path, dynamic: bool) -> list:
     """The records of a results JSON (``records`` of ``wbmp bench -o``, ``problems`` of
     ``wbmp bench --dynamic -o``)."""
-    from wbmp.errors import InputError
 
     try:
         doc = json.loads(Path(path).read_text())

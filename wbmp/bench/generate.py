@@ -38,6 +38,7 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+from scipy import ndimage
 
 from wbmp.perception.costmap import BaseCostmap, footprint_clearance, free_components
 from wbmp.transforms import matrix_to_quat_wxyz, rot_y, rot_z
@@ -435,8 +436,6 @@ def _attempt(rng, seed, index, kind, oriented, kinect):
 
 
 def dilate(mask, cells):
-    from scipy import ndimage
-
     return ndimage.binary_dilation(mask, iterations=cells)
 
 

@@ -33,6 +33,13 @@ from pathlib import Path
 import numpy as np
 
 from wbmp.bench.generate import GeneratedProblem
+from wbmp.perception import build_world
+from wbmp.perception.costmap import footprint_clearance
+from wbmp.perception.rosmap import read_map
+from wbmp.planning.index import WorldIndex
+from wbmp.planning.seed.base_route import route_poses
+from wbmp.problem import Problem
+from wbmp.robot import load_robot
 
 WALL_HEIGHT = 2.0
 OFFSET = (0.10, 0.20)
@@ -58,7 +65,6 @@ class MapSite:
 
 def map_world(map_yaml, bounds=None, unknown="occupied") -> dict:
     """The ``world:`` mapping of problems on ``map_yaml`` (whole map extent by default)."""
-    from wbmp.perception.rosmap import read_map
 
     rmap = read_map(map_yaml)
     if bounds is None:
@@ -77,10 +83,6 @@ def map_world(map_yaml, bounds=None, unknown="occupied") -> dict:
 
 def index_map(map_yaml, bounds=None, unknown="occupied", robot=None) -> MapSite:
     """Build and index the world of ``map_yaml`` once (see the module docstring)."""
-    from wbmp.perception import build_world
-    from wbmp.planning.index import WorldIndex
-    from wbmp.problem import Problem
-    from wbmp.robot import load_robot
 
     robot = robot or load_robot("robuter_ulm")
     world = map_world(map_yaml, bounds, unknown)
@@ -110,7 +112,6 @@ def _flat_face_targets(site, offset):
 
 def _site_ok(site, xy, normal, offset, rng):
     """(approach pose (3,), approach centre (2,)) when the face at ``xy`` is roomy, else None."""
-    from wbmp.perception.costmap import footprint_clearance
 
     ctx, cm = site.ctx, site.ctx.costmap
     tangent = np.array([-normal[1], normal[0]])
@@ -134,8 +135,6 @@ def start_on_route(site, approach, rng, route=(MIN_ROUTE, np.inf)):
     (turn in place and drive straight, every pose clear of the map by the default
     clearance: :func:`wbmp.planning.seed.base_route.route_poses`).
     """
-    from wbmp.perception.costmap import footprint_clearance
-    from wbmp.planning.seed.base_route import route_poses
 
     ctx, cm = site.ctx, site.ctx.costmap
     approach_centre = ctx.footprint_centre(approach)

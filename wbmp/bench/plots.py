@@ -25,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from wbmp.bench.dynamic import summarise as dyn_summary
 from wbmp.bench.report import STAGES, summarise
 from wbmp.bench.runner import BenchResults
 from wbmp.errors import InputError, require
@@ -127,6 +128,7 @@ def _pyplot():
     """matplotlib.pyplot on the off-screen Agg backend (an optional dependency: ``[bench]``)."""
     matplotlib = require("matplotlib", "bench", "benchmark reports (wbmp bench report)")
     matplotlib.use("Agg")
+    # lazy: matplotlib loads only for plots
     import matplotlib.pyplot as plt
 
     return plt
@@ -140,6 +142,7 @@ def _figure():
 
 def _plain_log(axis) -> None:
     """Tick labels of a log axis as plain numbers (0.2, 0.3, 1, 2) instead of powers of ten."""
+    # lazy: matplotlib loads only for plots
     from matplotlib.ticker import FuncFormatter
 
     def minor(x, _pos):
@@ -348,8 +351,6 @@ def _failures(records) -> list:
 
 
 def _dynamic_table(records, splits) -> list:
-    from wbmp.bench.dynamic import summarise as dyn_summary
-
     lines = [
         "| split | problems | success | replans | replan latency median / p95 (s) "
         "| fuse median (ms) | contacts |",

@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 import os
 import platform
+from importlib import metadata
 
 import numpy as np
 
@@ -50,7 +51,6 @@ def machine_info() -> dict:
 
 def package_versions() -> dict:
     """Versions of the packages the planners depend on (None when absent)."""
-    from importlib import metadata
 
     out = {}
     for name in ("casadi", "pin", "coal", "numpy", "toppra", "osqp", "ompl", "wbmp"):
@@ -165,7 +165,10 @@ def _f(x, fmt="{:.3f}", scale=1.0):
 
 def render_tables(results, console=None) -> None:
     """Print the summary, stage and ratio tables with rich (stdout by default)."""
+    # lazy: rich loads only for terminal output
     from rich.console import Console
+
+    # lazy: rich loads only for terminal output
     from rich.table import Table
 
     console = console or Console()

@@ -32,7 +32,9 @@ died has ``retried > 0`` in its records.
 
 from __future__ import annotations
 
+import csv
 import inspect
+import json
 import logging
 import time
 from dataclasses import dataclass, field
@@ -40,8 +42,14 @@ from pathlib import Path
 
 import numpy as np
 
+from wbmp.bench.baselines.sequential import SequentialPlanner
 from wbmp.bench.executor import ExecutorOptions, run_tasks
-from wbmp.bench.report import machine_info, package_versions
+from wbmp.bench.report import json_safe, machine_info, package_versions, summarise
+from wbmp.errors import InputError, require
+from wbmp.judge import JudgeContext, judge
+from wbmp.planning import Planner
+from wbmp.problem import load_problem
+from wbmp.robot import load_robot
 
 log = logging.getLogger("wbmp")
 
@@ -51,26 +59,24 @@ EVALUATIONS = ("truth_report", "execution_check")
 
 
 def _wbmp_factory(robot):
-    from wbmp.planning import Planner
-
     return Planner(robot)
 
 
 def _ompl_factory(robot):
+    # lazy: needs OMPL, an optional extra
     from wbmp.bench.baselines.ompl_planner import OmplPlanner
 
     return OmplPlanner(robot)
 
 
 def _ompl_rs_factory(robot):
+    # lazy: needs OMPL, an optional extra
     from wbmp.bench.baselines.ompl_planner import OmplReedsSheppPlanner
 
     return OmplReedsSheppPlanner(robot)
 
 
 def _sequential_factory(robot):
-    from wbmp.bench.baselines.sequential import SequentialPlanner
-
     return SequentialPlanner(robot)
 
 
@@ -102,15 +108,11 @@ def _resolve(planners):
     for p in planners:
         if isinstance(p, str):
             if p not in PLANNERS:
-                from wbmp.errors import InputError
-
                 raise InputError(
                     f"unknown planner {p!r}; expected one of {', '.join(PLANNERS)}",
                     field="planners",
                 )
             if p in REQUIRES:
-                from wbmp.errors import require
-
                 require(REQUIRES[p])
             out.append((p, PLANNERS[p]))
         else:
@@ -128,8 +130,6 @@ def problem_files(paths) -> list[Path]:
         elif p.exists():
             out.append(p)
         else:
-            from wbmp.errors import InputError
-
             raise InputError("no such problem file or folder", file=str(p))
     return out
 
@@ -164,8 +164,6 @@ class BenchResults:
         return [r for r in self.records if r["planner"] == name]
 
     def to_dict(self) -> dict:
-        from wbmp.bench.report import summarise
-
         return {
             "machine": self.machine,
             "versions": self.versions,
@@ -179,17 +177,11 @@ class BenchResults:
         }
 
     def save_json(self, path) -> Path:
-        import json
-
-        from wbmp.bench.report import json_safe
-
         path = Path(path)
         path.write_text(json.dumps(json_safe(self.to_dict()), indent=2, allow_nan=False))
         return path
 
     def save_csv(self, path) -> Path:
-        import csv
-
         cols = [k for k in self.records[0] if not isinstance(self.records[0][k], (dict, list))]
         cols += [f"stage_{s}_s" for s in STAGES]
         path = Path(path)
@@ -212,7 +204,6 @@ def independent_check(problem, world, robot, solution, context=None):
     ``context`` (a :class:`~wbmp.judge.JudgeContext` for ``problem``) saves rebuilding
     the judge's map; ``world`` is lent to it only for a problem without primitives.
     """
-    from wbmp.judge import JudgeContext, judge
 
     if context is None:
         context = JudgeContext(problem, robot, world=world)
@@ -221,7 +212,6 @@ def independent_check(problem, world, robot, solution, context=None):
 
 def _judge_context(path, problem, robot, world):
     """The judge's context of one problem file, built once per process."""
-    from wbmp.judge import JudgeContext
 
     key = (str(path), id(robot))
     if key not in _CACHE["judges"]:
@@ -249,8 +239,6 @@ def _world(problem, robot):
 
 
 def _robot(problem):
-    from wbmp.robot import load_robot
-
     key = str(problem.robot_path)
     if key not in _CACHE["robots"]:
         _CACHE["robots"][key] = load_robot(problem.robot_path)
@@ -278,7 +266,6 @@ def run_problem(path, planners=DEFAULT_PLANNERS, repeat: int = 1, warmup=True):
     ``tool_error_m``, ``lateral_slip_m``, ``limit_ratio``, ..., its CPU time as
     ``judge_cpu_s``), ``warnings`` (the solution's). ``success`` is the verdict's ``ok``.
     """
-    from wbmp.problem import load_problem
 
     problem = load_problem(path)
     robot = _robot(problem)
@@ -382,7 +369,6 @@ def run_bench(
 
     opts = executor if isinstance(executor, ExecutorOptions) else None
     opts = opts or ExecutorOptions.from_flags(executor, workers, scheduler)
-    from wbmp.problem import load_problem
 
     for f in files:  # bad input stops the run before any work, naming the file
         load_problem(f)
@@ -440,7 +426,10 @@ def error_records(path, planners, error: str) -> list:
 
 
 def _progress(enabled: bool):
+    # lazy: rich loads only for terminal output
     from rich.console import Console
+
+    # lazy: rich loads only for terminal output
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     return Progress(

@@ -16,7 +16,13 @@ import logging
 import time
 from dataclasses import dataclass, field
 
+import numpy as np
+
+from wbmp.bench.runner import PLANNERS
+from wbmp.errors import InputError
 from wbmp.judge import JudgeContext, judge
+from wbmp.perception import build_world
+from wbmp.robot import load_robot
 
 log = logging.getLogger("wbmp")
 
@@ -63,9 +69,6 @@ def judge_solution(problem, world, robot, solution) -> tuple:
 
 
 def _planner(name, robot):
-    from wbmp.bench.runner import PLANNERS
-    from wbmp.errors import InputError
-
     if name not in PLANNERS:
         raise InputError(
             f"unknown planner {name!r}; expected one of {', '.join(PLANNERS)}", field="witness"
@@ -92,10 +95,6 @@ def witnessed(problem, planners=WITNESS_PLANNERS, robot=None) -> Witness:
     -------
     Witness
     """
-    import numpy as np
-
-    from wbmp.perception import build_world
-    from wbmp.robot import load_robot
 
     t0 = time.process_time()
     robot = robot or load_robot(problem.robot_path)

@@ -39,6 +39,7 @@ def check_bag_arguments(args, batch: bool = False) -> None:
     """Raise InputError (exit 2) for bag options that cannot be honoured; before planning."""
     if not getattr(args, "bag", None):
         return
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.plan_bag import check_bag_target, stamp_ns
 
     if batch:
@@ -56,6 +57,7 @@ def write_bag(args, trajectory, success: bool = True) -> str | None:
     if not success or len(trajectory) == 0:
         print(f"wbmp: note: no motion to write; {args.bag} not written", file=sys.stderr)
         return None
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.plan_bag import write_plan_bag
 
     path = write_plan_bag(

@@ -8,6 +8,7 @@ the same planners; ``--no-dev`` skips it.
 
 from __future__ import annotations
 
+import json
 import sys
 import tempfile
 from pathlib import Path
@@ -16,6 +17,7 @@ from wbmp.errors import InputError
 
 
 def _check_seed(args) -> None:
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.bench.fresh import DEV_SEEDS, dev_seed_note
 
     if args.seed is None:
@@ -37,7 +39,10 @@ def _check_seed(args) -> None:
 
 
 def _static(args, paths, dev_paths):
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.bench.fresh_report import read_dev_results, static_figures, static_table
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.bench.runner import run_bench
 
     planners = [p.strip() for p in args.planners.split(",") if p.strip()]
@@ -53,7 +58,10 @@ def _static(args, paths, dev_paths):
 
 
 def _dynamic(args, paths, dev_paths):
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.bench.dynamic import run_dynamic_bench
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.bench.fresh_report import dynamic_figures, dynamic_table, read_dev_results
 
     workers = max(1, int(args.workers))
@@ -76,9 +84,11 @@ def _dynamic(args, paths, dev_paths):
 
 def run_fresh(args, targets) -> int:
     """Draw, witness, benchmark and print the test split next to the dev split."""
-    import json
 
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.bench.fresh import draw_split
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.paths import problems_dir
 
     if targets:

@@ -22,6 +22,9 @@ Modes (one function each):
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 from wbmp.errors import InputError
 
 NAME = "bench"
@@ -100,6 +103,7 @@ def add_arguments(parser) -> None:
     f.add_argument(
         "--allow-dev-seed", action="store_true", help="draw with a dev seed all the same"
     )
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.bench.cli_run import add_run_arguments
 
     add_run_arguments(
@@ -113,6 +117,7 @@ def run(args) -> int:
     if args.mapping:
         return run_mapping(args)
     if getattr(args, "fresh", None) is not None:
+        # lazy: the CLI imports every command at start; this loads on use
         from wbmp.commands._bench_fresh import run_fresh
 
         return run_fresh(args, targets)
@@ -129,6 +134,7 @@ def run(args) -> int:
     if getattr(args, "dynamic", False):
         rc = run_dynamic(args, targets)
     else:
+        # lazy: the CLI imports every command at start; this loads on use
         from wbmp.bench.cli_run import run_from_args
 
         args.paths = targets
@@ -137,8 +143,6 @@ def run(args) -> int:
 
 
 def _mkdir(path):
-    from pathlib import Path
-
     Path(path).mkdir(parents=True, exist_ok=True)
     return Path(path)
 
@@ -147,6 +151,7 @@ def run_report(results, out_dir) -> int:
     """``wbmp bench report R.json [R2.json…] -o DIR``: the report page and plots."""
     if not results or not out_dir:
         raise InputError("expected results JSON files and -o DIR", field="report")
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.bench.plots import write_report
 
     print(f"report: {write_report(results, out_dir)}")
@@ -155,6 +160,7 @@ def run_report(results, out_dir) -> int:
 
 def run_mapping(args) -> int:
     """Mapping benchmark: render, integrate and SDF timings."""
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.bench.mapping import run_mapping_benchmark
 
     r = run_mapping_benchmark(repeats=max(1, args.repeats))
@@ -174,11 +180,13 @@ def run_generate(args) -> int:
         raise InputError(f"expected --rooms >= 1, got {args.rooms}", field="--rooms")
     if args.seed < 0:
         raise InputError(f"expected --seed >= 0, got {args.seed}", field="--seed")
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.bench.generate import generate_problems, write_problems
 
     if getattr(args, "map", None):
         return run_generate_maps(args)
     if getattr(args, "dynamic", False):
+        # lazy: the CLI imports every command at start; this loads on use
         from wbmp.bench.dynamic import generate_dynamic_problems
 
         def tell(k, n, name):
@@ -203,9 +211,11 @@ def run_generate(args) -> int:
 
 def run_dynamic(args, targets) -> int:
     """``wbmp bench --dynamic [PATHS]``: run problems with scene events and report."""
-    import json
 
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.bench.dynamic import run_dynamic_bench, summary_text
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.paths import problems_dir
 
     paths = targets or [str(problems_dir() / "bench_dynamic")]
@@ -228,9 +238,11 @@ def run_dynamic(args, targets) -> int:
 
 def run_generate_maps(args) -> int:
     """Write ``--rooms`` problems on each ``--map`` to ``--output``."""
-    from pathlib import Path
 
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.bench.generate import write_problems
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.bench.generate_map import generate_map_problems, index_map
 
     out = args.output or "problems/bench_real"

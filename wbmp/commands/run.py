@@ -26,6 +26,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--json", action="store_true", help="print run.json on stdout (only that)")
     parser.add_argument("--time-limit", type=float, help="override options.time_limit (s)")
     parser.add_argument("--seed", type=int, help="override options.seed")
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.commands._bag import add_bag_arguments
 
     add_bag_arguments(parser)
@@ -33,7 +34,10 @@ def add_arguments(parser) -> None:
 
 def run(args) -> int:
     """Load, run, write outputs and report; returns the exit code."""
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.commands._bag import check_bag_arguments, write_bag
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.run import run as run_problem
 
     check_bag_arguments(args)
@@ -52,6 +56,7 @@ def run(args) -> int:
         Path(args.output).write_text(text)
     write_bag(args, result.trajectory)
     if args.html:
+        # lazy: the CLI imports every command at start; this loads on use
         from wbmp.viz.run_anim import save_run_html
 
         save_run_html(result, args.html)

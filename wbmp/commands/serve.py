@@ -7,6 +7,7 @@ every planner process is ready; runs until Ctrl-C. Needs the ``serve`` extra
 
 from __future__ import annotations
 
+import dataclasses
 import socket
 import sys
 from pathlib import Path
@@ -21,6 +22,7 @@ _PURPOSE = "wbmp serve and its page"
 
 def add_arguments(parser) -> None:
     """Register the options of ``wbmp serve``."""
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.serve.limits import DEFAULT_PORT, ServeOptions
 
     d = ServeOptions.__dataclass_fields__
@@ -68,6 +70,7 @@ def add_arguments(parser) -> None:
 
 def options_from_args(args):
     """The :class:`wbmp.serve.limits.ServeOptions` of the command line."""
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.serve.limits import ServeOptions
 
     kw = {
@@ -108,8 +111,8 @@ def run(args) -> int:
     """Start the planners and the HTTP server; returns the exit code after Ctrl-C."""
     require("fastapi", "serve", _PURPOSE)
     uvicorn = require("uvicorn", "serve", _PURPOSE)
-    import dataclasses
 
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.serve.app import create_app
 
     options = options_from_args(args)

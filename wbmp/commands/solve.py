@@ -45,7 +45,10 @@ def add_arguments(parser) -> None:
     )
     parser.add_argument("--time-limit", type=float, help="override options.time_limit (s)")
     parser.add_argument("--seed", type=int, help="override options.seed")
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.bench.executor import add_executor_arguments
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.commands._bag import add_bag_arguments
 
     add_bag_arguments(parser)
@@ -54,7 +57,10 @@ def add_arguments(parser) -> None:
 
 def run(args) -> int:
     """Load, plan, write outputs and report; returns the exit code."""
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.commands._bag import check_bag_arguments
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.commands._solve_batch import is_batch, run_batch
 
     check_bag_arguments(args, batch=is_batch(args))
@@ -152,6 +158,7 @@ def _write_outputs(args, solution) -> list[str]:
     if args.csv:
         solution.to_csv(args.csv)
         written.append(str(args.csv))
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.commands._bag import write_bag
 
     written += [p for p in [write_bag(args, solution.trajectory, solution.success)] if p]
@@ -232,6 +239,7 @@ class StageProgress:
 
     def __enter__(self):
         if self.enabled and self.console.is_terminal:
+            # lazy: rich loads only for terminal output
             from rich.progress import (
                 BarColumn,
                 Progress,

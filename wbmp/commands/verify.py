@@ -38,13 +38,17 @@ def read_document(path) -> dict:
 
 def run(args) -> int:
     """Judge ``args.solution`` for ``args.problem``; the exit code."""
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.judge import judge
+
+    # lazy: the CLI imports every command at start; this loads on use
     from wbmp.problem import load_problem
 
     problem = load_problem(args.problem)
     doc = read_document(args.solution)
     verdict = judge(problem, doc, file=str(args.solution))
     if args.json:
+        # lazy: the CLI imports every command at start; this loads on use
         from wbmp.judge.core import json_safe
 
         print(json.dumps(json_safe(verdict.to_dict()), indent=2, allow_nan=False))

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
+from scipy.spatial import cKDTree
 
 from wbmp.judge.shapes import (
     SEGMENT_STEP,
@@ -72,7 +73,6 @@ class RobotGeometry:
         """Nearest coarse point of each fine point of box ``g`` and their distance."""
         if self.coarse[g] is None:
             return None
-        from scipy.spatial import cKDTree
 
         gap, parent = cKDTree(self.coarse[g]).query(self.probes[g][0])
         return parent, gap

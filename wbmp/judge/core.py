@@ -226,6 +226,7 @@ def _contact(check, ob, name, t, d, k, where, opt) -> Violation:
 
 def _self_pair(robot, q) -> str:
     """Names of the closest self-collision pair at q (9,)."""
+    # lazy: pinocchio is heavy; loaded on first use
     import pinocchio as pin
 
     gm = robot.collision_model

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from wbmp.errors import InputError
+
 #: how ``map_cells`` may be set
 MAP_CELLS = ("auto", "always", "never")
 
@@ -60,8 +62,6 @@ class JudgeOptions:
     map_cells: str = "auto"
 
     def __post_init__(self):
-        from wbmp.errors import InputError
-
         for name in self.__dataclass_fields__:
             if name == "map_cells":
                 continue

@@ -21,6 +21,11 @@ import numpy as np
 from wbmp.judge.collision import RobotGeometry
 from wbmp.judge.obstacles import PrimitiveObstacle
 from wbmp.judge.voxels import VoxelObstacles
+from wbmp.perception import build_world
+from wbmp.perception.primitives import primitive_from_spec
+from wbmp.perception.world_map import sdf_mask
+from wbmp.robot import load_robot
+from wbmp.schemas.events import event_times, obstacles_at
 
 
 def has_map_data(problem) -> bool:
@@ -33,8 +38,6 @@ def has_map_data(problem) -> bool:
 
 def _map_cells(problem, robot, mode: str, world=None):
     """The map's occupied cells as :class:`VoxelObstacles`, or None."""
-    from wbmp.perception import build_world
-    from wbmp.perception.world_map import sdf_mask
 
     w = problem.world
     if mode == "never" or (mode == "auto" and not has_map_data(problem)):
@@ -50,8 +53,6 @@ def _map_cells(problem, robot, mode: str, world=None):
 
 def _primitives(problem):
     """[(PrimitiveObstacle, [(t_from, t_to), ...])] over the motion's time (s)."""
-    from wbmp.perception.primitives import primitive_from_spec
-    from wbmp.schemas.events import event_times, obstacles_at
 
     w = problem.world
     names = {}
@@ -91,8 +92,6 @@ class JudgeContext:
 
     def __init__(self, problem, robot=None, map_cells: str = "auto", world=None):
         if robot is None:
-            from wbmp.robot import load_robot
-
             robot = load_robot(problem.robot_path)
         self.problem, self.robot, self.map_cells = problem, robot, map_cells
         self.geometry = RobotGeometry(robot)

@@ -30,6 +30,7 @@ naming the map file and the changed source.
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import mmap
 import os
@@ -38,6 +39,7 @@ import zipfile
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from wbmp.errors import InputError
 from wbmp.perception.costmap import BaseCostmap
@@ -119,8 +121,6 @@ def _content_sha256(arrays: dict) -> str:
 
 
 def _ros_image(yaml_path: Path) -> Path:
-    import yaml
-
     try:
         meta = yaml.safe_load(yaml_path.read_text()) or {}
         return yaml_path.parent / str(meta["image"])
@@ -180,7 +180,6 @@ def write_aligned_npz(path, arrays: dict) -> None:
 
 def _npy_header(a) -> bytes:
     """The ``.npy`` header of array ``a`` (magic, version, dict; a multiple of 64 bytes)."""
-    import io
 
     buf = io.BytesIO()
     np.lib.format.write_array_header_2_0(buf, np.lib.format.header_data_from_array_1_0(a))

@@ -70,7 +70,10 @@ def _one_line(exc: BaseException) -> str:
 @contextmanager
 def _open(path: Path):
     """An open ``AnyReader``; any failure of the bag becomes an InputError naming it."""
+    # lazy: rosbags loads only for bags
     from rosbags.highlevel import AnyReader
+
+    # lazy: rosbags loads only for bags
     from rosbags.typesys import Stores, get_typestore
 
     try:

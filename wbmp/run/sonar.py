@@ -19,9 +19,9 @@ import time
 
 import numpy as np
 
+from wbmp.perception.costmap import Z_BAND
 from wbmp.perception.sonar import SonarModel, ring_ranges, sonar_axes, sonar_origins
 from wbmp.perception.sonar_map import SonarBand
-from wbmp.perception.costmap import Z_BAND
 from wbmp.run.stitch import sample_index
 
 #: offset of the sonar noise seeds from ``options.seed`` (the Kinect frames use + 1000)

@@ -19,10 +19,10 @@ from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
-import yaml
 
-from wbmp.errors import InputError
+from wbmp.errors import InputError, describe
 from wbmp.paths import models_dir
+from wbmp.schemas.yaml_io import read_yaml
 
 log = logging.getLogger("wbmp")
 
@@ -50,22 +50,6 @@ def prefixed(path: str):
         yield
     except InputError as exc:
         raise InputError(exc.message, file=exc.file, field=join(path, exc.field)) from None
-
-
-def describe(value) -> str:
-    """Short words for a wrong value in an error message."""
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return str(value).lower()
-    if isinstance(value, str):
-        return f"text {value[:40]!r}" + ("..." if len(value) > 40 else "")
-    if isinstance(value, Mapping):
-        return f"a mapping with keys {[str(k) for k in list(value)[:6]]}"
-    if isinstance(value, _SEQ):
-        return f"a list of {len(value)} items"
-    text = repr(value)
-    return text if len(text) <= 40 else text[:40] + "..."
 
 
 def number(value, name, positive=False, minimum=None) -> float:
@@ -421,81 +405,3 @@ class Spec:
 def setattr_frozen(obj, name, value):
     """Set a field of a frozen dataclass (inside ``__post_init__``)."""
     object.__setattr__(obj, name, value)
-
-
-class _Loader(yaml.SafeLoader):
-    """Safe YAML loader that reads ``1e-3`` as a number and rejects duplicate keys."""
-
-
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
-    list("-+0123456789"),
-)
-
-
-def _construct_map(loader, node):
-    seen = set()
-    for key_node, _ in node.value:
-        if isinstance(key_node, yaml.ScalarNode) and key_node.value != "<<":
-            if key_node.value in seen:
-                raise yaml.constructor.ConstructorError(
-                    None, None, f"duplicate key {key_node.value!r}", key_node.start_mark
-                )
-            seen.add(key_node.value)
-    yield from yaml.SafeLoader.construct_yaml_map(loader, node)
-
-
-_Loader.add_constructor("tag:yaml.org,2002:map", _construct_map)
-
-
-def read_yaml(path: Path, what: str = "problem") -> dict:
-    """Parse a YAML file whose top level must be a mapping (InputError otherwise)."""
-    try:
-        raw = Path(path).read_bytes()
-    except OSError as exc:
-        raise InputError(f"cannot read the {what} file: {exc.strerror}", file=path) from None
-    return parse_yaml_bytes(raw, what, path)
-
-
-def parse_yaml_bytes(raw: bytes, what: str = "problem", path=None) -> dict:
-    """Parse YAML bytes (safe loader) whose top level must be a mapping.
-
-    ``path`` (optional) is the file named in errors; ``None`` for data without a file.
-    """
-    if not raw.strip():
-        raise InputError(
-            f"the file is empty; expected a {what} mapping (key: value lines)", file=path
-        )
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise InputError(
-            f"not a text file (invalid UTF-8 at byte {exc.start}); expected a {what} YAML",
-            file=path,
-        ) from None
-    if "\x00" in text:
-        raise InputError(f"binary data (NUL bytes); expected a {what} YAML", file=path)
-    data = _parse(text, path)
-    if not isinstance(data, Mapping):
-        raise InputError(
-            f"expected a mapping (key: value lines) at the top level, got {describe(data)}",
-            file=path,
-        )
-    return data
-
-
-def _parse(text, path):
-    try:
-        return yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        what = exc.problem or exc.context or "invalid YAML"
-        bad_tag = isinstance(exc, yaml.constructor.ConstructorError)
-        kind = "invalid YAML" if bad_tag else "YAML syntax error"
-        raise InputError(f"{kind}{where}: {what}", file=path) from None
-    except (yaml.YAMLError, RecursionError, ValueError, OverflowError) as exc:
-        raise InputError(
-            f"YAML syntax error: {str(exc).splitlines()[0][:120]}", file=path
-        ) from None

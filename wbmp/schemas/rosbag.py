@@ -11,8 +11,8 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from wbmp.errors import InputError
-from wbmp.schemas.checks import Spec, describe, integer, number
+from wbmp.errors import InputError, describe
+from wbmp.schemas.checks import Spec, integer, number
 from wbmp.schemas.checks import setattr_frozen as _set
 
 #: ROS 2 storage files a bag folder may hold next to its metadata.yaml.

@@ -19,7 +19,10 @@ import logging
 from fastapi import FastAPI, Request
 from fastapi.responses import HTMLResponse, JSONResponse, Response
 
+from wbmp.serve.page import page_html
 from wbmp.serve.pool import QueueFull, WorkerDied, WorkerPool
+from wbmp.serve.scene import bundled_problems
+from wbmp.viz.static import viewer_bundle
 
 log = logging.getLogger("wbmp")
 
@@ -115,20 +118,14 @@ def create_app(options, pool: WorkerPool | None = None, on_ready=None) -> FastAP
 
     @app.get("/v1/problems")
     async def problems() -> dict:
-        from wbmp.serve.scene import bundled_problems
-
         return {"problems": bundled_problems()}
 
     @app.get("/", response_class=HTMLResponse)
     async def page() -> HTMLResponse:
-        from wbmp.serve.page import page_html
-
         return HTMLResponse(page_html())
 
     @app.get("/static/meshcat.js")
     async def meshcat_js() -> Response:
-        from wbmp.viz.static import viewer_bundle
-
         return Response(
             viewer_bundle(),
             media_type="application/javascript",

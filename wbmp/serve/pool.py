@@ -19,6 +19,8 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
+from wbmp.serve.workers import worker_main
+
 log = logging.getLogger("wbmp")
 
 #: seconds a new worker may take to import the planner and report ready
@@ -49,8 +51,6 @@ class _Worker:
     """One planner process and the server's end of its pipe."""
 
     def __init__(self, ctx, root: str, cap: float):
-        from wbmp.serve.workers import worker_main
-
         self.conn, child = ctx.Pipe(duplex=True)
         self.proc = ctx.Process(
             target=worker_main, args=(child, root, cap), daemon=True, name="wbmp-planner"

@@ -16,8 +16,10 @@ from collections.abc import Mapping
 
 import yaml
 
-from wbmp.errors import InputError
-from wbmp.schemas.checks import describe, parse_yaml_bytes
+from wbmp.errors import InputError, describe
+from wbmp.problem import Problem
+from wbmp.schemas.yaml_io import parse_yaml_bytes
+from wbmp.serve.limits import cap_time_limit
 
 #: libyaml's event parser when PyYAML has it (the alias scan then costs ~1/10 of the parse)
 _FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
@@ -120,8 +122,6 @@ def problem_from_body(raw: bytes, content_type: str | None, root, time_limit_cap
     ------
     InputError
     """
-    from wbmp.problem import Problem
-    from wbmp.serve.limits import cap_time_limit
 
     data = parse_body(raw, content_type)
     return cap_time_limit(Problem.from_dict(data, root=root), time_limit_cap)

@@ -19,27 +19,30 @@ import json
 import re
 
 from wbmp.errors import InputError
+from wbmp.paths import problems_dir
+from wbmp.planning.pipeline import start_configuration
+from wbmp.problem import EndEffectorGoal, load_problem
+from wbmp.robot import load_robot
+from wbmp.serve.limits import cap_time_limit
+from wbmp.serve.request import problem_from_body
+from wbmp.viz.map_geom import target_marker
+from wbmp.viz.scene import build_scene
+from wbmp.viz.static import static_visualizer
 
 _NAME = re.compile(r"^[A-Za-z0-9_\-]{1,80}$")
 
 
 def bundled_problems() -> list[str]:
     """Names of the problems shipped with wbmp (``problems/*.yaml``, sorted)."""
-    from wbmp.paths import problems_dir
 
     return sorted(p.stem for p in problems_dir().glob("*.yaml") if _NAME.match(p.stem))
 
 
 def _problem_of(state: dict, job: dict):
-    from wbmp.serve.limits import cap_time_limit
-    from wbmp.serve.request import problem_from_body
-
     if job.get("bundled") is not None:
         name = job["bundled"]
         if not isinstance(name, str) or name not in bundled_problems():
             raise InputError(f"unknown bundled problem {str(name)[:60]!r}", field="bundled")
-        from wbmp.paths import problems_dir
-        from wbmp.problem import load_problem
 
         problem = cap_time_limit(load_problem(problems_dir() / f"{name}.yaml"), state["cap"])
     elif isinstance(job.get("problem"), (str, dict)):
@@ -50,8 +53,6 @@ def _problem_of(state: dict, job: dict):
         raise InputError("expected `bundled` (a problem name) or `problem` (YAML/JSON text)")
     target = job.get("target")
     if target is not None:
-        from wbmp.problem import EndEffectorGoal
-
         old = problem.goal.end_effector
         tol = {} if old is None else {"position_tolerance": old.position_tolerance}
         try:
@@ -74,9 +75,6 @@ def view_job(state: dict, body: bytes, plan) -> dict:
     plan : callable(state, problem) -> (Solution, float)
         How the worker plans (:func:`wbmp.serve.workers.plan_with`).
     """
-    from wbmp.viz.map_geom import target_marker
-    from wbmp.viz.scene import build_scene
-    from wbmp.viz.static import static_visualizer
 
     try:
         job = json.loads(body.decode("utf-8"))
@@ -93,9 +91,6 @@ def view_job(state: dict, body: bytes, plan) -> dict:
         build_scene(vis, sol, sol.world, planner.robot)
         reply["solution"] = sol.to_json(indent=None)
     else:
-        from wbmp.planning.pipeline import start_configuration
-        from wbmp.robot import load_robot
-
         robot = load_robot(problem.robot_path)
         index, _ = planner.worlds.get(problem, robot)
         build_scene(vis, None, index.world, robot, q=start_configuration(problem, robot))

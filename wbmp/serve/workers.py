@@ -22,6 +22,9 @@ import time
 import traceback
 
 from wbmp.errors import InputError
+from wbmp.planning import Planner
+from wbmp.serve.request import problem_from_body
+from wbmp.serve.scene import view_job
 
 log = logging.getLogger("wbmp")
 
@@ -43,7 +46,6 @@ def worker_main(conn, root: str, time_limit_cap: float) -> None:
         Largest planning time limit, s.
     """
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C stops the server, which stops us
-    from wbmp.planning import Planner
 
     planner = Planner()
     state = {"planner": planner, "root": root, "cap": float(time_limit_cap)}
@@ -69,8 +71,6 @@ def handle(state: dict, header: dict, body: bytes) -> tuple[dict, bytes]:
         if kind == "plan":
             return plan_job(state, body, header.get("content_type"))
         if kind == "view":
-            from wbmp.serve.scene import view_job
-
             reply = view_job(state, body, plan_with)
             return {"code": 200}, json.dumps(reply).encode()
         return {"code": 400, "error": f"unknown job kind {kind!r}"}, b""
@@ -96,7 +96,6 @@ def plan_with(state: dict, problem):
 
 def plan_job(state: dict, body: bytes, content_type: str | None) -> tuple[dict, bytes]:
     """``POST /v1/plan``: the solution JSON (compact: no indentation) of the problem in ``body``."""
-    from wbmp.serve.request import problem_from_body
 
     problem = problem_from_body(body, content_type, state["root"], state["cap"])
     sol, dt = plan_with(state, problem)

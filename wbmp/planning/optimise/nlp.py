@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from wbmp.planning.core.kin import planner_kinematics
 from wbmp.planning.optimise.pieces import GOAL_PARAMS, PointLayout, load_pieces
 
 log = logging.getLogger("wbmp")
@@ -83,6 +84,7 @@ class NlpWeights:
 def merged_frames(robot) -> tuple[list, np.ndarray]:
     """Each sphere's frame, with frames rigid on ``base_link`` merged into it, and its centre
     (S, 3) expressed in that merged frame."""
+    # lazy: pinocchio is heavy; loaded on first use
     import pinocchio as pin
 
     model, data = robot.model, robot.model.createData()
@@ -124,8 +126,6 @@ class CompiledNlp:
         self_margin: float = 0.01,
         compiled: bool = True,
     ):
-        from wbmp.planning.core.kin import planner_kinematics
-
         t0 = time.perf_counter()
         self.robot, self.N, self.layout = robot, int(n_knots), layout
         self.M = 2 * self.N - 1

@@ -30,6 +30,7 @@ import time
 import casadi as ca
 import numpy as np
 
+from wbmp.planning.optimise.nlp import NlpWeights
 from wbmp.planning.optimise.pieces import GOAL_PARAMS, GOAL_ROWS, load_pieces
 
 log = logging.getLogger("wbmp")
@@ -279,6 +280,5 @@ def stage_hessian() -> ca.Function:
 def stage_nlp(nlp, max_iter: int | None = None) -> StageNlp:
     """The cached :class:`StageNlp` of a :class:`~wbmp.planning.optimise.nlp.CompiledNlp`
     (its default cost weights)."""
-    from wbmp.planning.optimise.nlp import NlpWeights
 
     return StageNlp(nlp, NlpWeights(), max_iter)

@@ -42,6 +42,7 @@ from wbmp.planning.optimise.linearise import (  # noqa: F401 (re-exported)
     pack_parameters,
 )
 from wbmp.planning.optimise.nlp import compiled_nlp
+from wbmp.planning.optimise.stage_nlp import stage_nlp
 from wbmp.transforms import rotation_angle
 
 log = logging.getLogger("wbmp")
@@ -168,8 +169,6 @@ class TrajectoryOptimiser:
         self.nlp = compiled_nlp(ctx.robot, self.N, compiled=self.opts.compiled)
         self.stage = None
         if self.opts.backend == "fatrop":
-            from wbmp.planning.optimise.stage_nlp import stage_nlp
-
             self.stage = stage_nlp(self.nlp, self.opts.max_iter)
 
     def _bounds(self, Q_lin, start):
