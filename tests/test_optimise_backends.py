@@ -14,13 +14,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from wbmp.perception.world import build_world
 
+from wbmp.perception.build import build_world
 from wbmp.planning.attempts import goal_candidates
 from wbmp.planning.goal.ik import GoalOptions
+from wbmp.planning.index import WorldIndex
 from wbmp.planning.optimise.linearise import eval_points
 from wbmp.planning.optimise.trajopt import TrajectoryOptimiser, TrajoptOptions
-from wbmp.planning.planner import goal_spec, start_configuration, world_index
+from wbmp.planning.pipeline import goal_spec, start_configuration
 from wbmp.planning.seed.plan import plan_seed
 from wbmp.problem import load_problem
 from wbmp.robot import load_robot
@@ -37,7 +38,7 @@ def case():
     robot = load_robot("robuter_ulm")
     problem = load_problem(ROOT / "problems" / "bench" / "bench_s1_000.yaml")
     world = build_world(problem, robot)
-    ctx, verifier = world_index(world, robot, problem.options.clearance)
+    ctx, verifier = WorldIndex(world).context(robot, problem.options.clearance)
     goal = goal_spec(problem)
     q0 = start_configuration(problem, robot)
     cand = next(goal_candidates(ctx, q0, goal, GoalOptions()), None)

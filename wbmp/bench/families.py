@@ -41,7 +41,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from wbmp.bench import generate as g
-from wbmp.planning.core.costmap import BaseCostmap, footprint_clearance, free_components
+from wbmp.perception.costmap import BaseCostmap, footprint_clearance, free_components
 
 #: door width range, m
 DOOR_WIDTH = (0.95, 1.15)

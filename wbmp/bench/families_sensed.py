@@ -22,7 +22,7 @@ from wbmp.bench.families import (
 )
 from wbmp.bench.generate_map import index_map, map_problem
 from wbmp.paths import problems_dir
-from wbmp.planning.core.costmap import BaseCostmap, footprint_clearance
+from wbmp.perception.costmap import BaseCostmap, footprint_clearance
 
 _SITES: dict = {}
 

@@ -53,9 +53,24 @@ def _intrinsics_for(robot) -> KinectIntrinsics:
 
 
 def free_robot_volume(grid, robot, q, margin: float = 0.15) -> None:
-    """Mark voxels within ``margin`` m of the robot's spheres at ``q`` free (it stood there)."""
+    """Mark the robot's own volume at ``q`` free (it stood there): voxels within ``margin`` m
+    of its spheres and of its base box (:func:`free_base_volume`)."""
     radii = np.asarray(robot.sphere_radii, float) + margin
     grid.free_spheres(np.asarray(robot.sphere_centres(q), float), radii)
+    free_base_volume(grid, robot, np.asarray(q, float)[:3])
+
+
+def free_base_volume(grid, robot, base, margin: float = 0.05) -> None:
+    """Mark the base box at planar pose ``base`` (x, y, θ) free, grown by ``margin`` m
+    sideways and upwards. The spheres start 0.36 m above the floor: without the box the
+    space under them stays unknown, which ``unknown: occupied`` counts as an obstacle
+    round the very spot the robot stands on."""
+    lo, hi = (np.asarray(b, float) for b in robot.base_box)
+    x, y, th = (float(v) for v in base)
+    c, s = np.cos(th), np.sin(th)
+    T = np.array([[c, -s, 0.0, x], [s, c, 0.0, y], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
+    grow = np.array([margin, margin, 0.0])
+    grid.free_box(T, lo - grow, hi + np.array([margin, margin, margin]))
 
 
 def simulate_views(
@@ -167,6 +182,7 @@ def build_world(
         clouds += simulate_views(
             grid, prims, robot, views, seed=seed, noise=noise, progress=progress
         )
+        free_base_volume(grid, robot, problem.start.base)  # the robot stands at its start
     timings["sensing"] = time.perf_counter() - t
     t = time.perf_counter()
     clouds += integrate_depth_frames(grid, w.depth_frames, progress=progress)

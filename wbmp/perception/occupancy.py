@@ -207,6 +207,28 @@ class OccupancyGrid:
             inside = (dx[:, None, None] + dy[None, :, None]) + dz[None, None, :] <= ri**2
             self.logodds[a[0] : b[0], a[1] : b[1], a[2] : b[2]][inside] = self.l_min
 
+    def free_box(self, T_world_box, lo, hi) -> None:
+        """Set the voxels whose centre lies in a box to the clamped free value ``l_min``.
+
+        The box is ``[lo, hi]`` ((3,), (3,) m) in its own frame, posed by ``T_world_box``
+        (4, 4); only the voxels of its world bounding box are tested.
+        """
+        T = np.asarray(T_world_box, float)
+        lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+        corners = np.array(
+            [[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+        )
+        w = corners @ T[:3, :3].T + T[:3, 3]
+        res, n = self.resolution, np.array(self.shape)
+        a = np.clip(np.floor((w.min(0) - self.origin) / res).astype(int), 0, n)
+        b = np.clip(np.ceil((w.max(0) - self.origin) / res).astype(int) + 1, 0, n)
+        if np.any(b <= a):
+            return
+        X, Y, Z = np.meshgrid(*(self.axis_centres(k)[a[k] : b[k]] for k in range(3)), indexing="ij")
+        local = (np.stack([X, Y, Z], axis=-1) - T[:3, 3]) @ T[:3, :3]
+        inside = np.all((local >= lo) & (local <= hi), axis=-1)
+        self.logodds[a[0] : b[0], a[1] : b[1], a[2] : b[2]][inside] = self.l_min
+
     def integrate_rays(self, origins, ends, hit=None, floor_height=None) -> None:
         """Ray-sampled update from sensor origins to end points.
 
