@@ -4,14 +4,16 @@ Timeline (simulated time ``t``, DESIGN.md §3.2 / §4.1):
 
 1. The world is built from the problem at t = 0 and the first motion planned in it.
    The planner only ever sees the map: the run hands it a world without ground truth.
-2. Every ``1 / sensing.rate`` s the robot takes a Kinect frame from its own camera
-   pose (the commanded configuration at that time) of the *true* scene at that
-   time (events applied, Kinect noise), fuses it (:meth:`World.integrate_depth`)
-   and checks the rest of the commanded motion against the updated map with the
+2. Every ``1 / sensing.rate`` s the robot takes a Kinect frame of the *true* scene at
+   that time (events applied, Kinect noise) from its true camera pose (the simulated
+   base's tracked pose, :mod:`wbmp.run.odometry`), fuses it at the pose its encoder
+   odometry believes (:meth:`World.integrate_depth`; the map carries the drift) and
+   checks the rest of the commanded motion against the updated map with the
    optimiser's geometry (:class:`wbmp.run.check.MotionCheck`: spheres in the SDF,
    the base's footprint in the costmap of its height band). The sonar ring's firings
    since the last frame, each posed along the motion at its own time, update that
-   costmap first (:mod:`wbmp.run.sonar`); the stretch driven since the last frame is
+   costmap first (:mod:`wbmp.run.sonar`: measured from the true pose, mapped at the
+   estimate); the stretch driven since the last frame is
    checked for space no sensor had observed (:mod:`wbmp.run.unseen`, reported only).
 3. When some part comes closer than ``TRIGGER_CLEARANCE`` to the map (a mere graze,
    less than ``GRAZE_DEPTH`` deep, only within ``GRAZE_HORIZON`` s), it replans
@@ -23,7 +25,8 @@ Timeline (simulated time ``t``, DESIGN.md §3.2 / §4.1):
 4. The run ends when the commanded motion ends (``solved``) or after a failed replan.
 
 Afterwards the encoder-odometry tracking controller executes the stitched commanded
-motion (``executed``) and coal checks it against the true scene at every sample time.
+motion (``executed``: with the same seed, the true poses the sensors saw from) and coal
+checks the commanded motion against the true scene at every sample time.
 """
 
 from __future__ import annotations
@@ -34,8 +37,10 @@ import time
 
 import numpy as np
 
+from wbmp.planning.execute.tracking import NoiseModel
 from wbmp.run.check import MotionCheck
 from wbmp.run.handover import Handover, first_collision, handover
+from wbmp.run.odometry import WHEEL_NOISE, RunOdometry
 from wbmp.run.result import ReplanRecord, RunResult, replan_stages
 from wbmp.run.scene import TrueScene, robot_frame
 from wbmp.run.sonar import RunSonar
@@ -84,6 +89,7 @@ def run(
     noise: bool = True,
     check_stride: int = 5,
     drive_on: bool = True,
+    odometry: NoiseModel | None = WHEEL_NOISE,
 ):
     """Plan and execute ``problem`` while its scene changes (see the module docstring).
 
@@ -99,6 +105,10 @@ def run(
     drive_on : bool
         Keep following the old motion while a replan runs when there is room
         (:mod:`wbmp.run.handover`); False: brake at once.
+    odometry : NoiseModel or None
+        Wheel noise and slip of the simulated base (:mod:`wbmp.run.odometry`); the
+        sensors see from its true pose and the map is built at its odometry estimate.
+        None: both are the commanded pose (no drift).
 
     Returns
     -------
@@ -134,6 +144,7 @@ def run(
     limits = problem.options.limits.apply(robot.limits)
     dt = float(problem.options.sample_dt)
     seed = int(problem.options.seed)
+    odo = RunOdometry(robot, sol.trajectory.q[0], seed, odometry or WHEEL_NOISE)
     current = sol
     traj = sol.trajectory
     status, message, k = "solved", "", 1
@@ -141,12 +152,14 @@ def run(
         tk = k * period
         i = sample_index(traj, tk)
         unseen.advance(traj, i)  # the stretch driven since the last frame, on the map then
-        depth, T = robot_frame(scene, robot, traj.q[i], tk, seed=seed + 1000 + k, noise=noise)
+        q_true, q_map = odo.frame(traj, i) if odometry else (traj.q[i], traj.q[i])
+        depth, _ = robot_frame(scene, robot, q_true, tk, seed=seed + 1000 + k, noise=noise)
         t0 = time.perf_counter()
-        region = world.integrate_depth(depth, T, shadow=SHADOW_DEPTH)
+        region = world.integrate_depth(depth, robot.camera_pose(q_map), shadow=SHADOW_DEPTH)
         t1 = time.perf_counter()
         check.update(region)
-        sonar.advance(traj, tk)  # the ring's firings since the last frame, into the costmap
+        # the ring's firings since the last frame, into the costmap
+        sonar.advance(traj, tk, poses=odo.poses if odometry else None)
         rows = np.arange(i, len(traj.t), check_stride)
         per, base = check.clearances(traj.q[rows])
         j = int(np.argmin(per))
@@ -197,5 +210,10 @@ def run(
     result.world = world
     unseen.advance(traj, len(traj.t) - 1)
     result.sensing = {**sonar.summary(), **unseen.summary()}
-    result.finish(robot, scene, status, message, time.perf_counter() - t_wall)
+    if odometry:  # the drift at the end of the motion
+        odo.advance(traj, len(traj.t) - 1)
+        result.sensing.update(odo.summary())
+    result.record_knowledge(sonar.returns(), unseen.unseen_mask(), unseen.entered)
+    wall = time.perf_counter() - t_wall
+    result.finish(robot, scene, status, message, wall, noise=odometry or WHEEL_NOISE)
     return result

@@ -70,6 +70,15 @@ class RunResult:
         into ``metrics.extra``.
     warnings : list of str
         A contact with the true scene (:func:`wbmp.run.truth.contact_warning`).
+    sonar_returns : ndarray (E, 4)
+        Every sonar echo of the run, ``[t, x, y, z]`` (s, m), where the robot's map put it
+        (:meth:`wbmp.run.sonar.RunSonar.returns`). In ``run.json`` as
+        ``sonar_returns: {t, xyz}`` (mm precision).
+    unseen : ndarray (V,) bool
+        Voxels of the map (flat, ``world.grid`` order) no sensor had observed at the end.
+    entered_unseen : ndarray (V,) bool
+        Voxels the body entered before any sensor had observed them
+        (:class:`wbmp.run.unseen.UnseenSteps`).
     """
 
     problem: object
@@ -84,6 +93,9 @@ class RunResult:
     wall_time_s: float = 0.0
     sensing: dict = field(default_factory=dict)
     warnings: list = field(default_factory=list)
+    sonar_returns: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
+    unseen: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
+    entered_unseen: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
 
     @property
     def success(self) -> bool:
@@ -96,11 +108,21 @@ class RunResult:
         c = self.true_clearance
         return float(np.nanmin(c)) if len(c) and np.isfinite(c).any() else float("inf")
 
-    def finish(self, robot, scene, status, message, wall_time_s, stride: int = 1) -> None:
+    def record_knowledge(self, sonar_returns, unseen, entered_unseen) -> None:
+        """Keep what the robot knew at the end (see the class attributes) for the run page."""
+        self.sonar_returns = np.asarray(sonar_returns, float).reshape(-1, 4)
+        self.unseen = np.asarray(unseen, bool).reshape(-1)
+        self.entered_unseen = np.asarray(entered_unseen, bool).reshape(-1)
+
+    def finish(
+        self, robot, scene, status, message, wall_time_s, stride: int = 1, noise=None
+    ) -> None:
         """Set the final status, check the motion against the true scene, simulate tracking.
 
         A motion that enters an obstacle present at its time is not a success: a warning,
         status ``infeasible`` (when it had reached the goal) and the contact in the message.
+        ``noise`` (:class:`~wbmp.planning.execute.tracking.NoiseModel`, default its
+        defaults) is the base's wheel noise and slip in ``executed``.
         """
         from wbmp.planning.execute.tracking import simulate_execution
         from wbmp.run.truth import contact_warning, has_truth, true_clearances
@@ -126,7 +148,8 @@ class RunResult:
             class _Timed:
                 ok, t, q = True, tr.t, tr.q
 
-            rep = simulate_execution(_Timed, robot, seed=int(self.problem.options.seed))
+            kw = {} if noise is None else {"noise": noise}
+            rep = simulate_execution(_Timed, robot, seed=int(self.problem.options.seed), **kw)
             q = np.repeat(tr.q[-1:], len(rep.t), axis=0)
             q[: len(tr.q)] = tr.q
             q[:, :3] = rep.true_pose
@@ -179,6 +202,9 @@ class RunResult:
                 "q": np.asarray(self.executed["q"]).tolist(),
             }
         d["scene_events"] = [e.to_dict() for e in self.problem.world.events]
+        if len(self.sonar_returns):
+            e = np.round(self.sonar_returns, 3)
+            d["sonar_returns"] = {"t": e[:, 0].tolist(), "xyz": e[:, 1:].tolist()}
         if len(self.true_clearance):
             d["true_clearance"] = {
                 "t": np.asarray(self.trajectory.t).tolist(),

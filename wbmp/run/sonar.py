@@ -2,11 +2,13 @@
 
 Between two Kinect frames the run asks :meth:`RunSonar.advance` to fire every
 group due since the last call (:meth:`wbmp.perception.sonar.SonarModel.firings`):
-each firing is posed at the commanded configuration at its own time and
-measures the *true* scene at that time (:class:`wbmp.run.scene.TrueScene`:
-events applied), with seeded range noise. The readings go into the sonar
-evidence of the base's height band (:class:`wbmp.perception.sonar_map.SonarBand`),
-whose blocked columns the run's :class:`~wbmp.run.check.MotionCheck` ORs into
+each firing measures the *true* scene at its own time (:class:`wbmp.run.scene.TrueScene`:
+events applied) from the robot's true pose then, with seeded range noise, and is
+put in the map at the robot's own estimate of that pose (``poses``, e.g.
+:meth:`wbmp.run.odometry.RunOdometry.poses`; without, both are the commanded pose).
+The readings go into the sonar evidence of the base's height band
+(:class:`wbmp.perception.sonar_map.SonarBand`), whose blocked columns the run's
+:class:`~wbmp.run.check.MotionCheck` ORs into
 the base costmap, so the rest-of-motion check, a replan's seed and its
 optimiser all see what only the sonars heard (a box lower than the Kinect's
 view). The check itself runs at the Kinect frame rate (the run's tick): a
@@ -57,31 +59,51 @@ class RunSonar:
         self.arcs = 0
         self.cpu_s = 0.0
         self.first_block_t = None
+        self._returns = []  # (k, 4) arrays [t, x, y, z] of the echoes, map frame
 
-    def fire(self, q, t: float, n: int, group: int):
+    def fire(self, q, t: float, n: int, group: int, map_pose=None):
         """Fire one group at configuration ``q`` (9,) at time ``t`` s (firing number ``n``).
 
+        ``map_pose`` (3,): the base pose at which the readings are put in the map (the
+        robot's estimate; default ``q[:3]``, the pose the true scene is measured from).
         Returns the sonar indices (k,) and their readings (k,) m (``inf``: no echo).
         """
         idx = self.model.group_members(group, len(self.sonars))
         rng = np.random.default_rng([self.seed, int(n)])
         pose = np.asarray(q, float)[:3]
         r = ring_ranges(self.scene.primitives(t), pose, self.sonars, self.model, rng, idx)
-        o, ax = sonar_origins(pose, self.sonars)[idx], sonar_axes(pose, self.sonars)[idx]
+        at = pose if map_pose is None else np.asarray(map_pose, float)[:3]
+        o, ax = sonar_origins(at, self.sonars)[idx], sonar_axes(at, self.sonars)[idx]
         for k in range(len(idx)):
             self.arcs += self.band.insert(o[k], ax[k], r[k], self.model, grid=self.world.grid)
         self.readings += len(idx)
-        self.echoes += int(np.isfinite(r).sum())
+        echo = np.isfinite(r)
+        self.echoes += int(echo.sum())
+        if echo.any():
+            xyz = o[echo] + r[echo, None] * ax[echo]
+            self._returns.append(np.column_stack([np.full(len(xyz), float(t)), xyz]))
         return idx, r
 
-    def advance(self, traj, t_now: float) -> bool:
+    def returns(self) -> np.ndarray:
+        """(E, 4) every echo so far: time s and position m [t, x, y, z], where the map put it."""
+        return np.concatenate(self._returns) if self._returns else np.zeros((0, 4))
+
+    def advance(self, traj, t_now: float, poses=None) -> bool:
         """Fire every group due in ``(t_done, t_now]`` along ``traj`` and update the costmap.
 
-        Returns True when the sonar's blocked columns changed.
+        ``poses``: callable sample index -> (true base pose (3,), estimated base pose (3,));
+        None: the commanded pose for both. Returns True when the sonar's blocked columns
+        changed.
         """
         c0 = time.process_time()
         for n, t, g in self.model.firings(self.t_done, t_now):
-            self.fire(traj.q[sample_index(traj, t)], t, n, g)
+            i = sample_index(traj, t)
+            q = traj.q[i]
+            if poses is None:
+                self.fire(q, t, n, g)
+            else:
+                true, est = poses(i)
+                self.fire(np.concatenate([true, q[3:]]), t, n, g, map_pose=est)
         self.t_done = max(self.t_done, float(t_now))
         changed = self.check.set_overlay(self.band.blocked())
         if changed:

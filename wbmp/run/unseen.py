@@ -42,7 +42,7 @@ class UnseenSteps:
         self.first_t = None
         self.steps = 0
 
-    def _unseen(self) -> np.ndarray:
+    def unseen_mask(self) -> np.ndarray:
         """Flat bool: voxels neither sensor has evidence about."""
         g = self.grid
         lo = g.logodds.reshape(-1)
@@ -56,7 +56,7 @@ class UnseenSteps:
         i = int(i)
         if i <= self.i_done:
             return
-        unseen = self._unseen()
+        unseen = self.unseen_mask()
         rows = list(range(self.i_done + self.stride, i + 1, self.stride))
         if not rows or rows[-1] != i:
             rows.append(i)
