@@ -156,7 +156,7 @@ def text_texture(text: str, px: int = 40) -> tuple[bytes, float]:
 
 
 def facing(direction) -> np.ndarray:
-    """Rotation (3, 3) whose x is the screen's right, y its up and z ``direction`` (to the camera)."""
+    """Rotation (3, 3): x the screen's right, y its up, z ``direction`` (to the camera)."""
     d = np.asarray(direction, float) / np.linalg.norm(direction)
     right = np.cross(-d, [0.0, 0.0, 1.0])
     right /= max(np.linalg.norm(right), 1e-12)
