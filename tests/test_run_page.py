@@ -137,7 +137,9 @@ def test_the_deepest_contact_is_drawn_in_red(box, robot):
         trajectory=SimpleNamespace(t=t, q=q), true_clearance=true_clearances(robot, scene, t, q)
     )
     i, depth, touched = run_layers.contact(fake, robot, scene)
-    assert i == len(t) - 1 and depth > 0.2
+    c = fake.true_clearance
+    assert c[:5].min() > 0 and i == int(np.argmin(c)) and depth == pytest.approx(-c[i])
+    assert t[i] >= 0.5 and depth > 0.05  # inside the box, which is there from 0.5 s
     assert len(touched) == 1 and np.allclose(touched[0].T[:3, 3], [3.2, 2.05, 0.3])
 
 
@@ -147,7 +149,9 @@ def test_the_screenshot_shows_the_robot(box):
 
     _, page = box
     try:
-        png = screenshot_html(page, page.with_suffix(".png"), size=(640, 400), timeout=90)
+        png = screenshot_html(
+            page, page.with_suffix(".png"), size=(640, 400), budget_ms=3000, timeout=120
+        )
     except WbmpError as exc:  # headless chromium now and then hangs on a busy machine
         pytest.skip(f"chromium did not render the page: {exc}")
     img = np.asarray(Image.open(png).convert("RGB")).astype(int)

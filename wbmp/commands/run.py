@@ -22,7 +22,12 @@ def add_arguments(parser) -> None:
     """Register the options of ``wbmp run``."""
     parser.add_argument("problem", help="problem YAML file (DESIGN.md §3, with world.events)")
     parser.add_argument("-o", "--output", type=Path, help="write run.json here")
-    parser.add_argument("--html", type=Path, help="write a meshcat HTML animation of the run")
+    parser.add_argument(
+        "--html",
+        type=Path,
+        help="write the run page: the run animated, with the map, unseen space, sonar echoes, "
+        "replans and any contact (docs/run-page.md)",
+    )
     parser.add_argument("--json", action="store_true", help="print run.json on stdout (only that)")
     parser.add_argument("--time-limit", type=float, help="override options.time_limit (s)")
     parser.add_argument("--seed", type=int, help="override options.seed")
