@@ -143,6 +143,20 @@ def test_the_deepest_contact_is_drawn_in_red(box, robot):
     assert len(touched) == 1 and np.allclose(touched[0].T[:3, 3], [3.2, 2.05, 0.3])
 
 
+def test_unseen_floor_cells_are_the_columns_of_unseen_voxels_near_the_route():
+    from wbmp.perception.occupancy import OccupancyGrid
+
+    grid = OccupancyGrid.from_bounds([[0, 0, 0], [2, 1, 1]], 0.1)
+    mask = np.zeros(grid.logodds.shape, bool)
+    mask[3, 4, 2] = True  # (0.35, 0.45, 0.25): in the band, near the route
+    mask[15, 5, 2] = True  # (1.55, 0.55, 0.25): in the band, far from it
+    mask[4, 4, 8] = True  # (0.45, 0.45, 0.85): above the band
+    route = np.array([[0.2, 0.5], [0.6, 0.5]])
+    xy = run_layers.unseen_columns(grid, mask.reshape(-1), route, 0.3, (0.03, 0.5))
+    np.testing.assert_allclose(xy, [[0.35, 0.45]])
+    assert len(run_layers.unseen_columns(grid, mask.reshape(-1))) == 3  # anywhere, any height
+
+
 @pytest.mark.skipif(find_chromium() is None, reason="chromium is not installed")
 def test_the_screenshot_shows_the_robot(box):
     from PIL import Image

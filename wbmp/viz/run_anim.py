@@ -7,9 +7,10 @@ with it (:mod:`wbmp.viz.run_layers`):
 
 * the robot's fused map at the end (occupied voxels, coloured by height; above
   ``cut_height`` see-through);
-* unseen space: voxels no sensor had observed at the end, near the base route
-  (translucent grey), and those the body entered before any sensor had observed
-  them (translucent yellow);
+* unseen space, as floor cells: the columns of the base's height band (0.03-0.5 m)
+  holding space no sensor had observed at the end, near the base route (translucent
+  grey), and the columns where the body entered space before any sensor had
+  observed it (translucent yellow);
 * the sonar echoes, where the map put them, each group shown from its time on;
 * a post at the base pose of every replan, labelled with its time;
 * the deepest contact with the true scene, if any: the robot there and the obstacles
@@ -48,9 +49,7 @@ class RunPageOptions:
         Map voxels above this height (m) are drawn with ``above_cut_opacity``.
     above_cut_opacity : float
     unseen_radius : float
-        Unseen voxels are drawn within this horizontal distance of the base route, m.
-    max_unseen_voxels : int
-        Cap on the unseen voxels drawn (about 32 bytes of HTML each; seeded subsample).
+        Unseen floor cells are drawn within this horizontal distance of the base route, m.
     unseen_opacity : float
     max_cube_faces : int
         The map is drawn as cubes up to this many exposed voxel faces (about 120 bytes
@@ -64,8 +63,7 @@ class RunPageOptions:
     cut_height: float = 1.0
     above_cut_opacity: float = 0.12
     unseen_radius: float = 0.8
-    max_unseen_voxels: int = 15000
-    unseen_opacity: float = 0.15
+    unseen_opacity: float = 0.3
     max_cube_faces: int = 15000
     ghost_opacity: float = 0.25
 
@@ -75,8 +73,9 @@ class RunPageOptions:
         for name in ("above_cut_opacity", "unseen_opacity", "ghost_opacity"):
             if not 0 <= getattr(self, name) <= 1:
                 raise InputError(f"{name} must be in [0, 1], got {getattr(self, name)}", field=name)
-        if not self.unseen_radius >= 0 or int(self.max_unseen_voxels) < 0:
-            raise InputError("unseen_radius and max_unseen_voxels must be >= 0", field="unseen")
+        if not self.unseen_radius >= 0:
+            msg = f"unseen_radius must be >= 0, got {self.unseen_radius}"
+            raise InputError(msg, field="unseen_radius")
 
 
 def save_run_html(result, path, options: RunPageOptions | None = None, fps=None) -> Path:
@@ -155,17 +154,20 @@ def run_page(result, opts: RunPageOptions):
     scene = TrueScene(problem.world)
     epochs = run_layers.draw_scene_epochs(vis, scene)
     grid = getattr(world, "grid", None)
-    if grid is not None:
-        near = run_layers.unseen_near_route(
-            grid, result.unseen, tr.q[:, :2], opts.unseen_radius, opts.max_unseen_voxels
-        )
+    if grid is not None:  # unseen space, as floor cells (they hide nothing)
+        from wbmp.run.check import Z_BAND
+
         res = grid.resolution
-        run_layers.draw_unseen(
-            vis, near, res, (0.5, 0.5, 0.6), opts.unseen_opacity, "wbmp/unseen/end"
+        band = run_layers.unseen_columns(
+            grid, result.unseen, tr.q[:, :2], opts.unseen_radius, Z_BAND
         )
-        entered = grid.centres(np.argwhere(result.entered_unseen.reshape(grid.logodds.shape)))
-        if result.entered_unseen.size == grid.logodds.size and len(entered):
-            run_layers.draw_unseen(vis, entered, res, (0.95, 0.8, 0.1), 0.45, "wbmp/unseen/entered")
+        run_layers.floor_cells(
+            vis, band, res, (0.35, 0.35, 0.5), opts.unseen_opacity, 0.004, "wbmp/unseen/end"
+        )
+        entered = run_layers.unseen_columns(grid, result.entered_unseen)
+        run_layers.floor_cells(
+            vis, entered, res, (0.95, 0.75, 0.0), 0.5, 0.007, "wbmp/unseen/entered"
+        )
     sonar = run_layers.draw_sonar_returns(vis, result.sonar_returns)
     _routes(vis, robot, result)
     if opts.ghost_opacity > 0:

@@ -1,7 +1,8 @@
 """What the robot knew during a run, as meshcat layers of the run page.
 
 * :func:`changed_keys` — which obstacles the scene events add, remove or move;
-* :func:`unseen_near_route` — voxels no sensor had observed, near the base route;
+* :func:`unseen_columns` and :func:`floor_cells` — the floor cells under space no sensor
+  had observed (in the base's height band, near the route) or that the body entered unseen;
 * :func:`draw_sonar_returns` — the echoes, one point group per time slice (shown from
   its time on by the animation);
 * :func:`draw_replans` — a post at the base pose of every replan, with its time;
@@ -19,7 +20,7 @@ import io
 import meshcat.geometry as g
 import numpy as np
 
-from wbmp.viz.map_geom import draw_primitives, voxel_points
+from wbmp.viz.map_geom import draw_primitives
 from wbmp.viz.robot_geom import rgba_to_material
 
 #: the true scene's obstacles (translucent orange, as in ``wbmp solve --html``)
@@ -86,35 +87,51 @@ def _corners(prim) -> np.ndarray:
     return (T[:3, :3] @ (signs * h).T).T + T[:3, 3]
 
 
-def unseen_near_route(grid, unseen, route_xy, radius: float = 0.8, max_voxels: int = 15000):
-    """(N, 3) centres of the voxels ``unseen`` (flat bool over ``grid``) within ``radius`` m
-    (horizontally) of the base route ``route_xy`` (K, 2), above the floor layer; a seeded
-    subsample of at most ``max_voxels``."""
+def unseen_columns(grid, mask, route_xy=None, radius: float = 0.8, z_band=None) -> np.ndarray:
+    """(N, 2) centres of the map's columns holding a voxel of ``mask`` (flat bool over
+    ``grid``) with its centre in ``z_band`` (lo, hi) m (None: any height), within
+    ``radius`` m of the base route ``route_xy`` (K, 2) (None: anywhere)."""
     shape = grid.logodds.shape
-    u = np.asarray(unseen, bool).reshape(-1)
-    if u.size != int(np.prod(shape)) or not u.any() or len(route_xy) == 0:
-        return np.zeros((0, 3))
-    u = u.reshape(shape).copy()
-    u[:, :, 0] = False  # the floor layer: the floor itself
+    m = np.asarray(mask, bool).reshape(-1)
+    if m.size != int(np.prod(shape)) or not m.any():
+        return np.zeros((0, 2))
+    m = m.reshape(shape)
+    if z_band is not None:
+        zc = grid.axis_centres(2)
+        m = m[:, :, (zc >= z_band[0]) & (zc <= z_band[1])]
+    cols = m.any(axis=2)
     xs, ys = grid.axis_centres(0), grid.axis_centres(1)
-    near = np.zeros(shape[:2], bool)
-    r = np.asarray(route_xy, float).reshape(-1, 2)
-    step = max(1, len(r) // 400)
-    for p in r[::step]:
-        near |= (xs[:, None] - p[0]) ** 2 + (ys[None, :] - p[1]) ** 2 <= radius**2
-    idx = np.argwhere(u & near[:, :, None])
-    if len(idx) > max_voxels:
-        idx = idx[np.sort(np.random.default_rng(0).choice(len(idx), max_voxels, replace=False))]
-    return grid.centres(idx)
+    if route_xy is not None:
+        near = np.zeros(shape[:2], bool)
+        r = np.asarray(route_xy, float).reshape(-1, 2)
+        for p in r[:: max(1, len(r) // 400)]:
+            near |= (xs[:, None] - p[0]) ** 2 + (ys[None, :] - p[1]) ** 2 <= radius**2
+        cols &= near
+    ij = np.argwhere(cols)
+    return np.column_stack([xs[ij[:, 0]], ys[ij[:, 1]]])
 
 
-def draw_unseen(vis, centres, resolution, rgb, opacity, path) -> int:
-    """Translucent voxel points of one colour at ``centres`` (N, 3); returns N."""
-    c = np.asarray(centres, float).reshape(-1, 3)
-    if len(c):
-        col = np.tile(np.asarray(rgb, float), (len(c), 1))
-        vis[path].set_object(voxel_points(c, resolution, col, opacity=opacity))
+def floor_cells(vis, xy, resolution, rgb, opacity, z: float, path: str) -> int:
+    """Flat translucent squares (edge ``resolution`` m) at height ``z`` over ``xy`` (N, 2)."""
+    c = np.asarray(xy, float).reshape(-1, 2)
+    if not len(c):
+        return 0
+    h = 0.5 * float(resolution)
+    corners = np.array([[-h, -h], [h, -h], [h, h], [-h, h]])
+    v = (c[:, None, :] + corners[None]).reshape(-1, 2)
+    verts = np.column_stack([v, np.full(len(v), float(z))]).astype(np.float32)
+    base = 4 * np.arange(len(c))[:, None]
+    faces = (base + np.array([[0, 1, 2, 0, 2, 3]])).reshape(-1, 3).astype(np.uint32)
+    material = g.MeshBasicMaterial(
+        color=_hex(rgb), opacity=float(opacity), transparent=True, depthWrite=False
+    )
+    vis[path].set_object(g.Mesh(g.TriangularMeshGeometry(verts, faces), material))
     return len(c)
+
+
+def _hex(rgb) -> int:
+    r, gr, b = (int(round(255 * float(x))) for x in rgb)
+    return (r << 16) | (gr << 8) | b
 
 
 def draw_sonar_returns(vis, returns, slice_s: float = 0.5, path: str = "wbmp/sonar"):
