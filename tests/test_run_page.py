@@ -175,3 +175,23 @@ def test_the_screenshot_shows_the_robot(box):
     drawn = (img < 235).any(axis=2)  # not the white background
     assert drawn.mean() > 0.3
     assert len(np.unique(img.reshape(-1, 3) // 16, axis=0)) > 50  # a picture, not a flat fill
+
+
+def test_a_run_whose_first_plan_fails_still_gets_a_page(tmp_path):
+    """An unreachable target (1.95 m high): exit 1, and the page shows the robot at its start."""
+    import yaml
+
+    from wbmp.cli import main
+
+    spec = yaml.safe_load((DYN / "box_dropped.yaml").read_text())
+    spec["goal"]["end_effector"]["position"] = [5.15, 3.0, 1.95]
+    prob = tmp_path / "unreachable.yaml"
+    prob.write_text(yaml.safe_dump(spec))
+    page = tmp_path / "run.html"
+    assert main(["run", str(prob), "-q", "--html", str(page)]) == 1
+    cmds = _commands(page.read_text())
+    centre, offset = _camera(cmds)
+    robot = load_robot("robuter_ulm")
+    q0 = robot.home(base=(1.5, 1.5, 0.0))
+    c, r = robot.sphere_centres(q0), np.asarray(robot.sphere_radii)[:, None]
+    assert _in_view(np.vstack([c - r, c + r]), centre, offset).all()

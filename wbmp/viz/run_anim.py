@@ -113,10 +113,11 @@ def _map(vis, world, opts) -> np.ndarray:
     return vox[vox[:, 2] <= opts.cut_height] if len(vox) else vox
 
 
-def _routes(vis, robot, result) -> None:
+def _routes(vis, robot, result, q) -> None:
     from wbmp.viz import map_geom
 
-    q = result.trajectory.q
+    if len(q) < 2:
+        return
     route = np.column_stack([q[:, 0], q[:, 1], np.full(len(q), 0.01)])
     vis["wbmp/route/base"].set_object(map_geom.polyline(route, 0x1F5FBF))
     tool = np.array([robot.tool_pose(qk)[:3, 3] for qk in q[:: max(1, len(q) // 300)]])
@@ -125,6 +126,18 @@ def _routes(vis, robot, result) -> None:
     if len(ex) >= 2:
         true = np.column_stack([ex[:, 0], ex[:, 1], np.full(len(ex), 0.015)])
         vis["wbmp/route/true_base"].set_object(map_geom.polyline(true, 0x707070))
+
+
+def _motion(result, robot):
+    """The commanded motion, or the robot at its start when the first plan failed."""
+    from types import SimpleNamespace
+
+    tr = result.trajectory
+    if tr is not None and len(tr.t):
+        return tr
+    from wbmp.planning.planner import start_configuration
+
+    return SimpleNamespace(t=np.zeros(1), q=start_configuration(result.problem, robot)[None])
 
 
 def _replan_poses(result) -> list:
@@ -145,8 +158,9 @@ def run_page(result, opts: RunPageOptions):
     from wbmp.viz.robot_geom import RobotGeometry
     from wbmp.viz.static import static_visualizer
 
-    problem, tr = result.problem, result.trajectory
+    problem = result.problem
     robot = load_robot(problem.robot_path)
+    tr = _motion(result, robot)
     vis = static_visualizer(title=f"wbmp run: {problem.name}")
     _background(vis)
     world = getattr(result, "world", None)
@@ -169,7 +183,7 @@ def run_page(result, opts: RunPageOptions):
             vis, entered, res, (0.95, 0.75, 0.0), 0.5, 0.007, "wbmp/unseen/entered"
         )
     sonar = run_layers.draw_sonar_returns(vis, result.sonar_returns)
-    _routes(vis, robot, result)
+    _routes(vis, robot, result, tr.q)
     if opts.ghost_opacity > 0:
         framing.draw_ghosts(vis, robot, {"start": tr.q[0], "goal": tr.q[-1]}, opts.ghost_opacity)
     hit = run_layers.contact(result, robot, scene)
