@@ -144,7 +144,7 @@ def test_kinect_rooms_never_see_their_far_side(drawn, name):
     gp = got[name][0]
     p = Problem.from_dict(gp.data)
     assert p.world.sensing.mode == "kinect" and p.world.unknown == name.split("_")[1]
-    w = build_world(p)
+    w = build_world(p, load_robot(p.robot_path))
     st = w.grid.state()
     f = gp.info["far_side"]
     c = w.grid.axis_centres(f["axis"])

@@ -2,7 +2,7 @@
 
 * the map's occupied cells (:class:`~wbmp.judge.voxels.VoxelObstacles`), built
   from the problem's map data alone (``occupancy_map``, ``map``,
-  ``depth_frames``, ``point_clouds``: the problem without its obstacles), with
+  ``depth_frames``, ``point_clouds``, ``rosbag``: the problem without its obstacles), with
   ``world.unknown`` deciding unseen cells; none when the problem gives no map
   data (its primitives are then the truth, see ``JudgeOptions.map_cells``);
 * the true primitives (:class:`~wbmp.judge.obstacles.PrimitiveObstacle`), each
@@ -32,7 +32,11 @@ def has_map_data(problem) -> bool:
     """The problem gives map data besides its primitives."""
     w = problem.world
     return bool(
-        w.map is not None or w.occupancy_map is not None or w.depth_frames or w.point_clouds
+        w.map is not None
+        or w.occupancy_map is not None
+        or w.depth_frames
+        or w.point_clouds
+        or w.rosbag is not None
     )
 
 
