@@ -55,7 +55,7 @@ log = logging.getLogger("wbmp")
 
 STAGES = ("goal", "seed", "optimise", "time_parameterise", "verify")
 #: timed evaluations after planning (``timing_s.extra`` keys), left out of ``plan_time_s``
-EVALUATIONS = ("truth_report", "execution_check")
+EVALUATIONS = ("truth_report", "execution_check", "unseen_report")
 
 
 def _wbmp_factory(robot):

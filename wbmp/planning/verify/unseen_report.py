@@ -8,7 +8,12 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
+
 from wbmp.perception.unseen import UnseenReport, unseen_swept
+
+#: time between the trajectory samples whose swept voxels are measured, s
+SAMPLE_SPACING_S = 0.04
 
 
 def sensed_map(problem) -> bool:
@@ -30,7 +35,10 @@ def add_unseen_report(solution, world, robot, problem) -> UnseenReport | None:
         return None
     t0 = time.perf_counter()
     tr = solution.trajectory
-    rep = unseen_swept(world.grid, robot, tr.t, tr.q)
+    # samples 0.04 s apart: at the base's 1 m/s the body moves < one 5 cm voxel between them,
+    # and each body voxelisation is dilated by half a voxel
+    dt = float(np.median(np.diff(tr.t))) if len(tr.t) > 1 else 0.01
+    rep = unseen_swept(world.grid, robot, tr.t, tr.q, stride=max(1, round(SAMPLE_SPACING_S / dt)))
     solution.metrics.extra.update(rep.metrics())
     solution.timing_s.extra["unseen_report"] = time.perf_counter() - t0
     if rep.warning:
