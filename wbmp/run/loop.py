@@ -15,7 +15,9 @@ Timeline (simulated time ``t``, docs/design.md §3.2 / §4.1):
    (:func:`wbmp.run.replan.replan`: stop along the path, then a new motion), from
    its current state or, when the old motion stays clear for a while, from a state
    up to ``DRIVE_ON`` s further along it: the robot keeps driving while the replan
-   runs (:mod:`wbmp.run.handover`). A failed replan ends the run with the robot at
+   runs (:mod:`wbmp.run.handover`). Only a lost free space triggers, and a failed
+   replan leaves an old motion that only grazes the map far ahead going on
+   (:mod:`wbmp.run.policy`). A failed replan ends the run with the robot at
    rest and the planner's status (a closed door: ``unreachable_goal``).
 4. The run ends when the commanded motion ends (``solved``) or after a failed replan.
 
@@ -37,8 +39,9 @@ from wbmp.planning.core.kin import planner_kinematics
 from wbmp.planning.index import WorldIndex
 from wbmp.planning.planner import Planner
 from wbmp.problem import load_problem
-from wbmp.run.handover import Handover, first_collision, handover
+from wbmp.run.handover import Handover, first_collision, handover, stop_time_bound
 from wbmp.run.motion_check import MotionCheck
+from wbmp.run.policy import TriggerGate, old_motion_holds
 from wbmp.run.replan import replan
 from wbmp.run.result import ReplanRecord, RunResult, replan_stages
 from wbmp.run.stitch import join, sample_index
@@ -131,6 +134,7 @@ def run(
     current = sol
     traj = sol.trajectory
     status, message, k = "solved", "", 1
+    gate = TriggerGate()  # docs/replanning.md: only a lost free space triggers
     while k * period <= traj.duration + 1e-9:
         tk = k * period
         i = sample_index(traj, tk)
@@ -139,6 +143,7 @@ def run(
         region = fusion.integrate(depth, T, shadow=SHADOW_DEPTH)
         t1 = time.perf_counter()
         check.update(region)
+        gate.observe(region)
         if region.changed:  # the planner's costmap, verifier mesh and contexts are stale
             index.map_changed(check.costmap)
         rows = np.arange(i, len(traj.t), check_stride)
@@ -148,6 +153,10 @@ def run(
         result.timings.append({"fuse_s": t1 - t0, "check_s": time.perf_counter() - t1})
         k += 1
         if clr >= TRIGGER_CLEARANCE:
+            gate.clear()
+            continue
+        if not gate.triggers(clr):
+            log.debug("t = %.2f s: %+.3f m, but no new obstacle since it was judged", tk, clr)
             continue
         t_first, first_part = first_collision(traj.t[rows], per, base, TRIGGER_CLEARANCE)
         if clr > -GRAZE_DEPTH and t_first - traj.t[i] > GRAZE_HORIZON:
@@ -189,6 +198,14 @@ def run(
         result.replans.append(
             ReplanRecord(float(traj.t[h]), trigger, lat, new.status, new, stages=stages)
         )
+        if not new.success and old_motion_holds(
+            clr, t_first, traj.t[i], stop_time_bound(traj, i, limits), GRAZE_DEPTH
+        ):
+            log.info("t = %.2f s: the replan failed (%s); the old motion goes on", tk, new.status)
+            result.replans[-1].action = "kept_old"
+            gate.judge(clr)
+            continue
+        gate.clear()  # the new motion is planned on this map
         traj = join(traj, h, new.trajectory, robot)
         if not new.success:
             status, message = new.status, f"replan at t = {traj.t[h]:.2f} s: {new.message}"

@@ -21,6 +21,10 @@ class ReplanRecord:
     ``stages`` (s, wall clock): ``fuse`` and ``check`` of the frame that revealed the
     change, the planner's stages (``map``, ``goal``, ``seed``, ``optimise``,
     ``time_parameterise``, ``verify``) and ``other`` (braking, stitching, the rest).
+    ``action``: what the run did with the answer (``taken``; ``kept_old``: a failed
+    replan left the still valid old motion going on; ``ended``: the run ended with it)
+    and ``tried``: the recovery try it was (``""``: a replan on a trigger; see
+    :mod:`wbmp.run.recovery`).
     """
 
     t: float
@@ -29,6 +33,8 @@ class ReplanRecord:
     status: str
     solution: object = field(default=None, repr=False)
     stages: dict = field(default_factory=dict)
+    action: str = "taken"
+    tried: str = ""
 
     def to_dict(self) -> dict:
         extra = getattr(getattr(self.solution, "metrics", None), "extra", {}) or {}
@@ -41,6 +47,8 @@ class ReplanRecord:
             "drive_on_s": float(extra.get("drive_on_s", 0.0)),
             "warm_start": str(extra.get("warm_start", "")),
             "stages_s": {k: float(v) for k, v in self.stages.items()},
+            "action": self.action,
+            "tried": self.tried,
         }
 
 
