@@ -146,7 +146,10 @@ def try_candidates(
     variants : sequence
         Tried in order for each candidate (e.g. seed unfold fractions, search seeds).
     time_limit : float
-        s since the clock started; checked before each try (status ``timeout``).
+        s since the clock started; checked before each try (status ``timeout``). A
+        safety net, not a budget: every stage is bounded by counts (lattice
+        expansions, SCP rounds, IPOPT iterations, ``max_candidates``), and a replan
+        passes ``inf`` (docs/replanning.md).
 
     Returns
     -------

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import logging
+import math
 import time
 from dataclasses import dataclass
 from types import SimpleNamespace
@@ -173,12 +174,15 @@ def plan_warm_attempt(att: Attempt, warm: WarmStart) -> tuple[Solution, str]:
             tried.append("new_goal")
             yield c
 
-    sol = _try(att, cands(), max_candidates=att.options.max_candidates + len(first))
+    # a replan's budgets are counts only: no time limit decides it (docs/replanning.md)
+    n = att.options.max_candidates + len(first)
+    sol = _try(att, cands(), max_candidates=n, time_limit=math.inf)
     return sol, (tried[-1] if tried else "new_goal")
 
 
-def _try(att: Attempt, cands, max_candidates: int) -> Solution:
-    """:func:`try_candidates` with :func:`seed_and_optimise` per candidate and variant."""
+def _try(att: Attempt, cands, max_candidates: int, time_limit=None) -> Solution:
+    """:func:`try_candidates` with :func:`seed_and_optimise` per candidate and variant;
+    ``time_limit`` (s) None: the problem's, the safety net checked between tries."""
     return try_candidates(
         att.problem,
         cands,
@@ -186,7 +190,7 @@ def _try(att: Attempt, cands, max_candidates: int) -> Solution:
         lambda cand, unfold: seed_and_optimise(att, cand, unfold),
         max_candidates=max_candidates,
         variants=(att.options.seed.unfold_fraction, 0.8),
-        time_limit=att.problem.options.time_limit,
+        time_limit=att.problem.options.time_limit if time_limit is None else time_limit,
     )
 
 
@@ -232,10 +236,7 @@ def seed_and_optimise(att: Attempt, cand, unfold: float):
     N = None if opts.knots is None else int(opts.knots)  # None: by route length
     with clock.stage("seed", "lattice search for the base route"):
         seed_opts = dataclasses.replace(att.options.seed, unfold_fraction=unfold)
-        deadline = clock.t0 + opts.time_limit
-        prefix, seed = plan_seed_split(
-            att.ctx, att.q_start, cand.q, N, seed_opts, deadline=deadline
-        )
+        prefix, seed = plan_seed_split(att.ctx, att.q_start, cand.q, N, seed_opts)
     if seed is None:
         return Outcome(Status.UNREACHABLE_GOAL, "no base route to the goal configuration", True)
     return optimise(att, seed, prefix, end_clearance=getattr(cand, "end_clearance", None))
@@ -258,14 +259,12 @@ def optimise(att: Attempt, seed, prefix=None, end_clearance=None):
     contact; ``prefix`` (P, 9) or None: a base-only drive before the seed;
     ``end_clearance`` (m) or None: the arm's clearance over the final approach
     (:class:`wbmp.planning.replan.WarmStart`)."""
-    opts, clock = att.problem.options, att.clock
+    clock = att.clock
     ensure_nlp(att.robot, len(seed), att.options.trajopt.compiled, clock)
-    left = opts.time_limit - clock.elapsed()
     with clock.stage("optimise", "trajectory optimisation (IPOPT)"):
         res = TrajectoryOptimiser(att.ctx, len(seed), att.options.trajopt).solve(
             seed,
             att.goal,
-            time_limit=max(0.5, left),
             progress=clock.progress,
             end_clearance=end_clearance,
         )
@@ -300,10 +299,7 @@ def refine(att: Attempt, Q, sol: Solution, end_clearance=None) -> Solution:
     clock = att.clock
     with clock.stage("optimise", "trajectory optimisation (IPOPT), more clearance"):
         res = TrajectoryOptimiser(att.ctx, len(Q), att.options.trajopt).solve(
-            Q,
-            att.goal,
-            time_limit=max(0.5, att.problem.options.time_limit - clock.elapsed()),
-            end_clearance=end,
+            Q, att.goal, end_clearance=end
         )
     if not res.ok:
         return sol

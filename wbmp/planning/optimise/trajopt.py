@@ -171,9 +171,15 @@ class TrajectoryOptimiser:
         return lo.ravel(), np.maximum(hi, lo).ravel()
 
     def solve(
-        self, seed, goal: GoalSpec, time_limit: float = 10.0, progress=None, end_clearance=None
+        self, seed, goal: GoalSpec, time_limit=None, progress=None, end_clearance=None
     ) -> TrajoptResult:
         """Optimise from ``seed`` (N, 9); Q[0] is held at ``seed[0]``.
+
+        The rounds are counted (``max_rounds``, ``max_iter`` IPOPT iterations each, the
+        stall test): the same seed gives the same result on any machine.
+        ``time_limit`` (s) or None: a safety net a caller may ask for, checked after
+        each round (the planner's pipeline never passes one: the problem's time limit
+        is checked between goal tries, :func:`wbmp.planning.attempts.try_candidates`).
 
         ``progress(stage, fraction, info)`` is told after each SCP round.
         ``end_clearance`` (m, below the context's clearance) or None: the clearance the
@@ -235,7 +241,8 @@ class TrajectoryOptimiser:
             if viol <= 2e-3 and self._goal_and_drive_ok(Q, goal):
                 status = "accepted" if status not in _IPOPT_OK else status
                 break
-            if time.perf_counter() - t0 > time_limit or self._stalled(rnd, viol, best):
+            late = time_limit is not None and time.perf_counter() - t0 > time_limit
+            if late or self._stalled(rnd, viol, best):
                 break
             best = min(best, viol)
             mu = self.opts.proximal_weight

@@ -173,9 +173,7 @@ REPAIR_EXPANSIONS = 1000
 FINE_HEADINGS = 32
 
 
-def base_route(
-    ctx: PlanningContext, start, goal, opts: SeedOptions, max_repairs: int = 2, deadline=None
-):
+def base_route(ctx: PlanningContext, start, goal, opts: SeedOptions, max_repairs: int = 2):
     """Dense base poses (M, 3) from ``start`` to ``goal``, or None when no route exists.
 
     Follows the 2-D route (:func:`route_poses`); where the
@@ -184,7 +182,7 @@ def base_route(
     fits (heading along the next leg, else the last; :func:`_repair_target`), and
     route following resumes there. A whole-route hybrid-A* search is the
     last resort (again with :data:`FINE_HEADINGS` heading bins if it fails). Every
-    search stops at ``deadline`` (``time.perf_counter()``).
+    search is bounded by a count of expansions (no clock decides the route).
     """
     start, goal = np.asarray(start, float), np.asarray(goal, float)
     search = LatticeSearch(ctx, opts, clearance=ctx.clearance)
@@ -200,7 +198,7 @@ def base_route(
         here = poses[-1]
         k, target = _repair_target(search, verts, min(failed + 1, len(verts) - 1), goal)
         target[2] = _unwrap_near(target[2], here[2])
-        local = search.search(here, target, REPAIR_EXPANSIONS, deadline)
+        local = search.search(here, target, REPAIR_EXPANSIONS)
         if local is None:
             break
         pieces.append(local[1:])
@@ -208,14 +206,12 @@ def base_route(
         if k == len(verts) - 1:
             return np.vstack([start[None], *pieces])
     log.debug("route repair failed; hybrid-A* over the whole route")
-    route = search.search(start, goal, deadline=deadline)
+    route = search.search(start, goal)
     if route is None and opts.n_headings < FINE_HEADINGS:
         # a gap the base passes at one heading only may lie between the lattice's headings
         log.debug("hybrid-A* over the whole route with %d headings", FINE_HEADINGS)
         fine = replace(opts, n_headings=FINE_HEADINGS)
-        route = LatticeSearch(ctx, fine, clearance=ctx.clearance).search(
-            start, goal, deadline=deadline
-        )
+        route = LatticeSearch(ctx, fine, clearance=ctx.clearance).search(start, goal)
     return route
 
 

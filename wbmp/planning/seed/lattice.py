@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import heapq
 import logging
-import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -69,9 +68,10 @@ class SeedOptions:
         Cost multiplier of backward driving; cost per rad of turning in place (m/rad).
     max_expansions : int
         Search budget, heap pops (a whole-route search; a repair gets
-        :data:`REPAIR_EXPANSIONS`). At about 0.2 ms a pop the search gives up within
-        about 0.5 s; the routes found in the dynamic benchmark's replans took at most
-        about 1000.
+        :data:`REPAIR_EXPANSIONS`): a count, never a time, so that the same search
+        gives the same route on any machine. At about 0.2 ms a pop the search gives up
+        within about 0.5 s; the routes found in the dynamic benchmark's replans took at
+        most about 1000.
     goal_radius, goal_heading : float
         Distance (m) and heading difference (rad) from which the analytic
         connection to the goal is tried.
@@ -252,12 +252,11 @@ class LatticeSearch:
                 )
         return self._heading_field or None
 
-    def search(self, start, goal, max_expansions=None, deadline=None):
+    def search(self, start, goal, max_expansions=None):
         """Dense base poses (M, 3) from ``start`` to ``goal`` (θ continuous), or None.
 
-        Stops after ``max_expansions`` (default ``opts.max_expansions``) or at
-        ``deadline`` (a ``time.perf_counter()`` value), whichever comes first.
-        None at once when the footprint does not fit at ``goal``.
+        Stops after ``max_expansions`` heap pops (default ``opts.max_expansions``; a
+        count, no clock). None at once when the footprint does not fit at ``goal``.
         """
         start, goal = np.asarray(start, float), np.asarray(goal, float)
         budget = self.opts.max_expansions if max_expansions is None else int(max_expansions)
@@ -272,14 +271,14 @@ class LatticeSearch:
         if self.opts.heading_heuristic and self._heading_field is None:
             # the heading-aware field costs a few tens of ms: first try without it
             h2 = self._heuristic(goal, geo, False)
-            route = self._astar(start, goal, h2, min(budget, LAZY_FIELD), deadline, quiet=True)
+            route = self._astar(start, goal, h2, min(budget, LAZY_FIELD), quiet=True)
             if route is not None or budget <= LAZY_FIELD:
                 return route
         h = self._heuristic(goal, geo, headings=self.opts.heading_heuristic)
-        return self._astar(start, goal, h, budget, deadline)
+        return self._astar(start, goal, h, budget)
 
-    def _astar(self, start, goal, h, budget, deadline, quiet=False):
-        """The search proper: route (M, 3) or None after ``budget`` heap pops or at ``deadline``."""
+    def _astar(self, start, goal, h, budget, quiet=False):
+        """The search proper: route (M, 3) or None after ``budget`` heap pops."""
         # pose, parent index, segment poses (a root's: from the start), family (see _roots)
         nodes, heap = [], []
         for fam, (seg, g0) in enumerate(self._roots(start, goal)):
@@ -289,7 +288,7 @@ class LatticeSearch:
         closed = set()
         it = 0
         while it < budget:
-            if not heap or (deadline is not None and time.perf_counter() > deadline):
+            if not heap:
                 self.pops = it
                 return None
             batch = []

@@ -87,15 +87,14 @@ def plan_seed(
     q_goal,
     n_knots: int | None,
     opts: SeedOptions | None = None,
-    deadline=None,
 ):
     """Seed path (N, 9) from ``q_start`` to ``q_goal``, or None when no route exists.
 
     ``n_knots`` None: N from the route length and the arm travel
-    (:func:`wbmp.planning.seed.knots.knots_for`). ``deadline``: a
-    ``time.perf_counter()`` value at which the searches give up.
+    (:func:`wbmp.planning.seed.knots.knots_for`). The searches are bounded by counts
+    (``opts.max_expansions``), never by a clock.
     """
-    _, seed = plan_seed_split(ctx, q_start, q_goal, n_knots, opts, deadline, split=False)
+    _, seed = plan_seed_split(ctx, q_start, q_goal, n_knots, opts, split=False)
     return seed
 
 
@@ -105,7 +104,6 @@ def plan_seed_split(
     q_goal,
     n_knots: int | None,
     opts: SeedOptions | None = None,
-    deadline=None,
     split: bool = True,
 ):
     """``(prefix, seed)``: a long drive split into a base-only part and a whole-body window.
@@ -125,7 +123,7 @@ def plan_seed_split(
     hit = _ROUTES.get(key)
     if hit is None or hit[0] is not ctx:  # the same drive, seeded again for another unfolding
         _ROUTES.clear()
-        _ROUTES[key] = (ctx, base_route(ctx, q_start[:3], goal_base, opts, deadline=deadline))
+        _ROUTES[key] = (ctx, base_route(ctx, q_start[:3], goal_base, opts))
     route = _ROUTES[key][1]
     if route is None:
         return None, None

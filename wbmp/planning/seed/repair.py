@@ -16,7 +16,6 @@ route is what makes the warm start cheaper than a new plan.
 from __future__ import annotations
 
 import logging
-import time
 
 import numpy as np
 
@@ -32,8 +31,10 @@ log = logging.getLogger("wbmp")
 BLOCKED_DEPTH = 0.025
 #: path length (m) kept clear of the blocked stretch on each side of the detour
 MARGIN = 0.6
-#: base-route search time of a repair, s (a failed repair falls back to a new seed)
-REPAIR_TIME = 0.5
+#: lattice expansions of a repair's whole-stretch search (a count, not a time, so that the
+#: same replan gives the same seed on any machine; about the 0.5 s the repair had before at
+#: ~0.2 ms a pop; a failed repair falls back to a new seed)
+REPAIR_SEARCH_EXPANSIONS = 2500
 #: metres of path per rad of turning and per rad of the largest arm joint's travel
 TURN_WEIGHT, ARM_WEIGHT = 0.3, 2.0
 
@@ -71,14 +72,14 @@ def blocked_rows(ctx, Q, depth: float = BLOCKED_DEPTH) -> np.ndarray:
     return np.minimum(base, arm) < -depth
 
 
-def repair(ctx, rest_q, margin: float = MARGIN, search_time: float = REPAIR_TIME):
+def repair(ctx, rest_q, margin: float = MARGIN, expansions: int = REPAIR_SEARCH_EXPANSIONS):
     """The rest of the old motion ``rest_q`` (K, 9) with its blocked stretch replaced.
 
     Returns
     -------
     ndarray (M, 9) or None
         Dense configurations from ``rest_q[0]`` to ``rest_q[-1]``; None when no base
-        route joins the two ends of the stretch within ``search_time`` s.
+        route joins the two ends of the stretch within ``expansions`` lattice pops.
     """
     Q = np.asarray(rest_q, float)
     bad = np.flatnonzero(blocked_rows(ctx, Q))
@@ -88,8 +89,8 @@ def repair(ctx, rest_q, margin: float = MARGIN, search_time: float = REPAIR_TIME
     a = int(np.searchsorted(s, s[bad[0]] - margin, side="right") - 1)
     b = int(np.searchsorted(s, s[bad[-1]] + margin, side="left"))
     a, b = max(a, 0), min(b, len(Q) - 1)
-    deadline = time.perf_counter() + search_time
-    route = base_route(ctx, Q[a, :3], Q[b, :3], SeedOptions(), deadline=deadline)
+    opts = SeedOptions(max_expansions=int(expansions))
+    route = base_route(ctx, Q[a, :3], Q[b, :3], opts)
     if route is None or len(route) < 2:
         # a seed along the 2-D route alone (headings along it, the footprint not fitted)
         # made IPOPT fail after 100+ iterations in 3 of 4 such replans: leave it to the planner
