@@ -19,6 +19,7 @@ from wbmp.planning.verify.coal_check import MotionVerifier
 from wbmp.problem import load_problem
 from wbmp.robot import load_robot
 from wbmp.run import run
+from wbmp.run.recovery import TRIES, WAIT_FRAMES
 from wbmp.schemas.events import obstacles_at
 
 DYN = Path(__file__).resolve().parents[1] / "problems" / "dynamic"
@@ -81,7 +82,12 @@ def _check_continuous_within_limits(robot, result):
 def test_door_closing_ends_unreachable_at_rest_and_clear(door_run, robot):
     r = door_run
     assert r.status == "unreachable_goal" and not r.success
-    assert len(r.replans) == 1 and r.replans[0].status == "unreachable_goal"
+    # the failed replan stops the robot; it ends only after the counted tries at rest
+    assert [x.status for x in r.replans] == ["unreachable_goal"] * (1 + len(TRIES))
+    assert [x.tried for x in r.replans] == ["", *(t.name for t in TRIES)]
+    assert [x.action for x in r.replans] == ["stopped", *["failed"] * (len(TRIES) - 1), "ended"]
+    assert all(t.name in r.message for t in TRIES)
+    assert r.trajectory.t[-1] - r.replans[0].t > WAIT_FRAMES / 5.0  # it waited at rest
     assert np.abs(r.trajectory.qd[-1]).max() < 1e-9  # the robot is at rest
     door_x = 5.0
     assert r.trajectory.q[-1, 0] < door_x - 0.7  # stopped before the door

@@ -138,7 +138,7 @@ class Planner:
                     nlp.solver_with(warm, REPLAN_MAX_ITER)
         return time.perf_counter() - t0
 
-    def plan_warm(self, problem, world, warm: WarmStart, index=None) -> Solution:
+    def plan_warm(self, problem, world, warm: WarmStart, index=None, options=None) -> Solution:
         """Plan ``problem`` (its start: a state at rest) in ``world``, reusing an old motion.
 
         The replan's planning step (:mod:`wbmp.run.replan`), in the order of
@@ -156,11 +156,13 @@ class Planner:
         and a replan is timed). ``metrics.extra["warm_start"]`` says which step gave the
         result: ``"seed"``, ``"old_goal"``, ``"new_goal"`` or ``"early"``.
         ``index``: the world's :class:`~wbmp.planning.index.WorldIndex` (see :meth:`plan`).
+        ``options``: :class:`PlannerOptions` for this replan only (a run's recovery tries
+        widen the search, :mod:`wbmp.run.recovery`); None: the planner's.
         """
         robot = self.robot_for(problem)
         index = index if index is not None else self.index_for(world)
         clock = StageClock(None)
-        att = make_attempt(problem, robot, index, self.options, clock)
+        att = make_attempt(problem, robot, index, options or self.options, clock)
         sol, used = plan_warm_attempt(att, warm)
         sol.metrics.extra["warm_start"] = used
         sol.world, sol.problem_spec = index.world, problem

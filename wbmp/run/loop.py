@@ -17,9 +17,12 @@ Timeline (simulated time ``t``, docs/design.md §3.2 / §4.1):
    up to ``DRIVE_ON`` s further along it: the robot keeps driving while the replan
    runs (:mod:`wbmp.run.handover`). Only a lost free space triggers, and a failed
    replan leaves an old motion that only grazes the map far ahead going on
-   (:mod:`wbmp.run.policy`). A failed replan ends the run with the robot at
-   rest and the planner's status (a closed door: ``unreachable_goal``).
-4. The run ends when the commanded motion ends (``solved``) or after a failed replan.
+   (:mod:`wbmp.run.policy`). Any other failed replan stops the robot on its path;
+   at rest it takes new frames and tries again, wider each time
+   (:mod:`wbmp.run.recovery`: a wider search, backing out along the executed path,
+   further goals, waiting), a counted number of tries.
+4. The run ends when the commanded motion ends (``solved``) or after the last try
+   failed, at rest, with its status (a closed door: ``unreachable_goal``).
 
 Afterwards the encoder-odometry tracking controller executes the stitched commanded
 motion (``executed``) and coal checks it against the true scene at every sample time.
@@ -42,6 +45,7 @@ from wbmp.problem import load_problem
 from wbmp.run.handover import Handover, first_collision, handover, stop_time_bound
 from wbmp.run.motion_check import MotionCheck
 from wbmp.run.policy import TriggerGate, old_motion_holds
+from wbmp.run.recovery import TRIES, at_rest, back_out, try_options
 from wbmp.run.replan import replan
 from wbmp.run.result import ReplanRecord, RunResult, replan_stages
 from wbmp.run.stitch import join, sample_index
@@ -77,6 +81,78 @@ def _hit_dominant(grid) -> None:
     would drive into a box it saw once. While moving, one hit is enough to avoid.
     """
     grid.use_sensor_model(RUN_P_HIT, RUN_P_MISS)
+
+
+class _Senses:
+    """The robot's frames during a run: render, fuse, update the check and the index."""
+
+    def __init__(self, scene, robot, fusion, check, index, result, noise):
+        self.scene, self.robot, self.fusion, self.check = scene, robot, fusion, check
+        self.index, self.result, self.noise = index, result, noise
+        self.seed = int(result.problem.options.seed)
+        #: perf_counter when the last frame's fusion began (a replan's latency starts there)
+        self.t0 = time.perf_counter()
+
+    def frame(self, q, t: float, k: int):
+        """Take and fuse the frame of time ``t`` (s) from configuration ``q`` (9,), the
+        ``k``-th of the run (its noise seed); returns the ChangedRegion."""
+        seed = self.seed + 1000 + k
+        depth, T = robot_frame(self.scene, self.robot, q, t, seed=seed, noise=self.noise)
+        self.t0 = time.perf_counter()
+        region = self.fusion.integrate(depth, T, shadow=SHADOW_DEPTH)
+        self.result.timings.append({"fuse_s": time.perf_counter() - self.t0, "check_s": 0.0})
+        self.check.update(region)
+        if region.changed:  # the planner's costmap, verifier mesh and contexts are stale
+            self.index.map_changed(self.check.costmap)
+        return region
+
+
+def recover(planner, problem, current, old, h, traj, eyes, period, limits):
+    """The counted tries at rest after a failed replan (:mod:`wbmp.run.recovery`).
+
+    ``old``: the motion that was being replaced (its rest from sample ``h`` is the warm
+    seed), ``traj``: the stitched motion so far, ending at rest. Returns ``(traj, new)``:
+    the stitched motion (with the time waited at rest, any back-out and ``new``'s motion
+    when it succeeded) and the last try's Solution.
+    """
+    robot, result = planner.robot_for(problem), eyes.result
+    dt = float(problem.options.sample_dt)
+    new = None
+    for n, tr in enumerate(TRIES, 1):
+        for _ in range(tr.frames):
+            traj = at_rest(traj, 1, period, robot)
+            t = float(traj.t[-1])
+            eyes.frame(traj.q[-1], t, int(round(t / period)))
+        t0 = eyes.t0  # the latency of a try: from its last frame's fusion on
+        note = ""
+        if tr.back_out:
+            back = back_out(traj, eyes.check, limits, robot, dt)
+            if back is not None:
+                traj = join(traj, len(traj.t) - 1, back, robot)
+                note = f", backed out {back.duration:.1f} s along the executed path"
+        q = traj.q[-1]
+        new = replan(
+            planner,
+            dataclasses.replace(current, trajectory=old),
+            eyes.check.world,
+            float(old.t[h]),
+            q,
+            np.zeros(9),
+            problem=problem,
+            index=eyes.index,
+            options=try_options(planner.options, tr),
+        )
+        lat = time.perf_counter() - t0
+        why = f"recovery try {n}/{len(TRIES)} at rest: {tr.name}{note}"
+        log.info("t = %.2f s: %s: %s", traj.t[-1], why, new.status)
+        stages = replan_stages(new, **result.timings[-1], latency_s=lat)
+        act = "taken" if new.success else "failed"
+        result.replans.append(
+            ReplanRecord(traj.t[-1], why, lat, new.status, new, stages, act, tr.name)
+        )
+        if new.success:
+            return join(traj, len(traj.t) - 1, new.trajectory, robot), new
+    return traj, new
 
 
 def run(
@@ -126,31 +202,25 @@ def run(
         return result
     check = MotionCheck(robot, planner_kinematics(robot), world)
     index.use_costmap(check.costmap)
-    fusion = MapFusion(world)
+    eyes = _Senses(scene, robot, MapFusion(world), check, index, result, noise)
     period = 1.0 / float(problem.world.sensing.rate)
     limits = problem.options.limits.apply(robot.limits)
     dt = float(problem.options.sample_dt)
-    seed = int(problem.options.seed)
     current = sol
     traj = sol.trajectory
-    status, message, k = "solved", "", 1
+    status, message, k, triggers = "solved", "", 1, 0
     gate = TriggerGate()  # docs/replanning.md: only a lost free space triggers
     while k * period <= traj.duration + 1e-9:
         tk = k * period
         i = sample_index(traj, tk)
-        depth, T = robot_frame(scene, robot, traj.q[i], tk, seed=seed + 1000 + k, noise=noise)
-        t0 = time.perf_counter()
-        region = fusion.integrate(depth, T, shadow=SHADOW_DEPTH)
-        t1 = time.perf_counter()
-        check.update(region)
+        region = eyes.frame(traj.q[i], tk, k)
+        t0 = eyes.t0
         gate.observe(region)
-        if region.changed:  # the planner's costmap, verifier mesh and contexts are stale
-            index.map_changed(check.costmap)
         rows = np.arange(i, len(traj.t), check_stride)
         per, base = check.clearances(traj.q[rows])
         j = int(np.argmin(per))
         clr, part = float(per[j]), ("base" if base[j] else "arm")
-        result.timings.append({"fuse_s": t1 - t0, "check_s": time.perf_counter() - t1})
+        result.timings[-1]["check_s"] = time.perf_counter() - t0 - result.timings[-1]["fuse_s"]
         k += 1
         if clr >= TRIGGER_CLEARANCE:
             gate.clear()
@@ -162,9 +232,10 @@ def run(
         if clr > -GRAZE_DEPTH and t_first - traj.t[i] > GRAZE_HORIZON:
             log.debug("t = %.2f s: a graze (%+.3f m) at %.2f s; looking again", tk, clr, t_first)
             continue
-        if len(result.replans) >= MAX_REPLANS:
+        if triggers >= MAX_REPLANS:
             status, message = "infeasible", f"gave up after {MAX_REPLANS} replans"
             break
+        triggers += 1
         t_deep = traj.t[rows[j]]
         trigger = (
             f"remaining motion ({first_part or part}) closer than {TRIGGER_CLEARANCE:+.3f} m "
@@ -206,10 +277,17 @@ def run(
             gate.judge(clr)
             continue
         gate.clear()  # the new motion is planned on this map
+        old = traj
         traj = join(traj, h, new.trajectory, robot)
-        if not new.success:
-            status, message = new.status, f"replan at t = {traj.t[h]:.2f} s: {new.message}"
-            break
+        if not new.success:  # at rest, clear of the map: try again (wbmp.run.recovery)
+            result.replans[-1].action = "stopped"
+            traj, new = recover(planner, problem, current, old, h, traj, eyes, period, limits)
+            if not new.success:
+                result.replans[-1].action = "ended"
+                status, message = new.status, f"replan at t = {old.t[h]:.2f} s: {new.message}"
+                message += f"; then {len(TRIES)} tries at rest ({', '.join(t.name for t in TRIES)})"
+                break
+            k = int(np.floor(float(traj.t[-1] - new.trajectory.duration) / period + 1e-9)) + 1
         current = new
     result.trajectory = traj
     result.world = world

@@ -43,7 +43,7 @@ def _problem_from(problem, q):
 
 
 def replan(
-    planner, solution, world, t: float, q, qd, problem=None, stop=None, index=None
+    planner, solution, world, t: float, q, qd, problem=None, stop=None, index=None, options=None
 ) -> Solution:
     """A Solution that starts at state (``q``, ``qd``) at time ``t`` of ``solution``.
 
@@ -63,6 +63,8 @@ def replan(
         :func:`wbmp.run.braking.brake_along` from the sample at ``t``, when known.
     index : wbmp.planning.index.WorldIndex, optional
         The index of ``world`` the caller keeps up to date (a run's).
+    options : wbmp.planning.planner.PlannerOptions, optional
+        For this replan only (:mod:`wbmp.run.recovery`'s wider searches).
 
     Returns
     -------
@@ -101,7 +103,7 @@ def replan(
         sub = sub.with_options(clearance=c)
     t0 = time.perf_counter()
     warm = WarmStart(goal=rest_q[-1], seed=seed_from_rest(rest_q), end_clearance=end)
-    new = planner.plan_warm(sub, world, warm, index=index)
+    new = planner.plan_warm(sub, world, warm, index=index, options=options)
     latency = time.perf_counter() - t0
     extra = {
         "brake_time_s": float(brake.duration),

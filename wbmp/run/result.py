@@ -22,7 +22,9 @@ class ReplanRecord:
     change, the planner's stages (``map``, ``goal``, ``seed``, ``optimise``,
     ``time_parameterise``, ``verify``) and ``other`` (braking, stitching, the rest).
     ``action``: what the run did with the answer (``taken``; ``kept_old``: a failed
-    replan left the still valid old motion going on; ``ended``: the run ended with it)
+    replan left the still valid old motion going on; ``stopped``: it failed, the robot
+    stopped and the tries at rest began; ``failed``: a try at rest failed; ``ended``:
+    the last try failed and the run ended with it)
     and ``tried``: the recovery try it was (``""``: a replan on a trigger; see
     :mod:`wbmp.run.recovery`).
     """

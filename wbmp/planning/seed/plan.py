@@ -119,7 +119,8 @@ def plan_seed_split(
     opts = opts or SeedOptions()
     goal_base = q_goal[:3].copy()
     goal_base[2] = q_start[2] + np.angle(np.exp(1j * (goal_base[2] - q_start[2])))
-    key = (id(ctx), q_start[:3].tobytes(), goal_base.tobytes(), ctx.clearance)
+    budget = (opts.max_expansions, opts.n_headings)  # a wider search is another search
+    key = (id(ctx), q_start[:3].tobytes(), goal_base.tobytes(), ctx.clearance, budget)
     hit = _ROUTES.get(key)
     if hit is None or hit[0] is not ctx:  # the same drive, seeded again for another unfolding
         _ROUTES.clear()

@@ -1,0 +1,40 @@
+"""A failed replan never ends a run while the robot is safe (docs/replanning.md).
+
+dyn_1_001: a box closes the 1.1 m passage where the base must turn; the replan from
+where the robot stopped finds no base route. At rest, the counted tries
+(:data:`wbmp.run.recovery.TRIES`) go on until one reaches the goal; the stitched
+motion stays continuous, within the limits, and clear of the true scene.
+(The closed door's bounded tries, ending ``unreachable_goal``: tests/test_run.py.)
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from wbmp.robot import load_robot
+from wbmp.run import run
+from wbmp.run.recovery import TRIES
+
+BENCH = Path(__file__).resolve().parents[1] / "problems" / "bench_dynamic"
+
+
+def test_a_passage_closed_at_a_turn_is_passed_after_tries_at_rest():
+    r = run(BENCH / "dyn_1_001.yaml")
+    assert r.status == "solved", r.message
+    stopped = [x for x in r.replans if x.action == "stopped"]
+    assert stopped, "the replan from where the robot stopped finds no route"
+    tries = [x for x in r.replans if x.tried]
+    assert tries and tries[-1].status == "solved" and tries[-1].action == "taken"
+    assert len(tries) <= len(TRIES) * len(stopped)
+    assert [x.tried for x in tries][: len(tries)] == [t.name for t in TRIES][: len(tries)]
+    assert r.min_true_clearance > 0.0  # coal against the true scene at every sample time
+    tr = r.trajectory
+    dt = np.diff(tr.t)
+    np.testing.assert_allclose(dt, dt[0], atol=1e-9)
+    fd = np.diff(tr.q, axis=0)  # positions integrate the velocities across every join
+    assert np.abs(fd - 0.5 * (tr.qd[1:] + tr.qd[:-1]) * dt[:, None]).max() < 5e-3
+    lim = r.problem.options.limits.apply(load_robot("robuter_ulm").limits)
+    assert np.abs(np.diff(tr.base_cmd.v) / dt).max() <= 1.1 * lim.base_accel
+    assert np.abs(tr.base_cmd.v).max() <= 1.01 * lim.base_speed

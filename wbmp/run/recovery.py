@@ -1,0 +1,126 @@
+"""What a run does at rest after a failed replan: counted tries before it gives up.
+
+A failed replan brakes the robot to rest on its path, clear of the map; a robot at
+rest is safe, so the run does not end there. It takes new frames at rest (later
+frames from a standstill see the change better) and tries again, each try wider
+than the last (:data:`TRIES`, a count, never a time):
+
+1. ``again``: the same replan after a few new frames;
+2. ``wider``: a wider base-route search (:data:`WIDE_EXPANSIONS` lattice expansions,
+   :data:`WIDE_HEADINGS` headings) and more goal candidates;
+3. ``back_out``: drive back along the executed path (up to :data:`BACK_OUT_M` m of it
+   that the map keeps clear) and replan, wide, from there: a robot that stopped at a
+   tight spot often turns where it came from;
+4. ``further_goals``: many more goal candidates (goal configurations further from
+   the first ranked), wide;
+5. ``wait``: wait :data:`WAIT_FRAMES` frames for a change to pass, then wide again.
+
+The run ends with a status only after the last try failed; ``run.json``'s
+``replans`` list holds every try (``tried``: its name) with its status.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from wbmp.planning.seed.repair import path_length, resample
+from wbmp.planning.timing.robust import time_parameterise_robust
+from wbmp.run.stitch import make_trajectory
+
+#: lattice expansions of a wide search (the planner's default is 2500)
+WIDE_EXPANSIONS = 10000
+#: heading bins of a wide search (turns in place every 11.25°)
+WIDE_HEADINGS = 32
+#: goal candidates of a wide try / of the further goals try (the planner's default is 3)
+WIDE_CANDIDATES, FAR_CANDIDATES = 5, 12
+#: path length (m, weighted as :func:`wbmp.planning.seed.repair.path_length`) backed out
+BACK_OUT_M = 0.8
+#: frames taken at rest before the wait try (at 5 Hz: 2 s)
+WAIT_FRAMES = 10
+
+
+@dataclass(frozen=True)
+class Try:
+    """One recovery try.
+
+    Attributes
+    ----------
+    name : str
+    frames : int
+        Frames taken at rest before it (the simulated time passes, the map updates).
+    wide : bool
+        Search with :data:`WIDE_EXPANSIONS` and :data:`WIDE_HEADINGS`.
+    candidates : int or None
+        Goal candidates (None: the planner's).
+    back_out : bool
+        Drive back along the executed path first.
+    """
+
+    name: str
+    frames: int = 1
+    wide: bool = False
+    candidates: int | None = None
+    back_out: bool = False
+
+
+#: the tries, in order (the run gives up after the last)
+TRIES = (
+    Try("again", frames=3),
+    Try("wider", wide=True, candidates=WIDE_CANDIDATES),
+    Try("back_out", wide=True, candidates=WIDE_CANDIDATES, back_out=True),
+    Try("further_goals", wide=True, candidates=FAR_CANDIDATES),
+    Try("wait", frames=WAIT_FRAMES, wide=True, candidates=WIDE_CANDIDATES),
+)
+
+
+def try_options(options, tr: Try):
+    """The planner's ``options`` (PlannerOptions) widened as ``tr`` asks."""
+    changes = {}
+    if tr.wide:
+        changes["seed"] = dataclasses.replace(
+            options.seed,
+            max_expansions=max(options.seed.max_expansions, WIDE_EXPANSIONS),
+            n_headings=max(options.seed.n_headings, WIDE_HEADINGS),
+        )
+    if tr.candidates is not None:
+        changes["max_candidates"] = max(options.max_candidates, int(tr.candidates))
+    return dataclasses.replace(options, **changes)
+
+
+def at_rest(traj, frames: int, period: float, robot):
+    """``traj`` (ending at rest) held still for ``frames`` sensing periods more."""
+    dt = float(traj.t[1] - traj.t[0]) if len(traj.t) > 1 else 0.01
+    n = int(round(frames * period / dt))
+    q = np.repeat(traj.q[-1:], len(traj.t) + n, axis=0)
+    q[: len(traj.t)] = traj.q
+    qd = np.zeros_like(q)
+    qdd = np.zeros_like(q)
+    qd[: len(traj.t)], qdd[: len(traj.t)] = traj.qd, traj.qdd
+    return make_trajectory(float(traj.t[0]), dt, q, qd, qdd, robot)
+
+
+def back_out(traj, check, limits, robot, dt: float, length: float = BACK_OUT_M):
+    """A motion (Trajectory from rest to rest) back along ``traj``'s path from its end,
+    up to ``length`` m of path that keeps clear of the map (``check``:
+    :class:`wbmp.run.motion_check.MotionCheck`), or None when none does."""
+    Q = np.asarray(traj.q, float)[::-1]
+    s = path_length(Q)
+    k = int(np.searchsorted(s, length, side="right"))
+    Q = Q[: max(k, 1)]
+    per, _ = check.clearances(Q)
+    bad = np.flatnonzero(per < 0.0)
+    if bad.size:
+        Q = Q[: bad[0]]
+    s = path_length(Q) if len(Q) > 1 else np.zeros(1)
+    if len(Q) < 2 or s[-1] < 0.1:
+        return None
+    knots = resample(Q, max(4, int(np.ceil(s[-1] / 0.05)) + 1))
+    timed = time_parameterise_robust(knots, limits, robot, dt)
+    if not timed.ok:
+        return None
+    qd = np.asarray(timed.qd, float).copy()
+    qd[0] = qd[-1] = 0.0
+    return make_trajectory(0.0, dt, timed.q, qd, timed.qdd, robot)
