@@ -137,9 +137,11 @@ def solve_reach(
     margin=REACH_MARGIN,
     extra_constraints=(),
     gridpoints=None,
+    sd_start=0.0,
 ):
-    """Reachability TOPP-RA in NumPy (:mod:`~wbmp.planning.timing.reachability`), rest to rest,
-    under the rows of :func:`~wbmp.planning.timing.stage_rows.limit_rows`.
+    """Reachability TOPP-RA in NumPy (:mod:`~wbmp.planning.timing.reachability`), from path
+    speed ``sd_start`` (ṡ at s = 0; 0: at rest) to rest, under the rows of
+    :func:`~wbmp.planning.timing.stage_rows.limit_rows`.
 
     Same arguments and returns as :func:`solve_toppra` (``n_grid`` None: the breakpoints);
     ``extra_constraints`` are toppra constraint objects, turned into rows.
@@ -150,7 +152,7 @@ def solve_reach(
     if extra_constraints:
         more = toppra_rows(extra_constraints, path.spline, ss)
         A, B, G = (np.hstack([m, e]) for m, e in zip((A, B, G), more, strict=True))
-    res = solve_stages(np.diff(ss), A, B, G)
+    res = solve_stages(np.diff(ss), A, B, G, x_start=float(sd_start) ** 2)
     elapsed = time.perf_counter() - t0
     if not res.ok:
         return ss, None, f"TOPP-RA found no parameterisation ({res.message})", elapsed

@@ -21,6 +21,7 @@ gridpoints. Limits are scaled by ``margin`` (0.995 reach, 0.99 toppra).
 
 from __future__ import annotations
 
+import functools
 import logging
 from dataclasses import dataclass
 
@@ -154,6 +155,20 @@ def stage_excess(path: GeometricPath, ss, sd, limits, half_track, fractions=(0.2
     return worst
 
 
+#: largest relative distance of a start velocity from the path's start tangent
+START_TANGENT_TOL = 1e-3
+
+
+def start_path_speed(path: GeometricPath, qd) -> tuple[float, float]:
+    """``(ṡ, err)``: the path speed at s = 0 whose velocity ``q'(0) ṡ`` is nearest to
+    ``qd`` (9,) (least squares, ṡ >= 0) and the relative distance ``|q'(0) ṡ - qd| / |qd|``."""
+    qd = np.asarray(qd, float)
+    _, qs, _ = path_at(path.spline, np.zeros(1))
+    qs = qs[0]
+    sd = max(0.0, float(qs @ qd) / float(qs @ qs))
+    return sd, float(np.linalg.norm(qs * sd - qd) / max(np.linalg.norm(qd), 1e-12))
+
+
 def stage_times(ss, sd):
     """Times t_i at the gridpoints and constant path accelerations u_i per stage.
 
@@ -185,7 +200,8 @@ def sample_times(duration, dt):
 
 
 def sample_trajectory(path: GeometricPath, ss, sd, dt):
-    """Closed-form samples of the constant-s̈-per-stage trajectory.
+    """Closed-form samples of the constant-s̈-per-stage trajectory (``sd[0]``: the start
+    path speed, 0 at rest; it ends at rest).
 
     Returns
     -------
@@ -199,7 +215,7 @@ def sample_trajectory(path: GeometricPath, ss, sd, dt):
     s = np.clip(ss[i] + sd[i] * tau + 0.5 * u[i] * tau**2, ss[i], ss[i + 1])
     sdot = np.maximum(sd[i] + u[i] * tau, 0.0)
     s[-1] = ss[-1]
-    sdot[[0, -1]] = 0.0
+    sdot[0], sdot[-1] = sd[0], 0.0
     q, qs, qss = path_at(path.spline, s)
     qd = qs * sdot[:, None]
     qdd = qs * u[i][:, None] + qss * (sdot**2)[:, None]
@@ -219,8 +235,10 @@ def time_parameterise(
     extra_constraints=(),
     refine=3,
     backend="reach",
+    qd_start=None,
 ) -> TimingResult:
-    """Fastest rest-to-rest trajectory along the knots under all robot limits.
+    """Fastest trajectory along the knots under all robot limits, from rest (or from
+    ``qd_start``) to rest.
 
     Parameters
     ----------
@@ -248,6 +266,10 @@ def time_parameterise(
         gridpoints (:func:`stage_excess`) are split and TOPP-RA is re-run.
     backend : str
         ``"reach"`` (:func:`solve_reach`, default) or ``"toppra"`` (:func:`solve_toppra`).
+    qd_start : array_like (9,) or None
+        Start velocity (SI): the motion takes over from a moving state. It must lie
+        along the path's start tangent (:func:`start_path_speed`); ``"reach"`` only.
+        None: from rest.
 
     Returns
     -------
@@ -286,6 +308,14 @@ def time_parameterise(
         )
     solve = BACKENDS[backend]
     path = build_path(path_q, half_track, n_sub=n_sub)
+    if qd_start is not None and np.abs(np.asarray(qd_start, float)).max() > 0.0:
+        if backend != "reach":
+            raise InputError("qd_start needs the 'reach' backend", field="qd_start")
+        sd0, err = start_path_speed(path, qd_start)
+        if err > START_TANGENT_TOL:
+            msg = f"the start velocity leaves the path's tangent by {err:.3g} (relative)"
+            return _failure(INFEASIBLE, msg, path)
+        solve = functools.partial(solve_reach, sd_start=sd0)
     n = None if gridpoints is None else int(gridpoints)
     if backend == "reach":
         check = REACH_CHECK
