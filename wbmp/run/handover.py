@@ -11,8 +11,10 @@ ends, and the robot comes to rest where the map leaves it at least as much room 
 where braking at once would (a tighter spot made a replan of dyn_1_001 find no way
 out). Otherwise it brakes at once (the handover is the trigger).
 
-The new motion still starts at rest: the optimiser and the timing stage plan from a
-state at rest, and blending into the new motion at speed is not done.
+The new motion still starts at rest. The timing stage can take over at speed
+(``time_parameterise(qd_start=...)``, a start velocity along the path's tangent), but
+the optimiser does not yet hold the new path's start tangent to the moving state's
+velocity, so a run does not blend into the new motion at speed.
 """
 
 from __future__ import annotations
