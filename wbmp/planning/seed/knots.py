@@ -13,16 +13,11 @@ from __future__ import annotations
 
 import numpy as np
 
-#: knot counts the planner uses (the NLP is built once per count and process); 20 for
-#: short, simple motions (tuned on the dev split problems/bench/bench_s1_000-029: at 20 knots
-#: the optimiser's median on motions under 3 m of base travel fell 0.20 -> 0.15 s with 90/90
-#: judged solves; see docs/optimiser.md)
-KNOT_COUNTS = (20, 40, 60, 80)
-#: base travel (m) and arm joint travel (rad) per knot interval (ARM_SPACING tuned with
-#: KNOT_COUNTS, same problems; the exact verification and its refinement round catch a
-#: contact between coarse knots)
+#: knot counts the planner uses (the NLP is built once per count and process)
+KNOT_COUNTS = (40, 60, 80)
+#: base travel (m) and arm joint travel (rad) per knot interval
 BASE_SPACING = 0.2
-ARM_SPACING = 0.2
+ARM_SPACING = 0.1
 #: m of base travel per rad of turning in place
 TURN_WEIGHT = 0.3
 
