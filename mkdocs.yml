@@ -54,14 +54,11 @@ plugins:
             filters: ["!^_"]
             heading_level: 2
 
-# Pages other branches add (judge, rosbag, serve, architecture, benchmark method) are in the
-# nav before they exist: a missing nav target (and a page not in the nav) is reported at
-# "info" level, so `mkdocs build --strict` passes with or without them. Links *inside* pages
-# (files and anchors) stay strict.
+# Every page is in the nav and every nav entry exists (`mkdocs build --strict` fails otherwise).
 validation:
   nav:
-    not_found: info
-    omitted_files: info
+    not_found: warn
+    omitted_files: warn
   links:
     not_found: warn
     anchors: warn
@@ -100,6 +97,6 @@ nav:
       - wbmp.solution: api/solution.md
       - wbmp.planning: api/planning.md
       - wbmp.run: api/run.md
-      - wbmp.perception.world: api/world.md
+      - The world and the judge: api/world.md
       - wbmp.robot: api/robot.md
       - wbmp.errors: api/errors.md
