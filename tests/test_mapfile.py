@@ -13,9 +13,11 @@ from wbmp.errors import InputError
 from wbmp.perception import build_world
 from wbmp.perception.costmap import BaseCostmap
 from wbmp.perception.mapfile import load_map
-from wbmp.perception.world_cache import WorldCache, world_key
+from wbmp.perception.world_cache import world_key
 from wbmp.perception.world_map import sdf_mask
+from wbmp.planning.index import IndexedWorlds
 from wbmp.problem import load_problem
+from wbmp.robot import load_robot
 
 DATA = Path(__file__).parent / "data"
 
@@ -114,9 +116,10 @@ def test_one_world_per_map_source(house):
     p1 = load_problem(house)
     p2 = p1.with_goal(base=(1.5, 0.5, None))  # another goal in the same map
     assert world_key(p1) == world_key(p2)
-    cache = WorldCache()
-    w1, built1 = cache.get(p1)
-    w2, built2 = cache.get(p2)
+    cache = IndexedWorlds()
+    robot = load_robot(p1.robot_path)
+    w1, built1 = cache.get(p1, robot)
+    w2, built2 = cache.get(p2, robot)
     assert built1 and not built2 and w1 is w2 and cache.builds == 1
     # another resolution is another world
     assert world_key(p1.with_world(resolution=0.1)) != world_key(p1)
@@ -125,7 +128,7 @@ def test_one_world_per_map_source(house):
     data = bytearray(pgm.read_bytes())
     data[-10] = 255 - data[-10]
     pgm.write_bytes(bytes(data))
-    w3, built3 = cache.get(p1)
+    w3, built3 = cache.get(p1, robot)
     assert built3 and w3 is not w1
 
 

@@ -1,4 +1,4 @@
-"""``--bag PATH`` (DESIGN.md §4.3): the plan read back from the ROS 2 bag is the solution.
+"""``--bag PATH`` (docs/design.md §4.3): the plan read back from the ROS 2 bag is the solution.
 
 The bundled bag problem (problems/kinect_room_bag.yaml: the kinect_room frames as a ROS 1
 bag written by another tool) is planned through the CLI; the bag is read with
@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parents[1]
 BAG_PROBLEM = ROOT / "problems" / "kinect_room_bag.yaml"
 ROS2_SHARED = ROOT / "tests" / "data" / "rosbags" / "kinect_room_32fc1_ros2"
 NINE = ["base_x", "base_y", "base_theta", *(f"ulm_q{i}" for i in range(1, 7))]
-TYPES = {  # DESIGN.md §4.3
+TYPES = {  # docs/design.md §4.3
     "/wbmp/arm_trajectory": "trajectory_msgs/msg/JointTrajectory",
     "/cmd_vel": "geometry_msgs/msg/Twist",
     "/wbmp/wheel_speeds": "sensor_msgs/msg/JointState",

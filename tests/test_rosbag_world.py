@@ -1,4 +1,4 @@
-"""``world.rosbag`` (DESIGN.md §3.3): a room mapped from a ROS bag equals it mapped from files.
+"""``world.rosbag`` (docs/design.md §3.3): a room mapped from a ROS bag equals it mapped from files.
 
 Real frames only: the 5 slambook2 Kinect frames (problems/data/kinect_room) and the 5
 Redwood frames (tests/data/redwood), with their real camera poses published as tf; the

@@ -5,7 +5,7 @@ overrides, returning a plain record that carries the solution JSON), so it runs
 unchanged in this process, in worker processes or on Dask workers
 (:func:`wbmp.bench.executor.run_tasks`). Each process keeps one
 :class:`wbmp.planning.Planner`, whose world cache
-(:class:`wbmp.perception.world_cache.WorldCache`, keyed by
+(:class:`wbmp.planning.index.IndexedWorlds`, keyed by
 :func:`~wbmp.perception.world_cache.world_key`) builds each world once: problems
 that imply the same world (same ``world:`` section and data-file contents)
 reuse it and its index.

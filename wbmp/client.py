@@ -58,7 +58,7 @@ def _body(problem) -> tuple[bytes, str]:
 
 
 def plan(url: str, problem, timeout: float = 120.0) -> dict:
-    """Plan ``problem`` on the server at ``url``; the solution (DESIGN.md §4) as a dict.
+    """Plan ``problem`` on the server at ``url``; the solution (docs/design.md §4) as a dict.
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""A planned motion as a ROS 2 bag (DESIGN.md §4.3), written with ``rosbags`` (no ROS needed).
+"""A planned motion as a ROS 2 bag (docs/design.md §4.3), written with ``rosbags`` (no ROS needed).
 
 Topics (``humble`` message definitions, CDR):
 
@@ -14,7 +14,7 @@ topic                      type                               content
 /wbmp/wheel_speeds         sensor_msgs/msg/JointState         per sample: ``wheel_left``,
                                                               ``wheel_right`` velocity, rad/s
 /wbmp/planned_joint_states sensor_msgs/msg/JointState         per sample: the nine joints of
-                                                              DESIGN.md §2, position + velocity
+                                                              docs/design.md §2, position + velocity
 /wbmp/base_path            nav_msgs/msg/Path                  one message: base poses
                                                               ``(x, y, 0)``, yaw theta, in
                                                               ``frame_id`` (default ``map``)
@@ -42,7 +42,7 @@ from wbmp.transforms import matrix_to_quat_wxyz, rot_z
 
 __all__ = ["TOPICS", "write_plan_bag"]
 
-#: topic -> message type (DESIGN.md §4.3)
+#: topic -> message type (docs/design.md §4.3)
 TOPICS = {
     "/wbmp/arm_trajectory": "trajectory_msgs/msg/JointTrajectory",
     "/cmd_vel": "geometry_msgs/msg/Twist",

@@ -1,4 +1,4 @@
-"""Named families of generated *changing* problems (``world.events``, DESIGN.md §3.2).
+"""Named families of generated *changing* problems (``world.events``, docs/design.md §3.2).
 
 Each family is a function ``(seed, index, out_dir) -> GeneratedProblem | None``,
 deterministic for ``(seed, index)``, built on the rooms of

@@ -20,7 +20,7 @@ Each problem is drawn from ``numpy.random.default_rng([seed, index])``:
   straight, every pose clear of the map by 5 cm).
 
 All problems of one map share its bounds and resolution, so one process builds the
-world once for all of them (:class:`wbmp.perception.world_cache.WorldCache`).
+world once for all of them (:class:`wbmp.planning.index.IndexedWorlds`).
 """
 
 from __future__ import annotations

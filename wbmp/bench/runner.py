@@ -3,7 +3,7 @@
 For each problem the runner loads the robot, builds the world **once**
 (:func:`wbmp.perception.build_world`; its time is reported as ``map_time_s``,
 never as planning time; problems with the same map source share one world per
-process, :class:`wbmp.perception.world_cache.WorldCache`) and hands the same
+process, :class:`wbmp.planning.index.IndexedWorlds`) and hands the same
 world to every planner. Each
 planner object lives for the whole process; before its first timed call it
 plans the first problem once untimed (warm-up: lazy CasADi builds, imports,

@@ -1,4 +1,5 @@
-"""``--bag PATH`` of ``wbmp solve`` and ``wbmp run``: the motion as a ROS 2 bag (DESIGN.md §4.3).
+"""``--bag PATH`` of ``wbmp solve`` and ``wbmp run``: the motion as a ROS 2 bag
+(docs/design.md §4.3).
 
 The options, their check before planning (a bad path fails in a second, not
 after the plan), and the write; the bag itself is :mod:`wbmp.plan_bag`.
@@ -13,7 +14,7 @@ from wbmp.errors import InputError
 
 def add_bag_arguments(parser) -> None:
     """Register ``--bag``, ``--bag-stamp``, ``--bag-frame`` and ``--bag-storage``."""
-    group = parser.add_argument_group("ROS 2 bag output (DESIGN.md §4.3)")
+    group = parser.add_argument_group("ROS 2 bag output (docs/design.md §4.3)")
     group.add_argument(
         "--bag", metavar="PATH", help="also write the motion as a ROS 2 bag folder here"
     )

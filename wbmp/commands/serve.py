@@ -1,4 +1,4 @@
-"""``wbmp serve``: warm planners behind HTTP (DESIGN.md §4.4), see :mod:`wbmp.serve`.
+"""``wbmp serve``: warm planners behind HTTP (docs/design.md §4.4), see :mod:`wbmp.serve`.
 
 Listens on 127.0.0.1 unless ``--host`` says otherwise; prints the URL once
 every planner process is ready; runs until Ctrl-C. Needs the ``serve`` extra

@@ -1,4 +1,5 @@
-"""``wbmp verify PROBLEM.yaml SOLUTION.json``: the judge's verdict on any motion (DESIGN.md §4.2).
+"""``wbmp verify PROBLEM.yaml SOLUTION.json``: the judge's verdict on any motion
+(docs/design.md §4.2).
 
 The document is a solution (§4: from ``wbmp solve``, a baseline or another
 planner) or a run (§4.1: ``wbmp run -o run.json``). Exit codes: 0 every check
@@ -20,8 +21,8 @@ HELP = "judge a solution or run JSON against its problem (independent of the pla
 
 def add_arguments(parser) -> None:
     """Register ``problem``, ``solution`` and ``--json``."""
-    parser.add_argument("problem", help="problem YAML file (DESIGN.md §3)")
-    parser.add_argument("solution", help="solution or run JSON file (DESIGN.md §4, §4.1)")
+    parser.add_argument("problem", help="problem YAML file (docs/design.md §3)")
+    parser.add_argument("solution", help="solution or run JSON file (docs/design.md §4, §4.1)")
     parser.add_argument("--json", action="store_true", help="print the verdict as JSON")
 
 

@@ -1,4 +1,4 @@
-"""The judge: an independent verdict on any motion for a problem (DESIGN.md §4.2).
+"""The judge: an independent verdict on any motion for a problem (docs/design.md §4.2).
 
 ``from wbmp.judge import judge, Verdict, Violation, JudgeOptions``::
 

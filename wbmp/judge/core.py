@@ -1,4 +1,4 @@
-"""``judge``: the verdict on a solution or run document (DESIGN.md §4.2).
+"""``judge``: the verdict on a solution or run document (docs/design.md §4.2).
 
 What is judged depends on what the document claims:
 
@@ -59,7 +59,7 @@ def judge(problem, doc, options: JudgeOptions = DEFAULT_OPTIONS, context=None, f
     ----------
     problem : wbmp.problem.Problem
     doc : dict
-        The document (DESIGN.md §4 / §4.1); a run has ``replans``.
+        The document (docs/design.md §4 / §4.1); a run has ``replans``.
     options : JudgeOptions
     context : JudgeContext, optional
         Built for ``problem`` when None; pass one to judge several documents of the

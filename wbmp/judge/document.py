@@ -1,4 +1,4 @@
-"""Read a solution (DESIGN.md §4) or run (§4.1) document into arrays, checking its shapes."""
+"""Read a solution (docs/design.md §4) or run (§4.1) document into arrays, checking its shapes."""
 
 from __future__ import annotations
 
@@ -8,19 +8,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from wbmp.errors import InputError
+from wbmp.robot.robot import JOINT_NAMES
 
-#: the joint order of every trajectory (DESIGN.md §2)
-JOINTS = (
-    "base_x",
-    "base_y",
-    "base_theta",
-    "ulm_q1",
-    "ulm_q2",
-    "ulm_q3",
-    "ulm_q4",
-    "ulm_q5",
-    "ulm_q6",
-)
+#: the joint order of every trajectory (docs/design.md §2)
+JOINTS = JOINT_NAMES
 
 
 @dataclass(frozen=True)

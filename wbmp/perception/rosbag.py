@@ -1,4 +1,4 @@
-"""Depth frames from a ROS recording (``world.rosbag``, DESIGN.md §3.3).
+"""Depth frames from a ROS recording (``world.rosbag``, docs/design.md §3.3).
 
 A ROS 1 ``.bag`` or a ROS 2 bag (sqlite3 or mcap) is read with ``rosbags``
 (pure Python, no ROS installation): ``sensor_msgs/Image`` depth images

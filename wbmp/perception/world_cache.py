@@ -1,4 +1,5 @@
-"""One world per map source in a process: :func:`world_key` and :class:`WorldCache`.
+"""One world per map source in a process: :func:`world_key` (the planner keeps the worlds and
+their indexes by it: :class:`wbmp.planning.index.IndexedWorlds`).
 
 Many problems in one house imply the same world. :func:`world_key` hashes
 everything :func:`wbmp.perception.build_world` reads — the ``world:`` spec with
@@ -14,14 +15,8 @@ from __future__ import annotations
 
 import hashlib
 import json
-import logging
-import time
-from collections import OrderedDict
 
-from wbmp.perception.build import build_world
 from wbmp.perception.mapfile import file_sha256, source_digest, source_files
-
-log = logging.getLogger("wbmp")
 
 #: world fields that name files (replaced by content hashes in the key)
 _PATH_FIELDS = ("occupancy_map", "map")
@@ -47,41 +42,3 @@ def world_key(problem) -> str:
             d["_start_base"] = [float(v) for v in problem.start.base]
     text = json.dumps(d, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()
-
-
-class WorldCache:
-    """The last ``maxsize`` worlds built in this process, keyed by :func:`world_key`.
-
-    Parameters
-    ----------
-    maxsize : int
-        Worlds kept (a 25 × 25 m house at 5 cm with its index is ~0.3 GB).
-    """
-
-    def __init__(self, maxsize: int = 2):
-        if int(maxsize) < 1:
-            raise ValueError(f"WorldCache: maxsize must be >= 1, got {maxsize}")
-        self.maxsize = int(maxsize)
-        self._worlds: OrderedDict = OrderedDict()
-        self.hits = 0
-        self.builds = 0
-
-    def get(self, problem, robot=None, progress=None):
-        """``(world, built)``: the world of ``problem``, built only when not cached."""
-        key = world_key(problem)
-        if key in self._worlds:
-            self._worlds.move_to_end(key)
-            self.hits += 1
-            log.info("%s: world reused (built once for this map source)", problem.name)
-            return self._worlds[key], False
-        t = time.perf_counter()
-        world = build_world(problem, robot, progress=progress)
-        self.builds += 1
-        log.info("%s: world built in %.2f s", problem.name, time.perf_counter() - t)
-        self._worlds[key] = world
-        while len(self._worlds) > self.maxsize:
-            self._worlds.popitem(last=False)
-        return world, True
-
-    def __len__(self) -> int:
-        return len(self._worlds)

@@ -38,7 +38,7 @@ def true_clearances(robot, scene, t, Q, stride: int = 1, far: float = 0.5) -> np
 
 
 #: penetration (m) below which a sample counts as touching the true scene, not entering it
-#: (the judge's stated numerical tolerance, DESIGN.md §4.2)
+#: (the judge's stated numerical tolerance, docs/design.md §4.2)
 CONTACT_TOL = 2e-4
 
 

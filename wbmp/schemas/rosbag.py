@@ -1,4 +1,4 @@
-"""``world.rosbag`` of the problem schema (DESIGN.md §3.3): a ROS recording of depth images.
+"""``world.rosbag`` of the problem schema (docs/design.md §3.3): a ROS recording of depth images.
 
 Only the fields are checked here (the path exists and is a bag, topics are
 names, numbers are in range); what the bag holds is checked when it is read
@@ -71,7 +71,7 @@ def topic_name(value, name) -> str:
 
 @dataclass(frozen=True, eq=False)
 class RosbagSpec(Spec):
-    """Depth images and camera poses from a ROS bag (DESIGN.md §3.3).
+    """Depth images and camera poses from a ROS bag (docs/design.md §3.3).
 
     Attributes
     ----------
@@ -82,7 +82,7 @@ class RosbagSpec(Spec):
         ``sensor_msgs/Image`` topic, 16UC1 (mm) or 32FC1 (m).
     camera_info_topic : str or None
         ``sensor_msgs/CameraInfo`` topic whose K gives the intrinsics; None: the
-        Kinect v1 model (DESIGN.md §2).
+        Kinect v1 model (docs/design.md §2).
     world_frame : str
         tf frame the map is built in (default ``odom``, REP 105).
     every : int

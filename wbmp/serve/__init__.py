@@ -1,4 +1,4 @@
-"""wbmp.serve: warm planner processes behind HTTP (``wbmp serve``, DESIGN.md §4.4).
+"""wbmp.serve: warm planner processes behind HTTP (``wbmp serve``, docs/design.md §4.4).
 
 - :mod:`~wbmp.serve.limits` — :class:`ServeOptions` (host, port, workers, root, caps)
 - :mod:`~wbmp.serve.request` — a request body to a validated, confined problem

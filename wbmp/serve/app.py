@@ -1,4 +1,4 @@
-"""The HTTP API of ``wbmp serve`` (FastAPI): DESIGN.md §4.4.
+"""The HTTP API of ``wbmp serve`` (FastAPI): docs/design.md §4.4.
 
 - ``POST /v1/plan``: a problem (YAML or JSON body) -> its solution JSON (§4), 200 for
   any planning outcome; 400 ``{"error": ...}`` for bad input, 413 for a body over

@@ -1,6 +1,6 @@
 """The limits of ``wbmp serve``: :class:`ServeOptions`, validated once at start-up.
 
-Safe by default (DESIGN.md §4.4): it listens on 127.0.0.1, problem files are
+Safe by default (docs/design.md §4.4): it listens on 127.0.0.1, problem files are
 confined to ``root``, a problem's ``time_limit`` is capped, request bodies are
 bounded and at most ``queue`` requests wait for a planner.
 """
