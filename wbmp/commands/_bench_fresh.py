@@ -48,13 +48,21 @@ def _static(args, paths, dev_paths):
     planners = [p.strip() for p in args.planners.split(",") if p.strip()]
     res = run_bench(paths, planners=planners, progress=not args.no_progress)
     test = static_figures(res.records)
+    records = _labelled(res.records, f"test (seed {args.seed})")
     dev = None
     if args.dev_results:
         dev = static_figures(read_dev_results(args.dev_results, False))
     elif dev_paths is not None:
-        dev = static_figures(run_bench(dev_paths, planners, progress=not args.no_progress).records)
+        dev_records = run_bench(dev_paths, planners, progress=not args.no_progress).records
+        dev = static_figures(dev_records)
+        records += _labelled(dev_records, "dev")
     print(static_table(test, dev, args.seed))
-    return {"records": res.records, "test": test, "dev": dev}
+    return {"records": records, "test": test, "dev": dev}
+
+
+def _labelled(records, split: str) -> list:
+    """The records, each with its ``split`` (the label the report's plots group by)."""
+    return [{**r, "split": split} for r in records]
 
 
 def _dynamic(args, paths, dev_paths):
@@ -72,14 +80,16 @@ def _dynamic(args, paths, dev_paths):
 
     res = run_dynamic_bench(paths, workers=workers, progress=tell)
     test = dynamic_figures(res["problems"])
+    problems = _labelled(res["problems"], f"test (seed {args.seed})")
     dev = None
     if args.dev_results:
         dev = dynamic_figures(read_dev_results(args.dev_results, True))
     elif dev_paths is not None:
         dev_res = run_dynamic_bench(dev_paths, workers=workers, progress=tell)
         dev = dynamic_figures(dev_res["problems"])
+        problems += _labelled(dev_res["problems"], "dev")
     print(dynamic_table(test, dev, args.seed))
-    return {"problems": res["problems"], "test": test, "dev": dev}
+    return {"problems": problems, "test": test, "dev": dev}
 
 
 def run_fresh(args, targets) -> int:

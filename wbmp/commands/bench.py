@@ -120,7 +120,10 @@ def run(args) -> int:
         # lazy: the CLI imports every command at start; this loads on use
         from wbmp.commands._bench_fresh import run_fresh
 
-        return run_fresh(args, targets)
+        if getattr(args, "report", None) and not args.output:  # the report reads the JSON
+            args.output = str(_mkdir(args.report) / "results.json")
+        rc = run_fresh(args, targets)
+        return run_report([args.output], args.report) if getattr(args, "report", None) else rc
     if args.seed is None:
         args.seed = 1
     if targets and targets[0] == "generate":
