@@ -40,12 +40,12 @@ LAYERS = (
     ("base", ("wbmp.errors", "wbmp.paths", "wbmp.transforms", "wbmp.cache", "wbmp.version")),
     ("perception", ("wbmp.perception",)),
     ("robot", ("wbmp.robot",)),
-    ("formats", ("wbmp.schemas", "wbmp.problem", "wbmp.solution")),
+    ("formats", ("wbmp.schemas", "wbmp.problem", "wbmp.solution", "wbmp.plan_bag")),
     ("planning", ("wbmp.planning",)),
     ("run", ("wbmp.run",)),
     ("bench", ("wbmp.bench", "wbmp.batch", "wbmp.judge")),
     ("viz", ("wbmp.viz",)),
-    ("commands", ("wbmp.commands", "wbmp.cli", "wbmp.serve", "wbmp")),
+    ("commands", ("wbmp.commands", "wbmp.cli", "wbmp.serve", "wbmp.client", "wbmp")),
 )
 
 #: modules exempt from some checks while they are being rewritten (none now)
@@ -118,12 +118,24 @@ def _imports() -> list[Import]:
 IMPORTS = _imports()
 
 
-def _layer(module: str) -> int:
+#: prefixes that name one module only, not its submodules (the package root holds the
+#: top-level API; a module below it must be given a layer of its own)
+EXACT = {"wbmp"}
+
+
+def _layer_of(module: str) -> int | None:
+    """Index in LAYERS of the longest prefix that holds ``module``; None when none does."""
     best, rank = -1, None
     for i, (_, prefixes) in enumerate(LAYERS):
         for p in prefixes:
-            if (module == p or module.startswith(p + ".")) and len(p) > best:
+            inside = module == p or (p not in EXACT and module.startswith(p + "."))
+            if inside and len(p) > best:
                 best, rank = len(p), i
+    return rank
+
+
+def _layer(module: str) -> int:
+    rank = _layer_of(module)
     assert rank is not None, f"{module} is in no layer of LAYERS"
     return rank
 
@@ -165,8 +177,10 @@ def _is_within(a: str, b: str) -> bool:
 
 
 def test_every_module_is_in_a_layer():
-    for mod in MODULES:
-        _layer(mod)
+    missing = sorted(m for m in MODULES if _layer_of(m) is None)
+    assert not missing, f"modules in no layer of LAYERS: {missing}"
+    # the package root's prefix holds the root module only, not what sits below it
+    assert _layer_of("wbmp.not_a_module_of_any_layer") is None
 
 
 def test_no_import_cycle_between_modules():
