@@ -16,26 +16,17 @@ import time
 import urllib.request
 from pathlib import Path
 
-FLAGS = (
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--hide-scrollbars",
-)
+from wbmp.viz.screenshot import HEADLESS_FLAGS, find_chromium
+
+FLAGS = HEADLESS_FLAGS
 
 
 def chromium_path() -> str | None:
     """The chromium executable, or None."""
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        exe = shutil.which(name)
-        if exe:
-            return exe
-    return "/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None
+    exe = find_chromium()
+    if exe is None and Path("/usr/bin/chromium").exists():
+        exe = "/usr/bin/chromium"
+    return exe
 
 
 class Browser:

@@ -30,6 +30,7 @@ pytest.importorskip("uvicorn")
 from wbmp.errors import InputError  # noqa: E402
 from wbmp.paths import problems_dir  # noqa: E402
 from wbmp.problem import load_problem  # noqa: E402
+from wbmp.serve.loadtest import planner_pids, start_server  # noqa: E402
 from wbmp.serve.request import problem_from_body  # noqa: E402
 from wbmp.serve.workers import DIE_ON_ENV  # noqa: E402
 
@@ -39,27 +40,8 @@ BAD = Path(__file__).parent / "data" / "bad_problems"
 MAX_BODY = 65536
 
 
-def _children(pid: int) -> set[int]:
-    out = set()
-    for task in Path(f"/proc/{pid}/task").glob("*"):
-        try:
-            out |= {int(p) for p in (task / "children").read_text().split()}
-        except OSError:
-            pass
-    return out
-
-
 def _planner_pids(server_pid: int) -> set[int]:
-    """The server's planner processes (its spawned children, not the resource tracker)."""
-    pids = set()
-    for pid in _children(server_pid):
-        try:
-            cmd = Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode()
-        except OSError:
-            continue
-        if "spawn_main" in cmd:
-            pids.add(pid)
-    return pids
+    return set(planner_pids(server_pid))
 
 
 @pytest.fixture(scope="module")
@@ -71,40 +53,11 @@ def server(tmp_path_factory):
     (root / "maps" / "note.yaml").write_text("a: 1\n")
     (root / "outside").symlink_to("/etc")
     env = dict(os.environ, PYTHONPATH=str(REPO), **{DIE_ON_ENV: "die_here"})
-    cmd = [
-        sys.executable,
-        "-m",
-        "wbmp.cli",
-        "serve",
-        "--port",
-        "0",
-        "--workers",
-        "2",
-        "--root",
-        str(root),
-        "--queue",
-        "1",
-        "--max-body",
-        str(MAX_BODY),
-        "--time-limit-cap",
-        "20",
-    ]
-    proc = subprocess.Popen(cmd, env=env, stderr=subprocess.PIPE, text=True)
-    url = None
-    deadline = time.monotonic() + 120
-    lines = []
-    while url is None and time.monotonic() < deadline:
-        line = proc.stderr.readline()
-        if not line and proc.poll() is not None:
-            break
-        lines.append(line)
-        m = re.search(r"listening on (http://127\.0\.0\.1:\d+)", line)
-        if m:
-            url = m.group(1)
-    if url is None:
-        proc.kill()
-        pytest.fail("wbmp serve did not start: " + "".join(lines))
-    threading.Thread(target=proc.stderr.read, daemon=True).start()  # keep the pipe drained
+    args = ["--workers", 2, "--root", root, "--queue", 1, "--max-body", MAX_BODY]
+    try:
+        proc, url = start_server([*args, "--time-limit-cap", 20], env=env)
+    except RuntimeError as exc:
+        pytest.fail(str(exc))
     yield {"url": url, "root": root, "pid": proc.pid}
     proc.terminate()
     try:

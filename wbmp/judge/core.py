@@ -24,7 +24,7 @@ from wbmp.judge.collision import clearance
 from wbmp.judge.document import read_motion
 from wbmp.judge.options import JudgeOptions
 from wbmp.judge.scene import JudgeContext
-from wbmp.judge.verdict import CHECKS, Verdict, Violation
+from wbmp.judge.verdict import CHECKS, KINEMATIC_CHECKS, Verdict, Violation
 
 FIGURES = (
     "motion_time_s",
@@ -96,30 +96,16 @@ def judge(problem, doc, options: JudgeOptions = DEFAULT_OPTIONS, context=None, f
         return _verdict(m, [v], fig, ["status", "times"], cpu)
     ctx = context or JudgeContext(problem, map_cells=options.map_cells)
     robot = ctx.robot
-    bad, ran = (
-        [],
-        [
-            "status",
-            "times",
-            "start",
-            "rest",
-            "joint_position",
-            "velocity",
-            "acceleration",
-            "wheel_rim",
-            "slip",
-            "continuity",
-        ],
-    )
+    bad, ran = [], list(KINEMATIC_CHECKS)
     _motion_figures(m, fig)
     bad += kin.check_times(m)
     bad += kin.check_start(problem, robot, m, options)
     bad += kin.check_rest(m, options)
     bad += kin.check_joint_positions(robot, m, options)
-    if len(m.t) > 1 and np.all(np.diff(m.t) > 0):
+    if len(m.t) > 1 and np.all(np.diff(m.t) > 0):  # rates need increasing sample times
         bad += kin.check_rates(problem, robot, m, options, fig)
         bad += kin.check_continuity(m, options, fig)
-    bad += kin.check_slip(m, options, fig) if len(m.t) > 1 and np.all(np.diff(m.t) > 0) else []
+        bad += kin.check_slip(m, options, fig)
     if m.status == "solved":
         goal_bad, goal_ran = kin.check_goal(problem, robot, m, options, fig)
         bad, ran = bad + goal_bad, ran + goal_ran

@@ -23,6 +23,8 @@ CHECKS = (
     "collision_truth",
     "self_collision",
 )
+#: the checks every document with a motion gets, whatever its status and map
+KINEMATIC_CHECKS = CHECKS[: CHECKS.index("continuity") + 1]
 #: the checks about the motion itself (not about reaching the goal or the claim)
 MOTION_CHECKS = tuple(
     c for c in CHECKS if c not in ("status", "goal_position", "goal_orientation", "base_goal")

@@ -59,39 +59,43 @@ def cpu_s(pid: int) -> float:
 
 
 def planner_pids(server_pid: int) -> list[int]:
-    """The server's planner processes (spawned children)."""
+    """The server's planner processes: its spawned children (not the resource tracker)."""
     pids = []
     for task in Path(f"/proc/{server_pid}/task").glob("*"):
-        for pid in (task / "children").read_text().split():
-            cmd = Path(f"/proc/{pid}/cmdline").read_bytes()
+        try:
+            children = [int(p) for p in (task / "children").read_text().split()]
+        except OSError:  # the thread ended meanwhile
+            continue
+        for pid in children:
+            try:
+                cmd = Path(f"/proc/{pid}/cmdline").read_bytes()
+            except OSError:  # the process ended meanwhile
+                continue
             if b"spawn_main" in cmd:
-                pids.append(int(pid))
-    return sorted(pids)
+                pids.append(pid)
+    return sorted(set(pids))
 
 
-def start_server(workers: int):
-    """``(process, url)`` of a new ``wbmp serve --port 0``."""
-    cmd = [
-        sys.executable,
-        "-m",
-        "wbmp.cli",
-        "serve",
-        "--port",
-        "0",
-        "--workers",
-        str(workers),
-        "--queue",
-        "64",
-    ]
-    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True)
-    while True:
+def start_server(args, env=None, timeout: float = 120.0):
+    """``(process, url)`` of a new ``wbmp serve --port 0 ARGS...`` once it listens.
+
+    Its stderr is drained in a thread from then on; RuntimeError (with what it printed)
+    when it exits or does not listen within ``timeout`` s.
+    """
+    cmd = [sys.executable, "-m", "wbmp.cli", "serve", "--port", "0", *map(str, args)]
+    proc = subprocess.Popen(cmd, env=env, stderr=subprocess.PIPE, text=True)
+    deadline, lines = time.monotonic() + timeout, []
+    while time.monotonic() < deadline:
         line = proc.stderr.readline()
-        if not line:
-            raise RuntimeError("wbmp serve did not start")
+        if not line and proc.poll() is not None:
+            break
+        lines.append(line)
         m = re.search(r"listening on (http://\S+)", line)
         if m:
             threading.Thread(target=proc.stderr.read, daemon=True).start()
             return proc, m.group(1)
+    proc.kill()
+    raise RuntimeError("wbmp serve did not start: " + "".join(lines))
 
 
 def one(url: str, body: bytes) -> dict:
@@ -186,7 +190,7 @@ def main(argv=None) -> int:
     ap.add_argument("--json", type=Path, help="also write the figures here")
     args = ap.parse_args(argv)
     os.environ.setdefault("PYTHONPATH", str(Path(__file__).resolve().parents[2]))
-    proc, url = start_server(args.workers)
+    proc, url = start_server(["--workers", args.workers, "--queue", 64])
     try:
         pids = planner_pids(proc.pid)
         warm = run(url, problems(4 * args.workers, seed=1), args.workers)

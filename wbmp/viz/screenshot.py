@@ -20,6 +20,21 @@ log = logging.getLogger("wbmp")
 _CANDIDATES = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")
 
 
+#: headless chromium on a machine with no network but loopback: without the
+#: background-networking flags it keeps trying (and failing) to reach its services
+HEADLESS_FLAGS = (
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--hide-scrollbars",
+)
+
+
 def find_chromium() -> str | None:
     """Path of a chromium / chrome executable on ``PATH``, or ``None``."""
     for name in _CANDIDATES:
@@ -68,15 +83,7 @@ def screenshot_html(
     with tempfile.TemporaryDirectory(prefix="wbmp-chromium-") as profile:
         cmd = [
             exe,
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-quic",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--hide-scrollbars",
+            *HEADLESS_FLAGS,
             f"--user-data-dir={profile}",
             f"--screenshot={png_path}",
             f"--window-size={int(size[0])},{int(size[1])}",
