@@ -15,7 +15,7 @@ from pathlib import Path
 
 from wbmp.bench.executor import add_executor_arguments, options_from_args
 from wbmp.bench.report import json_safe, machine_info, package_versions, render_tables
-from wbmp.bench.runner import run_bench
+from wbmp.bench.runner import DEFAULT_PLANNERS, run_bench
 from wbmp.bench.scaling import render_scaling, run_scaling
 from wbmp.errors import InputError
 from wbmp.paths import problems_dir
@@ -37,7 +37,7 @@ def add_run_arguments(parser, positional: bool = True, output: bool = True) -> N
         )
     parser.add_argument(
         "--planners",
-        default="wbmp,ompl,ompl_rs,sequential",
+        default=",".join(DEFAULT_PLANNERS),
         help="comma-separated planners (wbmp, ompl, ompl_rs, sequential)",
     )
     parser.add_argument("--repeat", type=int, default=1, help="timed runs per problem and planner")

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from wbmp.bench.runner import PLANNERS
+from wbmp.bench.runner import DEFAULT_PLANNERS, PLANNERS
 from wbmp.errors import InputError
 from wbmp.judge import JudgeContext, judge
 from wbmp.perception import build_world
@@ -27,7 +27,7 @@ from wbmp.robot import load_robot
 log = logging.getLogger("wbmp")
 
 #: the planners asked for a witness, in this order (the first accepted solution wins)
-WITNESS_PLANNERS = ("wbmp", "ompl", "ompl_rs", "sequential")
+WITNESS_PLANNERS = DEFAULT_PLANNERS
 
 _PLANNERS: dict = {}
 
