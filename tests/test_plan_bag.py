@@ -145,23 +145,8 @@ def test_wbmp_run_bag_writes_the_commanded_motion(tmp_path, capsys):
     rc = main(["run", "--quiet", str(BAG_PROBLEM), "-o", str(out), "--bag", str(bag)])
     assert rc == 0
     doc = json.loads(out.read_text())
-    traj = Solution.from_json(json.dumps({k: v for k, v in doc.items() if k in _SOLUTION_KEYS}))
+    traj = Solution.from_dict(doc, validate=False)  # run.json: a solution's fields and more
     assert_bag_is_the_motion(bag, traj.trajectory)
-
-
-_SOLUTION_KEYS = (
-    "wbmp_version",
-    "problem",
-    "success",
-    "status",
-    "message",
-    "joint_names",
-    "path",
-    "trajectory",
-    "end_effector",
-    "metrics",
-    "timing_s",
-)
 
 
 @pytest.mark.parametrize(
