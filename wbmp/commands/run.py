@@ -31,6 +31,12 @@ def add_arguments(parser) -> None:
     parser.add_argument("--json", action="store_true", help="print run.json on stdout (only that)")
     parser.add_argument("--time-limit", type=float, help="override options.time_limit (s)")
     parser.add_argument("--seed", type=int, help="override options.seed")
+    parser.add_argument(
+        "--look",
+        action="store_true",
+        help="the next stretch enters only observed space: unseen space it would enter is "
+        "presumed occupied and the run replans round it (docs/sensing.md)",
+    )
     # lazy: the CLI imports every command at start; this loads on use
     from wbmp.commands._bag import add_bag_arguments
 
@@ -52,7 +58,7 @@ def run(args) -> int:
         return 2
     t0 = time.perf_counter()
     with StageProgress(enabled=not quiet) as progress:
-        result = run_problem(problem, progress=progress)
+        result = run_problem(problem, progress=progress, look=args.look)
     wall = time.perf_counter() - t0
     for warning in result.warnings:  # a contact with the true scene
         print(f"wbmp: warning: {warning}", file=sys.stderr)

@@ -197,15 +197,33 @@ class MapFusion:
         intr = KinectIntrinsics.from_any(intrinsics).replace(
             height=depth.shape[0], width=depth.shape[1]
         )
-        grid, sdf, trunc, floor = world.grid, world.sdf, self.truncation, self.floor_height
+        fv = frame_voxels(world.grid, depth, intr, T, self.floor_height, shadow)
+        self._start()
+        apply_frame(world.grid, fv)
+        return self._update(fv.touched)
+
+    def presume(self, flat, logodds: float) -> ChangedRegion:
+        """Set the log-odds of voxels ``flat`` (K,) flat indices to ``logodds`` -- a
+        presumption, not an observation (e.g. unseen space taken as occupied until a
+        sensor sees it: :mod:`wbmp.run.lookahead`) -- and update the SDF there."""
+        flat = np.asarray(flat, np.int64).reshape(-1)
+        self._start()
+        self.world.grid.logodds.reshape(-1)[flat] = logodds
+        return self._update(flat)
+
+    def _start(self) -> None:
+        """Keep the SDF mask and clip the SDF, before the first update."""
         if self.mask is None:
-            self.mask = sdf_mask(grid, world.unknown_as, floor)
-            np.clip(sdf.values, -trunc, trunc, out=sdf.values)
-        mask = self.mask
-        fv = frame_voxels(grid, depth, intr, T, floor, shadow)
-        apply_frame(grid, fv)
-        touched = fv.touched
-        now = _mask_state(grid, touched, world.unknown_as, floor)
+            world, trunc = self.world, self.truncation
+            self.mask = sdf_mask(world.grid, world.unknown_as, self.floor_height)
+            np.clip(world.sdf.values, -trunc, trunc, out=world.sdf.values)
+
+    def _update(self, touched) -> ChangedRegion:
+        """Flip the SDF mask of the ``touched`` (K,) voxels that changed state and
+        recompute the clipped SDF round them."""
+        world, mask = self.world, self.mask
+        grid, sdf, trunc = world.grid, world.sdf, self.truncation
+        now = _mask_state(grid, touched, world.unknown_as, self.floor_height)
         flat_mask = mask.reshape(-1)
         flipped = touched[now != flat_mask[touched]]
         flat_mask[flipped] = now[now != flat_mask[touched]]

@@ -77,10 +77,10 @@ class UnseenReport:
         }
 
 
-def _sphere_voxels(grid, centres, radii) -> np.ndarray:
-    """Flat indices of voxels whose centres lie within radius + res/2 of the sphere centres."""
+def _sphere_voxels(grid, centres, radii, dilate) -> np.ndarray:
+    """Voxel indices (N, 3) whose centres lie within radius + ``dilate`` of the sphere centres."""
     res = grid.resolution
-    reach = radii + 0.5 * res
+    reach = radii + dilate
     n = int(np.ceil(reach.max() / res))
     off = np.stack(np.meshgrid(*[np.arange(-n, n + 1)] * 3, indexing="ij"), -1).reshape(-1, 3)
     base = np.floor((centres - grid.origin) / res).astype(np.int64)  # (S, 3)
@@ -90,12 +90,13 @@ def _sphere_voxels(grid, centres, radii) -> np.ndarray:
     return idx[ok]
 
 
-def _box_voxels(grid, pose, box_lo, box_hi) -> np.ndarray:
-    """Voxel indices (N, 3) whose centres lie in the base box (dilated by res/2) at ``pose``."""
+def _box_voxels(grid, pose, box_lo, box_hi, dilate) -> np.ndarray:
+    """Voxel indices (N, 3) whose centres lie in the base box, grown by ``dilate`` (m),
+    at ``pose``."""
     res = grid.resolution
     x, y, th = (float(v) for v in pose)
     c, s = np.cos(th), np.sin(th)
-    lo, hi = np.asarray(box_lo, float) - 0.5 * res, np.asarray(box_hi, float) + 0.5 * res
+    lo, hi = np.asarray(box_lo, float) - dilate, np.asarray(box_hi, float) + dilate
     corners = np.array([[a, b] for a in (lo[0], hi[0]) for b in (lo[1], hi[1])])
     wx = x + c * corners[:, 0] - s * corners[:, 1]
     wy = y + s * corners[:, 0] + c * corners[:, 1]
@@ -113,14 +114,18 @@ def _box_voxels(grid, pose, box_lo, box_hi) -> np.ndarray:
     return idx[inside]
 
 
-def body_voxels(grid, robot, q) -> np.ndarray:
+def body_voxels(grid, robot, q, dilate=None) -> np.ndarray:
     """Flat indices (unique) of the grid voxels the robot's body at ``q`` (9,) reaches,
-    floor layer and voxels outside the grid left out."""
+    floor layer and voxels outside the grid left out.
+
+    ``dilate`` (m, default half a voxel: every voxel the body touches): a voxel counts
+    when its centre lies within the body grown by it (0: centres inside the body)."""
     q = np.asarray(q, float)
+    d = 0.5 * grid.resolution if dilate is None else float(dilate)
     idx = np.vstack(
         [
-            _sphere_voxels(grid, np.asarray(robot.sphere_centres(q), float), robot.sphere_radii),
-            _box_voxels(grid, q[:3], *robot.base_box),
+            _sphere_voxels(grid, np.asarray(robot.sphere_centres(q), float), robot.sphere_radii, d),
+            _box_voxels(grid, q[:3], *robot.base_box, d),
         ]
     )
     ok = np.all((idx >= 0) & (idx < np.array(grid.shape)), axis=1)

@@ -10,11 +10,15 @@ Timeline (simulated time ``t``, docs/design.md §3.2 / §4.1):
    odometry believes (:class:`wbmp.perception.incremental.MapFusion`; the map carries
    the drift) and checks the rest of the commanded motion against the updated map with
    the optimiser's geometry (:class:`wbmp.run.motion_check.MotionCheck`: spheres in the SDF,
-   the base's footprint in the costmap of its height band). The sonar ring's firings
+   the base's footprint in the costmap of its height band). The first frame is taken at
+   rest at t = 0, before the robot moves. The sonar ring's firings
    since the last frame, each posed along the motion at its own time, update that
    costmap first (:mod:`wbmp.run.sonar`: measured from the true pose, mapped at the
    estimate); the stretch driven since the last frame is
-   checked for space no sensor had observed (:mod:`wbmp.run.unseen`, reported only).
+   checked for space no sensor had observed (:mod:`wbmp.run.unseen`, reported), and the
+   stretch ahead, long enough to stop in, may enter only observed space: unseen
+   voxels it would enter are presumed occupied (:mod:`wbmp.run.lookahead`) and the
+   run replans round them as round an obstacle.
 3. When some part comes closer than ``TRIGGER_CLEARANCE`` to the map (a mere graze,
    less than ``GRAZE_DEPTH`` deep, only within ``GRAZE_HORIZON`` s), it replans
    (:func:`wbmp.run.replan.replan`: stop along the path, then a new motion), from
@@ -49,6 +53,8 @@ from wbmp.planning.index import WorldIndex
 from wbmp.planning.planner import Planner
 from wbmp.problem import load_problem
 from wbmp.run.handover import Handover, first_collision, handover, stop_time_bound
+from wbmp.run.look import look_motion
+from wbmp.run.lookahead import LOOK_FRAMES, Lookahead, SensorReach
 from wbmp.run.motion_check import MotionCheck
 from wbmp.run.odometry import WHEEL_NOISE, RunOdometry
 from wbmp.run.policy import TriggerGate, old_motion_holds
@@ -74,6 +80,8 @@ SHADOW_DEPTH = 0.25
 GRAZE_DEPTH, GRAZE_HORIZON = 0.05, 2.0
 #: replans allowed in one run
 MAX_REPLANS = 8
+#: looks (turns in place to see unseen space ahead, :mod:`wbmp.run.look`) in one run
+MAX_LOOKS = 6
 
 
 #: sensor model of the robot's frames during a run: one hit marks a voxel occupied,
@@ -96,14 +104,17 @@ class _Senses:
     """The robot's senses during a run: Kinect frames and the sonar ring, posed at its
     odometry estimate; each fused into the map, the check and the planner's index."""
 
-    def __init__(self, scene, robot, world, check, index, result, noise, odometry):
+    def __init__(self, scene, robot, world, check, index, result, noise, odometry, look=True):
         self.scene, self.robot, self.check = scene, robot, check
         self.fusion = MapFusion(world)
         self.index, self.result, self.noise = index, result, noise
         self.seed = int(result.problem.options.seed)
         q0 = result.first.trajectory.q[0]
         self.sonar = RunSonar(robot, world, check, scene, self.seed)
-        self.unseen = UnseenSteps(robot, world.grid, self.sonar.band, q0)
+        reach = SensorReach.of(robot, q0)
+        self.unseen = UnseenSteps(robot, world.grid, self.sonar.band, q0, reach)
+        #: the look-ahead rule (None: the run only reports unseen space entered)
+        self.look = Lookahead(robot, self.fusion, self.unseen, reach) if look else None
         self.odometry = odometry
         self.odo = RunOdometry(robot, q0, self.seed, odometry or WHEEL_NOISE)
         #: the sonar changed the costmap at the last frame (it heard a new obstacle)
@@ -115,7 +126,8 @@ class _Senses:
         """Take and fuse the frame of time ``t`` (s) at sample ``i`` of ``traj``, the
         ``k``-th of the run (its noise seed), and the sonar firings since the last one;
         returns the frame's ChangedRegion."""
-        self.unseen.advance(traj, i)  # the stretch driven since the last frame, on the map then
+        # the stretch driven since the last frame, on the map then
+        self.unseen.advance(traj, i, self._presumed())
         q_true, q_map = self.odo.frame(traj, i) if self.odometry else (traj.q[i], traj.q[i])
         seed = self.seed + 1000 + k
         depth, _ = robot_frame(self.scene, self.robot, q_true, t, seed=seed, noise=self.noise)
@@ -131,10 +143,42 @@ class _Senses:
             self.index.map_changed(self.check.costmap)
         return region
 
+    def _presumed(self):
+        return None if self.look is None else self.look.still_presumed()
+
+    def presume_ahead(self, traj, i: int, horizon: float) -> float:
+        """Presume occupied the unseen space ``traj`` enters over the next ``horizon`` s
+        from sample ``i`` (:mod:`wbmp.run.lookahead`); returns the first time (s) it
+        would enter it (inf: none, or no look-ahead rule)."""
+        if self.look is None:
+            return np.inf
+        flat, t_first = self.look.ahead(traj, i, horizon)
+        if len(flat):
+            region = self.look.presume(flat)
+            self.check.update(region)
+            self.index.map_changed(self.check.costmap)
+            g = self.fusion.world.grid
+            c = g.centres(np.column_stack(np.unravel_index(flat, g.shape)))
+            log.debug(
+                "t = %.2f s: %d unseen voxels ahead presumed occupied (%s .. %s); base %s",
+                traj.t[i],
+                len(flat),
+                c.min(0).round(2),
+                c.max(0).round(2),
+                traj.q[i, :3].round(2),
+            )  # TEMP
+        return t_first
+
+    def look_target(self, traj, i: int, period: float):
+        """The centroid (3,) m of unseen space ahead a turn should look at, or None."""
+        return None if self.look is None else self.look.look_target(traj, i, period)
+
     def finish(self, traj) -> None:
         """What the senses report at the end of the motion ``traj`` (``result.sensing``)."""
-        self.unseen.advance(traj, len(traj.t) - 1)
+        self.unseen.advance(traj, len(traj.t) - 1, self._presumed())
         self.result.sensing = {**self.sonar.summary(), **self.unseen.summary()}
+        if self.look is not None:
+            self.result.sensing.update(self.look.summary())
         if self.odometry:  # the drift at the end of the motion
             self.odo.advance(traj, len(traj.t) - 1)
             self.result.sensing.update(self.odo.summary())
@@ -191,6 +235,47 @@ def recover(planner, problem, current, old, h, traj, eyes, period, limits):
     return traj, new
 
 
+def look_and_replan(planner, problem, current, traj, i, looked, eyes, period, limits):
+    """Take the frames of a look (``looked``: ``traj`` up to sample ``i``, a stop and a
+    turn in place, :func:`wbmp.run.look.look_motion`) and replan at rest after it.
+
+    Returns ``(traj, new, k)``: the stitched motion, the replan's Solution (or the last
+    recovery try's) and the next frame's number."""
+    robot, result = planner.robot_for(problem), eyes.result
+    t_i, t_end = float(traj.t[i]), float(looked.t[-1])
+    k = int(np.floor(t_i / period + 1e-9)) + 1
+    while k * period <= t_end + 1e-9:
+        tk = k * period
+        eyes.frame(looked, sample_index(looked, tk), tk, k)
+        k += 1
+    t0 = eyes.t0
+    q = looked.q[-1]
+    new = replan(
+        planner,
+        dataclasses.replace(current, trajectory=traj),
+        eyes.check.world,
+        t_i,
+        q,
+        np.zeros(9),
+        problem=problem,
+        index=eyes.index,
+    )
+    lat = time.perf_counter() - t0
+    why = f"looked at unseen space ahead (turned in place to {q[2]:+.2f} rad)"
+    log.info("t = %.2f s: %s; replan: %s", t_end, why, new.status)
+    stages = replan_stages(new, **result.timings[-1], latency_s=lat)
+    act = "taken" if new.success else "stopped"
+    result.replans.append(ReplanRecord(t_end, why, lat, new.status, new, stages, act, "look"))
+    if new.success:
+        return join(looked, len(looked.t) - 1, new.trajectory, robot), new, k
+    out, new = recover(planner, problem, current, traj, i, looked, eyes, period, limits)
+    t_new = float(out.t[-1]) - (new.trajectory.duration if new.success else 0.0)
+    k = int(np.floor(t_new / period + 1e-9)) + 1
+    if not new.success:
+        result.replans[-1].action = "ended"
+    return out, new, k
+
+
 def run(
     problem,
     planner=None,
@@ -199,6 +284,7 @@ def run(
     check_stride: int = 5,
     drive_on: bool = True,
     odometry: NoiseModel | None = WHEEL_NOISE,
+    look: bool = False,
 ):
     """Plan and execute ``problem`` while its scene changes (see the module docstring).
 
@@ -218,6 +304,9 @@ def run(
         Wheel noise and slip of the simulated base (:mod:`wbmp.run.odometry`); the
         sensors see from its true pose and the map is built at its odometry estimate.
         None: both are the commanded pose (no drift).
+    look : bool
+        The look-ahead rule (:mod:`wbmp.run.lookahead`): the next stretch enters only
+        observed space. False (default): unseen space is entered as free, and reported.
 
     Returns
     -------
@@ -243,13 +332,13 @@ def run(
         return result
     check = MotionCheck(robot, planner_kinematics(robot), world)
     index.use_costmap(check.costmap)
-    eyes = _Senses(scene, robot, world, check, index, result, noise, odometry)
+    eyes = _Senses(scene, robot, world, check, index, result, noise, odometry, look)
     period = 1.0 / float(problem.world.sensing.rate)
     limits = problem.options.limits.apply(robot.limits)
     dt = float(problem.options.sample_dt)
     current = sol
     traj = sol.trajectory
-    status, message, k, triggers = "solved", "", 1, 0
+    status, message, k, triggers, looks = "solved", "", 0, 0, 0  # frame 0: at rest, before moving
     gate = TriggerGate()  # docs/replanning.md: only a lost free space triggers
     while k * period <= traj.duration + 1e-9:
         tk = k * period
@@ -265,24 +354,53 @@ def run(
         k += 1
         if clr >= TRIGGER_CLEARANCE:
             gate.clear()
-            continue
-        if not gate.triggers(clr):
-            log.debug("t = %.2f s: %+.3f m, but no new obstacle since it was judged", tk, clr)
-            continue
-        t_first, first_part = first_collision(traj.t[rows], per, base, TRIGGER_CLEARANCE)
-        if clr > -GRAZE_DEPTH and t_first - traj.t[i] > GRAZE_HORIZON:
-            log.debug("t = %.2f s: a graze (%+.3f m) at %.2f s; looking again", tk, clr, t_first)
-            continue
+            horizon = stop_time_bound(traj, i, limits) + LOOK_FRAMES * period
+            t_look = eyes.presume_ahead(traj, i, horizon)
+            if not np.isfinite(t_look):
+                centroid = eyes.look_target(traj, i, period) if looks < MAX_LOOKS else None
+                if centroid is None:
+                    continue
+                looked = look_motion(
+                    traj, i, centroid, check, eyes.unseen, limits, dt, robot, TRIGGER_CLEARANCE
+                )
+                if looked is None:
+                    continue
+                looks += 1
+                gate.clear()
+                traj, new, k = look_and_replan(
+                    planner, problem, current, traj, i, looked, eyes, period, limits
+                )
+                if not new.success:
+                    status, message = new.status, f"replan after a look: {new.message}"
+                    break
+                current = new
+                continue
+            per, base = check.clearances(traj.q[rows])  # with the presumed voxels
+            j = int(np.argmin(per))
+            clr, part = float(per[j]), ("base" if base[j] else "arm")
+            t_first = t_deep = t_look
+            trigger = (
+                f"the motion enters space no sensor has observed at t = {t_look:.2f} s "
+                f"(presumed occupied; closest {clr:+.3f} m ({part}))"
+            )
+        else:
+            if not gate.triggers(clr):
+                log.debug("t = %.2f s: %+.3f m, but no new obstacle since it was judged", tk, clr)
+                continue
+            t_first, first_part = first_collision(traj.t[rows], per, base, TRIGGER_CLEARANCE)
+            if clr > -GRAZE_DEPTH and t_first - traj.t[i] > GRAZE_HORIZON:
+                log.debug("t = %.2f s: a graze (%+.3f m) at %.2f s; later frames", tk, clr, t_first)
+                continue
+            t_deep = traj.t[rows[j]]
+            trigger = (
+                f"remaining motion ({first_part or part}) closer than {TRIGGER_CLEARANCE:+.3f} m "
+                f"to the map from t = {min(t_first, t_deep):.2f} s (deepest {clr:+.3f} m ({part}) "
+                f"at t = {t_deep:.2f} s)"
+            )
         if triggers >= MAX_REPLANS:
             status, message = "infeasible", f"gave up after {MAX_REPLANS} replans"
             break
         triggers += 1
-        t_deep = traj.t[rows[j]]
-        trigger = (
-            f"remaining motion ({first_part or part}) closer than {TRIGGER_CLEARANCE:+.3f} m "
-            f"to the map from t = {min(t_first, t_deep):.2f} s (deepest {clr:+.3f} m ({part}) "
-            f"at t = {t_deep:.2f} s)"
-        )
         hand = Handover(i, 0.0)
         if drive_on:
             hand = handover(check, traj, i, min(t_first, t_deep), limits, dt)

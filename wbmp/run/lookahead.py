@@ -1,0 +1,229 @@
+"""The next stretch of a run enters only observed space: look ahead, presume, replan.
+
+At every frame the run asks :meth:`Lookahead.ahead` about the commanded motion over
+the next few seconds -- long enough to stop after the next frame (the stop's time
+bound plus :data:`LOOK_FRAMES` frame periods). A voxel the body would reach there
+(:func:`wbmp.perception.unseen.body_voxels`) that no sensor has observed (neither
+the Kinect grid nor the sonar band holds evidence about it), that the body has not
+filled before and that a sensor *could* observe (:class:`SensorReach`) is a voxel
+the robot would enter unseen. Those voxels are *presumed occupied*
+(:meth:`wbmp.perception.incremental.MapFusion.presume`): the SDF and the base's
+costmap get them as obstacles, and the run replans round them as it does round an
+obstacle a frame showed (the new motion keeps the optimiser's clearance from them).
+A later frame or sonar echo that observes a presumed voxel replaces the presumption
+with evidence (its log-odds change), so space seen free is free again. This is the
+"stop and replan" answer of the rule "the next stretch may enter only observed
+space"; the robot looks by driving on towards space while it is still far enough
+ahead to be seen: a voxel is presumed only when it is about to be entered.
+
+What no sensor of this robot can observe is a stated prior, not presumed occupied
+(:class:`SensorReach`; ``run.json`` reports the volume entered there):
+
+* above the camera's height: the Kinect is fixed on the mast (0.9 m high, pitched
+  20° down), and the top edge of its view rises only a few degrees above the
+  horizontal, so it observes space above its own height only in front of a surface
+  within its 4 m range: a pixel with no return (a wall further away) says nothing.
+  The folded arm and the mast sweep such space on every motion; a robot that must
+  know it needs a sensor that looks up;
+* the start disc: round the start, within the Kinect's blind radius (where the
+  lower edge of its view meets the floor) plus the camera's offset from the base,
+  the robot starts in the space it was put in; the sonar ring covers the base's
+  band there, the Kinect sees it only once the robot has moved away.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from wbmp.perception.unseen import body_voxels
+
+#: frame periods of look-ahead beyond the stop's time bound (the next frame may come late)
+LOOK_FRAMES = 3
+#: motion (s) searched for unseen space that no coming frame will show (a look is due)
+LOOK_AHEAD = 3.0
+#: unseen voxels a turn must bring into view for a look to be worth it (1.25 l at 5 cm)
+LOOK_MIN_VOXELS = 10
+
+
+def in_view(T, intr, centres) -> np.ndarray:
+    """Bool (K,): voxel centres ``centres`` (K, 3) m a Kinect at ``T`` (4, 4) observes
+    when nothing occludes them: inside its image, at a depth within its range, and --
+    below the camera -- with the floor behind them within range (a pixel returns)."""
+    c = np.asarray(centres, float)
+    T = np.asarray(T, float)
+    pc = (c - T[:3, 3]) @ T[:3, :3]  # camera frame (x right, y down, z forward)
+    z = pc[:, 2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = intr.fx * pc[:, 0] / z + intr.cx
+        v = intr.fy * pc[:, 1] / z + intr.cy
+        cam_h = float(T[2, 3])
+        drop = cam_h - c[:, 2]  # height the ray falls from the camera to the voxel
+        floor_depth = np.where(drop > 0, z * cam_h / drop, np.inf)
+    ok = (z >= intr.min_range) & (z <= intr.max_range)
+    ok &= (u >= -0.5) & (u < intr.width - 0.5) & (v >= -0.5) & (v < intr.height - 0.5)
+    return ok & (floor_depth <= intr.max_range)
+
+
+@dataclass(frozen=True)
+class SensorReach:
+    """What the robot's sensors can observe at all, from any pose of the base.
+
+    Attributes
+    ----------
+    z_top : float
+        World height (m) above which the Kinect observes space only in front of a
+        surface within its range (no pixel returns otherwise): the camera's height.
+    start_xy : (2,) float
+        The start's base position, m.
+    start_radius : float
+        Radius (m) of the start disc (see the module docstring).
+    """
+
+    z_top: float
+    start_xy: tuple
+    start_radius: float
+
+    @classmethod
+    def of(cls, robot, q0) -> SensorReach:
+        """The reach of ``robot``'s Kinect: its camera pose at ``q0`` (9,) and intrinsics.
+
+        The image's bottom edge (row H - 1/2 of the centre column) meets the floor
+        (z = 0) where the start disc ends; :attr:`z_top` is the camera's height."""
+        T = np.asarray(robot.camera_pose(q0), float)
+        k, R, p = robot.kinect, T[:3, :3], T[:3, 3]
+
+        def ray(v):  # world direction of image row v (centre column) at unit depth
+            return R @ np.array([0.0, (v - k.cy) / k.fy, 1.0])
+
+        bottom = ray(k.height - 0.5)
+        z_top = float(p[2])
+        if bottom[2] < 0:  # where the bottom edge meets the floor
+            hit = p + (-p[2] / bottom[2]) * bottom
+        else:
+            hit = p + k.max_range * bottom
+        radius = float(np.hypot(hit[0] - q0[0], hit[1] - q0[1]))
+        return cls(z_top, (float(q0[0]), float(q0[1])), radius)
+
+    def blind(self, centres) -> np.ndarray:
+        """Bool (K,): voxel centres ``centres`` (K, 3) m no sensor can observe."""
+        c = np.asarray(centres, float)
+        d = np.hypot(c[:, 0] - self.start_xy[0], c[:, 1] - self.start_xy[1])
+        return (c[:, 2] > self.z_top) | (d <= self.start_radius)
+
+
+class Lookahead:
+    """Presume unseen space on the next stretch occupied (see the module docstring).
+
+    Parameters
+    ----------
+    robot : wbmp.robot.Robot
+    fusion : wbmp.perception.incremental.MapFusion
+        The run's map (its grid and SDF are updated in place).
+    unseen : wbmp.run.unseen.UnseenSteps
+        What the run has observed and filled so far.
+    reach : SensorReach
+    stride : int
+        Samples between two voxelised configurations of the stretch.
+    """
+
+    def __init__(self, robot, fusion, unseen, reach: SensorReach, stride: int = 4):
+        self.robot, self.fusion, self.unseen, self.reach = robot, fusion, unseen, reach
+        self.stride = max(int(stride), 1)
+        grid = fusion.world.grid
+        #: the log-odds a presumed voxel gets (just occupied: two misses observe it free)
+        self.l_presumed = np.float32(grid.l_occ + 0.5 * (grid.l_hit - grid.l_occ))
+        self.presumed = np.zeros(grid.logodds.size, bool)
+        #: voxels a look turned the camera to (not looked at twice)
+        self.looked = np.zeros(grid.logodds.size, bool)
+        self.count, self.looks = 0, 0
+
+    def still_presumed(self) -> np.ndarray:
+        """Flat bool: presumed voxels no sensor has observed since."""
+        lo = self.fusion.world.grid.logodds.reshape(-1)
+        return self.presumed & (lo == self.l_presumed)
+
+    def ahead(self, traj, i: int, horizon: float):
+        """Voxels the motion ``traj`` enters unseen over ``(t_i, t_i + horizon]``.
+
+        Returns
+        -------
+        flat : (K,) int64
+            Flat grid indices (observable by :attr:`reach`, not filled before).
+        t_first : float
+            Time (s) of the first sample that enters one (inf when none).
+        """
+        return self._unseen_on(traj, i, horizon)
+
+    def _unseen_on(self, traj, i: int, horizon: float, keep=None):
+        """(flat, t_first) of :meth:`ahead`; ``keep`` (flat bool): only those voxels."""
+        grid = self.fusion.world.grid
+        unseen = self.unseen.unseen_mask() & ~self.unseen.been
+        if keep is not None:
+            unseen &= keep
+        t_end = float(traj.t[i]) + float(horizon)
+        rows = np.arange(i + 1, len(traj.t), self.stride)
+        rows = rows[traj.t[rows] <= t_end]
+        found, t_first = [], np.inf
+        for r in rows[:: max(1, int(round(horizon / 1.0)))]:  # sparser over long horizons
+            v = body_voxels(grid, self.robot, traj.q[r], dilate=0.0)
+            v = v[unseen[v]]
+            if len(v):
+                ijk = np.column_stack(np.unravel_index(v, grid.shape))
+                v = v[~self.reach.blind(grid.centres(ijk))]
+            if len(v):
+                found.append(v)
+                t_first = min(t_first, float(traj.t[r]))
+        flat = np.unique(np.concatenate(found)) if found else np.zeros(0, np.int64)
+        return flat, t_first
+
+    def look_target(self, traj, i: int, period: float):
+        """A heading to look at the unseen space the motion enters over the next
+        :data:`LOOK_AHEAD` s that neither the camera now nor the coming frames along
+        ``traj`` (every ``period`` s) will show: turning the base in place at sample
+        ``i`` to face its centroid must bring :data:`LOOK_MIN_VOXELS` of it into view.
+
+        Returns
+        -------
+        (3,) float array or None
+            The centroid (m) of the space to look at, or None when no look is due.
+            The voxels the turn shows are not looked at again (if a frame does not
+            see them, something hides them; they are presumed when the motion is
+            about to enter them).
+        """
+        grid, robot = self.fusion.world.grid, self.robot
+        flat, _ = self._unseen_on(traj, i, LOOK_AHEAD, ~self.looked)
+        if len(flat) < LOOK_MIN_VOXELS:
+            return None
+        c = grid.centres(np.column_stack(np.unravel_index(flat, grid.shape)))
+        t_end = float(traj.t[i]) + LOOK_AHEAD
+        times = np.arange(float(traj.t[i]), min(t_end, float(traj.t[-1])) + 1e-9, period)
+        seen = np.zeros(len(flat), bool)
+        for t in times:  # now and the coming frames along the motion
+            k = min(int(np.searchsorted(traj.t, t)), len(traj.t) - 1)
+            seen |= in_view(robot.camera_pose(traj.q[k]), robot.kinect, c)
+        doomed = ~seen
+        if doomed.sum() < LOOK_MIN_VOXELS:
+            return None
+        q = np.array(traj.q[i], float)
+        centroid = c[doomed].mean(0)
+        q[2] = float(np.arctan2(centroid[1] - q[1], centroid[0] - q[0]))
+        shown = doomed & in_view(robot.camera_pose(q), robot.kinect, c)
+        if shown.sum() < LOOK_MIN_VOXELS:
+            return None
+        self.looked[flat[shown]] = True
+        self.looks += 1
+        return centroid
+
+    def presume(self, flat):
+        """Presume the voxels ``flat`` (K,) occupied; returns the map's ChangedRegion."""
+        self.presumed[flat] = True
+        self.count += len(flat)
+        return self.fusion.presume(flat, self.l_presumed)
+
+    def summary(self) -> dict:
+        """``unseen_presumed_m3``: the volume presumed occupied in the run (m³);
+        ``looks``: the turns in place made to look."""
+        res = self.fusion.world.grid.resolution
+        return {"unseen_presumed_m3": float(self.presumed.sum() * res**3), "looks": self.looks}
