@@ -19,6 +19,7 @@ run judged by :func:`wbmp.judge.judge` (the obstacles present at each sample tim
 from __future__ import annotations
 
 import copy
+import functools
 import json
 import logging
 import time
@@ -143,8 +144,10 @@ def generate_dynamic_problems(n: int, seed: int, progress=None, planners=None) -
     return out
 
 
-def run_dynamic_problem(path) -> dict:
+def run_dynamic_problem(path, look: bool = False) -> dict:
     """Run one problem file and judge the run; plain data for the report (one worker's job).
+
+    ``look``: the run's look-ahead rule (``wbmp run --look``, :mod:`wbmp.run.lookahead`).
 
     ``success`` is the judge's verdict (:func:`wbmp.judge.judge` on the ``run.json``
     document: the stitched motion against the obstacles present at each sample time,
@@ -154,8 +157,9 @@ def run_dynamic_problem(path) -> dict:
     """
 
     t0 = time.perf_counter()
-    r = run(Path(path))
+    r = run(Path(path), look=look)
     wall = time.perf_counter() - t0
+    sensed = r.sensing or {}
     verdict = judge(r.problem, json.loads(r.to_json()))
     clear = verdict.figures.get("min_clearance_truth_m")
     expect = getattr(r.problem, "expect", None)  # e.g. a door that closes: unreachable_goal
@@ -178,24 +182,33 @@ def run_dynamic_problem(path) -> dict:
         "fuse_s": [x["fuse_s"] for x in r.timings],
         "check_s": [x["check_s"] for x in r.timings],
         "motion_time_s": float(r.trajectory.duration),
+        # the first plan's motion: what the run would take if nothing changed or was unseen
+        "first_motion_time_s": float(r.first.trajectory.duration) if r.first.success else None,
         "first_plan_s": float(r.first.timing_s.total or 0.0),
+        "look": bool(look),
+        "looks": int(sensed.get("looks", 0)),
+        "unseen_entered_m3": sensed.get("unseen_entered_m3"),
+        "unseen_blind_entered_m3": sensed.get("unseen_blind_entered_m3"),
+        "unseen_presumed_m3": sensed.get("unseen_presumed_m3"),
         "wall_s": wall,
     }
 
 
-def run_dynamic_bench(paths, workers: int = 1, progress=None) -> dict:
-    """Run every problem file (``*.yaml`` in folders) and summarise (see the module docstring)."""
+def run_dynamic_bench(paths, workers: int = 1, progress=None, look: bool = False) -> dict:
+    """Run every problem file (``*.yaml`` in folders) and summarise (see the module docstring);
+    ``look``: with the run's look-ahead rule."""
 
     files = problem_files(paths)
     records = []
+    one = functools.partial(run_dynamic_problem, look=look)
     if workers <= 1:
         for f in files:
-            records.append(run_dynamic_problem(f))
+            records.append(one(f))
             if progress is not None:
                 progress(records[-1])
     else:
         with ProcessPoolExecutor(max_workers=workers) as ex:
-            for rec in ex.map(run_dynamic_problem, files):
+            for rec in ex.map(one, files):
                 records.append(rec)
                 if progress is not None:
                     progress(rec)
@@ -213,6 +226,7 @@ def summarise(records) -> dict:
     lat = [x["latency_s"] for r in records for x in r["replans"]]
     n = len(records)
     statuses = sorted({r["status"] for r in records})
+    both = [r for r in records if r.get("first_motion_time_s") and r["success"]]
     return {
         "problems": n,
         "success_rate": sum(r["success"] for r in records) / n if n else 0.0,
@@ -230,6 +244,15 @@ def summarise(records) -> dict:
         "replan_stages_median_s": _stage_medians(records),
         "replan_steps": _steps(records),
         "statuses": {s: sum(r["status"] == s for r in records) for s in statuses},
+        # the runs that succeeded: their motion time against their first plan's
+        "motion_time_median_s": _pct([r["motion_time_s"] for r in both], 50),
+        "first_motion_time_median_s": _pct([r["first_motion_time_s"] for r in both], 50),
+        "motion_over_first_median": _pct(
+            [r["motion_time_s"] / r["first_motion_time_s"] for r in both], 50
+        ),
+        "looks": sum(r.get("looks", 0) for r in records),
+        "unseen_entered_m3": sum(r.get("unseen_entered_m3") or 0.0 for r in records),
+        "unseen_blind_entered_m3": sum(r.get("unseen_blind_entered_m3") or 0.0 for r in records),
     }
 
 
@@ -285,5 +308,12 @@ def summary_text(s: dict) -> str:
             "  replan stages (median s): "
             + ", ".join(f"{k} {v:.3f}" for k, v in s.get("replan_stages_median_s", {}).items()),
             f"  replans answered by: {s.get('replan_steps', {})}",
+            "  motion time of the successful runs: median "
+            f"{f(s.get('motion_time_median_s'), '.2f')} s against their first plans' "
+            f"{f(s.get('first_motion_time_median_s'), '.2f')} s "
+            f"(median ratio {f(s.get('motion_over_first_median'), '.2f')}); "
+            f"looks {s.get('looks', 0)}",
+            f"  unseen space entered: {f(s.get('unseen_entered_m3'), '.3f')} m³ a sensor could "
+            f"have observed, {f(s.get('unseen_blind_entered_m3'), '.3f')} m³ no sensor can",
         ]
     )

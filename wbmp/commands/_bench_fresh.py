@@ -78,14 +78,15 @@ def _dynamic(args, paths, dev_paths):
         if not args.no_progress:
             print(f"  {rec['problem']}: {rec['status']}, {len(rec['replans'])} replans", flush=True)
 
-    res = run_dynamic_bench(paths, workers=workers, progress=tell)
+    look = getattr(args, "look", False)
+    res = run_dynamic_bench(paths, workers=workers, progress=tell, look=look)
     test = dynamic_figures(res["problems"])
     problems = _labelled(res["problems"], f"test (seed {args.seed})")
     dev = None
     if args.dev_results:
         dev = dynamic_figures(read_dev_results(args.dev_results, True))
     elif dev_paths is not None:
-        dev_res = run_dynamic_bench(dev_paths, workers=workers, progress=tell)
+        dev_res = run_dynamic_bench(dev_paths, workers=workers, progress=tell, look=look)
         dev = dynamic_figures(dev_res["problems"])
         problems += _labelled(dev_res["problems"], "dev")
     print(dynamic_table(test, dev, args.seed))

@@ -50,6 +50,11 @@ def add_arguments(parser) -> None:
         help="scene-change benchmark (wbmp run); with 'generate': write dynamic problems",
     )
     parser.add_argument(
+        "--look",
+        action="store_true",
+        help="with --dynamic: runs with the look-ahead rule (wbmp run --look)",
+    )
+    parser.add_argument(
         "--report", metavar="DIR", help="also write DIR/report.md with PNG plots of the results"
     )
     parser.add_argument("--repeats", type=int, default=7, help="repeats per figure (median)")
@@ -231,7 +236,8 @@ def run_dynamic(args, targets) -> int:
                 flush=True,
             )
 
-    res = run_dynamic_bench(paths, workers=max(1, int(args.workers)), progress=tell)
+    workers = max(1, int(args.workers))
+    res = run_dynamic_bench(paths, workers=workers, progress=tell, look=args.look)
     print(summary_text(res["summary"]))
     if args.output:
         with open(args.output, "w") as fh:

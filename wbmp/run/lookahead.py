@@ -41,8 +41,11 @@ from wbmp.perception.unseen import body_voxels
 
 #: frame periods of look-ahead beyond the stop's time bound (the next frame may come late)
 LOOK_FRAMES = 3
-#: motion (s) searched for unseen space that no coming frame will show (a look is due)
-LOOK_AHEAD = 3.0
+#: motion (s) searched for unseen space that no coming frame will show (a look is due):
+#: the whole rest of a motion, so that the arm's final approach is looked at in time
+LOOK_AHEAD = 30.0
+#: samples between the voxelised configurations of that search (0.1 s at 0.01 s)
+LOOK_STRIDE = 10
 #: unseen voxels a turn must bring into view for a look to be worth it (1.25 l at 5 cm)
 LOOK_MIN_VOXELS = 10
 
@@ -156,17 +159,18 @@ class Lookahead:
         """
         return self._unseen_on(traj, i, horizon)
 
-    def _unseen_on(self, traj, i: int, horizon: float, keep=None):
-        """(flat, t_first) of :meth:`ahead`; ``keep`` (flat bool): only those voxels."""
+    def _unseen_on(self, traj, i: int, horizon: float, keep=None, stride=None):
+        """(flat, t_first) of :meth:`ahead`; ``keep`` (flat bool): only those voxels;
+        ``stride``: samples between voxelised configurations (default :attr:`stride`)."""
         grid = self.fusion.world.grid
         unseen = self.unseen.unseen_mask() & ~self.unseen.been
         if keep is not None:
             unseen &= keep
         t_end = float(traj.t[i]) + float(horizon)
-        rows = np.arange(i + 1, len(traj.t), self.stride)
+        rows = np.arange(i + 1, len(traj.t), stride or self.stride)
         rows = rows[traj.t[rows] <= t_end]
         found, t_first = [], np.inf
-        for r in rows[:: max(1, int(round(horizon / 1.0)))]:  # sparser over long horizons
+        for r in rows:
             v = body_voxels(grid, self.robot, traj.q[r], dilate=0.0)
             v = v[unseen[v]]
             if len(v):
@@ -193,7 +197,7 @@ class Lookahead:
             about to enter them).
         """
         grid, robot = self.fusion.world.grid, self.robot
-        flat, _ = self._unseen_on(traj, i, LOOK_AHEAD, ~self.looked)
+        flat, _ = self._unseen_on(traj, i, LOOK_AHEAD, ~self.looked, LOOK_STRIDE)
         if len(flat) < LOOK_MIN_VOXELS:
             return None
         c = grid.centres(np.column_stack(np.unravel_index(flat, grid.shape)))

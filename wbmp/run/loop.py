@@ -166,7 +166,7 @@ class _Senses:
                 c.min(0).round(2),
                 c.max(0).round(2),
                 traj.q[i, :3].round(2),
-            )  # TEMP
+            )
         return t_first
 
     def look_target(self, traj, i: int, period: float):
