@@ -6,7 +6,11 @@
 - ``GET /v1/health``: ``{"status": "ok", "workers": W, "queued": n}``.
 - Answers of a worker carry ``X-Wbmp-Plan-Seconds`` (the ``plan`` call, wall s),
   ``X-Wbmp-Job-Seconds`` (the worker's whole job: parse, plan, serialise) and their
-  ``-CPU-Seconds`` twins (CPU time of the worker process).
+  ``-CPU-Seconds`` twins (CPU time of the worker process), and a ``Server-Timing``
+  header (W3C Server Timing, ms; shown by a browser's developer tools) that splits
+  the server's time: ``read`` (the body), ``queue`` (waiting for a free planner),
+  ``parse``, ``plan``, ``encode`` (in the planner), ``transfer`` (to the planner and
+  back) and ``app`` (all of it, from the request's arrival in the handler).
 - ``GET /``: the page (:mod:`wbmp.serve.page`) and what it calls: ``GET /v1/problems``,
   ``POST /v1/view``, ``GET /static/meshcat.js``.
 """
@@ -15,6 +19,7 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import time
 
 from fastapi import FastAPI, Request
 from fastapi.responses import HTMLResponse, JSONResponse, Response
@@ -49,6 +54,39 @@ def _error(code: int, message: str) -> JSONResponse:
     return JSONResponse({"error": message}, status_code=code)
 
 
+#: Server-Timing metrics: (name, the reply's key in s, description)
+_STAGES = (
+    ("read", "read_s", "request body"),
+    ("queue", "queue_s", "wait for a planner"),
+    ("parse", "parse_s", "problem"),
+    ("plan", "plan_s", "planner"),
+    ("encode", "encode_s", "solution JSON"),
+    ("transfer", "transfer_s", "to the planner and back"),
+    ("app", "app_s", "whole request in the server"),
+)
+
+
+def server_timing(reply: dict) -> str:
+    """The ``Server-Timing`` header value (durations in ms) of a worker's reply."""
+    return ", ".join(
+        f'{name};dur={1e3 * reply[key]:.2f};desc="{desc}"'
+        for name, key, desc in _STAGES
+        if key in reply
+    )
+
+
+def _worker_headers(meta: dict) -> dict:
+    headers = {
+        "X-Wbmp-Job-Seconds": f"{meta['job_s']:.4f}",
+        "X-Wbmp-Job-CPU-Seconds": f"{meta['job_cpu_s']:.4f}",
+        "Server-Timing": server_timing(meta),
+    }
+    if "plan_s" in meta:
+        headers["X-Wbmp-Plan-Seconds"] = f"{meta['plan_s']:.4f}"
+        headers["X-Wbmp-Plan-CPU-Seconds"] = f"{meta['plan_cpu_s']:.4f}"
+    return headers
+
+
 def create_app(options, pool: WorkerPool | None = None, on_ready=None) -> FastAPI:
     """The FastAPI application of ``wbmp serve``.
 
@@ -78,12 +116,14 @@ def create_app(options, pool: WorkerPool | None = None, on_ready=None) -> FastAP
     app.state.pool = pool
 
     async def run_job(request: Request, kind: str) -> Response:
+        t0 = time.perf_counter()
         try:
             body = await read_body(request, options.max_body)
         except BodyTooLarge:
             return _error(
                 413, f"the request body is over the server's limit of {options.max_body} bytes"
             )
+        read_s = time.perf_counter() - t0
         try:
             reply = await pool.submit(kind, body, content_type=request.headers.get("content-type"))
         except QueueFull:
@@ -95,14 +135,8 @@ def create_app(options, pool: WorkerPool | None = None, on_ready=None) -> FastAP
         meta, payload = reply
         if meta["code"] != 200:
             return _error(meta["code"], meta["error"])
-        headers = {
-            "X-Wbmp-Job-Seconds": f"{meta['job_s']:.4f}",
-            "X-Wbmp-Job-CPU-Seconds": f"{meta['job_cpu_s']:.4f}",
-        }
-        if "plan_s" in meta:
-            headers["X-Wbmp-Plan-Seconds"] = f"{meta['plan_s']:.4f}"
-            headers["X-Wbmp-Plan-CPU-Seconds"] = f"{meta['plan_cpu_s']:.4f}"
-        return Response(payload, media_type="application/json", headers=headers)
+        meta["read_s"], meta["app_s"] = read_s, time.perf_counter() - t0
+        return Response(payload, media_type="application/json", headers=_worker_headers(meta))
 
     @app.post("/v1/plan")
     async def plan(request: Request) -> Response:

@@ -16,6 +16,7 @@ the load; the overhead (latency - plan time) is the figure that matters.
 from __future__ import annotations
 
 import argparse
+import http.client
 import json
 import os
 import re
@@ -23,7 +24,7 @@ import subprocess
 import sys
 import threading
 import time
-import urllib.request
+import urllib.parse
 from pathlib import Path
 
 import numpy as np
@@ -98,42 +99,78 @@ def start_server(args, env=None, timeout: float = 120.0):
     raise RuntimeError("wbmp serve did not start: " + "".join(lines))
 
 
-def one(url: str, body: bytes) -> dict:
-    """Send one plan; its status, latency (s), plan time (s) and solution status."""
-    req = urllib.request.Request(
-        url + "/v1/plan", data=body, method="POST", headers={"Content-Type": "application/yaml"}
-    )
-    t0 = time.perf_counter()
-    try:
-        with urllib.request.urlopen(req, timeout=120) as r:
+def server_timing(value: str) -> dict:
+    """``{name: seconds}`` of a ``Server-Timing`` header (``name;dur=MS;desc=...``, ...)."""
+    out = {}
+    for metric in value.split(","):
+        name, *params = (p.strip() for p in metric.split(";"))
+        for p in params:
+            if p.startswith("dur="):
+                out[name] = float(p[4:]) / 1e3
+    return out
+
+
+class Client:
+    """One client of the load test: a kept-alive HTTP/1.1 connection to the server (as
+    a real client's session would keep), opened again after a failure."""
+
+    def __init__(self, url: str, timeout: float = 120.0):
+        parts = urllib.parse.urlsplit(url)
+        self.host, self.port, self.timeout = parts.hostname, parts.port, timeout
+        self.conn = None
+
+    def one(self, body: bytes) -> dict:
+        """Send one plan; its status, latency (s), the server's timings (s), the solution status."""
+        t0 = time.perf_counter()
+        try:
+            if self.conn is None:
+                self.conn = http.client.HTTPConnection(self.host, self.port, timeout=self.timeout)
+            self.conn.request(
+                "POST", "/v1/plan", body=body, headers={"Content-Type": "application/yaml"}
+            )
+            r = self.conn.getresponse()
             raw, code, head = r.read(), r.status, r.headers
-        latency = time.perf_counter() - t0
-    except Exception as exc:  # a failed request is a result here
-        return {"code": getattr(exc, "code", -1), "latency": time.perf_counter() - t0}
-    return {
-        "code": code,
-        "latency": latency,
-        "plan": float(head["X-Wbmp-Plan-Seconds"]),
-        "job": float(head["X-Wbmp-Job-Seconds"]),
-        "job_cpu": float(head["X-Wbmp-Job-CPU-Seconds"]),
-        "plan_cpu": float(head["X-Wbmp-Plan-CPU-Seconds"]),
-        "status": json.loads(raw)["status"],
-    }
+            latency = time.perf_counter() - t0
+            if code != 200:
+                return {"code": code, "latency": latency}
+            res = {
+                "code": code,
+                "latency": latency,
+                "job": float(head["X-Wbmp-Job-Seconds"]),
+                "job_cpu": float(head["X-Wbmp-Job-CPU-Seconds"]),
+                "plan_cpu": float(head["X-Wbmp-Plan-CPU-Seconds"]),
+                **server_timing(head["Server-Timing"]),
+                "raw": raw,
+            }
+        except Exception:  # a failed request is a result here
+            self.close()
+            return {"code": -1, "latency": time.perf_counter() - t0}
+        return res
+
+    def close(self) -> None:
+        if self.conn is not None:
+            self.conn.close()
+            self.conn = None
 
 
 def run(url: str, bodies: list[bytes], clients: int) -> list[dict]:
-    """Send ``bodies`` from ``clients`` threads; the results in sending order."""
+    """Send ``bodies`` from ``clients`` threads (each waits for its answer before it sends
+    the next, on its own kept-alive connection); the results in sending order."""
     results: list = [None] * len(bodies)
     cursor = iter(range(len(bodies)))
     lock = threading.Lock()
 
     def client():
-        while True:
-            with lock:
-                i = next(cursor, None)
-            if i is None:
-                return
-            results[i] = one(url, bodies[i])
+        c = Client(url)
+        try:
+            while True:
+                with lock:
+                    i = next(cursor, None)
+                if i is None:
+                    return
+                results[i] = c.one(bodies[i])
+        finally:
+            c.close()
 
     threads = [threading.Thread(target=client) for _ in range(clients)]
     for t in threads:
@@ -151,35 +188,71 @@ def _pcts(x: np.ndarray, scale: float = 1.0) -> dict:
     }
 
 
+def machine_busy_s() -> float:
+    """CPU seconds every core of this machine has been busy (not idle nor waiting on I/O)."""
+    fields = [int(x) for x in Path("/proc/stat").read_text().split("\n", 1)[0].split()[1:]]
+    return (sum(fields[:8]) - fields[3] - fields[4]) / os.sysconf("SC_CLK_TCK")
+
+
+#: per-request stages of the server's ``Server-Timing`` header reported (ms)
+STAGES = ("read", "queue", "parse", "encode", "transfer")
+
+
 def figures(res: list[dict], wall: float, args) -> dict:
-    """Counts, latency / plan time (s) and overhead (ms) percentiles of a run."""
+    """Counts, latency / plan time (s) and overhead (ms) percentiles of a run.
+
+    The criterion compares each request with itself: its latency (wall, measured by the
+    client) minus the plan time of that very request (wall, measured in the planner
+    process: the ``plan`` call). That difference is what the service adds to planning:
+    waiting for a planner, reading the problem, writing the solution, the pipe and HTTP.
+    """
     ok = [r for r in res if r["code"] == 200]
     lat = np.array([r["latency"] for r in ok])
     plan = np.array([r["plan"] for r in ok])
-    job = np.array([r["job"] for r in ok])
+    over = lat - plan
+    queue = np.array([r["queue"] for r in ok])
     statuses = sorted({r["status"] for r in ok})
+    stages = {k: _pcts(np.array([r[k] for r in ok]), 1e3) for k in STAGES}
     fig = {
         "requests": len(res),
         "failed": len(res) - len(ok),
         "clients": args.clients,
         "workers": args.workers,
+        "cores": os.cpu_count(),
         "statuses": {s: sum(r["status"] == s for r in ok) for s in statuses},
         "wall_s": wall,
         "throughput_per_s": len(ok) / wall,
         "latency_s": _pcts(lat),
         "plan_s": _pcts(plan),
-        "overhead_ms": _pcts(lat - plan, 1e3),
-        "outside_worker_job_ms": _pcts(lat - job, 1e3),
-        "worker_parse_and_serialise_ms": _pcts(job - plan, 1e3),
+        "overhead_ms": _pcts(over, 1e3),
+        "overhead_without_queue_ms": _pcts(over - queue, 1e3),
+        "server_stages_ms": stages,
+        "app_other_ms": _pcts(
+            1e3 * np.array([r["app"] - r["plan"] - sum(r[k] for k in STAGES) for r in ok])
+        ),
+        "http_outside_app_ms": _pcts(1e3 * (lat - np.array([r["app"] for r in ok]))),
         "plan_cpu_s": _pcts(np.array([r["plan_cpu"] for r in ok])),
-        "worker_parse_and_serialise_cpu_ms": _pcts(
+        "worker_parse_and_encode_cpu_ms": _pcts(
             np.array([r["job_cpu"] - r["plan_cpu"] for r in ok]), 1e3
         ),
     }
-    fig["p95_latency_within_plan_p95_plus_30ms"] = (
-        fig["latency_s"]["p95"] <= fig["plan_s"]["p95"] + 0.030
-    )
+    fig["criterion"] = {
+        "p95_overhead_ms": fig["overhead_ms"]["p95"],
+        "p95_overhead_within_30ms": fig["overhead_ms"]["p95"] <= 30.0,
+        "p95_latency_within_p95_plan_plus_30ms": (
+            fig["latency_s"]["p95"] <= fig["plan_s"]["p95"] + 0.030
+        ),
+        "no_failed_request": fig["failed"] == 0,
+    }
     return fig
+
+
+def _attach_statuses(res: list[dict]) -> None:
+    """The solution status of each answer, parsed after the run (not while others wait)."""
+    for r in res:
+        raw = r.pop("raw", None)
+        if raw is not None:
+            r["status"] = json.loads(raw)["status"]
 
 
 def main(argv=None) -> int:
@@ -196,18 +269,25 @@ def main(argv=None) -> int:
         warm = run(url, problems(4 * args.workers, seed=1), args.workers)
         rss0 = {p: rss_mb(p) for p in pids}
         bodies, res, rss_track = problems(args.requests), [], []
-        t0, c0 = time.perf_counter(), cpu_s(proc.pid)
+        ours = [proc.pid, os.getpid(), *pids]
+        t0, c0, b0 = time.perf_counter(), [cpu_s(p) for p in ours], machine_busy_s()
         for k in range(0, len(bodies), 50):  # memory sampled every 50 requests
             res += run(url, bodies[k : k + 50], args.clients)
             rss_track.append(round(sum(rss_mb(p) for p in pids), 1))
-        wall, server_cpu = time.perf_counter() - t0, cpu_s(proc.pid) - c0
+        wall, busy = time.perf_counter() - t0, machine_busy_s() - b0
+        used = [cpu_s(p) - c for p, c in zip(ours, c0, strict=True)]
         rss1 = {p: rss_mb(p) for p in pids}
         alive = planner_pids(proc.pid)
+        load = Path("/proc/loadavg").read_text().split()[:3]
     finally:
         proc.terminate()
         proc.wait(timeout=30)
+    _attach_statuses(res)
     fig = figures(res, wall, args)
-    fig["http_process_cpu_ms_per_request"] = 1e3 * server_cpu / max(len(res), 1)
+    fig["http_process_cpu_ms_per_request"] = 1e3 * used[0] / max(len(res), 1)
+    fig["cores_busy_with_this_test"] = round(sum(used) / wall, 2)
+    fig["cores_busy_with_other_work"] = round(max(busy - sum(used), 0.0) / wall, 2)
+    fig["load_average_at_end"] = [float(x) for x in load]
     fig["warmup_failed"] = sum(r["code"] != 200 for r in warm)
     fig["rss_mb_after_warmup"] = [round(rss0[p], 1) for p in pids]
     fig["rss_mb_at_end"] = [round(rss1[p], 1) for p in pids]

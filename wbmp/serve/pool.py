@@ -45,6 +45,7 @@ class _Job:
     body: bytes
     future: asyncio.Future
     queued_at: float = field(default_factory=time.perf_counter)
+    dispatched_at: float | None = None
 
 
 class _Worker:
@@ -160,6 +161,10 @@ class WorkerPool:
     async def submit(self, kind: str, body: bytes, **header) -> tuple[dict, bytes]:
         """Run one job on the next free worker; ``(reply, payload)`` (see :mod:`workers`).
 
+        The reply also holds ``queue_s`` (s waiting for a free worker) and ``transfer_s``
+        (s from dispatch to the reply back here, less the worker's ``job_s``: the pipe
+        both ways and the hand-overs between threads).
+
         Raises
         ------
         QueueFull
@@ -171,9 +176,15 @@ class WorkerPool:
             raise QueueFull()
         head = json.dumps({"kind": kind, **header}).encode()
         fut = asyncio.get_running_loop().create_future()
-        self._jobs.put_nowait(_Job(head, body, fut))
+        job = _Job(head, body, fut)
+        self._jobs.put_nowait(job)
         meta, payload = await fut
-        return json.loads(meta), payload
+        reply = json.loads(meta)
+        if job.dispatched_at is not None:
+            reply["queue_s"] = job.dispatched_at - job.queued_at
+            held = time.perf_counter() - job.dispatched_at
+            reply["transfer_s"] = max(held - reply.get("job_s", 0.0), 0.0)
+        return reply, payload
 
     async def _serve(self, i: int) -> None:
         """Dispatcher of worker ``i``: take a job, run it there, replace the worker if it died."""
@@ -186,6 +197,7 @@ class WorkerPool:
                 self._idle -= 1
             if job.future.done():  # the client went away
                 continue
+            job.dispatched_at = time.perf_counter()
             for attempt in range(2):
                 try:
                     reply = await loop.run_in_executor(

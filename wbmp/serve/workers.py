@@ -7,9 +7,10 @@ one reply. Only bytes cross the pipe: a job is a JSON header and the raw
 request body, a reply is JSON (no pickles of request data).
 
 A reply is two messages: a JSON object (``code``: the HTTP status; ``error``: one
-line, or ``plan_s`` / ``plan_cpu_s``: the ``plan`` call, wall / CPU s; ``job_s`` /
-``job_cpu_s``: the whole job) and the
-answer's body (the solution JSON of §4, or the page's view JSON; empty on error).
+line; for a plan ``parse_s``, ``plan_s`` and ``encode_s``: reading the problem, the
+``plan`` call and writing the solution JSON, wall s, with ``*_cpu_s`` twins in CPU s
+of this process; ``job_s`` / ``job_cpu_s``: the whole job) and the answer's body (the
+solution JSON of §4, or the page's view JSON; empty on error).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ import traceback
 
 from wbmp.errors import InputError
 from wbmp.planning import Planner
+from wbmp.serve.encode import solution_bytes
 from wbmp.serve.request import problem_from_body
 from wbmp.serve.scene import view_job
 
@@ -95,9 +97,23 @@ def plan_with(state: dict, problem):
 
 
 def plan_job(state: dict, body: bytes, content_type: str | None) -> tuple[dict, bytes]:
-    """``POST /v1/plan``: the solution JSON (compact: no indentation) of the problem in ``body``."""
-
+    """``POST /v1/plan``: the solution JSON (compact) of the problem in ``body``, and the
+    wall / CPU seconds of each stage (parse, plan, encode)."""
+    t0, c0 = time.perf_counter(), time.process_time()
     problem = problem_from_body(body, content_type, state["root"], state["cap"])
+    t1, c1 = time.perf_counter(), time.process_time()
     sol, dt = plan_with(state, problem)
-    meta = {"code": 200, "plan_s": dt, "plan_cpu_s": state["plan_cpu_s"], "status": sol.status}
-    return meta, sol.to_json(indent=None).encode()
+    t2, c2 = time.perf_counter(), time.process_time()
+    payload = solution_bytes(sol)
+    t3, c3 = time.perf_counter(), time.process_time()
+    meta = {
+        "code": 200,
+        "status": sol.status,
+        "parse_s": t1 - t0,
+        "parse_cpu_s": c1 - c0,
+        "plan_s": dt,
+        "plan_cpu_s": state["plan_cpu_s"],
+        "encode_s": t3 - t2,
+        "encode_cpu_s": c3 - c2,
+    }
+    return meta, payload
