@@ -16,11 +16,9 @@ class _Loader(yaml.SafeLoader):
     """Safe YAML loader that reads ``1e-3`` as a number and rejects duplicate keys."""
 
 
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
-    list("-+0123456789"),
-)
+class _FastLoader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+    """:class:`_Loader` on libyaml's parser (~8x faster) when PyYAML has it; a document it
+    refuses is read again by :class:`_Loader`, whose messages are the ones users see."""
 
 
 def _construct_map(loader, node):
@@ -35,7 +33,13 @@ def _construct_map(loader, node):
     yield from yaml.SafeLoader.construct_yaml_map(loader, node)
 
 
-_Loader.add_constructor("tag:yaml.org,2002:map", _construct_map)
+for _cls in (_Loader, _FastLoader):
+    _cls.add_implicit_resolver(
+        "tag:yaml.org,2002:float",
+        re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+        list("-+0123456789"),
+    )
+    _cls.add_constructor("tag:yaml.org,2002:map", _construct_map)
 
 
 def read_yaml(path: Path, what: str = "problem") -> dict:
@@ -75,6 +79,10 @@ def parse_yaml_bytes(raw: bytes, what: str = "problem", path=None) -> dict:
 
 
 def _parse(text, path):
+    try:
+        return yaml.load(text, Loader=_FastLoader)  # noqa: S506 (a SafeLoader subclass)
+    except (yaml.YAMLError, RecursionError, ValueError, OverflowError):
+        pass  # read again below: the pure-Python parser's message names the mistake
     try:
         return yaml.load(text, Loader=_Loader)  # noqa: S506 (a SafeLoader subclass)
     except yaml.MarkedYAMLError as exc:
