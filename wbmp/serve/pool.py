@@ -12,19 +12,37 @@ a worker (it died idle) is handed to the replacement.
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import json
 import logging
 import multiprocessing
+import socket
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
+from wbmp.serve.frames import pack, recv_async, recv_blocking
 from wbmp.serve.workers import worker_main
 
 log = logging.getLogger("wbmp")
 
 #: seconds a new worker may take to import the planner and report ready
 START_TIMEOUT = 180.0
+#: socket buffer asked for at each end of a planner's socket pair, bytes: a whole answer
+#: (~250 kB of solution JSON) fits, so the planner writes it in one go instead of
+#: waiting, a few times per answer, for the server to be scheduled and read (Linux caps
+#: it at twice net.core.wmem_max / rmem_max: >= 416 kB by default)
+PIPE_BUFFER = 1 << 20
+
+
+def _socket_pair() -> tuple[socket.socket, socket.socket]:
+    """A Unix stream socket pair with PIPE_BUFFER bytes of buffer asked for (best effort)."""
+    pair = socket.socketpair()
+    for sock in pair:
+        for opt in (socket.SO_SNDBUF, socket.SO_RCVBUF):
+            with contextlib.suppress(OSError):
+                sock.setsockopt(socket.SOL_SOCKET, opt, PIPE_BUFFER)
+    return pair
 
 
 class QueueFull(Exception):
@@ -49,58 +67,61 @@ class _Job:
 
 
 class _Worker:
-    """One planner process and the server's end of its pipe."""
+    """One planner process and the server's end of its socket pair."""
 
     def __init__(self, ctx, root: str, cap: float):
-        self.conn, child = ctx.Pipe(duplex=True)
+        self.sock, child = _socket_pair()
         self.proc = ctx.Process(
             target=worker_main, args=(child, root, cap), daemon=True, name="wbmp-planner"
         )
         self.proc.start()
-        child.close()
+        child.close()  # the planner holds the only other end: its exit is our EOF
         self.pid = self.proc.pid
 
     def wait_ready(self, timeout: float) -> None:
-        """Block until the worker says it is ready (RuntimeError when it does not)."""
-        if not self.conn.poll(timeout):
-            self.kill()
-            raise RuntimeError(f"planner process {self.pid} did not start in {timeout:.0f} s")
+        """Block until the worker says it is ready (RuntimeError when it does not), then
+        make the socket non-blocking for the event loop."""
+        self.sock.settimeout(timeout)
         try:
-            json.loads(self.conn.recv_bytes())
+            json.loads(recv_blocking(self.sock)[0])
+        except TimeoutError:
+            self.kill()
+            raise RuntimeError(
+                f"planner process {self.pid} did not start in {timeout:.0f} s"
+            ) from None
         except (EOFError, OSError):
+            self.kill()
             raise RuntimeError(
                 f"planner process {self.pid} exited at start (code {self.proc.exitcode})"
             ) from None
+        self.sock.setblocking(False)
 
-    def call(self, header: bytes, body: bytes, timeout: float) -> tuple[bytes, bytes]:
-        """Send one job and block until its reply ``(meta JSON, payload)``; WorkerDied /
+    async def call(self, header: bytes, body: bytes, timeout: float) -> tuple[bytes, bytes]:
+        """Send one job and wait for its reply ``(meta JSON, payload)``; WorkerDied /
         _NotDelivered otherwise."""
+        loop = asyncio.get_running_loop()
         try:
-            self.conn.send_bytes(header)
-            self.conn.send_bytes(body)
-        except (BrokenPipeError, ConnectionResetError, OSError):
+            await loop.sock_sendall(self.sock, pack(header, body))
+        except OSError:  # BrokenPipeError, ConnectionResetError: it died idle
             raise _NotDelivered() from None
-        deadline = time.monotonic() + timeout
-        while True:
-            left = deadline - time.monotonic()
-            if left <= 0:
-                self.kill()
-                raise WorkerDied(f"the planner took more than {timeout:.0f} s and was stopped")
-            try:
-                if self.conn.poll(min(left, 1.0)):
-                    return self.conn.recv_bytes(), self.conn.recv_bytes()
-            except (EOFError, OSError):
-                pass
-            if not self.proc.is_alive():
-                code = self.proc.exitcode
-                raise WorkerDied(f"the planner process died (exit code {code})")
+        try:
+            return await asyncio.wait_for(recv_async(self.sock), timeout)
+        except (asyncio.TimeoutError, TimeoutError):
+            await loop.run_in_executor(None, self.kill)
+            raise WorkerDied(
+                f"the planner took more than {timeout:.0f} s and was stopped"
+            ) from None
+        except (EOFError, OSError):
+            await loop.run_in_executor(None, self.proc.join, 5.0)
+            code = self.proc.exitcode
+            raise WorkerDied(f"the planner process died (exit code {code})") from None
 
     def kill(self) -> None:
         """Stop the process now (SIGKILL) and reap it."""
         if self.proc.is_alive():
             self.proc.kill()
         self.proc.join(timeout=5.0)
-        self.conn.close()
+        self.sock.close()
 
 
 class WorkerPool:
@@ -188,7 +209,6 @@ class WorkerPool:
 
     async def _serve(self, i: int) -> None:
         """Dispatcher of worker ``i``: take a job, run it there, replace the worker if it died."""
-        loop = asyncio.get_running_loop()
         while True:
             self._idle += 1
             try:
@@ -200,12 +220,8 @@ class WorkerPool:
             job.dispatched_at = time.perf_counter()
             for attempt in range(2):
                 try:
-                    reply = await loop.run_in_executor(
-                        self._threads,
-                        self._workers[i].call,
-                        job.header,
-                        job.body,
-                        self.options.timeout_s,
+                    reply = await self._workers[i].call(
+                        job.header, job.body, self.options.timeout_s
                     )
                 except _NotDelivered:
                     await self._replace(i, "was found dead")

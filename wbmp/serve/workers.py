@@ -2,15 +2,15 @@
 
 Each worker is one process holding one :class:`wbmp.planning.Planner`, built
 once, whose world cache keeps the worlds of recent map sources (as batch mode,
-:mod:`wbmp.batch`). It reads jobs from its end of a pipe and answers each with
-one reply. Only bytes cross the pipe: a job is a JSON header and the raw
-request body, a reply is JSON (no pickles of request data).
+:mod:`wbmp.batch`). It reads jobs from its end of a socket pair and answers each
+with one reply, in frames (:mod:`wbmp.serve.frames`). Only bytes cross: a job is
+a JSON header and the raw request body, a reply is JSON (no pickles of request data).
 
-A reply is two messages: a JSON object (``code``: the HTTP status; ``error``: one
+A reply is one frame: a JSON object (``code``: the HTTP status; ``error``: one
 line; for a plan ``parse_s``, ``plan_s`` and ``encode_s``: reading the problem, the
 ``plan`` call and writing the solution JSON, wall s, with ``*_cpu_s`` twins in CPU s
 of this process; ``job_s`` / ``job_cpu_s``: the whole job) and the answer's body (the
-solution JSON of §4, or the page's view JSON; empty on error).
+solution JSON of §4, or the page's view JSON; empty on error), sent in one write.
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ import traceback
 from wbmp.errors import InputError
 from wbmp.planning import Planner
 from wbmp.serve.encode import solution_bytes
+from wbmp.serve.frames import pack, recv_blocking
 from wbmp.serve.request import problem_from_body
 from wbmp.serve.scene import view_job
 
@@ -35,34 +36,34 @@ log = logging.getLogger("wbmp")
 DIE_ON_ENV = "WBMP_SERVE_TEST_DIE_ON"
 
 
-def worker_main(conn, root: str, time_limit_cap: float) -> None:
+def worker_main(sock, root: str, time_limit_cap: float) -> None:
     """Entry point of a worker process: build the planner, then serve jobs until EOF.
 
     Parameters
     ----------
-    conn : multiprocessing.connection.Connection
-        This worker's end of the pipe (bytes only).
+    sock : socket.socket
+        This worker's end of the socket pair (blocking).
     root : str
         Folder that request paths are confined to.
     time_limit_cap : float
         Largest planning time limit, s.
     """
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C stops the server, which stops us
+    sock.setblocking(True)
 
     planner = Planner()
     state = {"planner": planner, "root": root, "cap": float(time_limit_cap)}
-    conn.send_bytes(json.dumps({"ready": True, "pid": os.getpid()}).encode())
+    sock.sendall(pack(json.dumps({"ready": True, "pid": os.getpid()}).encode()))
     while True:
         try:
-            header = json.loads(conn.recv_bytes())
-            body = conn.recv_bytes()
+            head, body = recv_blocking(sock)
         except (EOFError, OSError):
             return
+        header = json.loads(head)
         t0, c0 = time.perf_counter(), time.process_time()
         meta, payload = handle(state, header, body)
         meta["job_s"], meta["job_cpu_s"] = time.perf_counter() - t0, time.process_time() - c0
-        conn.send_bytes(json.dumps(meta).encode())
-        conn.send_bytes(payload)
+        sock.sendall(pack(json.dumps(meta).encode(), payload))
 
 
 def handle(state: dict, header: dict, body: bytes) -> tuple[dict, bytes]:
