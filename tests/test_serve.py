@@ -30,7 +30,14 @@ pytest.importorskip("uvicorn")
 from wbmp.errors import InputError  # noqa: E402
 from wbmp.paths import problems_dir  # noqa: E402
 from wbmp.problem import load_problem  # noqa: E402
-from wbmp.serve.loadtest import planner_pids, start_server  # noqa: E402
+from wbmp.serve.loadtest import (  # noqa: E402
+    Client,
+    figures,
+    planner_pids,
+    problems,
+    run,
+    start_server,
+)
 from wbmp.serve.request import problem_from_body  # noqa: E402
 from wbmp.serve.workers import DIE_ON_ENV  # noqa: E402
 
@@ -127,6 +134,58 @@ def test_same_solution_as_wbmp_solve(server, tmp_path):
     for given in (str(OPEN_ROOM), load_problem(OPEN_ROOM).to_dict()):  # a path, a dict
         by_client = plan(server["url"], given)
         np.testing.assert_allclose(by_client["trajectory"]["q"], q_cli, atol=1e-9)
+    assert set(served) == set(cli) - {"problem_file"}
+
+
+def test_served_bytes_pass_wbmp_verify_and_carry_server_timing(server, tmp_path):
+    """The answer's bytes as they come (no re-encoding here) are a solution the judge
+    accepts; its ``Server-Timing`` stages add up within the request's time."""
+    req = urllib.request.Request(
+        server["url"] + "/v1/plan",
+        data=OPEN_ROOM.read_bytes(),
+        method="POST",
+        headers={"Content-Type": "application/yaml"},
+    )
+    with urllib.request.urlopen(req, timeout=60) as r:
+        raw, timing = r.read(), r.headers["Server-Timing"]
+        plan_s = float(r.headers["X-Wbmp-Plan-Seconds"])
+    stages = {
+        m.split(";")[0].strip(): float(m.split("dur=")[1].split(";")[0]) for m in timing.split(",")
+    }
+    assert set(stages) == {"read", "queue", "parse", "plan", "encode", "transfer", "app"}
+    assert abs(stages["plan"] / 1e3 - plan_s) < 2e-4 and plan_s > 0.01
+    assert stages["app"] >= sum(v for k, v in stages.items() if k != "app") - 0.05
+    path = tmp_path / "served.json"
+    path.write_bytes(raw)
+    done = subprocess.run(
+        [sys.executable, "-m", "wbmp.cli", "verify", str(OPEN_ROOM), str(path)],
+        env=dict(os.environ, PYTHONPATH=str(REPO)),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
+
+
+def test_load_test_clients_and_figures(server):
+    """Two kept-alive clients, four plans: every answer 200 and solved; each request's
+    latency holds its plan time, and the figures compare each request with itself."""
+    res = run(server["url"], problems(4, seed=3), clients=2)
+    assert [r["code"] for r in res] == [200] * 4
+    for r in res:
+        assert r["latency"] >= r["app"] >= r["plan"] + r["parse"] + r["encode"] - 1e-4
+        assert r["job"] >= r["plan"] > 0.01
+        assert json.loads(r.pop("raw"))["status"] == "solved"
+        r["status"] = "solved"
+    fig = figures(res, wall=1.0, args=type("Args", (), {"clients": 2, "workers": 2}))
+    assert fig["failed"] == 0 and fig["statuses"] == {"solved": 4}
+    over = fig["service_overhead_ms"]
+    assert 0.0 < over["p50"] <= over["p95"] <= over["max"]
+    assert fig["criterion"]["p95_service_overhead_ms"] == over["p95"]
+    c = Client(server["url"])
+    assert c.one(b"not: [a problem")["code"] == 400  # the connection lives on after a 400
+    assert c.one(problems(1, seed=4)[0])["code"] == 200
+    c.close()
 
 
 def test_bad_problems_get_the_cli_message(server):
