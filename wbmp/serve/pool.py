@@ -7,6 +7,9 @@ queue full is refused (:class:`QueueFull`, HTTP 429). A worker that dies while
 it holds a job (killed, crashed, or over the request timeout) fails that job
 with :class:`WorkerDied` (HTTP 500) and is replaced; a job that never reached
 a worker (it died idle) is handed to the replacement.
+
+Jobs and answers cross a Unix socket pair per worker (:mod:`wbmp.serve.frames`),
+read and written from the event loop; threads only start and stop processes.
 """
 
 from __future__ import annotations
@@ -136,7 +139,7 @@ class WorkerPool:
         self.options = options
         self._ctx = multiprocessing.get_context("spawn")
         self._workers: list[_Worker | None] = [None] * options.workers
-        self._threads = ThreadPoolExecutor(
+        self._threads = ThreadPoolExecutor(  # starting (in parallel) and stopping planners
             max_workers=options.workers + 1, thread_name_prefix="wbmp-pool"
         )
         self._jobs: asyncio.Queue | None = None
