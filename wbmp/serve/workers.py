@@ -15,6 +15,7 @@ solution JSON of §4, or the page's view JSON; empty on error), sent in one writ
 
 from __future__ import annotations
 
+import gc
 import json
 import logging
 import os
@@ -52,6 +53,11 @@ def worker_main(sock, root: str, time_limit_cap: float) -> None:
     sock.setblocking(True)
 
     planner = Planner()
+    # the imported modules and the planner live as long as the process: out of the
+    # collector's sight, a full collection scans only what requests made (~1,500
+    # objects, not ~65,000: one such pause of ~40 ms CPU every ~150 requests is gone)
+    gc.collect()
+    gc.freeze()
     state = {"planner": planner, "root": root, "cap": float(time_limit_cap)}
     sock.sendall(pack(json.dumps({"ready": True, "pid": os.getpid()}).encode()))
     while True:
