@@ -2,18 +2,20 @@
 
 Each worker is one process holding one :class:`wbmp.planning.Planner`, built
 once, whose world cache keeps the worlds of recent map sources (as batch mode,
-:mod:`wbmp.batch`). It reads jobs from its end of a pipe and answers each with
-one reply. Only bytes cross the pipe: a job is a JSON header and the raw
-request body, a reply is JSON (no pickles of request data).
+:mod:`wbmp.batch`). It reads jobs from its end of a socket pair and answers each
+with one reply, in frames (:mod:`wbmp.serve.frames`). Only bytes cross: a job is
+a JSON header and the raw request body, a reply is JSON (no pickles of request data).
 
-A reply is two messages: a JSON object (``code``: the HTTP status; ``error``: one
-line, or ``plan_s`` / ``plan_cpu_s``: the ``plan`` call, wall / CPU s; ``job_s`` /
-``job_cpu_s``: the whole job) and the
-answer's body (the solution JSON of §4, or the page's view JSON; empty on error).
+A reply is one frame: a JSON object (``code``: the HTTP status; ``error``: one
+line; for a plan ``parse_s``, ``plan_s`` and ``encode_s``: reading the problem, the
+``plan`` call and writing the solution JSON, wall s, with ``*_cpu_s`` twins in CPU s
+of this process; ``job_s`` / ``job_cpu_s``: the whole job) and the answer's body (the
+solution JSON of §4, or the page's view JSON; empty on error), sent in one write.
 """
 
 from __future__ import annotations
 
+import gc
 import json
 import logging
 import os
@@ -23,6 +25,8 @@ import traceback
 
 from wbmp.errors import InputError
 from wbmp.planning import Planner
+from wbmp.serve.encode import solution_bytes
+from wbmp.serve.frames import pack, recv_blocking
 from wbmp.serve.request import problem_from_body
 from wbmp.serve.scene import view_job
 
@@ -33,34 +37,39 @@ log = logging.getLogger("wbmp")
 DIE_ON_ENV = "WBMP_SERVE_TEST_DIE_ON"
 
 
-def worker_main(conn, root: str, time_limit_cap: float) -> None:
+def worker_main(sock, root: str, time_limit_cap: float) -> None:
     """Entry point of a worker process: build the planner, then serve jobs until EOF.
 
     Parameters
     ----------
-    conn : multiprocessing.connection.Connection
-        This worker's end of the pipe (bytes only).
+    sock : socket.socket
+        This worker's end of the socket pair (blocking).
     root : str
         Folder that request paths are confined to.
     time_limit_cap : float
         Largest planning time limit, s.
     """
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C stops the server, which stops us
+    sock.setblocking(True)
 
     planner = Planner()
+    # the imported modules and the planner live as long as the process: out of the
+    # collector's sight, a full collection scans only what requests made (~1,500
+    # objects, not ~65,000: one such pause of ~40 ms CPU every ~150 requests is gone)
+    gc.collect()
+    gc.freeze()
     state = {"planner": planner, "root": root, "cap": float(time_limit_cap)}
-    conn.send_bytes(json.dumps({"ready": True, "pid": os.getpid()}).encode())
+    sock.sendall(pack(json.dumps({"ready": True, "pid": os.getpid()}).encode()))
     while True:
         try:
-            header = json.loads(conn.recv_bytes())
-            body = conn.recv_bytes()
+            head, body = recv_blocking(sock)
         except (EOFError, OSError):
             return
+        header = json.loads(head)
         t0, c0 = time.perf_counter(), time.process_time()
         meta, payload = handle(state, header, body)
         meta["job_s"], meta["job_cpu_s"] = time.perf_counter() - t0, time.process_time() - c0
-        conn.send_bytes(json.dumps(meta).encode())
-        conn.send_bytes(payload)
+        sock.sendall(pack(json.dumps(meta).encode(), payload))
 
 
 def handle(state: dict, header: dict, body: bytes) -> tuple[dict, bytes]:
@@ -95,9 +104,23 @@ def plan_with(state: dict, problem):
 
 
 def plan_job(state: dict, body: bytes, content_type: str | None) -> tuple[dict, bytes]:
-    """``POST /v1/plan``: the solution JSON (compact: no indentation) of the problem in ``body``."""
-
+    """``POST /v1/plan``: the solution JSON (compact) of the problem in ``body``, and the
+    wall / CPU seconds of each stage (parse, plan, encode)."""
+    t0, c0 = time.perf_counter(), time.process_time()
     problem = problem_from_body(body, content_type, state["root"], state["cap"])
+    t1, c1 = time.perf_counter(), time.process_time()
     sol, dt = plan_with(state, problem)
-    meta = {"code": 200, "plan_s": dt, "plan_cpu_s": state["plan_cpu_s"], "status": sol.status}
-    return meta, sol.to_json(indent=None).encode()
+    t2, c2 = time.perf_counter(), time.process_time()
+    payload = solution_bytes(sol)
+    t3, c3 = time.perf_counter(), time.process_time()
+    meta = {
+        "code": 200,
+        "status": sol.status,
+        "parse_s": t1 - t0,
+        "parse_cpu_s": c1 - c0,
+        "plan_s": dt,
+        "plan_cpu_s": state["plan_cpu_s"],
+        "encode_s": t3 - t2,
+        "encode_cpu_s": c3 - c2,
+    }
+    return meta, payload
