@@ -16,6 +16,11 @@ with evidence (its log-odds change), so space seen free is free again. This is t
 space"; the robot looks by driving on towards space while it is still far enough
 ahead to be seen: a voxel is presumed only when it is about to be entered.
 
+The target's neighbourhood (:data:`GOAL_RADIUS` round the tool's goal position) is
+looked at like the rest but never presumed occupied: the task sends the tool there.
+The tool's final approach enters it whether seen or not, and ``run.json`` reports
+the unseen part it entered (``unseen_goal_entered_m3``).
+
 What no sensor of this robot can observe is a stated prior, not presumed occupied
 (:class:`SensorReach`; ``run.json`` reports the volume entered there):
 
@@ -48,6 +53,9 @@ LOOK_AHEAD = 30.0
 LOOK_STRIDE = 10
 #: unseen voxels a turn must bring into view for a look to be worth it (1.25 l at 5 cm)
 LOOK_MIN_VOXELS = 10
+#: radius (m) round the tool's target where unseen space is looked at but not presumed
+#: occupied: the task sends the tool there, and presuming it would forbid the task
+GOAL_RADIUS = 0.3
 
 
 def in_view(T, intr, centres) -> np.ndarray:
@@ -82,14 +90,17 @@ class SensorReach:
         The start's base position, m.
     start_radius : float
         Radius (m) of the start disc (see the module docstring).
+    goal : (3,) float or None
+        The tool's goal position, m (None: a base goal).
     """
 
     z_top: float
     start_xy: tuple
     start_radius: float
+    goal: tuple | None = None
 
     @classmethod
-    def of(cls, robot, q0) -> SensorReach:
+    def of(cls, robot, q0, goal=None) -> SensorReach:
         """The reach of ``robot``'s Kinect: its camera pose at ``q0`` (9,) and intrinsics.
 
         The image's bottom edge (row H - 1/2 of the centre column) meets the floor
@@ -107,13 +118,22 @@ class SensorReach:
         else:
             hit = p + k.max_range * bottom
         radius = float(np.hypot(hit[0] - q0[0], hit[1] - q0[1]))
-        return cls(z_top, (float(q0[0]), float(q0[1])), radius)
+        goal = None if goal is None else tuple(float(v) for v in np.asarray(goal).reshape(3))
+        return cls(z_top, (float(q0[0]), float(q0[1])), radius, goal)
 
     def blind(self, centres) -> np.ndarray:
         """Bool (K,): voxel centres ``centres`` (K, 3) m no sensor can observe."""
         c = np.asarray(centres, float)
         d = np.hypot(c[:, 0] - self.start_xy[0], c[:, 1] - self.start_xy[1])
         return (c[:, 2] > self.z_top) | (d <= self.start_radius)
+
+    def near_goal(self, centres) -> np.ndarray:
+        """Bool (K,): voxel centres ``centres`` (K, 3) m within :data:`GOAL_RADIUS` of
+        the tool's goal (none for a base goal)."""
+        c = np.asarray(centres, float)
+        if self.goal is None:
+            return np.zeros(len(c), bool)
+        return np.linalg.norm(c - np.asarray(self.goal), axis=1) <= GOAL_RADIUS
 
 
 class Lookahead:
@@ -157,7 +177,13 @@ class Lookahead:
         t_first : float
             Time (s) of the first sample that enters one (inf when none).
         """
-        return self._unseen_on(traj, i, horizon)
+        flat, t_first = self._unseen_on(traj, i, horizon)
+        if len(flat):
+            grid = self.fusion.world.grid
+            c = grid.centres(np.column_stack(np.unravel_index(flat, grid.shape)))
+            flat = flat[~self.reach.near_goal(c)]
+            t_first = t_first if len(flat) else np.inf
+        return flat, t_first
 
     def _unseen_on(self, traj, i: int, horizon: float, keep=None, stride=None):
         """(flat, t_first) of :meth:`ahead`; ``keep`` (flat bool): only those voxels;

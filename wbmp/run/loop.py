@@ -111,7 +111,8 @@ class _Senses:
         self.seed = int(result.problem.options.seed)
         q0 = result.first.trajectory.q[0]
         self.sonar = RunSonar(robot, world, check, scene, self.seed)
-        reach = SensorReach.of(robot, q0)
+        ee = result.problem.goal.end_effector
+        reach = SensorReach.of(robot, q0, None if ee is None else ee.position)
         self.unseen = UnseenSteps(robot, world.grid, self.sonar.band, q0, reach)
         #: the look-ahead rule (None: the run only reports unseen space entered)
         self.look = Lookahead(robot, self.fusion, self.unseen, reach) if look else None

@@ -43,6 +43,7 @@ class UnseenSteps:
         self.been[body_voxels(grid, robot, q0)] = True
         self.entered = np.zeros_like(self.been)
         self.entered_blind = np.zeros_like(self.been)
+        self.entered_goal = np.zeros_like(self.been)
         self.i_done = 0
         self.first_t = None
         self.steps = 0
@@ -77,6 +78,8 @@ class UnseenSteps:
                 blind = self.reach.blind(g.centres(np.column_stack(np.unravel_index(new, g.shape))))
                 self.entered_blind[new[blind]] = True
                 new = new[~blind]
+                c = g.centres(np.column_stack(np.unravel_index(new, g.shape)))
+                self.entered_goal[new[self.reach.near_goal(c)]] = True
             if len(new):
                 hit = True
                 self.entered[new] = True
@@ -108,6 +111,8 @@ class UnseenSteps:
         return {
             "unseen_entered_m3": float(self.entered.sum() * v3),
             "unseen_blind_entered_m3": float(self.entered_blind.sum() * v3),
+            # of unseen_entered_m3, the part near the tool's target (wbmp.run.lookahead)
+            "unseen_goal_entered_m3": float(self.entered_goal.sum() * v3),
             "unseen_entered_first_t_s": self.first_t,
             "unseen_entered_steps": self.steps,
         }
