@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -186,3 +188,23 @@ def test_a_turn_in_place_keeps_its_limits_and_lands_on_the_heading(robot):
     wb = np.diff(big.q[:, 2]) / dt
     assert big.q[-1, 2] == pytest.approx(1.0, abs=1e-9)
     assert np.abs(wb).max() == pytest.approx(TURN_SHARE * limits.base_yaw_rate, rel=0.02)
+
+
+def test_a_run_with_the_look_rule_enters_no_unseen_space():
+    """A Kinect-sensed room whose route starts away from what the views saw: without the
+    rule the run drives into space no sensor observed; with it (a look, presumed space)
+    no stretch enters unseen space, the goal is reached and the judge finds no contact."""
+    import json
+
+    from wbmp.judge import judge
+    from wbmp.problem import load_problem
+    from wbmp.run import run
+
+    problem = load_problem(Path(__file__).parent / "data" / "problems" / "look_room.yaml")
+    looked = run(problem, look=True)
+    s = looked.sensing
+    assert looked.status == "solved" and s["looks"] >= 1
+    assert s["unseen_entered_m3"] == 0.0
+    assert judge(problem, json.loads(looked.to_json())).ok
+    blind = run(problem, look=False)
+    assert blind.sensing["unseen_entered_m3"] > 0.01
