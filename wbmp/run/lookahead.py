@@ -16,10 +16,12 @@ with evidence (its log-odds change), so space seen free is free again. This is t
 space"; the robot looks by driving on towards space while it is still far enough
 ahead to be seen: a voxel is presumed only when it is about to be entered.
 
-The target's neighbourhood (:data:`GOAL_RADIUS` round the tool's goal position) is
-looked at like the rest but never presumed occupied: the task sends the tool there.
-The tool's final approach enters it whether seen or not, and ``run.json`` reports
-the unseen part it entered (``unseen_goal_entered_m3``).
+The goal's space -- the target's neighbourhood (:data:`GOAL_RADIUS` round the tool's
+goal position) and the body at the motion's final configuration -- is looked at like
+the rest but never presumed occupied: the task sends the robot there, and presuming
+it would forbid the task. The final approach enters it whether seen or not, and
+``run.json`` reports the unseen part near the target it entered
+(``unseen_goal_entered_m3``).
 
 What no sensor of this robot can observe is a stated prior, not presumed occupied
 (:class:`SensorReach`; ``run.json`` reports the volume entered there):
@@ -178,10 +180,11 @@ class Lookahead:
             Time (s) of the first sample that enters one (inf when none).
         """
         flat, t_first = self._unseen_on(traj, i, horizon)
-        if len(flat):
+        if len(flat):  # not the goal's space: the target's neighbourhood, the final pose's body
             grid = self.fusion.world.grid
             c = grid.centres(np.column_stack(np.unravel_index(flat, grid.shape)))
-            flat = flat[~self.reach.near_goal(c)]
+            final = body_voxels(grid, self.robot, traj.q[-1])
+            flat = flat[~self.reach.near_goal(c) & ~np.isin(flat, final)]
             t_first = t_first if len(flat) else np.inf
         return flat, t_first
 
