@@ -5,10 +5,18 @@
 moving) with all base and wheel constraints, for several gridpoint counts and
 both backends (toppra's seidel solver, the NumPy reachability solver), and
 compares the motion time with a simple lower bound.
+
+``process_setup()`` measures, in a fresh Python process, what every new process pays
+before its first plan: the imports of the planner (CPU seconds) and the set-up of the
+trajectory NLP of each knot count (``timing_s.nlp_build``, CPU seconds), the robot's
+kinematics being built before it as in a plan (the goal search builds them).
 """
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -98,6 +106,57 @@ def run_timing_benchmark(gridpoints=(100, 200, 500), repeats=7, half_track=0.28)
     return out
 
 
+#: the child of :func:`process_setup`: CPU seconds of the imports and of each NLP set-up
+_SETUP_CHILD = """
+import json, time
+t0 = time.process_time()
+import wbmp.planning.planner
+from wbmp.planning.core.kin import planner_kinematics
+from wbmp.planning.optimise.nlp import compiled_nlp
+from wbmp.planning.seed.knots import KNOT_COUNTS
+from wbmp.robot import load_robot
+out = {"imports_cpu_s": time.process_time() - t0}
+robot = load_robot()
+planner_kinematics(robot)
+out["nlp_build_cpu_s"] = {}
+for n in KNOT_COUNTS:
+    t = time.process_time()
+    compiled_nlp(robot, n)
+    out["nlp_build_cpu_s"][n] = time.process_time() - t
+out["process_cpu_s"] = time.process_time()
+print(json.dumps(out))
+"""
+
+
+def process_setup(python: str | None = None) -> dict:
+    """What a new process pays before its first plan, measured in a fresh one (CPU s).
+
+    Parameters
+    ----------
+    python : str, optional
+        Interpreter to start (default: this one, with this process's environment).
+
+    Returns
+    -------
+    dict
+        ``imports_cpu_s``: importing :mod:`wbmp.planning.planner` (numpy, scipy, CasADi,
+        pinocchio, coal, toppra, …); ``nlp_build_cpu_s`` {knots: s}: setting up each knot
+        count's NLP from the compiled pieces (a plan reports the first one it uses as
+        ``timing_s.nlp_build``); ``process_cpu_s``: the whole child process.
+    """
+    t0 = time.perf_counter()
+    proc = subprocess.run(
+        [python or sys.executable, "-c", _SETUP_CHILD],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    out = json.loads(proc.stdout.strip().splitlines()[-1])
+    out["nlp_build_cpu_s"] = {int(k): v for k, v in out["nlp_build_cpu_s"].items()}
+    out["wall_s"] = time.perf_counter() - t0
+    return out
+
+
 def _duration(ss, sd):
     if sd is None:
         return float("nan")
@@ -105,6 +164,4 @@ def _duration(ss, sd):
 
 
 if __name__ == "__main__":  # pragma: no cover
-    import json
-
-    print(json.dumps(run_timing_benchmark(), indent=2))  # noqa: T201
+    print(json.dumps({**run_timing_benchmark(), "process": process_setup()}, indent=2))  # noqa: T201

@@ -210,9 +210,14 @@ def result_table(solution, wall_s: float | None = None, written=()) -> Table:
         table.add_row("message", solution.message)
     m, ee, tim = solution.metrics, solution.end_effector, solution.timing_s.to_dict()
     table.add_row("motion time", _fmt(m.motion_time_s, "s"))
+    start = {k: tim.pop(k) for k in ("process_start", "process_start_cpu") if k in tim}
     stages = ", ".join(f"{k} {v:.2f}" for k, v in tim.items() if k != "total" and v)
     total = tim.get("total") or wall_s
     table.add_row("planning time", _fmt(total, "s") + (f"  ({stages})" if stages else ""))
+    if start:  # the first plan of the process: its start-up (imports) before planning
+        wall = f"{start['process_start']:.2f} s, " if "process_start" in start else ""
+        cpu = start.get("process_start_cpu", 0.0)
+        table.add_row("process start-up", f"{wall}{cpu:.2f} s CPU (imports; before planning)")
     table.add_row("tool position error", _fmt(ee.position_error_m, "mm", 1e3))
     table.add_row("tool orientation error", _fmt(ee.orientation_error_rad, "rad"))
     table.add_row("min clearance", _fmt(m.min_clearance_m, "mm", 1e3))

@@ -33,6 +33,12 @@ MAX_LATERAL_SLIP = 0.01
 GOAL_POS_TOL = 0.002
 
 
+#: one-off costs a plan reports in ``timing_s`` outside its stages and total: the optimiser's
+#: set-up (``nlp_build``, once per process and knot count) and the process's start-up
+#: before its first plan (:mod:`wbmp.planning.startup`)
+ONE_OFF = ("nlp_build", "process_start", "process_start_cpu")
+
+
 class StageClock:
     """Wall-clock seconds per stage (summed over repeats) that also reports progress.
 
@@ -78,8 +84,9 @@ def stage_timing(clock) -> StageTiming:
     """The solution's ``timing_s`` from a :class:`StageClock` (total = time so far)."""
     t = clock.times
     extra = {"goal": t.get("goal", 0.0)}
-    if "nlp_build" in t:
-        extra["nlp_build"] = t["nlp_build"]
+    for key in ONE_OFF:
+        if key in t:
+            extra[key] = t[key]
     return StageTiming(
         map=t.get("map", 0.0),
         seed=t.get("seed", 0.0),

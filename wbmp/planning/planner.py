@@ -19,6 +19,7 @@ from wbmp.planning.pipeline import make_attempt, plan_attempt, plan_warm_attempt
 from wbmp.planning.replan import REPLAN_MAX_ITER, WarmStart
 from wbmp.planning.seed.knots import KNOT_COUNTS
 from wbmp.planning.seed.lattice import SeedOptions
+from wbmp.planning.startup import first_plan_startup
 from wbmp.planning.verify.truth import add_truth_report
 from wbmp.planning.verify.unseen_report import add_unseen_report
 from wbmp.problem import load_problem
@@ -95,16 +96,12 @@ class Planner:
             The index of ``world`` (its costmap, verifier mesh and contexts), when the
             caller keeps it (e.g. a run, whose map changes); else :meth:`index_for`.
         """
-        robot = self.robot_for(problem)
-        # one-off process set-up, outside the time budget: the timing library's import; the
+        # the process's start-up (interpreter, imports), booked on its first plan only; the
         # NLP of each knot count is set up on first use (``nlp_build``)
-        t_build = time.perf_counter()
-        import wbmp.planning.timing.topp  # noqa: F401  # lazy: toppra's first import is ~0.3 s
-
-        t_build = time.perf_counter() - t_build
+        startup = first_plan_startup()
+        robot = self.robot_for(problem)
         clock = StageClock(progress)
-        if t_build > 0.05:
-            clock.times["nlp_build"] = t_build
+        clock.times.update(startup)
         if index is None and world is None:
             with clock.stage("map", "building the occupancy map and SDF (once per map)"):
                 index, _ = self.worlds.get(problem, robot, progress=progress)
@@ -124,8 +121,8 @@ class Planner:
     def prepare(self, problem, replans: bool = False) -> float:
         """Set up the trajectory NLP of every knot count ``problem`` may use (s taken).
 
-        :meth:`plan` sets each up on first use (about 0.25 s per knot count, reported as
-        ``nlp_build``); a benchmark calls this once so that no timed plan pays for it.
+        :meth:`plan` sets each up on first use (a few tens of ms per knot count, reported
+        as ``nlp_build``); a benchmark calls this once so that no timed plan pays for it.
         ``replans``: also the IPOPT instances of a replan's shorter rounds
         (:data:`wbmp.planning.replan.REPLAN_MAX_ITER`), as ``wbmp run`` does before it
         starts, so that no timed replan pays for them either.

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from wbmp.planning.timing.path import build_path, unwrap_and_dedup
+from wbmp.planning.timing.topp import default_gridpoints, time_parameterise
 
 #: factor on the default gridpoint count of the retry
 RETRY_GRID_FACTOR = 1.37
@@ -58,9 +59,6 @@ def time_parameterise_robust(Q, limits, robot, sample_dt: float, backend: str = 
     -------
     wbmp.planning.timing.topp.TimingResult
     """
-    # lazy: toppra's first import takes ~0.3 s
-    from wbmp.planning.timing.topp import default_gridpoints, time_parameterise
-
     Q = snap_still_joints(Q)
     if backend == "reach":
         timed = time_parameterise(
