@@ -24,8 +24,8 @@ from wbmp.problem import load_problem
 problem = load_problem(sys.argv[1])
 planner = P.Planner()
 first, second = planner.plan(problem), planner.plan(problem)
-print(json.dumps({"imports": imports, "imports_wall": imports_wall, "first": first.to_dict()["timing_s"],
-                  "second": second.to_dict()["timing_s"]}))
+timing = {"first": first.to_dict()["timing_s"], "second": second.to_dict()["timing_s"]}
+print(json.dumps({"imports": imports, "imports_wall": imports_wall, **timing}))
 """
 
 

@@ -33,7 +33,8 @@ import time
 
 import numpy as np
 
-from wbmp.perception.camera import KinectIntrinsics, KinectNoise, backproject
+from wbmp.perception.camera import KinectIntrinsics, KinectNoise
+from wbmp.perception.clouds import FrameClouds
 from wbmp.perception.io import read_depth, read_point_cloud
 from wbmp.perception.mapfile import load_map
 from wbmp.perception.occupancy import OccupancyGrid, OccupancyParams
@@ -76,7 +77,8 @@ def free_base_volume(grid, robot, base, margin: float = 0.05) -> None:
 def simulate_views(
     grid, prims, robot, views, seed=0, floor_height=FLOOR_HEIGHT, noise=True, progress=None
 ):
-    """Render and integrate one Kinect frame per base view; returns the world clouds.
+    """Render and integrate one Kinect frame per base view; returns the world clouds
+    (:class:`~wbmp.perception.clouds.FrameClouds`, back-projected when read).
 
     The volume of the robot's collision spheres at each view is marked free
     (the robot stood there), so that ``unknown: occupied`` does not put the
@@ -84,14 +86,14 @@ def simulate_views(
     each frame.
     """
     intr = _intrinsics_for(robot)
-    clouds = []
+    clouds = FrameClouds()
     for i, view in enumerate(views):
         q = robot.home(base=tuple(float(v) for v in view))
         T = robot.camera_pose(q)
         depth = render_depth(prims, T, intr, noise=KinectNoise() if noise else None, seed=seed + i)
         grid.integrate_depth(depth, intr, T, floor_height=floor_height)
         free_robot_volume(grid, robot, q)
-        clouds.append(backproject(depth, intr, T))
+        clouds.add_depth(depth, intr, T)
         if progress is not None:
             progress("map", (i + 1) / len(views), f"Kinect frame {i + 1}/{len(views)} fused")
     return clouds
@@ -99,14 +101,14 @@ def simulate_views(
 
 def integrate_depth_frames(grid, specs, floor_height=FLOOR_HEIGHT, progress=None) -> list:
     """Integrate problem ``depth_frames`` (DepthFrameSpec); returns the world clouds."""
-    clouds = []
+    clouds = FrameClouds()
     for spec in specs:
         depth = read_depth(spec.depth, spec.depth_scale)
         intr = KinectIntrinsics.from_any(spec.intrinsics)
         intr = intr.replace(height=depth.shape[0], width=depth.shape[1])
         T = pose_wxyz_to_matrix(spec.pose)
         grid.integrate_depth(depth, intr, T, floor_height=floor_height)
-        clouds.append(backproject(depth, intr, T))
+        clouds.add_depth(depth, intr, T)
         if progress is not None:
             k = len(clouds)
             progress("map", k / len(specs), f"depth frame {k}/{len(specs)} fused")
@@ -115,10 +117,10 @@ def integrate_depth_frames(grid, specs, floor_height=FLOOR_HEIGHT, progress=None
 
 def integrate_rosbag(grid, spec, floor_height=FLOOR_HEIGHT, progress=None) -> list:
     """Integrate the depth images of a ``world.rosbag`` (RosbagSpec); returns the world clouds."""
-    clouds = []
+    clouds = FrameClouds()
     for frame in iter_bag_frames(spec):
         grid.integrate_depth(frame.depth, frame.intrinsics, frame.pose, floor_height=floor_height)
-        clouds.append(backproject(frame.depth, frame.intrinsics, frame.pose))
+        clouds.add_depth(frame.depth, frame.intrinsics, frame.pose)
         if progress is not None:
             progress("map", None, f"bag frame {len(clouds)} fused")
     return clouds
@@ -126,12 +128,12 @@ def integrate_rosbag(grid, spec, floor_height=FLOOR_HEIGHT, progress=None) -> li
 
 def integrate_point_clouds(grid, specs, floor_height=FLOOR_HEIGHT) -> list:
     """Integrate problem ``point_clouds`` (PointCloudSpec); returns the world clouds."""
-    clouds = []
+    clouds = FrameClouds()
     for spec in specs:
         T = pose_wxyz_to_matrix(spec.pose)
         pts = read_point_cloud(spec.file) @ T[:3, :3].T + T[:3, 3]
         grid.integrate_cloud(pts, T[:3, 3], floor_height=floor_height)
-        clouds.append(pts)
+        clouds.add_points(pts)
     return clouds
 
 
@@ -164,7 +166,7 @@ def build_world(
         return dataclasses.replace(world, timings={"load": t_load, "total": t_load})
     grid = OccupancyGrid.from_bounds(w.bounds, w.resolution, params)
     prims = primitives_from_problem(problem)
-    timings, clouds = {}, []
+    timings, clouds = {}, FrameClouds()
     if w.occupancy_map is not None:
         t = time.perf_counter()
         extrude_into(grid, read_map(w.occupancy_map), w.wall_height)
@@ -179,16 +181,16 @@ def build_world(
             raise ValueError("build_world: simulated Kinect views need the robot (robot=...)")
         views = w.sensing.views or (np.asarray(problem.start.base, float),)
         seed = int(getattr(problem.options, "seed", 0))
-        clouds += simulate_views(
-            grid, prims, robot, views, seed=seed, noise=noise, progress=progress
+        clouds.extend(
+            simulate_views(grid, prims, robot, views, seed=seed, noise=noise, progress=progress)
         )
         free_base_volume(grid, robot, problem.start.base)  # the robot stands at its start
     timings["sensing"] = time.perf_counter() - t
     t = time.perf_counter()
-    clouds += integrate_depth_frames(grid, w.depth_frames, progress=progress)
+    clouds.extend(integrate_depth_frames(grid, w.depth_frames, progress=progress))
     if getattr(w, "rosbag", None) is not None:
-        clouds += integrate_rosbag(grid, w.rosbag, progress=progress)
-    clouds += integrate_point_clouds(grid, w.point_clouds)
+        clouds.extend(integrate_rosbag(grid, w.rosbag, progress=progress))
+    clouds.extend(integrate_point_clouds(grid, w.point_clouds))
     timings["data_files"] = time.perf_counter() - t
     t = time.perf_counter()
     sdf = SignedDistanceField.from_occupancy(

@@ -18,6 +18,11 @@ def _rays(intr: KinectIntrinsics) -> np.ndarray:
     return _RAY_CACHE[key]
 
 
+#: pixels ray-tested at a time: a band of rows of a primitive's window, so that the
+#: dozen temporary arrays of a ray test stay in the core's cache (twice as fast as
+#: whole windows; each pixel's arithmetic is the same, so are the depths)
+CHUNK_PIXELS = 16384
+
 #: corner pairs (bit masks differing in one bit) of the 12 edges of a box
 _EDGES = [(a, a | b) for b in (1, 2, 4) for a in range(8) if not a & b]
 #: camera-frame depth (m) at which hull edges are cut: the hull is kept in front of it
@@ -106,10 +111,12 @@ def render_depth(
             continue
         v0, v1, u0, u1 = roi
         Rp, pp = prim.T[:3, :3], prim.T[:3, 3]
-        o_l = Rp.T @ (o - pp)
-        d_l = rays_c[v0:v1, u0:u1] @ (R.T @ Rp)  # (h, w, 3) local directions
-        t = prim.local_ray(o_l, d_l)
-        np.minimum(depth[v0:v1, u0:u1], t, out=depth[v0:v1, u0:u1])
+        o_l, M = Rp.T @ (o - pp), R.T @ Rp
+        rows = max(1, CHUNK_PIXELS // (u1 - u0))
+        for a in range(v0, v1, rows):
+            b = min(a + rows, v1)
+            d_l = rays_c[a:b, u0:u1] @ M  # (rows, w, 3) local directions
+            np.minimum(depth[a:b, u0:u1], prim.local_ray(o_l, d_l), out=depth[a:b, u0:u1])
     if noise is not None:
         depth = noise.apply(np.where(np.isfinite(depth), depth, 0.0), np.random.default_rng(seed))
     ok = np.isfinite(depth) & (depth >= intr.min_range) & (depth <= intr.max_range)

@@ -44,7 +44,9 @@ class World:
     grid : OccupancyGrid
     sdf : SignedDistanceField
     primitives : list of Box / Cylinder / Sphere (ground truth)
-    clouds : list of (N, 3) world point arrays (simulated and real)
+    clouds : sequence of (N, 3) world point arrays (simulated and real; a
+        :class:`~wbmp.perception.clouds.FrameClouds` from ``build_world``: each frame
+        back-projected when first read; viewers only, planning never reads them)
     timings : dict, s per stage
     unknown_as : str
     costmap : wbmp.perception.costmap.BaseCostmap or None
