@@ -29,12 +29,15 @@ _EDGES = [(a, a | b) for b in (1, 2, 4) for a in range(8) if not a & b]
 _NEAR = 1e-6
 
 
+#: corner signs (8, 3) of a box: bit k of the row index is the sign on local axis k
+_SIGNS = np.array([[1.0 if i & (1 << k) else -1.0 for k in range(3)] for i in range(8)])
+
+
 def _hull_corners(prim) -> np.ndarray:
     """World corners (8, 3) of an oriented box holding ``prim`` (bit k of the index: sign on
     local axis k); a box's own corners."""
     h = np.asarray(prim.half_extents, float)
-    s = np.array([[1.0 if i & (1 << k) else -1.0 for k in range(3)] for i in range(8)])
-    return (s * h) @ prim.T[:3, :3].T + prim.T[:3, 3]
+    return (_SIGNS * h) @ prim.T[:3, :3].T + prim.T[:3, 3]
 
 
 def _roi(prim, T_cw: np.ndarray, intr: KinectIntrinsics):
@@ -103,8 +106,10 @@ def render_depth(
     rays_c = _rays(intr)
     depth = np.full((intr.height, intr.width), np.inf)
     if floor and o[2] > 0:  # seen from above: the rays going down hit it at t = -o_z / d_z > 0
-        dz = rays_c @ R[2]  # world z of each ray direction
-        np.divide(-o[2], dz, out=depth, where=dz < -1e-9)
+        rows = max(1, CHUNK_PIXELS // intr.width)
+        for a in range(0, intr.height, rows):
+            dz = rays_c[a : a + rows] @ R[2]  # world z of each ray direction
+            np.divide(-o[2], dz, out=depth[a : a + rows], where=dz < -1e-9)
     for prim in prims:
         roi = _roi(prim, T_cw, intr)
         if roi is None:
@@ -118,6 +123,6 @@ def render_depth(
             d_l = rays_c[a:b, u0:u1] @ M  # (rows, w, 3) local directions
             np.minimum(depth[a:b, u0:u1], prim.local_ray(o_l, d_l), out=depth[a:b, u0:u1])
     if noise is not None:
-        depth = noise.apply(np.where(np.isfinite(depth), depth, 0.0), np.random.default_rng(seed))
+        depth = noise.apply(depth, np.random.default_rng(seed))  # +inf (no hit): no return
     ok = np.isfinite(depth) & (depth >= intr.min_range) & (depth <= intr.max_range)
     return np.where(ok, depth, 0.0)
