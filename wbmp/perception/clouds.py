@@ -40,7 +40,11 @@ class FrameClouds(Sequence):
 
     def extend(self, other: FrameClouds) -> None:
         """Append the items of ``other`` (computed ones as they are, pending ones pending)."""
-        self._items.extend(other._items)
+        self._items.extend(other.items())
+
+    def items(self) -> list:
+        """The items as held: clouds (N, 3) and pending ``(depth, intr, T)`` frames."""
+        return list(self._items)
 
     def pending(self) -> int:
         """Number of frames not back-projected yet."""

@@ -25,13 +25,35 @@ from wbmp.errors import InputError
 from wbmp.perception.column_sdf import column_signed_distance
 from wbmp.perception.truncated_edt import truncated_sq_edt
 
+try:  # exact squared EDT in C++; optional: scipy's EDT gives the same values without it
+    import edt as _edt_lib
+except ImportError:  # pragma: no cover
+    _edt_lib = None
 
-def _edt(mask) -> np.ndarray:
+
+#: squared voxel distances below this are whole numbers exact in float32 (``edt``'s output)
+_F32_EXACT = 2**24
+
+
+def voxel_edt(mask) -> np.ndarray:
     """Euclidean distance (voxels) of each True voxel to the nearest False one.
 
-    scipy's EDT runs ~1.6x faster with the smallest axis first in memory, so the
-    array is transposed to ascending axis sizes and back.
+    With the ``edt`` package (exact squared EDT of Felzenszwalb & Huttenlocher, one
+    thread): the square root, in float64, of its whole-number squared distances, which
+    are exact in its float32 output while ``nx² + ny² + nz² < 2**24``. That is bit for
+    bit scipy's result (the square root of the same whole numbers, tested), at a third
+    less time on a sensed room's grid and a quarter of it on a mostly occupied one.
+    Otherwise scipy's EDT, which runs ~1.6x faster with the smallest axis first in
+    memory, so the array is transposed to ascending axis sizes and back.
     """
+    if _edt_lib is not None and sum(int(n) ** 2 for n in mask.shape) < _F32_EXACT:
+        sq = _edt_lib.edtsq(np.ascontiguousarray(mask, bool), parallel=1)
+        return np.sqrt(sq, dtype=np.float64)
+    return scipy_edt(mask)
+
+
+def scipy_edt(mask) -> np.ndarray:
+    """:func:`voxel_edt` by ``scipy.ndimage.distance_transform_edt`` (the reference)."""
     perm = tuple(int(a) for a in np.argsort(mask.shape, kind="stable"))
     inv = tuple(int(a) for a in np.argsort(perm))
     d = ndimage.distance_transform_edt(np.ascontiguousarray(np.transpose(mask, perm)))
@@ -40,33 +62,36 @@ def _edt(mask) -> np.ndarray:
 
 #: reaches (voxels) of the truncated inside transforms tried in turn; deeper: the full one
 INSIDE_REACH = (3, 11)
+#: occupied share of the obstacles' box up to which the truncated transforms are tried
+SHELL_FRACTION = 0.5
 
 
-def _inside_edt(mask) -> np.ndarray:
+def _inside_edt(mask) -> tuple[tuple, np.ndarray]:
     """Distance (voxels) of occupied voxels to the nearest free one, computed on their bounding box.
 
-    Exact: with a one-voxel free margin, clamping any outside free voxel to the
-    padded box gives a free voxel in the margin that is no farther. Sensed obstacles
-    are shells a few voxels thick, so the box first goes through the squared EDT
-    truncated at 3, then 11 voxels (:data:`INSIDE_REACH`; :mod:`wbmp.perception.truncated_edt`,
-    exact up to there, small-integer passes); only when some occupied voxel lies
-    deeper still does the full 3-D transform of the box run. Both give ``sqrt`` of the
+    Returns the box (a tuple of slices) and the distances in it; every voxel outside
+    it is free (distance 0). Exact: with a one-voxel free margin, clamping any outside
+    free voxel to the padded box gives a free voxel in the margin that is no farther.
+    Sensed obstacles are shells a few voxels thick, so a box whose voxels are mostly
+    free first goes through the squared EDT truncated at 3, then 11 voxels
+    (:data:`INSIDE_REACH`; :mod:`wbmp.perception.truncated_edt`, exact up to there,
+    small-integer passes); only when some occupied voxel lies deeper still does the full
+    3-D transform of the box run. A box mostly occupied (``unknown: occupied`` counts
+    the unseen space) goes to it at once: it holds deep voxels. Both give ``sqrt`` of the
     same integer squared distances, bit for bit.
     """
     lo, hi = _bbox(mask)
     lo = np.maximum(lo - 1, 0)
     hi = np.minimum(hi + 1, mask.shape)
     sl = tuple(slice(a, b) for a, b in zip(lo, hi, strict=True))
-    out = np.zeros(mask.shape)
     sub = mask[sl]
-    free = ~mask
-    for r in INSIDE_REACH:
-        d2 = truncated_sq_edt(free, lo, hi, r)
-        if not (d2[sub] > r * r).any():
-            out[sl] = np.sqrt(d2.astype(np.float64))
-            return out
-    out[sl] = _edt(sub)  # a thick obstacle: the full transform
-    return out
+    if np.count_nonzero(sub) <= sub.size * SHELL_FRACTION:
+        free = ~mask
+        for r in INSIDE_REACH:
+            d2 = truncated_sq_edt(free, lo, hi, r)
+            if not (d2[sub] > r * r).any():
+                return sl, np.sqrt(d2.astype(np.float64))
+    return sl, voxel_edt(sub)  # a thick obstacle: the full transform
 
 
 def _bbox(mask):
@@ -119,10 +144,12 @@ class SignedDistanceField:
         vals = column_signed_distance(mask, res)  # extruded maps: 2-D transforms only
         if vals is not None:
             return cls(vals, origin, res)
-        vals = _edt(~mask)
-        vals -= _inside_edt(mask)
+        vals = voxel_edt(~mask)
+        sl, inside = _inside_edt(mask)
+        vals[sl] -= inside  # outside the box: minus 0
         vals *= res
-        vals -= np.where(mask, -0.5 * res, 0.5 * res)
+        np.add(vals, 0.5 * res, out=vals, where=mask)  # vals - (-res / 2), in place
+        np.subtract(vals, 0.5 * res, out=vals, where=~mask)
         return cls(vals, origin, res)
 
     # ------------------------------------------------------------ geometry
