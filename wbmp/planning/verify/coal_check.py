@@ -32,6 +32,9 @@ from scipy import ndimage
 
 from wbmp.planning.verify import sweep
 from wbmp.planning.verify.batch_fk import BatchKinematics, displacement_bound
+from wbmp.planning.verify.map_mesh import TiledMapMesh, voxel_mesh
+
+__all__ = ["MotionVerifier", "VerifyReport", "voxel_mesh"]  # voxel_mesh: the whole map's mesh
 
 log = logging.getLogger("wbmp")
 
@@ -72,69 +75,6 @@ class VerifyReport:
         if self.min_clearance_truth is not None:
             vals.append(self.min_clearance_truth)
         return float(min(vals))
-
-
-def _merged_rectangles(a, b, c):
-    """Rectangles covering face cells (a, b, c) sorted lexicographically: (a, b0, b1, c0, c1).
-
-    Runs along c first, then runs with equal (a, c0, c1) on consecutive b are merged
-    (a two-pass greedy meshing: walls and table tops become a few rectangles). Ends
-    are exclusive.
-    """
-    run = np.ones(len(a), bool)  # a run along c starts here
-    run[1:] = (a[1:] != a[:-1]) | (b[1:] != b[:-1]) | (c[1:] != c[:-1] + 1)
-    first = np.flatnonzero(run)
-    last = np.r_[first[1:], len(a)] - 1
-    a, b, c0, c1 = a[first], b[first], c[first], c[last] + 1
-    order = np.lexsort((b, c1, c0, a))
-    a, b, c0, c1 = a[order], b[order], c0[order], c1[order]
-    new = np.ones(len(a), bool)
-    new[1:] = (a[1:] != a[:-1]) | (c0[1:] != c0[:-1]) | (c1[1:] != c1[:-1]) | (b[1:] != b[:-1] + 1)
-    start = np.flatnonzero(new)
-    end = np.r_[start[1:], len(a)] - 1
-    return a[start], b[start], b[end] + 1, c0[start], c1[start]
-
-
-def voxel_mesh(mask, origin, resolution) -> coal.BVHModelOBBRSS | None:
-    """Triangle mesh (BVH) of the faces between occupied and free voxels of ``mask``.
-
-    Coplanar faces are merged into rectangles (two triangles each), which makes the
-    BVH small (a room's walls and table tops are a few hundred rectangles). Per
-    axis, one difference of the mask along it gives both sides' faces (+1: free to
-    occupied, -1: occupied to free); only the face cells are handled after that.
-    """
-    mask = np.asarray(mask, bool)
-    if not mask.any():
-        return None
-    verts = []
-    for axis in range(3):
-        b_ax, c_ax = [ax for ax in range(3) if ax != axis]
-        P = np.zeros((mask.shape[axis] + 2, mask.shape[b_ax], mask.shape[c_ax]), np.int8)
-        P[1:-1] = np.transpose(mask, (axis, b_ax, c_ax))
-        d = np.diff(P, axis=0)  # d[i] on the plane between voxels i - 1 and i
-        faces = np.flatnonzero(d)  # one scan for both sides, in (plane, b, c) order
-        sign = d.ravel()[faces]
-        for side, value in ((-1, 1), (1, -1)):
-            pl, B, C = np.unravel_index(faces[sign == value], d.shape)
-            if not len(pl):
-                continue
-            A = pl if side < 0 else pl - 1  # the occupied voxel owning the face
-            A, B0, B1, C0, C1 = _merged_rectangles(A, B, C)
-            plane = A + (1 if side > 0 else 0)
-            quad = np.zeros((len(A), 4, 3))
-            quad[:, :, axis] = plane[:, None]
-            quad[:, :, b_ax] = np.stack([B0, B1, B1, B0], axis=1)
-            quad[:, :, c_ax] = np.stack([C0, C0, C1, C1], axis=1)
-            verts.append(quad * resolution + origin)
-    V = np.concatenate(verts).reshape(-1, 3)
-    k = 4 * np.arange(len(V) // 4)[:, None]
-    T = np.concatenate([k + [0, 1, 2], k + [0, 2, 3]])
-    m = coal.BVHModelOBBRSS()
-    m.beginModel(len(T), len(V))
-    m.addVertices(V.astype(float))
-    m.addTriangles(T.astype(np.int64))
-    m.endModel()
-    return m
 
 
 def primitive_geometry(prim):
@@ -179,7 +119,8 @@ class MotionVerifier:
         self.check_self = bool(check_self)
         self.origin, self.res = np.asarray(origin, float), float(resolution)
         self.mask = np.asarray(mask, bool)
-        self.mesh = voxel_mesh(self.mask, self.origin, self.res)
+        # the map's surface, meshed column by column where a query first comes near it
+        self.map_mesh = TiledMapMesh(self.mask, self.origin, self.res)
         self._sdf = None if sdf is None else np.asarray(sdf, float)
         self._edt = None if edt is None else np.asarray(edt, float)
         if self._sdf is None and self._edt is None:
@@ -200,6 +141,12 @@ class MotionVerifier:
             [(p.first, p.second) for p in self.gm.collisionPairs], np.int64
         ).reshape(-1, 2)
         self.build_time = time.perf_counter() - t0
+
+    @property
+    def mesh(self) -> coal.BVHModelOBBRSS | None:
+        """The whole map's mesh (:func:`voxel_mesh`'s, built on first use; the verifier's
+        own queries go to :attr:`map_mesh`'s columns); None when nothing is occupied."""
+        return self.map_mesh.whole()
 
     @property
     def edt(self) -> np.ndarray:
@@ -243,7 +190,7 @@ class MotionVerifier:
         dm, dt = np.full(G, np.inf), np.full(G, np.inf)
         dm[need_map] = self.far
         req = coal.DistanceRequest()
-        if self.mesh is not None and need_map.any():
+        if not self.map_mesh.empty and need_map.any():
             # the distance field bounds every distance: exact coal only where it says near
             idx, inside = self._voxels(P)
             lower = self._lower_map(P)
@@ -252,9 +199,8 @@ class MotionVerifier:
                     dm[k] = -self.res
                     continue
                 tf = coal.Transform3s(oMg[k].rotation, oMg[k].translation)
-                res = coal.DistanceResult()
                 geom = self.gm.geometryObjects[k].geometry
-                dm[k] = min(self.far, coal.distance(geom, tf, self.mesh, _EYE, req, res))
+                dm[k] = self.map_mesh.distance(geom, tf, self.radius[k], self.far, req)
         if self.has_truth and need_truth.any():
             dt[need_truth] = self.far
             C, R = self._prim_centres, self._prim_radii
@@ -301,7 +247,7 @@ class MotionVerifier:
         def tf(j, k):
             return coal.Transform3s(R[j, k], P[j, k])
 
-        if self.mesh is not None:
+        if not self.map_mesh.empty:
             occ = sweep.origin_occupied(P, self.mask, self.origin, self.res)
             lower = self._lower_map(P)
             lower[occ] = -self.res
@@ -309,8 +255,7 @@ class MotionVerifier:
             def exact_map(j, k):
                 if occ[j, k]:
                     return -self.res
-                d = coal.distance(geoms[k], tf(j, k), self.mesh, _EYE, req, coal.DistanceResult())
-                return min(self.far, d)
+                return self.map_mesh.distance(geoms[k], tf(j, k), self.radius[k], self.far, req)
 
             v, _ = sweep.exact_minimum(lower, cum, exact_map, self.far)
             vals[:, 0] = sweep.per_sample(v, self.far)
