@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from wbmp.perception.camera import KinectIntrinsics, KinectNoise, pixel_rays
@@ -25,6 +27,7 @@ CHUNK_PIXELS = 16384
 
 #: corner pairs (bit masks differing in one bit) of the 12 edges of a box
 _EDGES = [(a, a | b) for b in (1, 2, 4) for a in range(8) if not a & b]
+_EDGE_A, _EDGE_B = np.array(_EDGES).T
 #: camera-frame depth (m) at which hull edges are cut: the hull is kept in front of it
 _NEAR = 1e-6
 
@@ -52,19 +55,20 @@ def _roi(prim, T_cw: np.ndarray, intr: KinectIntrinsics):
     front = pc[:, 2] > _NEAR
     if not front.any():
         return None
-    pts = [pc[front]]
-    for a, b in _EDGES:
-        if front[a] != front[b]:
-            s = (_NEAR - pc[a, 2]) / (pc[b, 2] - pc[a, 2])
-            pts.append((pc[a] + s * (pc[b] - pc[a]))[None])
-    p = np.vstack(pts)
+    p = pc[front]
+    cross = front[_EDGE_A] != front[_EDGE_B]
+    if cross.any():  # the edges' crossings of the near plane, all at once
+        a, b = pc[_EDGE_A[cross]], pc[_EDGE_B[cross]]
+        s = (_NEAR - a[:, 2]) / (b[:, 2] - a[:, 2])
+        p = np.vstack([p, a + s[:, None] * (b - a)])
     z = np.maximum(p[:, 2], _NEAR)
     u = intr.fx * p[:, 0] / z + intr.cx
     v = intr.fy * p[:, 1] / z + intr.cy
-    u0 = int(np.clip(np.floor(u.min()), 0, intr.width))
-    u1 = int(np.clip(np.ceil(u.max()) + 1, 0, intr.width))
-    v0 = int(np.clip(np.floor(v.min()), 0, intr.height))
-    v1 = int(np.clip(np.ceil(v.max()) + 1, 0, intr.height))
+    W, H = intr.width, intr.height
+    u0 = min(max(math.floor(u.min()), 0), W)
+    u1 = min(max(math.ceil(u.max()) + 1, 0), W)
+    v0 = min(max(math.floor(v.min()), 0), H)
+    v1 = min(max(math.ceil(v.max()) + 1, 0), H)
     if u0 >= u1 or v0 >= v1:
         return None
     return v0, v1, u0, u1
