@@ -21,8 +21,8 @@ def _rays(intr: KinectIntrinsics) -> np.ndarray:
 
 
 #: pixels ray-tested at a time: a band of rows of a primitive's window, so that the
-#: dozen temporary arrays of a ray test stay in the core's cache (twice as fast as
-#: whole windows; each pixel's arithmetic is the same, so are the depths)
+#: dozen temporary arrays of a ray test stay in the core's cache (faster than whole
+#: windows; each pixel's arithmetic is the same, so are the depths)
 CHUNK_PIXELS = 16384
 
 #: corner pairs (bit masks differing in one bit) of the 12 edges of a box
