@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from wbmp.perception.camera import KinectIntrinsics, KinectNoise, pixel_rays
@@ -18,18 +20,27 @@ def _rays(intr: KinectIntrinsics) -> np.ndarray:
     return _RAY_CACHE[key]
 
 
+#: pixels ray-tested at a time: a band of rows of a primitive's window, so that the
+#: dozen temporary arrays of a ray test stay in the core's cache (faster than whole
+#: windows; each pixel's arithmetic is the same, so are the depths)
+CHUNK_PIXELS = 16384
+
 #: corner pairs (bit masks differing in one bit) of the 12 edges of a box
 _EDGES = [(a, a | b) for b in (1, 2, 4) for a in range(8) if not a & b]
+_EDGE_A, _EDGE_B = np.array(_EDGES).T
 #: camera-frame depth (m) at which hull edges are cut: the hull is kept in front of it
 _NEAR = 1e-6
+
+
+#: corner signs (8, 3) of a box: bit k of the row index is the sign on local axis k
+_SIGNS = np.array([[1.0 if i & (1 << k) else -1.0 for k in range(3)] for i in range(8)])
 
 
 def _hull_corners(prim) -> np.ndarray:
     """World corners (8, 3) of an oriented box holding ``prim`` (bit k of the index: sign on
     local axis k); a box's own corners."""
     h = np.asarray(prim.half_extents, float)
-    s = np.array([[1.0 if i & (1 << k) else -1.0 for k in range(3)] for i in range(8)])
-    return (s * h) @ prim.T[:3, :3].T + prim.T[:3, 3]
+    return (_SIGNS * h) @ prim.T[:3, :3].T + prim.T[:3, 3]
 
 
 def _roi(prim, T_cw: np.ndarray, intr: KinectIntrinsics):
@@ -44,19 +55,20 @@ def _roi(prim, T_cw: np.ndarray, intr: KinectIntrinsics):
     front = pc[:, 2] > _NEAR
     if not front.any():
         return None
-    pts = [pc[front]]
-    for a, b in _EDGES:
-        if front[a] != front[b]:
-            s = (_NEAR - pc[a, 2]) / (pc[b, 2] - pc[a, 2])
-            pts.append((pc[a] + s * (pc[b] - pc[a]))[None])
-    p = np.vstack(pts)
+    p = pc[front]
+    cross = front[_EDGE_A] != front[_EDGE_B]
+    if cross.any():  # the edges' crossings of the near plane, all at once
+        a, b = pc[_EDGE_A[cross]], pc[_EDGE_B[cross]]
+        s = (_NEAR - a[:, 2]) / (b[:, 2] - a[:, 2])
+        p = np.vstack([p, a + s[:, None] * (b - a)])
     z = np.maximum(p[:, 2], _NEAR)
     u = intr.fx * p[:, 0] / z + intr.cx
     v = intr.fy * p[:, 1] / z + intr.cy
-    u0 = int(np.clip(np.floor(u.min()), 0, intr.width))
-    u1 = int(np.clip(np.ceil(u.max()) + 1, 0, intr.width))
-    v0 = int(np.clip(np.floor(v.min()), 0, intr.height))
-    v1 = int(np.clip(np.ceil(v.max()) + 1, 0, intr.height))
+    W, H = intr.width, intr.height
+    u0 = min(max(math.floor(u.min()), 0), W)
+    u1 = min(max(math.ceil(u.max()) + 1, 0), W)
+    v0 = min(max(math.floor(v.min()), 0), H)
+    v1 = min(max(math.ceil(v.max()) + 1, 0), H)
     if u0 >= u1 or v0 >= v1:
         return None
     return v0, v1, u0, u1
@@ -98,19 +110,23 @@ def render_depth(
     rays_c = _rays(intr)
     depth = np.full((intr.height, intr.width), np.inf)
     if floor and o[2] > 0:  # seen from above: the rays going down hit it at t = -o_z / d_z > 0
-        dz = rays_c @ R[2]  # world z of each ray direction
-        np.divide(-o[2], dz, out=depth, where=dz < -1e-9)
+        rows = max(1, CHUNK_PIXELS // intr.width)
+        for a in range(0, intr.height, rows):
+            dz = rays_c[a : a + rows] @ R[2]  # world z of each ray direction
+            np.divide(-o[2], dz, out=depth[a : a + rows], where=dz < -1e-9)
     for prim in prims:
         roi = _roi(prim, T_cw, intr)
         if roi is None:
             continue
         v0, v1, u0, u1 = roi
         Rp, pp = prim.T[:3, :3], prim.T[:3, 3]
-        o_l = Rp.T @ (o - pp)
-        d_l = rays_c[v0:v1, u0:u1] @ (R.T @ Rp)  # (h, w, 3) local directions
-        t = prim.local_ray(o_l, d_l)
-        np.minimum(depth[v0:v1, u0:u1], t, out=depth[v0:v1, u0:u1])
+        o_l, M = Rp.T @ (o - pp), R.T @ Rp
+        rows = max(1, CHUNK_PIXELS // (u1 - u0))
+        for a in range(v0, v1, rows):
+            b = min(a + rows, v1)
+            d_l = rays_c[a:b, u0:u1] @ M  # (rows, w, 3) local directions
+            np.minimum(depth[a:b, u0:u1], prim.local_ray(o_l, d_l), out=depth[a:b, u0:u1])
     if noise is not None:
-        depth = noise.apply(np.where(np.isfinite(depth), depth, 0.0), np.random.default_rng(seed))
+        depth = noise.apply(depth, np.random.default_rng(seed))  # +inf (no hit): no return
     ok = np.isfinite(depth) & (depth >= intr.min_range) & (depth <= intr.max_range)
     return np.where(ok, depth, 0.0)
