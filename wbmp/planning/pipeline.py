@@ -20,7 +20,7 @@ import dataclasses
 import logging
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from types import SimpleNamespace
 
 import numpy as np
@@ -34,11 +34,19 @@ from wbmp.planning.attempts import (
     goal_candidates,
     try_candidates,
 )
+from wbmp.planning.core.budget import CountBudget
 from wbmp.planning.core.context import PlanningContext
 from wbmp.planning.execute.tracking import simulate_execution
 from wbmp.planning.optimise.nlp import compiled_nlp
 from wbmp.planning.optimise.trajopt import GoalSpec, TrajectoryOptimiser
-from wbmp.planning.replan import REPLAN_MAX_ITER, REPLAN_STALL_RATIO, WARM_ROUNDS, WarmStart
+from wbmp.planning.replan import (
+    REPLAN_EXPANSIONS,
+    REPLAN_ITERATIONS,
+    REPLAN_MAX_ITER,
+    REPLAN_STALL_RATIO,
+    WARM_ROUNDS,
+    WarmStart,
+)
 from wbmp.planning.replan import old_goal as warm_old_goal
 from wbmp.planning.seed.passage import unreachable_reason
 from wbmp.planning.seed.plan import plan_seed_split
@@ -56,6 +64,8 @@ MAX_HORIZONTAL_REACH = 1.35
 #: contact (m) between evaluation points found by the exact check that is re-optimised with
 #: the clearance raised by it (more is not a near miss)
 REFINE_PENETRATION = 0.05
+#: what an Attempt's ``iterations`` budget counts (its messages)
+IPOPT_UNIT = "IPOPT iterations"
 
 
 @dataclass(frozen=True)
@@ -75,7 +85,13 @@ class Attempt:
     goal : GoalSpec
     options : wbmp.planning.planner.PlannerOptions
     clock : StageClock
-        Seconds per stage and the progress callback (the one accumulator the stages share).
+        Seconds per stage and the progress callback (an accumulator the stages share).
+    budget : CountBudget
+        Lattice pops left for the request's searches together (another accumulator;
+        ``options.seed.request_expansions``, None: unbounded).
+    iterations : CountBudget
+        IPOPT iterations left for the request's optimisations together
+        (``options.trajopt.request_iterations``, None: unbounded).
     """
 
     problem: object
@@ -86,6 +102,8 @@ class Attempt:
     goal: GoalSpec
     options: object
     clock: StageClock
+    budget: CountBudget = field(default_factory=CountBudget)
+    iterations: CountBudget = field(default_factory=lambda: CountBudget(unit=IPOPT_UNIT))
 
     @property
     def robot(self):
@@ -120,7 +138,12 @@ def make_attempt(problem, robot, index, options, clock) -> Attempt:
     with clock.stage("map", "indexing the map (costmap, verifier mesh)"):
         ctx, verifier = index.context(robot, opts.clearance)
     q_start = start_configuration(problem, robot)
-    return Attempt(problem, ctx, verifier, limits, q_start, goal_spec(problem), options, clock)
+    budget = CountBudget(options.seed.request_expansions)
+    iterations = CountBudget(options.trajopt.request_iterations, IPOPT_UNIT)
+    goal = goal_spec(problem)
+    return Attempt(
+        problem, ctx, verifier, limits, q_start, goal, options, clock, budget, iterations
+    )
 
 
 # ---------------------------------------------------------------------- the two orders
@@ -138,14 +161,24 @@ def plan_warm_attempt(att: Attempt, warm: WarmStart) -> tuple[Solution, str]:
     or ``"new_goal"``, see :meth:`wbmp.planning.planner.Planner.plan_warm`).
 
     The replan's optimiser gives up on stalled linearisations and keeps its rounds short;
-    no execution check (a replan is timed).
+    its lattice searches share :data:`~wbmp.planning.replan.REPLAN_EXPANSIONS` pops and
+    its optimisations :data:`~wbmp.planning.replan.REPLAN_ITERATIONS` IPOPT iterations
+    (unless the options set ``seed.request_expansions`` / ``trajopt.request_iterations``),
+    and once either is spent no further goal candidate is drawn; no execution check (a
+    replan is timed).
     """
+    total = att.options.seed.request_expansions or REPLAN_EXPANSIONS
+    its = att.options.trajopt.request_iterations or REPLAN_ITERATIONS
     trajopt = dataclasses.replace(
-        att.options.trajopt, stall_ratio=REPLAN_STALL_RATIO, max_iter=REPLAN_MAX_ITER
+        att.options.trajopt,
+        stall_ratio=REPLAN_STALL_RATIO,
+        max_iter=REPLAN_MAX_ITER,
+        request_iterations=its,
     )
-    att = dataclasses.replace(
-        att, options=dataclasses.replace(att.options, trajopt=trajopt, execution_check=False)
-    )
+    seed = dataclasses.replace(att.options.seed, request_expansions=total)
+    options = dataclasses.replace(att.options, trajopt=trajopt, seed=seed, execution_check=False)
+    budgets = dict(budget=CountBudget(total), iterations=CountBudget(its, IPOPT_UNIT))
+    att = dataclasses.replace(att, options=options, **budgets)
     early = early_status(att)
     if early is not None:
         return fail(att.problem, early[0], early[1], att.clock), "early"
@@ -171,6 +204,8 @@ def plan_warm_attempt(att: Attempt, warm: WarmStart) -> tuple[Solution, str]:
             tried.append("old_goal")
             yield c
         for c in new:
+            if att.budget.exhausted or att.iterations.exhausted:
+                return  # no search left for it: fail now, with the reason
             tried.append("new_goal")
             yield c
 
@@ -236,9 +271,14 @@ def seed_and_optimise(att: Attempt, cand, unfold: float):
     N = None if opts.knots is None else int(opts.knots)  # None: by route length
     with clock.stage("seed", "lattice search for the base route"):
         seed_opts = dataclasses.replace(att.options.seed, unfold_fraction=unfold)
-        prefix, seed = plan_seed_split(att.ctx, att.q_start, cand.q, N, seed_opts)
+        prefix, seed = plan_seed_split(
+            att.ctx, att.q_start, cand.q, N, seed_opts, budget=att.budget
+        )
     if seed is None:
-        return Outcome(Status.UNREACHABLE_GOAL, "no base route to the goal configuration", True)
+        why = "no base route to the goal configuration"
+        if att.budget.exhausted:
+            why += att.budget.reason()
+        return Outcome(Status.UNREACHABLE_GOAL, why, True)
     return optimise(att, seed, prefix, end_clearance=getattr(cand, "end_clearance", None))
 
 
@@ -246,7 +286,7 @@ def warm_seed(att: Attempt, warm: WarmStart):
     """The optimiser from ``warm.seed`` (:data:`WARM_ROUNDS` rounds): a Solution, or None
     when there is no seed, or the failure (an Outcome or failed Solution)."""
     with att.clock.stage("seed", "the old motion repaired around the change"):
-        seed = warm.seed(att.ctx)
+        seed = warm.seed(att.ctx, att.budget)
     if seed is None:
         return None
     trajopt = dataclasses.replace(att.options.trajopt, max_rounds=WARM_ROUNDS)
@@ -267,12 +307,14 @@ def optimise(att: Attempt, seed, prefix=None, end_clearance=None):
             att.goal,
             progress=clock.progress,
             end_clearance=end_clearance,
+            budget=att.iterations,
         )
     if not res.ok:
         return Outcome(
             Status.INFEASIBLE,
             f"trajectory optimisation: IPOPT {res.status}, "
-            f"largest collision-constraint violation {res.max_violation:.3f} m",
+            f"largest collision-constraint violation {res.max_violation:.3f} m"
+            + att.iterations.reason(),
         )
     # a long drive: its base-only part, then the optimised whole-body window
     Q = res.Q if prefix is None else np.vstack([prefix[:-1], res.Q])
@@ -299,7 +341,7 @@ def refine(att: Attempt, Q, sol: Solution, end_clearance=None) -> Solution:
     clock = att.clock
     with clock.stage("optimise", "trajectory optimisation (IPOPT), more clearance"):
         res = TrajectoryOptimiser(att.ctx, len(Q), att.options.trajopt).solve(
-            Q, att.goal, end_clearance=end
+            Q, att.goal, end_clearance=end, budget=att.iterations
         )
     if not res.ok:
         return sol

@@ -32,6 +32,14 @@ REPLAN_STALL_RATIO = 0.9
 #: IPOPT iterations per round of a replan (its successful rounds took 11-56 in
 #: ``wbmp bench --dynamic``; a round that needs 200 is far from a motion)
 REPLAN_MAX_ITER = 80
+#: lattice pops of all the searches of one replan together (the warm seed's repair, then
+#: every goal candidate's route; :class:`wbmp.planning.core.budget.CountBudget`). Tuned
+#: on ``wbmp bench --dynamic problems/bench_dynamic`` and problems/dynamic: TODO
+REPLAN_EXPANSIONS = 8000
+#: IPOPT iterations of all the optimisations of one replan together (warm seed, goal
+#: candidates, seed variants, refinements). Tuned on ``wbmp bench --dynamic
+#: problems/bench_dynamic`` and problems/dynamic: TODO
+REPLAN_ITERATIONS = 300
 #: the warm seed is tried when the old goal configuration is at most this deep in the map, m
 WARM_GOAL_DEPTH = 0.02
 #: a replan keeps at least this clearance (m) near the target (see :func:`goal_clearance`)

@@ -15,8 +15,11 @@ than the last (:data:`TRIES`, a count, never a time):
    the first ranked), wide;
 5. ``wait``: wait :data:`WAIT_FRAMES` frames for a change to pass, then wide again.
 
-The run ends with a status only after the last try failed; ``run.json``'s
-``replans`` list holds every try (``tried``: its name) with its status.
+Every try is bounded by counts as a replan is (:mod:`wbmp.planning.replan`): a wide
+try's lattice searches share :data:`WIDE_REQUEST_EXPANSIONS` pops, so that one try
+stays within about a second of CPU however blocked the room is. The run ends with a
+status only after the last try failed; ``run.json``'s ``replans`` list holds every
+try (``tried``: its name) with its status.
 """
 
 from __future__ import annotations
@@ -32,6 +35,11 @@ from wbmp.run.stitch import make_trajectory
 
 #: lattice expansions of a wide search (the planner's default is 2500)
 WIDE_EXPANSIONS = 10000
+#: lattice pops of all the searches of one wide try together (one 32-heading search of
+#: WIDE_EXPANSIONS is ~0.6 s CPU; a replan's own is REPLAN_EXPANSIONS). Tuned on
+#: problems/bench_dynamic/dyn_1_001 (the dev split's one passage closed at rest): its five
+#: tries took 3.7-9 s each with the search unbounded over goal candidates
+WIDE_REQUEST_EXPANSIONS = 14000
 #: heading bins of a wide search (turns in place every 11.25°)
 WIDE_HEADINGS = 32
 #: goal candidates of a wide try / of the further goals try (the planner's default is 3)
@@ -84,6 +92,7 @@ def try_options(options, tr: Try):
             options.seed,
             max_expansions=max(options.seed.max_expansions, WIDE_EXPANSIONS),
             n_headings=max(options.seed.n_headings, WIDE_HEADINGS),
+            request_expansions=WIDE_REQUEST_EXPANSIONS,
         )
     if tr.candidates is not None:
         changes["max_candidates"] = max(options.max_candidates, int(tr.candidates))

@@ -77,6 +77,11 @@ class TrajoptOptions:
         (replans use 0.9, :mod:`wbmp.run.replan`). None: run all ``max_rounds``.
     max_iter : int or None
         IPOPT iterations per round at most; None: ``IPOPT_OPTIONS``' 200.
+    request_iterations : int or None
+        IPOPT iterations of all the optimisations of one planning request together
+        (a :class:`~wbmp.planning.core.budget.CountBudget` the pipeline passes to
+        :meth:`TrajectoryOptimiser.solve`; no round starts once it is spent); None:
+        unbounded. A replan sets one (``wbmp.planning.replan``).
     backend : str
         The solver of each round: ``"ipopt"`` (IPOPT + MUMPS on the NLP of
         :mod:`~wbmp.planning.optimise.nlp`) or ``"fatrop"`` (FATROP on the same problem
@@ -93,6 +98,7 @@ class TrajoptOptions:
     compiled: bool = True
     stall_ratio: float | None = None
     max_iter: int | None = None
+    request_iterations: int | None = None
     backend: str = "ipopt"
 
     def __post_init__(self):
@@ -105,6 +111,9 @@ class TrajoptOptions:
             raise ValueError(f"TrajoptOptions.stall_ratio must be in (0, 1], got {r}")
         if self.max_iter is not None and self.max_iter < 1:
             raise ValueError(f"TrajoptOptions.max_iter must be >= 1, got {self.max_iter}")
+        if self.request_iterations is not None and self.request_iterations < 1:
+            r = self.request_iterations
+            raise ValueError(f"TrajoptOptions.request_iterations must be >= 1, got {r}")
         if self.max_rounds < 1:
             raise ValueError(f"TrajoptOptions.max_rounds must be >= 1, got {self.max_rounds}")
         for name in ("trust_base", "trust_theta", "trust_arm"):
@@ -186,7 +195,7 @@ class TrajectoryOptimiser:
         return lo.ravel(), np.maximum(hi, lo).ravel()
 
     def solve(
-        self, seed, goal: GoalSpec, time_limit=None, progress=None, end_clearance=None
+        self, seed, goal: GoalSpec, time_limit=None, progress=None, end_clearance=None, budget=None
     ) -> TrajoptResult:
         """Optimise from ``seed`` (N, 9); Q[0] is held at ``seed[0]``.
 
@@ -199,6 +208,9 @@ class TrajectoryOptimiser:
         ``progress(stage, fraction, info)`` is told after each SCP round.
         ``end_clearance`` (m, below the context's clearance) or None: the clearance the
         last :data:`END_KNOTS` knots (the final approach) must keep instead.
+        ``budget``: the request's :class:`~wbmp.planning.core.budget.CountBudget` of
+        IPOPT iterations (each round's are booked there; no round starts once it is
+        spent: status ``iteration_budget_spent``), or None.
         """
         seed = np.asarray(seed, float)
         if seed.shape != (self.N, 9):
@@ -221,6 +233,10 @@ class TrajectoryOptimiser:
         mu, margin = 0.0, self.opts.linearisation_margin
         sol, fields, best = None, FieldData.at(self.ctx, Q), np.inf
         for rnd in range(self.opts.max_rounds):
+            if budget is not None and budget.exhausted:
+                log.debug("trajopt: the request's %d IPOPT iterations are spent", budget.total)
+                status = "iteration_budget_spent"
+                break
             params = pack_parameters(self.ctx, self.nlp, Q, goal, mu, margin, fields=fields)
             lbx, ubx = self._bounds(Q, seed[0])
             ts = time.perf_counter()
@@ -240,6 +256,8 @@ class TrajectoryOptimiser:
                 status = stats.get("return_status", "unknown")
             solve_t += time.perf_counter() - ts
             iters += int(stats.get("iter_count", 0))
+            if budget is not None:
+                budget.spend(int(stats.get("iter_count", 0)))
             Q_new = np.asarray(out["x"]).reshape(self.N, 9)
             fields = FieldData.at(self.ctx, Q_new)
             viol = _violation(fields.slacks(self.ctx), start, self.nlp, end)

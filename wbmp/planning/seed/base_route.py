@@ -23,6 +23,7 @@ from dataclasses import replace
 import numpy as np
 
 from wbmp.perception.costmap import footprint_clearance
+from wbmp.planning.core.budget import CountBudget
 from wbmp.planning.core.context import PlanningContext
 from wbmp.planning.seed.lattice import LatticeSearch, SeedOptions
 
@@ -173,7 +174,14 @@ REPAIR_EXPANSIONS = 1000
 FINE_HEADINGS = 32
 
 
-def base_route(ctx: PlanningContext, start, goal, opts: SeedOptions, max_repairs: int = 2):
+def base_route(
+    ctx: PlanningContext,
+    start,
+    goal,
+    opts: SeedOptions,
+    max_repairs: int = 2,
+    budget: CountBudget | None = None,
+):
     """Dense base poses (M, 3) from ``start`` to ``goal``, or None when no route exists.
 
     Follows the 2-D route (:func:`route_poses`); where the
@@ -182,9 +190,13 @@ def base_route(ctx: PlanningContext, start, goal, opts: SeedOptions, max_repairs
     fits (heading along the next leg, else the last; :func:`_repair_target`), and
     route following resumes there. A whole-route hybrid-A* search is the
     last resort (again with :data:`FINE_HEADINGS` heading bins if it fails). Every
-    search is bounded by a count of expansions (no clock decides the route).
+    search is bounded by a count of expansions (no clock decides the route), and all
+    of them together by the request's ``budget`` (None: ``opts.request_expansions``
+    for this route alone).
     """
     start, goal = np.asarray(start, float), np.asarray(goal, float)
+    if budget is None:
+        budget = CountBudget(opts.request_expansions)
     search = LatticeSearch(ctx, opts, clearance=ctx.clearance)
     pieces, here = [], start
     for _ in range(max_repairs + 1):
@@ -198,7 +210,7 @@ def base_route(ctx: PlanningContext, start, goal, opts: SeedOptions, max_repairs
         here = poses[-1]
         k, target = _repair_target(search, verts, min(failed + 1, len(verts) - 1), goal)
         target[2] = _unwrap_near(target[2], here[2])
-        local = search.search(here, target, REPAIR_EXPANSIONS)
+        local = search.search(here, target, REPAIR_EXPANSIONS, budget=budget)
         if local is None:
             break
         pieces.append(local[1:])
@@ -206,12 +218,12 @@ def base_route(ctx: PlanningContext, start, goal, opts: SeedOptions, max_repairs
         if k == len(verts) - 1:
             return np.vstack([start[None], *pieces])
     log.debug("route repair failed; hybrid-A* over the whole route")
-    route = search.search(start, goal)
-    if route is None and opts.n_headings < FINE_HEADINGS:
+    route = search.search(start, goal, budget=budget)
+    if route is None and opts.n_headings < FINE_HEADINGS and not budget.exhausted:
         # a gap the base passes at one heading only may lie between the lattice's headings
         log.debug("hybrid-A* over the whole route with %d headings", FINE_HEADINGS)
         fine = replace(opts, n_headings=FINE_HEADINGS)
-        route = LatticeSearch(ctx, fine, clearance=ctx.clearance).search(start, goal)
+        route = LatticeSearch(ctx, fine, clearance=ctx.clearance).search(start, goal, budget=budget)
     return route
 
 

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wbmp.perception.costmap import footprint_clearance
+from wbmp.planning.core.budget import CountBudget
 from wbmp.planning.core.context import FOOTPRINT_CENTRE_X, PlanningContext
 from wbmp.planning.seed.heading_field import COARSEN, MAX_STATES, HeadingField
 
@@ -81,6 +82,10 @@ class SeedOptions:
         Guide the search with the heading-aware cost-to-go
         (:class:`wbmp.planning.seed.heading_field.HeadingField`) as well as the
         2-D geodesic.
+    request_expansions : int or None
+        Heap pops of all the lattice searches of one planning request together
+        (:class:`wbmp.planning.core.budget.CountBudget`); None: only each
+        search's own bound. A replan sets one (``wbmp.planning.replan``).
     """
 
     step: float = 0.25
@@ -94,10 +99,16 @@ class SeedOptions:
     goal_heading: float = 1.0
     unfold_fraction: float = 0.4
     heading_heuristic: bool = True
+    request_expansions: int | None = None
 
     def __post_init__(self):
         if self.step <= 0 or self.n_headings < 4 or self.xy_resolution <= 0:
             raise ValueError("SeedOptions: step, n_headings, xy_resolution must be positive")
+        if self.max_expansions < 1:
+            raise ValueError(f"SeedOptions.max_expansions must be >= 1, got {self.max_expansions}")
+        if self.request_expansions is not None and self.request_expansions < 1:
+            r = self.request_expansions
+            raise ValueError(f"SeedOptions.request_expansions must be >= 1 or None, got {r}")
 
 
 def _arc(pose, length, dtheta, n):
@@ -252,15 +263,22 @@ class LatticeSearch:
                 )
         return self._heading_field or None
 
-    def search(self, start, goal, max_expansions=None):
+    def search(self, start, goal, max_expansions=None, budget: CountBudget | None = None):
         """Dense base poses (M, 3) from ``start`` to ``goal`` (θ continuous), or None.
 
         Stops after ``max_expansions`` heap pops (default ``opts.max_expansions``; a
-        count, no clock). None at once when the footprint does not fit at ``goal``.
+        count, no clock), or fewer when the request's ``budget`` has fewer left (its
+        pops are booked there). None at once when the footprint does not fit at
+        ``goal`` or the budget is spent.
         """
         start, goal = np.asarray(start, float), np.asarray(goal, float)
-        budget = self.opts.max_expansions if max_expansions is None else int(max_expansions)
+        want = self.opts.max_expansions if max_expansions is None else int(max_expansions)
+        budget = budget if budget is not None else CountBudget()
+        self.pops = 0
         if not self.free(goal[None]):
+            return None
+        if budget.grant(want) <= 0:
+            log.debug("lattice search: the request's expansion budget is spent")
             return None
         geo = self.ctx.geodesic_from(self.ctx.footprint_centre(goal))
         if not np.isfinite(self._heuristic(goal, geo, headings=False)(start[None])[0]):
@@ -268,14 +286,21 @@ class LatticeSearch:
         direct = _rotate_drive_rotate(start, goal, self.opts.sample)
         if np.hypot(*(goal[:2] - start[:2])) < 1.5 and self.free(direct):
             return np.vstack([start, direct])
+        lazy = 0
         if self.opts.heading_heuristic and self._heading_field is None:
             # the heading-aware field costs a few tens of ms: first try without it
             h2 = self._heuristic(goal, geo, False)
-            route = self._astar(start, goal, h2, min(budget, LAZY_FIELD), quiet=True)
-            if route is not None or budget <= LAZY_FIELD:
+            n = budget.grant(min(want, LAZY_FIELD))
+            route = self._astar(start, goal, h2, n, quiet=True)
+            budget.spend(self.pops)
+            lazy = self.pops
+            if route is not None or want <= LAZY_FIELD or budget.exhausted:
                 return route
         h = self._heuristic(goal, geo, headings=self.opts.heading_heuristic)
-        return self._astar(start, goal, h, budget)
+        route = self._astar(start, goal, h, budget.grant(want))
+        budget.spend(self.pops)
+        self.pops += lazy
+        return route
 
     def _astar(self, start, goal, h, budget, quiet=False):
         """The search proper: route (M, 3) or None after ``budget`` heap pops."""

@@ -105,6 +105,7 @@ def plan_seed_split(
     n_knots: int | None,
     opts: SeedOptions | None = None,
     split: bool = True,
+    budget=None,
 ):
     """``(prefix, seed)``: a long drive split into a base-only part and a whole-body window.
 
@@ -114,7 +115,10 @@ def plan_seed_split(
     posture) — exact differential-drive motion, already clear of the map for the
     base footprint — and ``seed`` is the optimiser's seed over the last
     :data:`WINDOW` m, starting where ``prefix`` ends. Otherwise ``prefix`` is None
-    and ``seed`` covers the whole route. ``(None, None)`` when no route exists.
+    and ``seed`` covers the whole route. ``(None, None)`` when no route exists (or
+    none was found within the request's ``budget``, an
+    :class:`~wbmp.planning.core.budget.CountBudget`, see
+    :func:`~wbmp.planning.seed.base_route.base_route`).
     """
     opts = opts or SeedOptions()
     goal_base = q_goal[:3].copy()
@@ -124,7 +128,7 @@ def plan_seed_split(
     hit = _ROUTES.get(key)
     if hit is None or hit[0] is not ctx:  # the same drive, seeded again for another unfolding
         _ROUTES.clear()
-        _ROUTES[key] = (ctx, base_route(ctx, q_start[:3], goal_base, opts))
+        _ROUTES[key] = (ctx, base_route(ctx, q_start[:3], goal_base, opts, budget=budget))
     route = _ROUTES[key][1]
     if route is None:
         return None, None

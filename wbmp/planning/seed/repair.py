@@ -20,6 +20,7 @@ import logging
 import numpy as np
 
 from wbmp.perception.costmap import footprint_clearance
+from wbmp.planning.core.budget import CountBudget
 from wbmp.planning.seed.base_route import base_route
 from wbmp.planning.seed.knots import knots_for
 from wbmp.planning.seed.lattice import SeedOptions
@@ -35,6 +36,11 @@ MARGIN = 0.6
 #: same replan gives the same seed on any machine; about the 0.5 s the repair had before at
 #: ~0.2 ms a pop; a failed repair falls back to a new seed)
 REPAIR_SEARCH_EXPANSIONS = 2500
+#: lattice pops of all of a repair's searches together (its local repairs, the whole-stretch
+#: search and its finer-heading retry): a failed repair falls back to new goal candidates,
+#: which then still have the rest of the request's budget. The repairs that gave a seed in
+#: ``wbmp bench --dynamic problems/bench_dynamic`` and problems/dynamic took at most TODO pops
+REPAIR_REQUEST_EXPANSIONS = 3500
 #: metres of path per rad of turning and per rad of the largest arm joint's travel
 TURN_WEIGHT, ARM_WEIGHT = 0.3, 2.0
 
@@ -72,14 +78,21 @@ def blocked_rows(ctx, Q, depth: float = BLOCKED_DEPTH) -> np.ndarray:
     return np.minimum(base, arm) < -depth
 
 
-def repair(ctx, rest_q, margin: float = MARGIN, expansions: int = REPAIR_SEARCH_EXPANSIONS):
+def repair(
+    ctx, rest_q, margin: float = MARGIN, expansions: int = REPAIR_SEARCH_EXPANSIONS, budget=None
+):
     """The rest of the old motion ``rest_q`` (K, 9) with its blocked stretch replaced.
+
+    ``budget``: the request's :class:`~wbmp.planning.core.budget.CountBudget` (the
+    stretch's searches take from it), or None.
 
     Returns
     -------
     ndarray (M, 9) or None
         Dense configurations from ``rest_q[0]`` to ``rest_q[-1]``; None when no base
-        route joins the two ends of the stretch within ``expansions`` lattice pops.
+        route joins the two ends of the stretch within ``expansions`` lattice pops a
+        search and :data:`REPAIR_REQUEST_EXPANSIONS` (at most what ``budget`` has left)
+        for all of them.
     """
     Q = np.asarray(rest_q, float)
     bad = np.flatnonzero(blocked_rows(ctx, Q))
@@ -90,7 +103,11 @@ def repair(ctx, rest_q, margin: float = MARGIN, expansions: int = REPAIR_SEARCH_
     b = int(np.searchsorted(s, s[bad[-1]] + margin, side="left"))
     a, b = max(a, 0), min(b, len(Q) - 1)
     opts = SeedOptions(max_expansions=int(expansions))
-    route = base_route(ctx, Q[a, :3], Q[b, :3], opts)
+    cap = REPAIR_REQUEST_EXPANSIONS if budget is None else budget.grant(REPAIR_REQUEST_EXPANSIONS)
+    own = CountBudget(cap)
+    route = base_route(ctx, Q[a, :3], Q[b, :3], opts, budget=own) if cap > 0 else None
+    if budget is not None:
+        budget.spend(own.spent)
     if route is None or len(route) < 2:
         # a seed along the 2-D route alone (headings along it, the footprint not fitted)
         # made IPOPT fail after 100+ iterations in 3 of 4 such replans: leave it to the planner
@@ -107,15 +124,17 @@ def repair(ctx, rest_q, margin: float = MARGIN, expansions: int = REPAIR_SEARCH_
 
 
 def seed_from_rest(rest_q, n_knots: int | None = None):
-    """A seed function ``f(ctx) -> (N, 9) or None`` for :class:`wbmp.planning.replan.WarmStart`.
+    """A seed function ``f(ctx, budget=None) -> (N, 9) or None`` for
+    :class:`wbmp.planning.replan.WarmStart` (``budget``: the request's
+    :class:`~wbmp.planning.core.budget.CountBudget`).
 
     ``n_knots`` None: the knot count of the repaired path's length
     (:func:`wbmp.planning.seed.knots.knots_for`).
     """
     rest_q = np.asarray(rest_q, float)
 
-    def seed(ctx):
-        path = repair(ctx, rest_q)
+    def seed(ctx, budget=None):
+        path = repair(ctx, rest_q, budget=budget)
         if path is None:
             return None
         n = n_knots or knots_for(path[:, :3], np.abs(path[-1, 3:] - path[0, 3:]).max())
