@@ -33,13 +33,16 @@ REPLAN_STALL_RATIO = 0.9
 #: ``wbmp bench --dynamic``; a round that needs 200 is far from a motion)
 REPLAN_MAX_ITER = 80
 #: lattice pops of all the searches of one replan together (the warm seed's repair, then
-#: every goal candidate's route; :class:`wbmp.planning.core.budget.CountBudget`). Tuned
-#: on ``wbmp bench --dynamic problems/bench_dynamic`` and problems/dynamic: TODO
-REPLAN_EXPANSIONS = 8000
+#: every goal candidate's route; :class:`wbmp.planning.core.budget.CountBudget`), about
+#: 0.3-0.5 s of CPU. Tuned on ``wbmp bench --dynamic problems/bench_dynamic`` and
+#: problems/dynamic: the replans that gave a motion took at most 1266 pops; the one that
+#: found no route (dyn_1_001, a passage closed at a turn) took 25 000 and 3 s unbounded
+REPLAN_EXPANSIONS = 4000
 #: IPOPT iterations of all the optimisations of one replan together (warm seed, goal
-#: candidates, seed variants, refinements). Tuned on ``wbmp bench --dynamic
-#: problems/bench_dynamic`` and problems/dynamic: TODO
-REPLAN_ITERATIONS = 300
+#: candidates, seed variants, refinements), about 1 s of CPU at 40 knots. Tuned on ``wbmp
+#: bench --dynamic problems/bench_dynamic`` and problems/dynamic: the replans that gave a
+#: motion took at most 115 (dyn_1_002: one solve; dyn_1_009: a failed solve of 99, then 14)
+REPLAN_ITERATIONS = 200
 #: the warm seed is tried when the old goal configuration is at most this deep in the map, m
 WARM_GOAL_DEPTH = 0.02
 #: a replan keeps at least this clearance (m) near the target (see :func:`goal_clearance`)

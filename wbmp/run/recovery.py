@@ -11,8 +11,8 @@ than the last (:data:`TRIES`, a count, never a time):
 3. ``back_out``: drive back along the executed path (up to :data:`BACK_OUT_M` m of it
    that the map keeps clear) and replan, wide, from there: a robot that stopped at a
    tight spot often turns where it came from;
-4. ``further_goals``: many more goal candidates (goal configurations further from
-   the first ranked), wide;
+4. ``further_goals``: goal configurations further from the first ranked (those the
+   earlier tries had are skipped), wide;
 5. ``wait``: wait :data:`WAIT_FRAMES` frames for a change to pass, then wide again.
 
 Every try is bounded by counts as a replan is (:mod:`wbmp.planning.replan`): a wide
@@ -33,17 +33,21 @@ from wbmp.planning.seed.repair import path_length, resample
 from wbmp.planning.timing.robust import time_parameterise_robust
 from wbmp.run.stitch import make_trajectory
 
-#: lattice expansions of a wide search (the planner's default is 2500)
-WIDE_EXPANSIONS = 10000
-#: lattice pops of all the searches of one wide try together (one 32-heading search of
-#: WIDE_EXPANSIONS is ~0.6 s CPU; a replan's own is REPLAN_EXPANSIONS). Tuned on
+#: lattice expansions of one wide search (the planner's default is 2500); the request's
+#: WIDE_REQUEST_EXPANSIONS bound it further
+WIDE_EXPANSIONS = 6000
+#: lattice pops of all the searches of one wide try together (~0.07 ms CPU a pop at 32
+#: headings; a replan's own is ``wbmp.planning.replan.REPLAN_EXPANSIONS``). Tuned on
 #: problems/bench_dynamic/dyn_1_001 (the dev split's one passage closed at rest): its five
-#: tries took 3.7-9 s each with the search unbounded over goal candidates
-WIDE_REQUEST_EXPANSIONS = 14000
+#: tries took 3.7-9 s each with the searches bounded one by one only, 1.2-1.8 s with 14 000
+WIDE_REQUEST_EXPANSIONS = 8000
 #: heading bins of a wide search (turns in place every 11.25°)
 WIDE_HEADINGS = 32
-#: goal candidates of a wide try / of the further goals try (the planner's default is 3)
-WIDE_CANDIDATES, FAR_CANDIDATES = 5, 12
+#: goal candidates of a wide try (the planner's default is 3)
+WIDE_CANDIDATES = 5
+#: IK attempts of the further goals try (the goal search's default is 12): it skips the
+#: WIDE_CANDIDATES best-ranked goals (the earlier tries') and looks further
+FAR_IK_ATTEMPTS = 24
 #: path length (m, weighted as :func:`wbmp.planning.seed.repair.path_length`) backed out
 BACK_OUT_M = 0.8
 #: frames taken at rest before the wait try (at 5 Hz: 2 s)
@@ -60,11 +64,15 @@ class Try:
     frames : int
         Frames taken at rest before it (the simulated time passes, the map updates).
     wide : bool
-        Search with :data:`WIDE_EXPANSIONS` and :data:`WIDE_HEADINGS`.
+        Search with :data:`WIDE_EXPANSIONS` and :data:`WIDE_HEADINGS` (all the try's
+        searches within :data:`WIDE_REQUEST_EXPANSIONS`).
     candidates : int or None
         Goal candidates (None: the planner's).
     back_out : bool
         Drive back along the executed path first.
+    skip_goals : int
+        Best-ranked goal configurations not tried again (``GoalOptions.skip``; the
+        goal search then has :data:`FAR_IK_ATTEMPTS` IK attempts).
     """
 
     name: str
@@ -72,6 +80,7 @@ class Try:
     wide: bool = False
     candidates: int | None = None
     back_out: bool = False
+    skip_goals: int = 0
 
 
 #: the tries, in order (the run gives up after the last)
@@ -79,7 +88,7 @@ TRIES = (
     Try("again", frames=3),
     Try("wider", wide=True, candidates=WIDE_CANDIDATES),
     Try("back_out", wide=True, candidates=WIDE_CANDIDATES, back_out=True),
-    Try("further_goals", wide=True, candidates=FAR_CANDIDATES),
+    Try("further_goals", wide=True, candidates=WIDE_CANDIDATES, skip_goals=WIDE_CANDIDATES),
     Try("wait", frames=WAIT_FRAMES, wide=True, candidates=WIDE_CANDIDATES),
 )
 
@@ -94,8 +103,15 @@ def try_options(options, tr: Try):
             n_headings=max(options.seed.n_headings, WIDE_HEADINGS),
             request_expansions=WIDE_REQUEST_EXPANSIONS,
         )
+    goal = {}
     if tr.candidates is not None:
         changes["max_candidates"] = max(options.max_candidates, int(tr.candidates))
+        goal["max_candidates"] = max(options.goal.max_candidates, int(tr.candidates))
+    if tr.skip_goals:
+        goal["skip"] = int(tr.skip_goals)
+        goal["max_ik_attempts"] = max(options.goal.max_ik_attempts, FAR_IK_ATTEMPTS)
+    if goal:
+        changes["goal"] = dataclasses.replace(options.goal, **goal)
     return dataclasses.replace(options, **changes)
 
 

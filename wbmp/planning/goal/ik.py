@@ -63,6 +63,10 @@ class GoalOptions:
         Give up after this many IK attempts.
     ik_iterations : int
         QP steps per IK attempt.
+    skip : int
+        Goal configurations found but not yielded, best-ranked first (an earlier
+        try's; a run's ``further_goals`` recovery try, :mod:`wbmp.run.recovery`):
+        the search then yields up to ``max_candidates`` more.
     """
 
     shoulder_distances: tuple = (0.55, 0.7, 0.85, 1.0)
@@ -71,10 +75,13 @@ class GoalOptions:
     max_candidates: int = 3
     max_ik_attempts: int = 12
     ik_iterations: int = 40
+    skip: int = 0
 
     def __post_init__(self):
         if self.n_angles < 1 or self.max_candidates < 1 or self.ik_iterations < 1:
             raise ValueError("GoalOptions counts must be >= 1")
+        if self.skip < 0 or self.max_ik_attempts < 1:
+            raise ValueError("GoalOptions: skip must be >= 0 and max_ik_attempts >= 1")
 
 
 @dataclass(frozen=True)
@@ -262,7 +269,8 @@ def iter_goal_configurations(
 
     A generator: IK runs only when the next candidate is asked for. Base poses
     close (0.25 m, 0.5 rad) to an earlier candidate's are skipped, so that retries
-    try something different.
+    try something different; the first ``opts.skip`` found are not yielded. At most
+    ``opts.max_ik_attempts`` IK attempts (a count).
 
     Parameters
     ----------
@@ -291,7 +299,7 @@ def iter_goal_configurations(
         return
     found, attempts = [], 0
     for pose in poses:
-        if attempts >= opts.max_ik_attempts or len(found) >= opts.max_candidates:
+        if attempts >= opts.max_ik_attempts or len(found) >= opts.max_candidates + opts.skip:
             return
         if ctx.component(pose) != start_comp or _near_any(pose, found):
             continue
@@ -305,7 +313,8 @@ def iter_goal_configurations(
         if ok:
             cand = GoalCandidate(q, e_p, e_o, float(slack), _route(ctx, geo, q))
             found.append(cand)
-            yield cand
+            if len(found) > opts.skip:
+                yield cand
 
 
 def _ik_at(ctx, pose, target_p, target_R, base_free, opts, pos_tol, ori_tol):

@@ -123,14 +123,16 @@ def plan_seed_split(
     opts = opts or SeedOptions()
     goal_base = q_goal[:3].copy()
     goal_base[2] = q_start[2] + np.angle(np.exp(1j * (goal_base[2] - q_start[2])))
-    budget = (opts.max_expansions, opts.n_headings)  # a wider search is another search
-    key = (id(ctx), q_start[:3].tobytes(), goal_base.tobytes(), ctx.clearance, budget)
+    bound = (opts.max_expansions, opts.n_headings)  # a wider search is another search
+    key = (id(ctx), q_start[:3].tobytes(), goal_base.tobytes(), ctx.clearance, bound)
     hit = _ROUTES.get(key)
     if hit is None or hit[0] is not ctx:  # the same drive, seeded again for another unfolding
         _ROUTES.clear()
         _ROUTES[key] = (ctx, base_route(ctx, q_start[:3], goal_base, opts, budget=budget))
     route = _ROUTES[key][1]
     if route is None:
+        if budget is not None and budget.exhausted:
+            _ROUTES.clear()  # not found within this request's budget: another may find it
         return None, None
     prefix = None
     if split and n_knots is None and route_length(route) > LONG_ROUTE:

@@ -39,8 +39,9 @@ REPAIR_SEARCH_EXPANSIONS = 2500
 #: lattice pops of all of a repair's searches together (its local repairs, the whole-stretch
 #: search and its finer-heading retry): a failed repair falls back to new goal candidates,
 #: which then still have the rest of the request's budget. The repairs that gave a seed in
-#: ``wbmp bench --dynamic problems/bench_dynamic`` and problems/dynamic took at most TODO pops
-REPAIR_REQUEST_EXPANSIONS = 3500
+#: ``wbmp bench --dynamic problems/bench_dynamic`` and problems/dynamic took at most 1266 pops
+#: (dyn_1_014: a local repair that failed, then the whole stretch)
+REPAIR_REQUEST_EXPANSIONS = 2500
 #: metres of path per rad of turning and per rad of the largest arm joint's travel
 TURN_WEIGHT, ARM_WEIGHT = 0.3, 2.0
 
