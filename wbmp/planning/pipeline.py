@@ -66,6 +66,13 @@ MAX_HORIZONTAL_REACH = 1.35
 REFINE_PENETRATION = 0.05
 #: what an Attempt's ``iterations`` budget counts (its messages)
 IPOPT_UNIT = "IPOPT iterations"
+#: lattice pops and IPOPT iterations of all the searches of one plan together, when the
+#: options set none (a replan's: wbmp.planning.replan): caps on the worst case (about 0.7 s
+#: and 1.2 s of CPU) that no plan of the dev split comes near. Tuned on problems/bench and
+#: the bundled problems (``wbmp bench problems/bench``): their plans took at most 374 pops
+#: (bench_s1_029) and 55 IPOPT iterations (sim_kinect_room), each from its first candidate
+PLAN_EXPANSIONS = 10000
+PLAN_ITERATIONS = 300
 
 
 @dataclass(frozen=True)
@@ -88,10 +95,10 @@ class Attempt:
         Seconds per stage and the progress callback (an accumulator the stages share).
     budget : CountBudget
         Lattice pops left for the request's searches together (another accumulator;
-        ``options.seed.request_expansions``, None: unbounded).
+        ``options.seed.request_expansions``, None: :data:`PLAN_EXPANSIONS`).
     iterations : CountBudget
         IPOPT iterations left for the request's optimisations together
-        (``options.trajopt.request_iterations``, None: unbounded).
+        (``options.trajopt.request_iterations``, None: :data:`PLAN_ITERATIONS`).
     """
 
     problem: object
@@ -138,8 +145,8 @@ def make_attempt(problem, robot, index, options, clock) -> Attempt:
     with clock.stage("map", "indexing the map (costmap, verifier mesh)"):
         ctx, verifier = index.context(robot, opts.clearance)
     q_start = start_configuration(problem, robot)
-    budget = CountBudget(options.seed.request_expansions)
-    iterations = CountBudget(options.trajopt.request_iterations, IPOPT_UNIT)
+    budget = CountBudget(options.seed.request_expansions or PLAN_EXPANSIONS)
+    iterations = CountBudget(options.trajopt.request_iterations or PLAN_ITERATIONS, IPOPT_UNIT)
     goal = goal_spec(problem)
     return Attempt(
         problem, ctx, verifier, limits, q_start, goal, options, clock, budget, iterations
@@ -153,7 +160,7 @@ def plan_attempt(att: Attempt) -> Solution:
     if early is not None:
         return fail(att.problem, early[0], early[1], att.clock)
     cands = goal_candidates(att.ctx, att.q_start, att.goal, att.options.goal)
-    return _try(att, cands, max_candidates=att.options.max_candidates)
+    return _try(att, _while_budget(att, cands), max_candidates=att.options.max_candidates)
 
 
 def plan_warm_attempt(att: Attempt, warm: WarmStart) -> tuple[Solution, str]:
@@ -203,9 +210,7 @@ def plan_warm_attempt(att: Attempt, warm: WarmStart) -> tuple[Solution, str]:
         for c in first:
             tried.append("old_goal")
             yield c
-        for c in new:
-            if att.budget.exhausted or att.iterations.exhausted:
-                return  # no search left for it: fail now, with the reason
+        for c in _while_budget(att, new):
             tried.append("new_goal")
             yield c
 
@@ -213,6 +218,15 @@ def plan_warm_attempt(att: Attempt, warm: WarmStart) -> tuple[Solution, str]:
     n = att.options.max_candidates + len(first)
     sol = _try(att, cands(), max_candidates=n, time_limit=math.inf)
     return sol, (tried[-1] if tried else "new_goal")
+
+
+def _while_budget(att: Attempt, cands):
+    """``cands`` while the request's budgets last: once either is spent no further goal
+    candidate is drawn (its IK would be wasted), and the last failure names the budget."""
+    for c in cands:
+        if att.budget.exhausted or att.iterations.exhausted:
+            return
+        yield c
 
 
 def _try(att: Attempt, cands, max_candidates: int, time_limit=None) -> Solution:

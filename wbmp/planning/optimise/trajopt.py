@@ -81,7 +81,7 @@ class TrajoptOptions:
         IPOPT iterations of all the optimisations of one planning request together
         (a :class:`~wbmp.planning.core.budget.CountBudget` the pipeline passes to
         :meth:`TrajectoryOptimiser.solve`; no round starts once it is spent); None:
-        unbounded. A replan sets one (``wbmp.planning.replan``).
+        the pipeline's default (``PLAN_ITERATIONS``, a replan's ``REPLAN_ITERATIONS``).
     backend : str
         The solver of each round: ``"ipopt"`` (IPOPT + MUMPS on the NLP of
         :mod:`~wbmp.planning.optimise.nlp`) or ``"fatrop"`` (FATROP on the same problem

@@ -84,8 +84,9 @@ class SeedOptions:
         2-D geodesic.
     request_expansions : int or None
         Heap pops of all the lattice searches of one planning request together
-        (:class:`wbmp.planning.core.budget.CountBudget`); None: only each
-        search's own bound. A replan sets one (``wbmp.planning.replan``).
+        (:class:`wbmp.planning.core.budget.CountBudget`); None: the pipeline's
+        default (``PLAN_EXPANSIONS``, a replan's ``REPLAN_EXPANSIONS``), and only each
+        search's own bound when a route is searched outside a planning request.
     """
 
     step: float = 0.25
