@@ -14,9 +14,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from wbmp.planning.replan import REPLAN_EXPANSIONS
 from wbmp.robot import load_robot
 from wbmp.run import run
-from wbmp.run.recovery import TRIES
+from wbmp.run.recovery import TRIES, WIDE_REQUEST_EXPANSIONS
 
 BENCH = Path(__file__).resolve().parents[1] / "problems" / "bench_dynamic"
 
@@ -34,6 +35,17 @@ def test_a_failed_replan_at_a_closed_passage_is_tried_again_at_rest_safely(close
     assert [x.tried for x in tries][: len(TRIES)] == [t.name for t in TRIES][: len(tries)]
     assert r.status == "solved" or len(tries) == len(TRIES) * len(stopped)
     assert r.min_true_clearance > 0.0  # coal against the true scene at every sample time
+
+
+def test_a_replan_that_finds_no_route_fails_fast_and_names_its_budget(closed_passage):
+    # docs/search-budgets.md: every failed search of this passage is bounded by the replan's
+    # (or the wide try's) count of lattice expansions, and the failure says so
+    failed = [x for x in closed_passage.replans if x.status != "solved"]
+    assert failed
+    for x in failed:
+        msg = x.solution.message
+        assert "no base route" in msg and "within the request's" in msg, msg
+        assert f"{REPLAN_EXPANSIONS} lattice" in msg or f"{WIDE_REQUEST_EXPANSIONS} lattice" in msg
 
 
 @pytest.mark.xfail(

@@ -1,0 +1,123 @@
+"""No tails: one planning request's searches share counted budgets (docs/search-budgets.md).
+
+Facts checked with real components: a base route blocked at a gap the 2-D route passes but
+the footprint does not (0.76 m; the base needs 0.78 m with its clearance) runs several
+lattice searches, and a request budget caps their sum exactly, after which a search fails
+at once; a passable route is the same route with or without a budget; the optimiser books
+its IPOPT iterations in the request's budget and starts no round once it is spent; the
+goal search's ``skip`` yields the goal configurations after the first ones, unchanged.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from wbmp.perception.build import build_world
+from wbmp.perception.costmap import BaseCostmap
+from wbmp.planning.attempts import goal_candidates
+from wbmp.planning.core.budget import CountBudget
+from wbmp.planning.core.context import PlanningContext
+from wbmp.planning.goal.ik import GoalOptions
+from wbmp.planning.index import WorldIndex
+from wbmp.planning.optimise.trajopt import TrajectoryOptimiser, TrajoptOptions
+from wbmp.planning.pipeline import goal_spec, start_configuration
+from wbmp.planning.seed.base_route import base_route
+from wbmp.planning.seed.lattice import LatticeSearch, SeedOptions
+from wbmp.planning.seed.plan import plan_seed
+from wbmp.problem import load_problem
+from wbmp.robot import load_robot
+
+ROOT = Path(__file__).resolve().parents[1]
+#: across the wall of :func:`gap_context`, facing the opening
+START, GOAL = np.array([0.0, -1.5, np.pi / 2]), np.array([0.0, 1.5, np.pi / 2])
+RES, CLEARANCE = 0.05, 0.05
+
+
+def gap_context(robot, gap=1.1):
+    """6 x 6 m map: a wall along y = 0 (0.1 m thick) with a ``gap`` m opening at x = 0."""
+    n = int(6.0 / RES)
+    xs = -3.0 + (np.arange(n) + 0.5) * RES
+    blocked = np.zeros((n, n), bool)
+    blocked[np.ix_(np.abs(xs) > gap / 2, np.abs(xs) < 0.05)] = True
+    cm = BaseCostmap.from_blocked(blocked, np.array([-3.0, -3.0]), RES)
+    return PlanningContext.build(robot, None, None, None, None, RES, CLEARANCE, costmap=cm)
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_robot("robuter_ulm")
+
+
+def test_a_request_budget_caps_every_search_of_a_blocked_route(robot):
+    ctx = gap_context(robot, gap=0.76)
+    assert ctx.route(ctx.footprint_centre(START), ctx.footprint_centre(GOAL)) is not None
+    counted = CountBudget()  # unbounded: it only counts
+    assert base_route(ctx, START, GOAL, SeedOptions(), budget=counted) is None
+    assert counted.spent > 4000  # repairs, the whole route, then finer headings
+    capped = CountBudget(1500)
+    assert base_route(ctx, START, GOAL, SeedOptions(), budget=capped) is None
+    assert capped.spent == 1500 and capped.exhausted
+    assert "within the request's 1500 lattice expansions" in capped.reason()
+    # once spent, a search fails at once (no pops), however large its own bound
+    search = LatticeSearch(ctx, SeedOptions(), clearance=CLEARANCE)
+    assert search.search(START, GOAL, 10_000, budget=capped) is None
+    assert search.pops == 0 and capped.spent == 1500
+
+
+def test_a_budget_above_what_a_route_needs_changes_nothing(robot):
+    ctx = gap_context(robot)  # 1.1 m: the base turns into the opening
+    start, goal = np.array([-1.6, -1.3, 0.0]), np.array([0.8, 1.4, 0.0])
+    free = LatticeSearch(ctx, SeedOptions(), clearance=CLEARANCE).search(start, goal, 1500)
+    budget = CountBudget(5000)
+    search = LatticeSearch(ctx, SeedOptions(), clearance=CLEARANCE)
+    route = search.search(start, goal, 1500, budget=budget)
+    assert free is not None and route is not None
+    np.testing.assert_array_equal(route, free)
+    assert 0 < budget.spent == search.pops < 1500
+    assert search.free(route[1:])  # every pose keeps the footprint's clearance
+    # a budget smaller than the search needs: no route, and exactly the budget spent
+    short = CountBudget(budget.spent - 1)
+    assert (
+        LatticeSearch(ctx, SeedOptions(), clearance=CLEARANCE).search(
+            start, goal, 1500, budget=short
+        )
+        is None
+    )
+    assert short.exhausted
+
+
+@pytest.fixture(scope="module")
+def bench_case(robot):
+    """Context, start, goal and first goal candidates of problems/bench/bench_s1_000."""
+    problem = load_problem(ROOT / "problems" / "bench" / "bench_s1_000.yaml")
+    ctx, _ = WorldIndex(build_world(problem, robot)).context(robot, problem.options.clearance)
+    goal, q0 = goal_spec(problem), start_configuration(problem, robot)
+    first = list(goal_candidates(ctx, q0, goal, GoalOptions(max_candidates=4)))
+    return ctx, q0, goal, first
+
+
+def test_the_optimiser_books_its_iterations_and_stops_when_the_budget_is_spent(bench_case):
+    ctx, q0, goal, first = bench_case
+    seed = plan_seed(ctx, q0, first[0].q, 40)
+    opt = TrajectoryOptimiser(ctx, 40, TrajoptOptions())
+    counted = CountBudget(unit="IPOPT iterations")
+    res = opt.solve(seed, goal, budget=counted)
+    assert res.ok and counted.spent == res.iterations > 0
+    spent = CountBudget(counted.spent, "IPOPT iterations")
+    spent.spend(counted.spent)
+    out = opt.solve(seed, goal, budget=spent)
+    assert not out.ok and out.status == "iteration_budget_spent"
+    assert out.iterations == 0 and spent.spent == counted.spent
+    np.testing.assert_array_equal(out.Q, seed)
+
+
+def test_skipped_goal_configurations_are_the_first_ones(bench_case):
+    ctx, q0, goal, first = bench_case
+    assert len(first) == 4, "the open bench room has four distinct goal configurations"
+    later = list(goal_candidates(ctx, q0, goal, GoalOptions(max_candidates=2, skip=2)))
+    assert len(later) == 2
+    for a, b in zip(later, first[2:], strict=True):
+        np.testing.assert_allclose(a.q, b.q)
