@@ -45,8 +45,9 @@ WIDE_REQUEST_EXPANSIONS = 8000
 WIDE_HEADINGS = 32
 #: goal candidates of a wide try (the planner's default is 3)
 WIDE_CANDIDATES = 5
-#: IK attempts of the further goals try (the goal search's default is 12): it skips the
-#: WIDE_CANDIDATES best-ranked goals (the earlier tries') and looks further
+#: IK attempts of the further goals try (the goal search's default is 12; its QP steps
+#: grow as much): it skips the WIDE_CANDIDATES best-ranked goals (the earlier tries') and
+#: looks further
 FAR_IK_ATTEMPTS = 24
 #: path length (m, weighted as :func:`wbmp.planning.seed.repair.path_length`) backed out
 BACK_OUT_M = 0.8
@@ -109,7 +110,9 @@ def try_options(options, tr: Try):
         goal["max_candidates"] = max(options.goal.max_candidates, int(tr.candidates))
     if tr.skip_goals:
         goal["skip"] = int(tr.skip_goals)
-        goal["max_ik_attempts"] = max(options.goal.max_ik_attempts, FAR_IK_ATTEMPTS)
+        more = max(options.goal.max_ik_attempts, FAR_IK_ATTEMPTS)
+        goal["max_ik_attempts"] = more  # and as many more QP steps
+        goal["max_ik_steps"] = options.goal.max_ik_steps * more // options.goal.max_ik_attempts
     if goal:
         changes["goal"] = dataclasses.replace(options.goal, **goal)
     return dataclasses.replace(options, **changes)

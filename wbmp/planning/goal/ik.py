@@ -63,6 +63,11 @@ class GoalOptions:
         Give up after this many IK attempts.
     ik_iterations : int
         QP steps per IK attempt.
+    max_ik_steps : int
+        QP steps of all the IK attempts of one goal search together: no attempt
+        starts once they are spent (a count; a target no base pose reaches then
+        fails after a few attempts, not after ``max_ik_attempts`` of up to
+        ``4 · ik_iterations`` steps each).
     skip : int
         Goal configurations found but not yielded, best-ranked first (an earlier
         try's; a run's ``further_goals`` recovery try, :mod:`wbmp.run.recovery`):
@@ -75,13 +80,18 @@ class GoalOptions:
     max_candidates: int = 3
     max_ik_attempts: int = 12
     ik_iterations: int = 40
+    # ~0.4 s of CPU at ~1.3 ms a step. Tuned on problems/bench, problems/bench_dynamic,
+    # problems/dynamic and the bundled problems: a search that found its goal took at most
+    # 145 steps (dyn_1_017's replan, 4 attempts; static plans 13, at their first attempt);
+    # one that found none took 478 (dyn_1_009's, 12 attempts; its old goal then solved)
+    max_ik_steps: int = 300
     skip: int = 0
 
     def __post_init__(self):
         if self.n_angles < 1 or self.max_candidates < 1 or self.ik_iterations < 1:
             raise ValueError("GoalOptions counts must be >= 1")
-        if self.skip < 0 or self.max_ik_attempts < 1:
-            raise ValueError("GoalOptions: skip must be >= 0 and max_ik_attempts >= 1")
+        if self.skip < 0 or self.max_ik_attempts < 1 or self.max_ik_steps < 1:
+            raise ValueError("GoalOptions: skip must be >= 0, max_ik_attempts/steps >= 1")
 
 
 @dataclass(frozen=True)
@@ -270,7 +280,8 @@ def iter_goal_configurations(
     A generator: IK runs only when the next candidate is asked for. Base poses
     close (0.25 m, 0.5 rad) to an earlier candidate's are skipped, so that retries
     try something different; the first ``opts.skip`` found are not yielded. At most
-    ``opts.max_ik_attempts`` IK attempts (a count).
+    ``opts.max_ik_attempts`` IK attempts and ``opts.max_ik_steps`` QP steps over all
+    of them (counts).
 
     Parameters
     ----------
@@ -297,15 +308,19 @@ def iter_goal_configurations(
             q = robot.home(poses[0])
             yield GoalCandidate(q, 0.0, None, 0.0, _route(ctx, geo, q))
         return
-    found, attempts = [], 0
+    found, attempts, steps = [], 0, 0
     for pose in poses:
         if attempts >= opts.max_ik_attempts or len(found) >= opts.max_candidates + opts.skip:
+            return
+        if steps >= opts.max_ik_steps:
+            log.debug("goal search: %d QP steps spent after %d IK attempts", steps, attempts)
             return
         if ctx.component(pose) != start_comp or _near_any(pose, found):
             continue
         attempts += 1
         res = _ik_at(ctx, pose, target_p, target_R, goal_base is None, opts, pos_tol, ori_tol)
-        q, e_p, e_o, slack, ok = res
+        q, e_p, e_o, slack, ok, n = res
+        steps += n
         ok = ok and ctx.component(q[:3]) == start_comp
         # the base moves during IK: a start pose far from the earlier ones may still end at one
         ok = ok and not _near_any(q[:3], found)
@@ -318,7 +333,8 @@ def iter_goal_configurations(
 
 
 def _ik_at(ctx, pose, target_p, target_R, base_free, opts, pos_tol, ori_tol):
-    """IK from base pose ``pose`` (3,): (q (9,), |e_p| m, |e_o| rad or None, slack m, ok).
+    """IK from base pose ``pose`` (3,): (q (9,), |e_p| m, |e_o| rad or None, slack m, ok,
+    QP steps taken).
 
     Starts from :data:`READY_ARM` (through :func:`pre_reach_point` for a target
     under a board); for an oriented target with the wrist angles of
@@ -333,16 +349,18 @@ def _ik_at(ctx, pose, target_p, target_R, base_free, opts, pos_tol, ori_tol):
         q1 = q0.copy()
         q1[6:] = wrist_seed(reach_kinematics(robot), q0, target_R)
         starts.insert(0, q1)
+    steps = 0
     for q_init in starts:
         solver = _IkSolver(ctx, target_p, target_R, base_free, pos_tol=pos_tol, ori_tol=ori_tol)
         q, e_p, e_o, slack = solver.solve(q_init, opts.ik_iterations, via=via)
+        steps += solver.steps
         e_p = float(np.linalg.norm(e_p))
         e_o = None if e_o is None else float(np.linalg.norm(e_o))
         ok = e_p <= pos_tol and (e_o is None or e_o <= ori_tol)
         ok = ok and slack >= -2e-3 and robot.within_limits(q) and not robot.self_collision(q)
         if ok:
             break
-    return q, e_p, e_o, slack, ok
+    return q, e_p, e_o, slack, ok, steps
 
 
 def _near_any(pose, found) -> bool:
