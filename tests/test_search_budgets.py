@@ -5,7 +5,8 @@ the footprint does not (0.76 m; the base needs 0.78 m with its clearance) runs s
 lattice searches, and a request budget caps their sum exactly, after which a search fails
 at once; a passable route is the same route with or without a budget; the optimiser books
 its IPOPT iterations in the request's budget and starts no round once it is spent; the
-goal search's ``skip`` yields the goal configurations after the first ones, unchanged.
+goal search's ``skip`` yields the goal configurations after the first ones, unchanged, and
+it starts no IK attempt once its QP steps are spent.
 """
 
 from __future__ import annotations
@@ -121,3 +122,13 @@ def test_skipped_goal_configurations_are_the_first_ones(bench_case):
     assert len(later) == 2
     for a, b in zip(later, first[2:], strict=True):
         np.testing.assert_allclose(a.q, b.q)
+
+
+def test_the_goal_search_stops_once_its_qp_steps_are_spent(bench_case):
+    ctx, q0, goal, first = bench_case
+    # the first IK attempt finds the best-ranked goal in a few steps; none starts after it
+    few = list(goal_candidates(ctx, q0, goal, GoalOptions(max_candidates=4, max_ik_steps=1)))
+    assert len(few) == 1
+    np.testing.assert_allclose(few[0].q, first[0].q)
+    with pytest.raises(ValueError):
+        GoalOptions(max_ik_steps=0)
