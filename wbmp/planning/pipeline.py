@@ -223,8 +223,10 @@ def plan_warm_attempt(att: Attempt, warm: WarmStart) -> tuple[Solution, str]:
 def _while_budget(att: Attempt, cands):
     """``cands`` while the request's budgets last: once either is spent no further goal
     candidate is drawn (its IK would be wasted), and the last failure names the budget."""
-    for c in cands:
-        if att.budget.exhausted or att.iterations.exhausted:
+    cands = iter(cands)
+    while not (att.budget.exhausted or att.iterations.exhausted):
+        c = next(cands, None)
+        if c is None:
             return
         yield c
 
