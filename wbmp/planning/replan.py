@@ -61,9 +61,10 @@ class WarmStart:
     ----------
     goal : ndarray (9,) or None
         The old motion's final configuration, tried before any goal search.
-    seed : callable(PlanningContext) -> ndarray (N, 9) or None, optional
+    seed : callable(PlanningContext, CountBudget) -> ndarray (N, 9) or None, optional
         The optimiser's seed from the start towards ``goal`` (e.g. the rest of the old
-        motion repaired around the change, :func:`wbmp.planning.seed.repair.seed_from_rest`);
+        motion repaired around the change, :func:`wbmp.planning.seed.repair.seed_from_rest`;
+        its lattice searches take from the request's budget, the second argument);
         returning None skips it.
     end_clearance : float or None
         Clearance (m) the arm keeps over the final approach to ``goal`` when it is less
