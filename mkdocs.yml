@@ -85,6 +85,7 @@ nav:
   - The run page: run-page.md
   - Optimiser back-ends: optimiser.md
   - Performance (maps, sensing): performance.md
+  - Search budgets (counts, not clocks): search-budgets.md
   - Judge (wbmp verify): judge.md
   - ROS bags: rosbag.md
   - Planning service (wbmp serve): serve.md
