@@ -169,8 +169,12 @@ class Lookahead:
         lo = self.fusion.world.grid.logodds.reshape(-1)
         return self.presumed & (lo == self.l_presumed)
 
-    def ahead(self, traj, i: int, horizon: float):
+    def ahead(self, traj, i: int, horizon: float, stop=None, margin: float = 0.0):
         """Voxels the motion ``traj`` enters unseen over ``(t_i, t_i + horizon]``.
+
+        ``stop`` (M, 9), optional: the configurations of a stop from sample ``i``; the
+        voxels within ``margin`` (m) of the body there are left out: the robot enters
+        them while it stops whatever it does, and a replan must start clear of the map.
 
         Returns
         -------
@@ -183,8 +187,12 @@ class Lookahead:
         if len(flat):  # not the goal's space: the target's neighbourhood, the final pose's body
             grid = self.fusion.world.grid
             c = grid.centres(np.column_stack(np.unravel_index(flat, grid.shape)))
-            final = body_voxels(grid, self.robot, traj.q[-1])
-            flat = flat[~self.reach.near_goal(c) & ~np.isin(flat, final)]
+            out = [body_voxels(grid, self.robot, traj.q[-1])]
+            if stop is not None:
+                d = 0.5 * grid.resolution + float(margin)
+                out += [body_voxels(grid, self.robot, q, dilate=d) for q in stop[::5]]
+                out.append(body_voxels(grid, self.robot, stop[-1], dilate=d))
+            flat = flat[~self.reach.near_goal(c) & ~np.isin(flat, np.concatenate(out))]
             t_first = t_first if len(flat) else np.inf
         return flat, t_first
 

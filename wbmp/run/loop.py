@@ -52,6 +52,7 @@ from wbmp.planning.execute.tracking import NoiseModel
 from wbmp.planning.index import WorldIndex
 from wbmp.planning.planner import Planner
 from wbmp.problem import load_problem
+from wbmp.run.braking import brake_along
 from wbmp.run.handover import Handover, first_collision, handover, stop_time_bound
 from wbmp.run.look import look_motion
 from wbmp.run.lookahead import LOOK_FRAMES, Lookahead, SensorReach
@@ -80,6 +81,9 @@ SHADOW_DEPTH = 0.25
 GRAZE_DEPTH, GRAZE_HORIZON = 0.05, 2.0
 #: replans allowed in one run
 MAX_REPLANS = 8
+#: presumed space keeps this far (m) from the body along a stop: a replan's start must be
+#: clear by the optimiser's clearance (0.05 m) for it to have a solution
+PRESUME_MARGIN = 0.06
 #: looks (turns in place to see unseen space ahead, :mod:`wbmp.run.look`) in one run
 MAX_LOOKS = 6
 
@@ -147,13 +151,15 @@ class _Senses:
     def _presumed(self):
         return None if self.look is None else self.look.still_presumed()
 
-    def presume_ahead(self, traj, i: int, horizon: float) -> float:
+    def presume_ahead(self, traj, i: int, horizon: float, limits, dt: float) -> float:
         """Presume occupied the unseen space ``traj`` enters over the next ``horizon`` s
-        from sample ``i`` (:mod:`wbmp.run.lookahead`); returns the first time (s) it
+        from sample ``i`` (:mod:`wbmp.run.lookahead`), but not what a stop from there
+        enters or comes within :data:`PRESUME_MARGIN` of; returns the first time (s) it
         would enter it (inf: none, or no look-ahead rule)."""
         if self.look is None:
             return np.inf
-        flat, t_first = self.look.ahead(traj, i, horizon)
+        stop = brake_along(traj, i, limits, dt)["q"]
+        flat, t_first = self.look.ahead(traj, i, horizon, stop=stop, margin=PRESUME_MARGIN)
         if len(flat):
             region = self.look.presume(flat)
             self.check.update(region)
@@ -356,7 +362,7 @@ def run(
         if clr >= TRIGGER_CLEARANCE:
             gate.clear()
             horizon = stop_time_bound(traj, i, limits) + LOOK_FRAMES * period
-            t_look = eyes.presume_ahead(traj, i, horizon)
+            t_look = eyes.presume_ahead(traj, i, horizon, limits, dt)
             if not np.isfinite(t_look):
                 centroid = eyes.look_target(traj, i, period) if looks < MAX_LOOKS else None
                 if centroid is None:
