@@ -31,6 +31,7 @@ from scipy import ndimage
 
 from wbmp.perception.camera import KinectIntrinsics
 from wbmp.perception.projective import apply_frame, frame_voxels
+from wbmp.perception.sensor_model import apply_frame_ranged, new_surface
 from wbmp.perception.truncated_edt import clipped_signed_box, reach
 from wbmp.perception.world_map import FLOOR_HEIGHT, sdf_mask
 from wbmp.transforms import pose_wxyz_to_matrix
@@ -172,10 +173,15 @@ class MapFusion:
         on the SDF is clipped to ``[-D, D]``.
     floor_height : float, optional
         Returns below it are not hits (default: the world's floor rule, 0.05 m).
+    sensor : wbmp.perception.sensor_model.RangeSensorModel, optional
+        Weigh each return by its depth and cast shadows behind new surfaces only
+        (:mod:`wbmp.perception.sensor_model`; a run's frames); None: the grid's own
+        fixed hit / miss log-odds, a shadow behind every return.
     """
 
-    def __init__(self, world, truncation=None, floor_height=None):
+    def __init__(self, world, truncation=None, floor_height=None, sensor=None):
         self.world = world
+        self.sensor = sensor
         self.truncation = float(truncation or DEFAULT_TRUNCATION)
         self.floor_height = FLOOR_HEIGHT if floor_height is None else float(floor_height)
         self.mask = None  # the SDF mask, from the first frame on
@@ -202,8 +208,15 @@ class MapFusion:
             self.mask = sdf_mask(grid, world.unknown_as, floor)
             np.clip(sdf.values, -trunc, trunc, out=sdf.values)
         mask = self.mask
-        fv = frame_voxels(grid, depth, intr, T, floor, shadow)
-        apply_frame(grid, fv)
+        if self.sensor is None:
+            fv = frame_voxels(grid, depth, intr, T, floor, shadow)
+            apply_frame(grid, fv)
+        else:
+            src = None
+            if shadow > 0 and self.sensor.known_shadow:
+                src = new_surface(grid, depth, intr, T, floor, self.sensor)
+            fv = frame_voxels(grid, depth, intr, T, floor, shadow, source=src)
+            apply_frame_ranged(grid, fv, T, self.sensor)
         touched = fv.touched
         now = _mask_state(grid, touched, world.unknown_as, floor)
         flat_mask = mask.reshape(-1)

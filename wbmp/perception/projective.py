@@ -266,7 +266,7 @@ def _project_box(grid, near_lim, shadow, intr, R, t, lo, hi):
     return flat[miss], out_s
 
 
-def frame_voxels(grid, depth, intr, T, floor_height=None, shadow=0.0) -> FrameVoxels:
+def frame_voxels(grid, depth, intr, T, floor_height=None, shadow=0.0, source=None) -> FrameVoxels:
     """Voxels one depth frame hits, misses and shadows (rules in the module docstring).
 
     Parameters
@@ -279,6 +279,9 @@ def frame_voxels(grid, depth, intr, T, floor_height=None, shadow=0.0) -> FrameVo
         Returns below it are not hits and cast no shadow; voxels below it get none.
     shadow : float
         Shadow depth behind returns along the ray, m (0: none).
+    source : bool ndarray (H, W), optional
+        Pixels whose return may cast a shadow (default: every return above the floor;
+        :func:`wbmp.perception.sensor_model.new_surface`: new surfaces only).
 
     Returns
     -------
@@ -302,7 +305,8 @@ def frame_voxels(grid, depth, intr, T, floor_height=None, shadow=0.0) -> FrameVo
     vol = None
     if shadow > 0:
         norm = _pixel_tables(intr)[2]
-        vol = ShadowVolume.from_frame(d, above, norm, intr, shadow, res)
+        src = above if source is None else above & np.asarray(source, bool)
+        vol = ShadowVolume.from_frame(d, src, norm, intr, shadow, res)
     miss, shad = frustum_voxels(grid, d, near_lim, intr, T, vol)
     if floor_height is not None and len(shad):
         k = shad % grid.shape[2]

@@ -43,6 +43,7 @@ import numpy as np
 
 from wbmp.perception.build import build_world
 from wbmp.perception.incremental import MapFusion
+from wbmp.perception.sensor_model import RangeSensorModel
 from wbmp.planning.core.kin import planner_kinematics
 from wbmp.planning.execute.tracking import NoiseModel
 from wbmp.planning.index import WorldIndex
@@ -76,9 +77,13 @@ GRAZE_DEPTH, GRAZE_HORIZON = 0.05, 2.0
 MAX_REPLANS = 8
 
 
-#: sensor model of the robot's frames during a run: one hit marks a voxel occupied,
-#: about seven misses free it again (misses as in OctoMap's default model)
+#: the grid's fixed model during a run (what a fusion without a range model adds): one
+#: hit marks a voxel occupied, about seven misses free it again (OctoMap's misses)
 RUN_P_HIT, RUN_P_MISS = 0.95, 0.4
+#: the run's Kinect fusion (docs/sensing.md): each return weighed by its range (a hit at
+#: 1 m marks even a known-free voxel occupied, one from 3-4 m does not), misses likewise;
+#: shadows behind new surfaces only
+RUN_SENSOR = RangeSensorModel(p_hit=0.97, p_miss=RUN_P_MISS)
 
 
 def _hit_dominant(grid) -> None:
@@ -88,6 +93,8 @@ def _hit_dominant(grid) -> None:
     and a face seen at a grazing angle gets a hit from one pixel and a miss from its
     neighbour and stays unknown, which ``unknown: free`` counts as free: the robot
     would drive into a box it saw once. While moving, one hit is enough to avoid.
+    The run's Kinect frames are fused with :data:`RUN_SENSOR`, which weighs each return
+    by its range on top of this (:mod:`wbmp.perception.sensor_model`).
     """
     grid.use_sensor_model(RUN_P_HIT, RUN_P_MISS)
 
@@ -98,7 +105,7 @@ class _Senses:
 
     def __init__(self, scene, robot, world, check, index, result, noise, odometry):
         self.scene, self.robot, self.check = scene, robot, check
-        self.fusion = MapFusion(world)
+        self.fusion = MapFusion(world, sensor=RUN_SENSOR)
         self.index, self.result, self.noise = index, result, noise
         self.seed = int(result.problem.options.seed)
         q0 = result.first.trajectory.q[0]

@@ -1,0 +1,216 @@
+"""A range-dependent inverse sensor model for Kinect frames fused during a run.
+
+A structured-light Kinect measures disparity; its depth error grows with the square
+of the depth, ``sigma_Z = c1 * sigma_d * Z^2`` (Khoshelham & Elberink [1]:
+1.4 mm at 1 m, 1.3 cm at 3 m, 2.3 cm at 4 m), and the disparity is quantised in steps
+of ``c1 * Z^2`` (2.6 cm at 3 m). A fixed hit rule ("one return marks its voxel
+occupied") trusts a return from 4 m as much as one from 1 m. This model weighs each
+piece of evidence by how well a return at its depth pins a voxel of edge ``r``:
+
+**Hit.** With the return's error ``e ~ N(0, s(Z)^2)``,
+``s^2 = sigma_Z^2 + (c1 Z^2)^2 / 12`` (noise and quantisation), and the return
+anywhere in its voxel (uniform), the probability that the true surface lies in the
+same voxel along the ray is
+
+``P_in(Z) = (s / r) (2 G(r / s) - r / s - 2 phi(0))``,  ``G(x) = x Phi(x) + phi(x)``
+
+(the average over the voxel of ``Phi((r/2 - u)/s) - Phi((-r/2 - u)/s)``; 0.97 at 1 m,
+0.76 at 3 m, 0.59 at 4 m for 5 cm voxels). A return that is no likelier in its voxel
+than elsewhere (``P_in = 1/2``) carries no evidence, one that surely is carries the
+near-range hit probability ``p_hit``:
+
+``p_occ(Z) = 1/2 + (p_hit - 1/2) (2 P_in(Z) - 1)``,  ``l_hit(Z) = logit(p_occ(Z))``.
+
+With ``p_hit = 0.97`` one hit at 1 m turns even a voxel clamped free (``logit(0.12)``)
+occupied (a box seen once at 1 m is avoided); a voxel the map holds free needs two
+hits at 2 m, three at 3 m and about eight at 4 m, so noise seen from far does not
+close a door the map has seen open.
+
+**Miss.** A voxel crossed by the ray has its far edge at least ``r/2`` in front of
+the return; the probability that the surface is really beyond it is
+``w(Z) = 1 - 2 Phi(-(r/2) / s(Z))`` (the chance it lies in front, counted against),
+evaluated at the voxel's own depth (a bound: the return is at least as far):
+``l_miss(Z) = logit(1/2 - (1/2 - p_miss) w(Z))``; 1.0 at 1-2 m, 0.9 at 3 m, 0.7 at 4 m.
+
+**What the map holds.** Log-odds stay clamped to the grid's ``[l_min, l_max]``
+(OctoMap's clamping [2]): a voxel known free or occupied needs a run of contrary
+evidence, which far returns give in small steps.
+
+**Shadow.** The shadow behind a return (the unseen back of an object that appeared,
+:mod:`wbmp.perception.shadow`) is cast only behind *new* surfaces: a return whose
+voxel, or the voxel ``r + 2 s(Z)`` further along its ray (the surface may lie that far
+behind the return), the map already holds occupied is a known surface (a wall, a
+table seen before) and casts none. Its back was either seen or lies in the known
+object; casting it anyway grows every known jamb, frame after frame, into the
+space behind it (a door seen obliquely from 3-4 m loses one to two voxels per side).
+The shadow depth itself is an object-thickness prior, not a noise figure: it is
+kept as the caller gives it.
+
+[1] K. Khoshelham, S. O. Elberink, "Accuracy and resolution of Kinect depth data for
+    indoor mapping applications", Sensors 12(2), 2012.
+[2] A. Hornung et al., "OctoMap: an efficient probabilistic 3D mapping framework based
+    on octrees", Autonomous Robots 34(3), 2013.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+from scipy.special import ndtr
+
+from wbmp.errors import InputError
+from wbmp.perception.camera import KinectNoise
+from wbmp.perception.projective import SHADOW_MARGIN
+
+#: depth table step (m) and reach (m) of the per-depth log-odds tables
+TABLE_STEP, TABLE_MAX = 0.005, 12.0
+_PHI0 = 1.0 / np.sqrt(2.0 * np.pi)
+
+
+def _logit(p):
+    return np.log(p / (1.0 - p))
+
+
+@dataclass(frozen=True)
+class RangeSensorModel:
+    """Inverse sensor model of a Kinect return whose weight falls with depth (module docstring).
+
+    Parameters
+    ----------
+    p_hit : float
+        Occupancy probability of a voxel holding a return that surely lies in it
+        (the near-range limit), in (0.5, 1).
+    p_miss : float
+        Occupancy probability of a voxel a ray surely crossed (near-range limit), in (0, 0.5).
+    noise : KinectNoise
+        The depth noise the weights follow (``c1``, ``sigma_d``, quantisation).
+    known_shadow : bool
+        Cast the shadow only behind new surfaces (True) or behind every return.
+    """
+
+    p_hit: float = 0.97
+    p_miss: float = 0.4
+    noise: KinectNoise = field(default_factory=KinectNoise)
+    known_shadow: bool = True
+
+    def __post_init__(self):
+        if not 0.5 < self.p_hit < 1.0:
+            raise InputError(f"sensor model p_hit must be in (0.5, 1), got {self.p_hit}")
+        if not 0.0 < self.p_miss < 0.5:
+            raise InputError(f"sensor model p_miss must be in (0, 0.5), got {self.p_miss}")
+
+    def sigma(self, z) -> np.ndarray:
+        """Depth error (m) at optical depth ``z`` (m): noise and quantisation, ``s(Z)``."""
+        z = np.asarray(z, float)
+        q = self.noise.c1 * z**2 if self.noise.quantise else 0.0
+        return np.sqrt(self.noise.sigma_z(z) ** 2 + q**2 / 12.0)
+
+    def p_in_voxel(self, z, res: float) -> np.ndarray:
+        """``P_in(Z)``: probability that the surface lies in the return's voxel (edge ``res`` m)."""
+        s = np.maximum(self.sigma(z), 1e-9)
+        x = res / s
+        g = x * ndtr(x) + _PHI0 * np.exp(-0.5 * x**2)
+        return np.clip((2.0 * g - x - 2.0 * _PHI0) / x, 0.5, 1.0)
+
+    def hit_logodds(self, z, res: float) -> np.ndarray:
+        """Log-odds added to a voxel holding a return at optical depth ``z`` (m)."""
+        w = 2.0 * self.p_in_voxel(z, res) - 1.0
+        return _logit(0.5 + (self.p_hit - 0.5) * w)
+
+    def miss_logodds(self, z, res: float) -> np.ndarray:
+        """Log-odds added to a voxel at optical depth ``z`` (m) a ray crossed (negative)."""
+        w = 1.0 - 2.0 * ndtr(-0.5 * res / np.maximum(self.sigma(z), 1e-9))
+        return _logit(0.5 - (0.5 - self.p_miss) * w)
+
+    def tables(self, res: float):
+        """(hit, miss) float32 tables (n,) over depths ``0, TABLE_STEP, ...`` (m)."""
+        return _tables(self, float(res))
+
+
+@lru_cache(maxsize=8)
+def _tables(model: RangeSensorModel, res: float):
+    z = np.arange(0.0, TABLE_MAX + TABLE_STEP, TABLE_STEP)
+    return (
+        model.hit_logodds(z, res).astype(np.float32),
+        model.miss_logodds(z, res).astype(np.float32),
+    )
+
+
+def _lookup(table, z):
+    i = np.clip(np.rint(z / TABLE_STEP), 0, len(table) - 1).astype(np.int64)
+    return table[i]
+
+
+def voxel_depth(grid, flat, T) -> np.ndarray:
+    """Optical-axis depth (m, float64 (N,)) of the centres of the flat voxel indices ``flat``.
+
+    ``T`` (4, 4) is the optical frame's pose in world.
+    """
+    nx, ny, nz = grid.shape
+    flat = np.asarray(flat, np.int64)
+    i, rest = np.divmod(flat, ny * nz)
+    j, k = np.divmod(rest, nz)
+    axis = np.asarray(T, float)[:3, 2]
+    res = grid.resolution
+    z0 = float((grid.origin + 0.5 * res - T[:3, 3]) @ axis)
+    return z0 + res * (i * axis[0] + j * axis[1] + k * axis[2])
+
+
+def new_surface(grid, depth, intr, T, floor_height, model: RangeSensorModel) -> np.ndarray:
+    """Bool (H, W): pixels whose return lies on no surface the map already holds occupied.
+
+    A return at depth ``Z`` is on a known surface when a voxel its ray meets between
+    ``Z - 2 s(Z)`` and ``Z + 2 s(Z) + res`` (sampled every half voxel) is occupied
+    (``> l_occ``) before the frame (module docstring, Shadow). Only the returns of new
+    surfaces cast a shadow. ``T`` (4, 4): the optical frame in world.
+    """
+    d = np.asarray(depth, float)
+    with np.errstate(invalid="ignore"):
+        valid = (d >= intr.min_range) & (d <= intr.max_range)
+    if floor_height is None:
+        floor_height = -np.inf
+    v, u = np.nonzero(valid)
+    z = d[v, u]
+    T = np.asarray(T, float)
+    rays = np.stack([(u - intr.cx) / intr.fx, (v - intr.cy) / intr.fy, np.ones_like(z)], axis=1)
+    rays = rays @ T[:3, :3].T  # world direction per unit optical depth
+    reach = 2.0 * model.sigma(z)
+    half = 0.5 * grid.resolution
+    occ = grid.logodds.reshape(-1) > grid.l_occ
+    shape = np.array(grid.shape)
+    known = np.zeros(len(z), bool)
+    k_max = int(np.ceil((reach.max() + grid.resolution) / half)) if len(z) else 0
+    for k in range(-k_max, k_max + 1):
+        off = k * half
+        todo = np.flatnonzero(~known & (off >= -reach - half) & (off <= reach + grid.resolution))
+        if not len(todo):
+            continue
+        p = T[:3, 3] + (z[todo] + off)[:, None] * rays[todo]
+        idx = np.floor((p - grid.origin) / grid.resolution).astype(np.int64)
+        ok = np.all((idx >= 0) & (idx < shape), axis=1) & (p[:, 2] >= floor_height)
+        flat = np.ravel_multi_index(tuple(np.where(ok[:, None], idx, 0).T), grid.shape)
+        known[todo] = ok & occ[flat]
+    out = np.zeros(d.shape, bool)
+    out[v[~known], u[~known]] = True
+    return out
+
+
+def apply_frame_ranged(grid, fv, T, model: RangeSensorModel) -> None:
+    """Update ``grid.logodds`` with one frame's voxels (a FrameVoxels) by the range model.
+
+    Shadow (raised to ``l_occ + SHADOW_MARGIN``), then misses and hits, each weighted by
+    its voxel's optical depth (``T`` (4, 4): the optical frame in world); clamped to the
+    grid's ``[l_min, l_max]`` on the touched voxels.
+    """
+    hit_t, miss_t = model.tables(grid.resolution)
+    lo = grid.logodds.reshape(-1)
+    if len(fv.shadow):
+        lo[fv.shadow] = np.maximum(lo[fv.shadow], np.float32(grid.l_occ + SHADOW_MARGIN))
+    if len(fv.miss):
+        lo[fv.miss] += _lookup(miss_t, voxel_depth(grid, fv.miss, T))
+    if len(fv.hit):
+        lo[fv.hit] += _lookup(hit_t, voxel_depth(grid, fv.hit, T))
+    idx = fv.touched
+    lo[idx] = np.clip(lo[idx], grid.l_min, grid.l_max)
