@@ -159,11 +159,13 @@ def voxel_depth(grid, flat, T) -> np.ndarray:
 
 
 def new_surface(grid, depth, intr, T, floor_height, model: RangeSensorModel) -> np.ndarray:
-    """Bool (H, W): pixels whose return lies on no surface the map already holds occupied.
+    """Bool (H, W): pixels whose return puts a new surface into the map.
 
     A return at depth ``Z`` is on a known surface when a voxel its ray meets between
     ``Z - 2 s(Z)`` and ``Z + 2 s(Z) + res`` (sampled every half voxel) is occupied
-    (``> l_occ``) before the frame (module docstring, Shadow). Only the returns of new
+    (``> l_occ``) before the frame (module docstring, Shadow); it is new when it is on
+    none and its hit turns its voxel occupied (``l + l_hit(Z) > l_occ``: a far return
+    that does not mark its voxel yet casts no shadow either). Only the returns of new
     surfaces cast a shadow. ``T`` (4, 4): the optical frame in world.
     """
     d = np.asarray(depth, float)
@@ -178,23 +180,34 @@ def new_surface(grid, depth, intr, T, floor_height, model: RangeSensorModel) -> 
     rays = rays @ T[:3, :3].T  # world direction per unit optical depth
     reach = 2.0 * model.sigma(z)
     half = 0.5 * grid.resolution
-    occ = grid.logodds.reshape(-1) > grid.l_occ
+    lo = grid.logodds.reshape(-1)
+    occ = lo > grid.l_occ
     shape = np.array(grid.shape)
-    known = np.zeros(len(z), bool)
+    # not new: the hit does not mark its voxel, or the ray meets a known surface near it
+    skip = ~_marks(grid, lo, T[:3, 3] + z[:, None] * rays, z, floor_height, model)
     k_max = int(np.ceil((reach.max() + grid.resolution) / half)) if len(z) else 0
     for k in range(-k_max, k_max + 1):
         off = k * half
-        todo = np.flatnonzero(~known & (off >= -reach - half) & (off <= reach + grid.resolution))
+        todo = np.flatnonzero(~skip & (off >= -reach - half) & (off <= reach + grid.resolution))
         if not len(todo):
             continue
         p = T[:3, 3] + (z[todo] + off)[:, None] * rays[todo]
         idx = np.floor((p - grid.origin) / grid.resolution).astype(np.int64)
         ok = np.all((idx >= 0) & (idx < shape), axis=1) & (p[:, 2] >= floor_height)
         flat = np.ravel_multi_index(tuple(np.where(ok[:, None], idx, 0).T), grid.shape)
-        known[todo] = ok & occ[flat]
+        skip[todo] = ok & occ[flat]
     out = np.zeros(d.shape, bool)
-    out[v[~known], u[~known]] = True
+    out[v[~skip], u[~skip]] = True
     return out
+
+
+def _marks(grid, lo, points, z, floor_height, model) -> np.ndarray:
+    """Bool (N,): returns (world points (N, 3), optical depths (N,)) whose hit turns their
+    voxel occupied (inside the grid, above the floor)."""
+    idx = np.floor((points - grid.origin) / grid.resolution).astype(np.int64)
+    ok = np.all((idx >= 0) & (idx < np.array(grid.shape)), axis=1) & (points[:, 2] >= floor_height)
+    flat = np.ravel_multi_index(tuple(np.where(ok[:, None], idx, 0).T), grid.shape)
+    return ok & (lo[flat] + _lookup(model.tables(grid.resolution)[0], z) > grid.l_occ)
 
 
 def apply_frame_ranged(grid, fv, T, model: RangeSensorModel) -> None:
