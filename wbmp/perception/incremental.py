@@ -214,7 +214,7 @@ class MapFusion:
         else:
             src = None
             if shadow > 0 and self.sensor.known_shadow:
-                src = new_surface(grid, depth, intr, T, floor, self.sensor)
+                src = new_surface(grid, sdf.values, depth, intr, T, floor, self.sensor)
             fv = frame_voxels(grid, depth, intr, T, floor, shadow, source=src)
             apply_frame_ranged(grid, fv, T, self.sensor)
         touched = fv.touched

@@ -37,12 +37,13 @@ evaluated at the voxel's own depth (a bound: the return is at least as far):
 evidence, which far returns give in small steps.
 
 **Shadow.** The shadow behind a return (the unseen back of an object that appeared,
-:mod:`wbmp.perception.shadow`) is cast only behind *new* surfaces: a return whose
-voxel, or the voxel ``r + 2 s(Z)`` further along its ray (the surface may lie that far
-behind the return), the map already holds occupied is a known surface (a wall, a
-table seen before) and casts none. Its back was either seen or lies in the known
-object; casting it anyway grows every known jamb, frame after frame, into the
-space behind it (a door seen obliquely from 3-4 m loses one to two voxels per side).
+:mod:`wbmp.perception.shadow`) is cast only behind *new* surfaces: a return whose hit
+turns its voxel occupied, and whose voxel lies farther than ``2 s(Z) + r`` from every
+obstacle of the map's SDF before the frame (the return may lie ``2 s`` in front of or
+behind the true surface). A return on a known surface (a wall, a table seen before)
+casts none: its back was either seen or lies in the known object; casting it anyway
+grows every known jamb, frame after frame, into the space behind it (a door seen
+obliquely from 3-4 m loses a further voxel of the base's clearance through it).
 The shadow depth itself is an object-thickness prior, not a noise figure: it is
 kept as the caller gives it.
 
@@ -62,7 +63,7 @@ from scipy.special import ndtr
 
 from wbmp.errors import InputError
 from wbmp.perception.camera import KinectNoise
-from wbmp.perception.projective import SHADOW_MARGIN
+from wbmp.perception.projective import SHADOW_MARGIN, pixel_voxels
 
 #: depth table step (m) and reach (m) of the per-depth log-odds tables
 TABLE_STEP, TABLE_MAX = 0.005, 12.0
@@ -125,7 +126,9 @@ class RangeSensorModel:
         return _logit(0.5 - (0.5 - self.p_miss) * w)
 
     def tables(self, res: float):
-        """(hit, miss) float32 tables (n,) over depths ``0, TABLE_STEP, ...`` (m)."""
+        """(hit, miss, near) float32 tables (n,) over depths ``0, TABLE_STEP, ...`` (m):
+        the hit and miss log-odds and the distance ``2 s(Z) + res`` (m) within which a
+        return lies on a known surface."""
         return _tables(self, float(res))
 
 
@@ -135,6 +138,7 @@ def _tables(model: RangeSensorModel, res: float):
     return (
         model.hit_logodds(z, res).astype(np.float32),
         model.miss_logodds(z, res).astype(np.float32),
+        (2.0 * model.sigma(z) + res).astype(np.float32),
     )
 
 
@@ -158,56 +162,30 @@ def voxel_depth(grid, flat, T) -> np.ndarray:
     return z0 + res * (i * axis[0] + j * axis[1] + k * axis[2])
 
 
-def new_surface(grid, depth, intr, T, floor_height, model: RangeSensorModel) -> np.ndarray:
+def new_surface(grid, sdf_values, depth, intr, T, floor_height, model) -> np.ndarray:
     """Bool (H, W): pixels whose return puts a new surface into the map.
 
-    A return at depth ``Z`` is on a known surface when a voxel its ray meets between
-    ``Z - 2 s(Z)`` and ``Z + 2 s(Z) + res`` (sampled every half voxel) is occupied
-    (``> l_occ``) before the frame (module docstring, Shadow); it is new when it is on
-    none and its hit turns its voxel occupied (``l + l_hit(Z) > l_occ``: a far return
-    that does not mark its voxel yet casts no shadow either). Only the returns of new
-    surfaces cast a shadow. ``T`` (4, 4): the optical frame in world.
+    A return at optical depth ``Z`` is new when its hit turns its voxel occupied
+    (``l + l_hit(Z) > l_occ``: a far return that does not mark its voxel yet casts no
+    shadow either) and its voxel lies farther than ``2 s(Z) + res`` from every obstacle
+    the map already holds (``sdf_values`` (nx, ny, nz) m, the map's SDF before the
+    frame: the return may lie ``2 s`` in front of or behind the true surface). Only the
+    returns of new surfaces cast a shadow (module docstring). ``T`` (4, 4): the optical
+    frame in world.
     """
-    d = np.asarray(depth, float)
+    d = np.asarray(depth, np.float32)
     with np.errstate(invalid="ignore"):
-        valid = (d >= intr.min_range) & (d <= intr.max_range)
-    if floor_height is None:
-        floor_height = -np.inf
-    v, u = np.nonzero(valid)
-    z = d[v, u]
-    T = np.asarray(T, float)
-    rays = np.stack([(u - intr.cx) / intr.fx, (v - intr.cy) / intr.fy, np.ones_like(z)], axis=1)
-    rays = rays @ T[:3, :3].T  # world direction per unit optical depth
-    reach = 2.0 * model.sigma(z)
-    half = 0.5 * grid.resolution
-    lo = grid.logodds.reshape(-1)
-    occ = lo > grid.l_occ
-    shape = np.array(grid.shape)
-    # not new: the hit does not mark its voxel, or the ray meets a known surface near it
-    skip = ~_marks(grid, lo, T[:3, 3] + z[:, None] * rays, z, floor_height, model)
-    k_max = int(np.ceil((reach.max() + grid.resolution) / half)) if len(z) else 0
-    for k in range(-k_max, k_max + 1):
-        off = k * half
-        todo = np.flatnonzero(~skip & (off >= -reach - half) & (off <= reach + grid.resolution))
-        if not len(todo):
-            continue
-        p = T[:3, 3] + (z[todo] + off)[:, None] * rays[todo]
-        idx = np.floor((p - grid.origin) / grid.resolution).astype(np.int64)
-        ok = np.all((idx >= 0) & (idx < shape), axis=1) & (p[:, 2] >= floor_height)
-        flat = np.ravel_multi_index(tuple(np.where(ok[:, None], idx, 0).T), grid.shape)
-        skip[todo] = ok & occ[flat]
+        valid = (d >= np.float32(intr.min_range)) & (d <= np.float32(intr.max_range))
+    d = np.where(valid, d, np.float32(0))
+    flat, inside, _ = pixel_voxels(grid, d, valid, intr, np.asarray(T, float), floor_height)
+    f = flat[inside]
+    z = d[inside]
+    hit_t, _, tol_t = model.tables(grid.resolution)
+    marks = grid.logodds.reshape(-1)[f] + _lookup(hit_t, z) > np.float32(grid.l_occ)
+    far = np.asarray(sdf_values).reshape(-1)[f] > _lookup(tol_t, z)
     out = np.zeros(d.shape, bool)
-    out[v[~skip], u[~skip]] = True
+    out[inside] = marks & far
     return out
-
-
-def _marks(grid, lo, points, z, floor_height, model) -> np.ndarray:
-    """Bool (N,): returns (world points (N, 3), optical depths (N,)) whose hit turns their
-    voxel occupied (inside the grid, above the floor)."""
-    idx = np.floor((points - grid.origin) / grid.resolution).astype(np.int64)
-    ok = np.all((idx >= 0) & (idx < np.array(grid.shape)), axis=1) & (points[:, 2] >= floor_height)
-    flat = np.ravel_multi_index(tuple(np.where(ok[:, None], idx, 0).T), grid.shape)
-    return ok & (lo[flat] + _lookup(model.tables(grid.resolution)[0], z) > grid.l_occ)
 
 
 def apply_frame_ranged(grid, fv, T, model: RangeSensorModel) -> None:
@@ -217,7 +195,7 @@ def apply_frame_ranged(grid, fv, T, model: RangeSensorModel) -> None:
     its voxel's optical depth (``T`` (4, 4): the optical frame in world); clamped to the
     grid's ``[l_min, l_max]`` on the touched voxels.
     """
-    hit_t, miss_t = model.tables(grid.resolution)
+    hit_t, miss_t, _ = model.tables(grid.resolution)
     lo = grid.logodds.reshape(-1)
     if len(fv.shadow):
         lo[fv.shadow] = np.maximum(lo[fv.shadow], np.float32(grid.l_occ + SHADOW_MARGIN))
