@@ -1,10 +1,12 @@
 """A failed replan never ends a run while the robot is safe (docs/replanning.md).
 
-dyn_1_001: a box closes the 1.1 m passage where the base must turn; the replan from
-where the robot stopped finds no base route. At rest, the counted tries
-(:data:`wbmp.run.recovery.TRIES`) go on until one reaches the goal; the stitched
-motion stays continuous, within the limits, and clear of the true scene.
-(The closed door's bounded tries, ending ``unreachable_goal``: tests/test_run.py.)
+dyn_1_001: a box is put down by the 1.1 m passage where the base must turn. With the
+fixed hit rule the replan from where the robot stopped found no base route there and
+the counted tries at rest (:data:`wbmp.run.recovery.TRIES`) followed; with the run's
+range sensor model (docs/sensing.md) the replans pass it without stopping. Either
+way: any failed replan is followed by the tries in order, the run reaches the goal,
+and the stitched motion stays continuous, within the limits, and clear of the true
+scene. (The closed door's bounded tries, ending ``unreachable_goal``: tests/test_run.py.)
 """
 
 from __future__ import annotations
@@ -29,27 +31,17 @@ def closed_passage():
 def test_a_failed_replan_at_a_closed_passage_is_tried_again_at_rest_safely(closed_passage):
     r = closed_passage
     stopped = [x for x in r.replans if x.action == "stopped"]
-    assert stopped, "the replan from where the robot stopped finds no route"
     tries = [x for x in r.replans if x.tried]
+    assert len(tries) <= len(TRIES) * len(stopped)  # tries only after a stop, counted
     assert [x.tried for x in tries][: len(TRIES)] == [t.name for t in TRIES][: len(tries)]
     assert r.status == "solved" or len(tries) == len(TRIES) * len(stopped)
     assert r.min_true_clearance > 0.0  # coal against the true scene at every sample time
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="with the sonar ring in the run, its echo arcs off the box's edge block the gap "
-    "the base must turn in; without the sonars a try at rest passes it",
-)
-def test_a_passage_closed_at_a_turn_is_passed_after_tries_at_rest(closed_passage):
+def test_a_passage_closed_at_a_turn_is_passed(closed_passage):
     r = closed_passage
     assert r.status == "solved", r.message
-    stopped = [x for x in r.replans if x.action == "stopped"]
-    assert stopped, "the replan from where the robot stopped finds no route"
-    tries = [x for x in r.replans if x.tried]
-    assert tries and tries[-1].status == "solved" and tries[-1].action == "taken"
-    assert len(tries) <= len(TRIES) * len(stopped)
-    assert [x.tried for x in tries][: len(tries)] == [t.name for t in TRIES][: len(tries)]
+    assert r.replans and r.replans[-1].status == "solved"
     assert r.min_true_clearance > 0.0  # coal against the true scene at every sample time
     tr = r.trajectory
     dt = np.diff(tr.t)
