@@ -54,12 +54,15 @@ def test_p_in_voxel_is_the_simulated_kinects_rate_of_returns_in_the_true_voxel()
 
 def test_one_hit_at_1_m_marks_a_known_free_voxel_one_from_3_or_4_m_does_not():
     m = RUN_SENSOR
-    hit = {z: float(m.hit_logodds(z, RES)) for z in (1.0, 2.0, 3.0, 4.0)}
-    assert hit[1.0] > hit[2.0] > hit[3.0] > hit[4.0] > 0.0
-    assert L_MIN + hit[1.0] > L_OCC  # a box seen once at 1 m in known free space
-    assert L_MIN + hit[3.0] < L_OCC and L_MIN + 3 * hit[3.0] > L_OCC  # three hits at 3 m
-    assert hit[4.0] < L_OCC  # one hit from 4 m does not mark even an unknown voxel
-    assert L_MIN + 4 * hit[4.0] < L_OCC  # and four do not flip a known-free one
+    hit = {z: float(m.hit_logodds(z, RES)) for z in (1.0, 2.0, 2.5, 3.0, 4.0)}
+    assert hit[1.0] >= hit[2.0] > hit[2.5] > hit[3.0] > hit[4.0] > 0.0
+    assert L_MIN + hit[1.0] > L_OCC and L_MIN + hit[2.0] > L_OCC  # a box seen once
+    for z in (2.5, 3.0):  # two consistent hits from 2.5-3 m, not one
+        assert L_MIN + hit[z] < L_OCC < L_MIN + 2 * hit[z], z
+    assert L_MIN + 2 * hit[4.0] < L_OCC < L_MIN + 3 * hit[4.0]  # three from 4 m
+    # the likelihood ratio of the surface in the return's voxel against a neighbour's
+    p = float(m.p_in_voxel(3.0, RES))
+    assert hit[3.0] == pytest.approx(np.log(2 * p / (1 - p)), rel=1e-9)
     miss = [float(m.miss_logodds(z, RES)) for z in (1.0, 3.0, 4.0)]
     assert miss[0] < miss[1] < miss[2] < 0.0  # misses weaker far out
     assert miss[0] == pytest.approx(logit(RUN_P_MISS), abs=1e-6)
@@ -221,3 +224,23 @@ def test_a_box_seen_from_3_m_needs_consistent_frames(robot):
     for d in frames[1:]:
         fusion.integrate(d, T, shadow=SHADOW_DEPTH)
     assert _blocked_at(world, x_face, size[1] / 2)
+
+
+def test_a_new_box_casts_its_shadow_and_a_known_wall_none(robot):
+    """The unseen back of a box that appeared 1 m ahead is occupied after one frame;
+    a second frame adds no shadow behind the now known face, and the first one stays."""
+    size = [0.4, 0.6, 0.6]
+    fusion, prims, T, x_face, world = _seen_once(robot, {"type": "box", "size": size}, 1.0)
+    g = world.grid
+    back = g.flat_index(np.array([[x_face + 0.15, 2.0, 0.3]]))[0]  # inside, never seen
+    frames = [
+        render_depth(prims, T, KinectIntrinsics(), noise=KinectNoise(), seed=s) for s in (4, 5)
+    ]
+    fusion.integrate(frames[0], T, shadow=SHADOW_DEPTH)
+    assert g.logodds.reshape(-1)[back][0] > g.l_occ  # the shadow: counted occupied
+    from wbmp.perception.sensor_model import new_surface
+
+    src = new_surface(g, world.sdf.values, frames[1], KinectIntrinsics(), T, 0.05, RUN_SENSOR)
+    assert not src.any()  # every return of the second frame lies on the known box
+    fusion.integrate(frames[1], T, shadow=SHADOW_DEPTH)
+    assert g.logodds.reshape(-1)[back][0] > g.l_occ  # not seen free: still occupied

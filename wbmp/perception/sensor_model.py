@@ -15,22 +15,25 @@ same voxel along the ray is
 ``P_in(Z) = (s / r) (2 G(r / s) - r / s - 2 phi(0))``,  ``G(x) = x Phi(x) + phi(x)``
 
 (the average over the voxel of ``Phi((r/2 - u)/s) - Phi((-r/2 - u)/s)``; 0.97 at 1 m,
-0.76 at 3 m, 0.59 at 4 m for 5 cm voxels). A return that is no likelier in its voxel
-than elsewhere (``P_in = 1/2``) carries no evidence, one that surely is carries the
-near-range hit probability ``p_hit``:
+0.76 at 3 m, 0.59 at 4 m for 5 cm voxels). A hit's evidence is the likelihood ratio of
+"the surface is in this voxel" (the return lands in it with probability ``P_in``)
+against "it is in a neighbour along the ray" (the return strays into this voxel with
+probability ``(1 - P_in) / 2``), capped at the near-range hit probability ``p_hit``:
 
-``p_occ(Z) = 1/2 + (p_hit - 1/2) (2 P_in(Z) - 1)``,  ``l_hit(Z) = logit(p_occ(Z))``.
+``l_hit(Z) = min(log(2 P_in / (1 - P_in)), logit(p_hit))``
 
-With ``p_hit = 0.97`` one hit at 1 m turns even a voxel clamped free (``logit(0.12)``)
-occupied (a box seen once at 1 m is avoided); a voxel the map holds free needs two
-hits at 2 m, three at 3 m and about eight at 4 m, so noise seen from far does not
-close a door the map has seen open.
+(3.5 at 1-1.5 m, 2.8 at 2 m, 1.9 at 3 m, 1.1 at 4 m). One hit up to 2 m turns even a
+voxel clamped free (``logit(0.12)``) occupied (a box seen once at 1 m is avoided); a
+voxel the map holds free needs two consistent hits from 2.5-3.5 m and three from 4 m,
+so noise seen from far does not close a door the map has seen open, and the misses of
+the frames in between (from other poses, closer) clear it first.
 
 **Miss.** A voxel crossed by the ray has its far edge at least ``r/2`` in front of
 the return; the probability that the surface is really beyond it is
 ``w(Z) = 1 - 2 Phi(-(r/2) / s(Z))`` (the chance it lies in front, counted against),
 evaluated at the voxel's own depth (a bound: the return is at least as far):
-``l_miss(Z) = logit(1/2 - (1/2 - p_miss) w(Z))``; 1.0 at 1-2 m, 0.9 at 3 m, 0.7 at 4 m.
+``l_miss(Z) = logit(1/2 - (1/2 - p_miss) w(Z))``: the full ``logit(p_miss)`` up to 2 m,
+0.91 of it at 3 m, 0.65 at 4 m.
 
 **What the map holds.** Log-odds stay clamped to the grid's ``[l_min, l_max]``
 (OctoMap's clamping [2]): a voxel known free or occupied needs a run of contrary
@@ -81,8 +84,7 @@ class RangeSensorModel:
     Parameters
     ----------
     p_hit : float
-        Occupancy probability of a voxel holding a return that surely lies in it
-        (the near-range limit), in (0.5, 1).
+        Cap of a hit's evidence, as a probability (the near-range limit), in (0.5, 1).
     p_miss : float
         Occupancy probability of a voxel a ray surely crossed (near-range limit), in (0, 0.5).
     noise : KinectNoise
@@ -117,8 +119,8 @@ class RangeSensorModel:
 
     def hit_logodds(self, z, res: float) -> np.ndarray:
         """Log-odds added to a voxel holding a return at optical depth ``z`` (m)."""
-        w = 2.0 * self.p_in_voxel(z, res) - 1.0
-        return _logit(0.5 + (self.p_hit - 0.5) * w)
+        p = np.minimum(self.p_in_voxel(z, res), 1.0 - 1e-12)
+        return np.minimum(np.log(2.0 * p / (1.0 - p)), _logit(self.p_hit))
 
     def miss_logodds(self, z, res: float) -> np.ndarray:
         """Log-odds added to a voxel at optical depth ``z`` (m) a ray crossed (negative)."""
@@ -156,7 +158,8 @@ def voxel_depth(grid, flat, T) -> np.ndarray:
     flat = np.asarray(flat, np.int64)
     i, rest = np.divmod(flat, ny * nz)
     j, k = np.divmod(rest, nz)
-    axis = np.asarray(T, float)[:3, 2]
+    T = np.asarray(T, float)
+    axis = T[:3, 2]
     res = grid.resolution
     z0 = float((grid.origin + 0.5 * res - T[:3, 3]) @ axis)
     return z0 + res * (i * axis[0] + j * axis[1] + k * axis[2])
