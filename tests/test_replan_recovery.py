@@ -41,7 +41,10 @@ def test_a_failed_replan_at_a_closed_passage_is_tried_again_at_rest_safely(close
 def test_a_passage_closed_at_a_turn_is_passed(closed_passage):
     r = closed_passage
     assert r.status == "solved", r.message
-    assert r.replans and r.replans[-1].status == "solved"
+    # a replan gave the motion that passes it; a later failed one left a still valid motion
+    assert any(x.status == "solved" and x.action == "taken" for x in r.replans)
+    ok = ("kept_old", "stopped", "failed")
+    assert all(x.status == "solved" or x.action in ok for x in r.replans)
     assert r.min_true_clearance > 0.0  # coal against the true scene at every sample time
     tr = r.trajectory
     dt = np.diff(tr.t)
