@@ -26,6 +26,18 @@ def robot():
     return load_robot("robuter_ulm")
 
 
+def _empty_room(robot, start, size):
+    """The exact world of an empty room ``size`` (2,) m, 2 m high, the base at ``start``."""
+    problem = Problem.from_dict(
+        {
+            "start": {"base": list(start)},
+            "goal": {"base": [1.0, 1.0, 0.0]},
+            "world": {"bounds": [[0, 0, 0], [*size, 2]], "sensing": {"mode": "exact"}},
+        }
+    )
+    return build_world(problem, robot)
+
+
 def _cloud(depth, T, intr):
     """World points (K, 3) of the valid pixels of ``depth`` (H, W) seen from ``T``."""
     v, u = np.nonzero(np.isfinite(depth) & (depth > 0))
@@ -46,14 +58,7 @@ def test_reach_is_what_rendered_frames_show(robot):
     d = np.hypot(floor[:, 0] - 1.0, floor[:, 1] - 2.0)
     assert d.min() == pytest.approx(reach.start_radius, abs=0.01)
     assert reach.z_top == pytest.approx(T[2, 3])
-    problem = Problem.from_dict(
-        {
-            "start": {"base": [1.0, 2.0, 0.0]},
-            "goal": {"base": [4.0, 2.0, 0.0]},
-            "world": {"bounds": [[0, 0, 0], [9, 4, 2]], "sensing": {"mode": "exact"}},
-        }
-    )
-    world = build_world(problem, robot)
+    world = _empty_room(robot, (1.0, 2.0, 0.0), (9, 4))
     world.grid.logodds[:] = 0.0  # nothing observed yet
     wall = Box(size=np.array([0.1, 4.0, 2.0]), T=np.eye(4))  # x = 8.95 m: 7.5 m away
     wall.T[:3, 3] = [8.95, 2.0, 1.0]
@@ -79,14 +84,7 @@ def test_unseen_space_ahead_is_presumed_within_the_horizon_only(robot):
     the look-ahead finds it only once the body would reach it within the horizon, at
     the time the base box reaches it; presumed, it is an obstacle in the SDF and is
     counted as unseen when entered until a sensor observes it."""
-    problem = Problem.from_dict(
-        {
-            "start": {"base": [1.0, 3.0, 0.0]},
-            "goal": {"base": [4.0, 3.0, 0.0]},
-            "world": {"bounds": [[0, 0, 0], [6, 6, 2]], "sensing": {"mode": "exact"}},
-        }
-    )
-    world = build_world(problem, robot)
+    world = _empty_room(robot, (1.0, 3.0, 0.0), (6, 6))
     grid = world.grid
     xc, zc = grid.axis_centres(0), grid.axis_centres(2)
     slab = (xc > 3.0) & (xc < 3.3)
@@ -119,14 +117,7 @@ def test_unseen_space_ahead_is_presumed_within_the_horizon_only(robot):
 def test_presumed_voxels_seen_free_by_frames_are_free_again(robot):
     """Voxels in front of the camera presumed occupied become free in the SDF once frames
     of the (empty) room see through them; the SDF equals a rebuild from the mask."""
-    problem = Problem.from_dict(
-        {
-            "start": {"base": [1.0, 2.0, 0.0]},
-            "goal": {"base": [4.0, 2.0, 0.0]},
-            "world": {"bounds": [[0, 0, 0], [5, 4, 2]], "sensing": {"mode": "exact"}},
-        }
-    )
-    world = build_world(problem, robot)
+    world = _empty_room(robot, (1.0, 2.0, 0.0), (5, 4))
     grid = world.grid
     fusion = MapFusion(world)
     p = np.array([[2.6, 2.0, 0.3]])
@@ -145,14 +136,7 @@ def test_presumed_voxels_seen_free_by_frames_are_free_again(robot):
 def test_in_view_is_what_a_rendered_frame_observes(robot):
     """Voxels ``in_view`` says an unoccluded Kinect observes are exactly those a rendered
     frame of the empty room carves (up to voxels on the image's border and range edges)."""
-    problem = Problem.from_dict(
-        {
-            "start": {"base": [1.0, 3.0, 0.3]},
-            "goal": {"base": [4.0, 3.0, 0.0]},
-            "world": {"bounds": [[0, 0, 0], [7, 6, 2]], "sensing": {"mode": "exact"}},
-        }
-    )
-    world = build_world(problem, robot)
+    world = _empty_room(robot, (1.0, 3.0, 0.3), (7, 6))
     grid = world.grid
     grid.logodds[:] = 0.0
     T = robot.camera_pose(robot.home(base=(1.0, 3.0, 0.3)))
