@@ -25,8 +25,8 @@ class ReplanRecord:
     replan left the still valid old motion going on; ``stopped``: it failed, the robot
     stopped and the tries at rest began; ``failed``: a try at rest failed; ``ended``:
     the last try failed and the run ended with it)
-    and ``tried``: the recovery try it was (``""``: a replan on a trigger; see
-    :mod:`wbmp.run.recovery`).
+    and ``tried``: the recovery try it was (``""``: a replan on a trigger; ``"look"``: the
+    replan after a look, :mod:`wbmp.run.look`; see :mod:`wbmp.run.recovery`).
     """
 
     t: float
