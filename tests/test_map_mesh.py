@@ -46,7 +46,7 @@ def room():
 )
 def test_column_distances_equal_the_whole_mesh(room, shape):
     mask, whole = room
-    tiled = TiledMapMesh(mask, ORIGIN, RES)
+    tiled = TiledMapMesh(mask, ORIGIN, RES, whole_max_tiles=0)  # by columns
     req, far, r = coal.DistanceRequest(), 0.5, bounding_radius(shape)
     rng = np.random.default_rng(11)
     near = contact = 0
@@ -62,7 +62,7 @@ def test_column_distances_equal_the_whole_mesh(room, shape):
 
 
 def test_columns_are_built_only_near_the_queries():
-    tiled = TiledMapMesh(_room(scatter=False), ORIGIN, RES)
+    tiled = TiledMapMesh(_room(scatter=False), ORIGIN, RES, whole_max_tiles=0)
     assert tiled.built() == 0  # nothing before a query
     shape, req = coal.Capsule(0.08, 0.4), coal.DistanceRequest()
     tf = coal.Transform3s(np.eye(3), ORIGIN + [2.75, 2.0, 1.2])  # above the table, away from walls
@@ -70,6 +70,18 @@ def test_columns_are_built_only_near_the_queries():
     assert d == pytest.approx(1.2 - 0.75 - 0.28, abs=1e-9)  # capsule end 0.28 m below its centre
     n_cols = tiled.n_tiles[0] * tiled.n_tiles[1]
     assert 0 < tiled.built() <= 4 < n_cols
+
+
+def test_a_small_map_is_measured_on_the_whole_mesh():
+    """A room of few columns answers from one BVH: the same distance, no column built."""
+    small = TiledMapMesh(_room(scatter=False), ORIGIN, RES)
+    tiled = TiledMapMesh(_room(scatter=False), ORIGIN, RES, whole_max_tiles=0)
+    assert not small.by_columns and tiled.by_columns
+    shape, req = coal.Capsule(0.08, 0.4), coal.DistanceRequest()
+    tf = coal.Transform3s(np.eye(3), ORIGIN + [2.75, 2.0, 1.2])
+    r = bounding_radius(shape)
+    assert small.distance(shape, tf, r, 0.5, req) == tiled.distance(shape, tf, r, 0.5, req)
+    assert small.built() == 0
 
 
 def test_the_whole_mesh_is_voxel_mesh(room):

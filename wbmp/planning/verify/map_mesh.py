@@ -22,6 +22,10 @@ import numpy as np
 
 #: columns of the tiled mesh: voxels per side in x and y (1.6 m at 5 cm)
 TILE = 32
+#: maps of at most this many columns are measured on the whole mesh: one BVH query is
+#: cheaper than several column queries per sphere, and building it costs a room little
+#: (problems/bench rooms, 4 x 4 to 8 x 8 m: 12-30 columns; the house: 256)
+WHOLE_MAX_TILES = 36
 
 
 def merged_rectangles(a, b, c):
@@ -109,15 +113,20 @@ class TiledMapMesh:
     resolution : float, m
     tile : int
         Voxels per column side in x and y.
+    whole_max_tiles : int
+        Maps of at most this many columns are measured on the whole mesh
+        (:data:`WHOLE_MAX_TILES`; 0: always by columns).
     """
 
-    def __init__(self, mask, origin, resolution, tile: int = TILE):
+    def __init__(self, mask, origin, resolution, tile: int = TILE, whole_max_tiles=None):
         self.mask = np.asarray(mask, bool)
         self.origin = np.asarray(origin, float).reshape(3)
         self.res = float(resolution)
         self.tile = int(tile)
         nx, ny = self.mask.shape[:2]
         self.n_tiles = (-(-nx // self.tile), -(-ny // self.tile))
+        cap = WHOLE_MAX_TILES if whole_max_tiles is None else int(whole_max_tiles)
+        self.by_columns = self.n_tiles[0] * self.n_tiles[1] > cap
         self.empty = not self.mask.any()
         self._quads = None  # (N, 4, 3) the whole mesh's rectangles, made on first use
         self._span = None  # (N, 4): the columns each rectangle meets, i0, j0, i1, j1 (closed)
@@ -164,6 +173,9 @@ class TiledMapMesh:
         """
         if self.empty:
             return far
+        if not self.by_columns:
+            res = coal.DistanceResult()
+            return min(far, coal.distance(geometry, tf, self.whole(), _EYE, req, res))
         p = np.asarray(tf.getTranslation(), float)[:2]
         side = self.tile * self.res
         reach = far + radius
