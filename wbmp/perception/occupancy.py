@@ -134,6 +134,11 @@ class OccupancyGrid:
         """World centres (N, 3) of voxel indices (N, 3)."""
         return self.origin + (np.asarray(index, float) + 0.5) * self.resolution
 
+    def flat_centres(self, flat) -> np.ndarray:
+        """World centres (K, 3) of flat voxel indices ``flat`` (K,)."""
+        ijk = np.column_stack(np.unravel_index(np.asarray(flat, np.int64), self.shape))
+        return self.centres(ijk)
+
     def flat_index(self, points):
         """Flat voxel index (N,) int64 of points (N, 3) and a bool (N,) inside-grid mask."""
         idx = np.floor((np.asarray(points, float) - self.origin) / self.resolution).astype(np.int64)

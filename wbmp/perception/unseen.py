@@ -162,12 +162,12 @@ def unseen_swept(grid, robot, t, Q, stride: int = 2) -> UnseenReport:
             u = v[(lo[v] >= grid.l_free) & (lo[v] <= grid.l_occ)]
             if len(u):
                 first_t = float(t[i])
-                first_xyz = grid.centres(np.column_stack(np.unravel_index(u, grid.shape))).mean(0)
+                first_xyz = grid.flat_centres(u).mean(0)
     unseen = swept & (lo >= grid.l_free) & (lo <= grid.l_occ)
     vox = grid.resolution**3
     box_lo = box_hi = None
     if unseen.any():
-        c = grid.centres(np.column_stack(np.unravel_index(np.flatnonzero(unseen), grid.shape)))
+        c = grid.flat_centres(np.flatnonzero(unseen))
         box_lo, box_hi = c.min(0), c.max(0)
     return UnseenReport(
         float(swept.sum() * vox), float(unseen.sum() * vox), first_t, first_xyz, box_lo, box_hi

@@ -169,12 +169,9 @@ class Lookahead:
         lo = self.fusion.world.grid.logodds.reshape(-1)
         return self.presumed & (lo == self.l_presumed)
 
-    def ahead(self, traj, i: int, horizon: float, stop=None, margin: float = 0.0):
-        """Voxels the motion ``traj`` enters unseen over ``(t_i, t_i + horizon]``.
-
-        ``stop`` (M, 9), optional: the configurations of a stop from sample ``i``; the
-        voxels within ``margin`` (m) of the body there are left out: the robot enters
-        them while it stops whatever it does, and a replan must start clear of the map.
+    def ahead(self, traj, i: int, horizon: float):
+        """Voxels the motion ``traj`` enters unseen over ``(t_i, t_i + horizon]``, the
+        goal's space (the target's neighbourhood, the final configuration's body) left out.
 
         Returns
         -------
@@ -184,17 +181,20 @@ class Lookahead:
             Time (s) of the first sample that enters one (inf when none).
         """
         flat, t_first = self._unseen_on(traj, i, horizon)
-        if len(flat):  # not the goal's space: the target's neighbourhood, the final pose's body
+        if len(flat):
             grid = self.fusion.world.grid
-            c = grid.centres(np.column_stack(np.unravel_index(flat, grid.shape)))
-            out = [body_voxels(grid, self.robot, traj.q[-1])]
-            if stop is not None:
-                d = 0.5 * grid.resolution + float(margin)
-                out += [body_voxels(grid, self.robot, q, dilate=d) for q in stop[::5]]
-                out.append(body_voxels(grid, self.robot, stop[-1], dilate=d))
-            flat = flat[~self.reach.near_goal(c) & ~np.isin(flat, np.concatenate(out))]
-            t_first = t_first if len(flat) else np.inf
-        return flat, t_first
+            final = body_voxels(grid, self.robot, traj.q[-1])
+            flat = flat[~self.reach.near_goal(grid.flat_centres(flat)) & ~np.isin(flat, final)]
+        return flat, (t_first if len(flat) else np.inf)
+
+    def away_from(self, flat, Q, margin: float):
+        """Of the voxels ``flat`` (K,), those farther than ``margin`` (m) from the body at
+        configurations ``Q`` (M, 9) (a stop: the robot enters those near it whatever it
+        does, and a replan must start clear of the map)."""
+        grid = self.fusion.world.grid
+        d = 0.5 * grid.resolution + float(margin)
+        near = [body_voxels(grid, self.robot, q, dilate=d) for q in (*Q[::5], Q[-1])]
+        return flat[~np.isin(flat, np.concatenate(near))]
 
     def _unseen_on(self, traj, i: int, horizon: float, keep=None, stride=None):
         """(flat, t_first) of :meth:`ahead`; ``keep`` (flat bool): only those voxels;
@@ -211,8 +211,7 @@ class Lookahead:
             v = body_voxels(grid, self.robot, traj.q[r], dilate=0.0)
             v = v[unseen[v]]
             if len(v):
-                ijk = np.column_stack(np.unravel_index(v, grid.shape))
-                v = v[~self.reach.blind(grid.centres(ijk))]
+                v = v[~self.reach.blind(grid.flat_centres(v))]
             if len(v):
                 found.append(v)
                 t_first = min(t_first, float(traj.t[r]))
@@ -237,7 +236,7 @@ class Lookahead:
         flat, _ = self._unseen_on(traj, i, LOOK_AHEAD, ~self.looked, LOOK_STRIDE)
         if len(flat) < LOOK_MIN_VOXELS:
             return None
-        c = grid.centres(np.column_stack(np.unravel_index(flat, grid.shape)))
+        c = grid.flat_centres(flat)
         t_end = float(traj.t[i]) + LOOK_AHEAD
         times = np.arange(float(traj.t[i]), min(t_end, float(traj.t[-1])) + 1e-9, period)
         seen = np.zeros(len(flat), bool)

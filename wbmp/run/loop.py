@@ -165,22 +165,15 @@ class _Senses:
         would enter it (inf: none, or no look-ahead rule)."""
         if self.look is None:
             return np.inf
-        stop = brake_along(traj, i, limits, dt)["q"]
-        flat, t_first = self.look.ahead(traj, i, horizon, stop=stop, margin=PRESUME_MARGIN)
-        if len(flat):
-            region = self.look.presume(flat)
-            self.check.update(region)
-            self.index.map_changed(self.check.costmap)
-            g = self.fusion.world.grid
-            c = g.centres(np.column_stack(np.unravel_index(flat, g.shape)))
-            log.debug(
-                "t = %.2f s: %d unseen voxels ahead presumed occupied (%s .. %s); base %s",
-                traj.t[i],
-                len(flat),
-                c.min(0).round(2),
-                c.max(0).round(2),
-                traj.q[i, :3].round(2),
-            )
+        flat, t_first = self.look.ahead(traj, i, horizon)
+        if len(flat):  # not what the stop from here enters anyway
+            flat = self.look.away_from(flat, brake_along(traj, i, limits, dt)["q"], PRESUME_MARGIN)
+        if not len(flat):
+            return np.inf
+        region = self.look.presume(flat)
+        self.check.update(region)
+        self.index.map_changed(self.check.costmap)
+        log.debug("t = %.2f s: %d unseen voxels ahead presumed occupied", traj.t[i], len(flat))
         return t_first
 
     def look_target(self, traj, i: int, period: float):
@@ -249,6 +242,11 @@ def recover(planner, problem, current, old, h, traj, eyes, period, limits):
     return traj, new
 
 
+def next_frame(t: float, period: float) -> int:
+    """The number of the first frame after time ``t`` (s), frames every ``period`` s."""
+    return int(np.floor(t / period + 1e-9)) + 1
+
+
 def look_and_replan(planner, problem, current, traj, i, looked, eyes, period, limits):
     """Take the frames of a look (``looked``: ``traj`` up to sample ``i``, a stop and a
     turn in place, :func:`wbmp.run.look.look_motion`) and replan at rest after it.
@@ -257,7 +255,7 @@ def look_and_replan(planner, problem, current, traj, i, looked, eyes, period, li
     recovery try's) and the next frame's number."""
     robot, result = planner.robot_for(problem), eyes.result
     t_i, t_end = float(traj.t[i]), float(looked.t[-1])
-    k = int(np.floor(t_i / period + 1e-9)) + 1
+    k = next_frame(t_i, period)
     while k * period <= t_end + 1e-9:
         tk = k * period
         eyes.frame(looked, sample_index(looked, tk), tk, k)
@@ -283,8 +281,7 @@ def look_and_replan(planner, problem, current, traj, i, looked, eyes, period, li
     if new.success:
         return join(looked, len(looked.t) - 1, new.trajectory, robot), new, k
     out, new = recover(planner, problem, current, traj, i, looked, eyes, period, limits)
-    t_new = float(out.t[-1]) - (new.trajectory.duration if new.success else 0.0)
-    k = int(np.floor(t_new / period + 1e-9)) + 1
+    k = next_frame(float(out.t[-1]) - (new.trajectory.duration if new.success else 0.0), period)
     if not new.success:
         result.replans[-1].action = "ended"
     return out, new, k
@@ -460,7 +457,7 @@ def run(
                 status, message = new.status, f"replan at t = {old.t[h]:.2f} s: {new.message}"
                 message += f"; then {len(TRIES)} tries at rest ({', '.join(t.name for t in TRIES)})"
                 break
-            k = int(np.floor(float(traj.t[-1] - new.trajectory.duration) / period + 1e-9)) + 1
+            k = next_frame(float(traj.t[-1] - new.trajectory.duration), period)
         current = new
     result.trajectory = traj
     result.world = world

@@ -74,12 +74,11 @@ class UnseenSteps:
             v = body_voxels(self.grid, self.robot, traj.q[r])
             new = v[unseen[v] & ~self.been[v]]
             if len(new) and self.reach is not None:
-                g = self.grid
-                blind = self.reach.blind(g.centres(np.column_stack(np.unravel_index(new, g.shape))))
+                c = self.grid.flat_centres(new)
+                blind = self.reach.blind(c)
                 self.entered_blind[new[blind]] = True
                 new = new[~blind]
-                c = g.centres(np.column_stack(np.unravel_index(new, g.shape)))
-                self.entered_goal[new[self.reach.near_goal(c)]] = True
+                self.entered_goal[new[self.reach.near_goal(c[~blind])]] = True
             if len(new):
                 hit = True
                 self.entered[new] = True
@@ -93,12 +92,11 @@ class UnseenSteps:
         """True when configurations ``Q`` (M, 9) reach a voxel no sensor has observed
         that the body has not filled before (and a sensor could observe)."""
         unseen = self.unseen_mask() & ~self.been
-        g = self.grid
         for q in np.atleast_2d(Q):
-            v = body_voxels(g, self.robot, q)
+            v = body_voxels(self.grid, self.robot, q)
             v = v[unseen[v]]
             if len(v) and self.reach is not None:
-                v = v[~self.reach.blind(g.centres(np.column_stack(np.unravel_index(v, g.shape))))]
+                v = v[~self.reach.blind(self.grid.flat_centres(v))]
             if len(v):
                 return True
         return False
