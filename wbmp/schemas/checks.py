@@ -140,18 +140,25 @@ def planar_goal(value, name) -> tuple:
     return (x, y, theta)
 
 
-def existing_file(value, name) -> Path:
-    """A path (text or path-like) to an existing file, returned absolute."""
+def existing_path(value, name, what: str = "file") -> tuple[Path, bool]:
+    """A path (text or path-like) to something that exists, returned absolute, and
+    whether it is a folder; ``what`` names it in the messages (``"file"``, ``"bag"``)."""
     if not isinstance(value, (str, os.PathLike)) or not str(value).strip():
-        raise InputError(f"expected a file path, got {describe(value)}", field=name)
+        raise InputError(f"expected a {what} path, got {describe(value)}", field=name)
     try:
         path = Path(value).expanduser().absolute()
-        ok, is_file = path.exists(), path.is_file()
+        ok, is_dir = path.exists(), path.is_dir()
     except (OSError, ValueError) as exc:
         raise InputError(f"invalid path {str(value)[:60]!r}: {exc}", field=name) from None
     if not ok:
-        raise InputError(f"file not found: {path}", field=name)
-    if not is_file:
+        raise InputError(f"{what} not found: {path}", field=name)
+    return path, is_dir
+
+
+def existing_file(value, name) -> Path:
+    """A path (text or path-like) to an existing file, returned absolute."""
+    path, is_dir = existing_path(value, name)
+    if is_dir or not path.is_file():
         raise InputError(f"not a file: {path}", field=name)
     return path
 

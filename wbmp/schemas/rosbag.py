@@ -7,12 +7,11 @@ names, numbers are in range); what the bag holds is checked when it is read
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
 from wbmp.errors import InputError, describe
-from wbmp.schemas.checks import Spec, integer, number
+from wbmp.schemas.checks import Spec, existing_path, integer, number
 from wbmp.schemas.checks import setattr_frozen as _set
 
 #: ROS 2 storage files a bag folder may hold next to its metadata.yaml.
@@ -24,15 +23,7 @@ def bag_path(value, name="path") -> Path:
 
     A ``.db3`` / ``.mcap`` file inside a ROS 2 bag folder stands for its folder.
     """
-    if not isinstance(value, (str, os.PathLike)) or not str(value).strip():
-        raise InputError(f"expected a bag path, got {describe(value)}", field=name)
-    try:
-        path = Path(value).expanduser().absolute()
-        exists, is_dir = path.exists(), path.is_dir()
-    except (OSError, ValueError) as exc:
-        raise InputError(f"invalid path {str(value)[:60]!r}: {exc}", field=name) from None
-    if not exists:
-        raise InputError(f"bag not found: {path}", field=name)
+    path, is_dir = existing_path(value, name, "bag")
     if not is_dir and path.suffix.lower() in ROS2_STORAGE:
         path = path.parent
         is_dir = True
