@@ -54,3 +54,19 @@ def test_a_passage_closed_at_a_turn_is_passed(closed_passage):
     lim = r.problem.options.limits.apply(load_robot("robuter_ulm").limits)
     assert np.abs(np.diff(tr.base_cmd.v) / dt).max() <= 1.1 * lim.base_accel
     assert np.abs(tr.base_cmd.v).max() <= 1.01 * lim.base_speed
+
+
+def test_the_closer_try_plans_with_less_clearance_only():
+    from wbmp.problem import load_problem
+    from wbmp.run.recovery import CLOSE_CLEARANCE, Try
+
+    names = [t.name for t in TRIES]
+    assert names.index("closer") == names.index("wider") + 1
+    closer = TRIES[names.index("closer")]
+    problem = load_problem("problems/dynamic/box_dropped.yaml")
+    assert problem.options.clearance > CLOSE_CLEARANCE
+    assert closer.problem_for(problem).options.clearance == CLOSE_CLEARANCE
+    assert closer.problem_for(problem).start == problem.start
+    tight = problem.with_options(clearance=0.01)  # never more than the problem's own
+    assert closer.problem_for(tight).options.clearance == 0.01
+    assert Try("again").problem_for(problem) is problem

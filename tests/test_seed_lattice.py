@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from wbmp.perception.costmap import BaseCostmap
+from wbmp.perception.costmap import BaseCostmap, footprint_clearance
 from wbmp.planning.core.context import PlanningContext
 from wbmp.planning.seed.base_route import _repair_target
 from wbmp.planning.seed.heading_field import heading_free
@@ -65,12 +65,15 @@ def test_route_through_gap_keeps_footprint_off_the_wall(robot):
     assert route is not None
     np.testing.assert_allclose(route[0], start)
     np.testing.assert_allclose(route[-1, :2], goal[:2], atol=1e-9)
-    assert search.free(route)  # every dense pose keeps the clearance
+    # every dense pose keeps the tight band's floor (the clearance, less the band)
+    clr = footprint_clearance(ctx.costmap, robot.footprint_circles, route[1:])
+    assert clr.min() >= search.hard - 1e-12 and search.hard == pytest.approx(0.4 * CLEARANCE)
     assert box_hits(ctx, route) == 0
-    # it crossed the wall line inside the opening, facing across it
+    # it crossed the wall line inside the opening, facing across it (the 1.1 m gap leaves
+    # the 0.8 m base 55° of obliquity within the band)
     k = int(np.flatnonzero(np.diff(np.sign(route[:, 1])) != 0)[0])
     assert abs(route[k, 0]) < GAP / 2 - 0.3
-    assert abs(np.cos(route[k, 2])) < np.cos(np.radians(60))
+    assert abs(np.cos(route[k, 2])) < np.cos(np.radians(55))
 
 
 def test_no_route_through_a_gap_narrower_than_the_base(robot):
@@ -113,3 +116,57 @@ def test_repair_target_is_a_pose_the_footprint_fits(robot):
     assert k == 2
     np.testing.assert_allclose(pose[:2], verts[2])
     assert search.free(pose[None]) and box_hits(ctx, pose[None]) == 0
+
+
+def two_gap_context(robot, tight=0.85, wide=1.4, wide_x=2.0):
+    """The wall of :func:`gap_context` with a ``tight`` m opening at x = 0 and a ``wide`` one
+    at x = ``wide_x``."""
+    n = int(6.0 / RES)
+    xs = -3.0 + (np.arange(n) + 0.5) * RES
+    wall_y = np.abs(xs) < 0.05
+    opening = (np.abs(xs) < tight / 2) | (np.abs(xs - wide_x) < wide / 2)
+    blocked = np.zeros((n, n), bool)
+    blocked[np.ix_(~opening, wall_y)] = True
+    cm = BaseCostmap.from_blocked(blocked, np.array([-3.0, -3.0]), RES)
+    return PlanningContext.build(robot, None, None, None, None, RES, CLEARANCE, costmap=cm)
+
+
+def crossing(route):
+    """x (m) where ``route`` (M, 3) first crosses the wall line y = 0."""
+    return float(route[int(np.flatnonzero(np.diff(np.sign(route[:, 1])) != 0)[0]), 0])
+
+
+def test_a_gap_that_leaves_less_than_the_clearance_is_passed_in_the_tight_band(robot):
+    # 0.9 m: the 0.8 m footprint keeps at most 5 cm a side, less the cells' rounding
+    ctx = gap_context(robot, gap=0.9)
+    start, goal = np.array([-1.6, -1.3, 0.0]), np.array([0.8, 1.4, 0.0])
+    strict = LatticeSearch(ctx, SeedOptions(tight_fraction=1.0), clearance=CLEARANCE)
+    assert strict.search(start, goal, max_expansions=3000) is None
+    search = LatticeSearch(ctx, SeedOptions(), clearance=CLEARANCE)
+    route = search.search(start, goal, max_expansions=3000)
+    assert route is not None
+    clr = footprint_clearance(ctx.costmap, robot.footprint_circles, route[1:])
+    assert clr.min() >= search.hard - 1e-12
+    assert clr.min() < CLEARANCE  # it did enter the band
+    assert box_hits(ctx, route) == 0  # and the base box touches no blocked cell
+    assert abs(crossing(route)) < 0.45
+
+
+def test_the_tight_band_is_used_only_where_no_wide_way_is(robot):
+    # a wide opening 2 m to the side costs about 2 m more than the tight one straight ahead
+    ctx = two_gap_context(robot)
+    start, goal = np.array([0.0, -1.5, np.pi / 2]), np.array([0.0, 1.5, np.pi / 2])
+    cheap = LatticeSearch(ctx, SeedOptions(tight_cost=0.2), clearance=CLEARANCE)
+    assert abs(crossing(cheap.search(start, goal, max_expansions=4000))) < 0.45
+    dear = LatticeSearch(ctx, SeedOptions(tight_cost=2.0), clearance=CLEARANCE)
+    route = dear.search(start, goal, max_expansions=10000)
+    assert abs(crossing(route) - 2.0) < 0.7
+    clr = footprint_clearance(ctx.costmap, robot.footprint_circles, route[1:])
+    assert clr.min() >= CLEARANCE - 1e-12
+
+
+def test_seed_options_reject_a_band_outside_the_clearance():
+    with pytest.raises(ValueError, match="tight_fraction"):
+        SeedOptions(tight_fraction=1.5)
+    with pytest.raises(ValueError, match="tight_fraction"):
+        SeedOptions(tight_cost=-1.0)

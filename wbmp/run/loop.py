@@ -225,7 +225,7 @@ def recover(planner, problem, current, old, h, traj, eyes, period, limits):
             float(old.t[h]),
             q,
             np.zeros(9),
-            problem=problem,
+            problem=tr.problem_for(problem),
             index=eyes.index,
             options=try_options(planner.options, tr),
         )

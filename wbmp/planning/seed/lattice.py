@@ -87,6 +87,25 @@ class SeedOptions:
         (:class:`wbmp.planning.core.budget.CountBudget`); None: the pipeline's
         default (``PLAN_EXPANSIONS``, a replan's ``REPLAN_EXPANSIONS``), and only each
         search's own bound when a route is searched outside a planning request.
+    tight_fraction : float
+        The search keeps the footprint at least ``tight_fraction × clearance`` from the
+        map; between that and the full clearance (the *tight band*) a primitive is
+        allowed at a higher cost, see ``tight_cost``. A seed is a guess that the
+        optimiser pushes out to the full sphere clearance, and a fused map's surfaces
+        lie up to a voxel proud of the true ones, so demanding the full footprint
+        clearance of the seed closes doors the optimiser passes (1: the full clearance,
+        no band).
+    tight_cost : float
+        Cost multiplier added per unit of the band entered: a primitive whose footprint
+        keeps clearance ``c`` costs ``1 + tight_cost × (clearance − c) / clearance``
+        times its length (the inflation cost of a ROS costmap, where cost grows as
+        the footprint nears obstacles [1]), so the band is used only where the room
+        leaves no wider way.
+
+    References
+    ----------
+    [1] D. V. Lu, D. Hershberger, W. D. Smart, "Layered costmaps for context-sensitive
+        navigation", IROS 2014.
     """
 
     step: float = 0.25
@@ -101,6 +120,11 @@ class SeedOptions:
     unfold_fraction: float = 0.4
     heading_heuristic: bool = True
     request_expansions: int | None = None
+    #: tuned on problems/bench_dynamic and the dev-seed (seed 1) box_past_door rooms of
+    #: ``wbmp bench --fresh --dynamic``: a 1.02 m door with a box 1.19 m past it is passed
+    #: at 2-3 cm of footprint clearance in the fused map (0.05 m asked)
+    tight_fraction: float = 0.4
+    tight_cost: float = 1.0
 
     def __post_init__(self):
         if self.step <= 0 or self.n_headings < 4 or self.xy_resolution <= 0:
@@ -110,6 +134,11 @@ class SeedOptions:
         if self.request_expansions is not None and self.request_expansions < 1:
             r = self.request_expansions
             raise ValueError(f"SeedOptions.request_expansions must be >= 1 or None, got {r}")
+        if not 0.0 <= self.tight_fraction <= 1.0 or self.tight_cost < 0.0:
+            raise ValueError(
+                "SeedOptions: tight_fraction must lie in [0, 1] and tight_cost be >= 0, got "
+                f"{self.tight_fraction}, {self.tight_cost}"
+            )
 
 
 def _arc(pose, length, dtheta, n):
@@ -155,7 +184,9 @@ class LatticeSearch:
     """Hybrid-A* search for one (start, goal) pair on a planning context."""
 
     def __init__(self, ctx: PlanningContext, opts: SeedOptions, clearance: float):
-        self.ctx, self.opts, self.clearance = ctx, opts, clearance
+        self.ctx, self.opts, self.clearance = ctx, opts, float(clearance)
+        #: the footprint clearance every pose keeps, m (the tight band's floor)
+        self.hard = self.clearance * opts.tight_fraction
         self.circles = ctx.robot.footprint_circles
         dth = 2 * np.pi / opts.n_headings
         s, n = opts.step, max(2, int(np.ceil(opts.step / opts.sample)))
@@ -202,11 +233,20 @@ class LatticeSearch:
         clr = footprint_clearance(self.ctx.costmap, self.circles, segs.reshape(-1, 3))
         return segs, clr.reshape(segs.shape[:2]).min(axis=1)
 
-    def free(self, poses) -> bool:
-        """True when every pose (P, 3) keeps the footprint ``clearance`` from the map."""
-        return bool(
-            footprint_clearance(self.ctx.costmap, self.circles, poses).min() >= self.clearance
-        )
+    def free(self, poses, tight: bool = False) -> bool:
+        """True when every pose (P, 3) keeps the footprint's clearance from the map (``tight``:
+        only the tight band's floor). The analytic connections carry no cost, so only
+        the goal and the short connection to it from within ``goal_radius`` may use the
+        band; the primitives pay for it (:meth:`tight_factor`)."""
+        floor = self.hard if tight else self.clearance
+        return bool(footprint_clearance(self.ctx.costmap, self.circles, poses).min() >= floor)
+
+    def tight_factor(self, clr) -> np.ndarray:
+        """Cost multipliers (K,) of primitives whose footprint keeps clearances ``clr`` (K,), m."""
+        if self.clearance <= 0.0:
+            return np.ones_like(clr)
+        depth = np.clip((self.clearance - clr) / self.clearance, 0.0, 1.0)
+        return 1.0 + self.opts.tight_cost * depth
 
     def _keys(self, poses, fam: int = 0) -> list:
         """Closed-set keys (cell x, cell y, heading bin, ``fam``) of poses (K, 3)."""
@@ -258,7 +298,7 @@ class LatticeSearch:
                     self.ctx.costmap,
                     self.circles,
                     o.n_headings,
-                    self.clearance,
+                    self.hard,
                     o.reverse_cost,
                     o.turn_cost,
                 )
@@ -276,7 +316,7 @@ class LatticeSearch:
         want = self.opts.max_expansions if max_expansions is None else int(max_expansions)
         budget = budget if budget is not None else CountBudget()
         self.pops = 0
-        if not self.free(goal[None]):
+        if not self.free(goal[None], tight=True):
             return None
         if budget.grant(want) <= 0:
             log.debug("lattice search: the request's expansion budget is spent")
@@ -326,9 +366,10 @@ class LatticeSearch:
                 if key in closed:
                     continue
                 closed.add(key)
-                if self._near_goal(pose, goal) or (not batch and self._in_shot(pose, goal)):
+                near = self._near_goal(pose, goal)
+                if near or (not batch and self._in_shot(pose, goal)):
                     tail = _rotate_drive_rotate(pose, goal, self.opts.sample)
-                    if self.free(tail):
+                    if self.free(tail, tight=near):
                         self.pops = it
                         return self._path(nodes, k, tail)
                 batch.append((k, g))
@@ -353,13 +394,14 @@ class LatticeSearch:
         if b.size == 0:
             return
         segs, clr = self._segments(poses, b, p)
-        ok = np.flatnonzero(clr >= self.clearance)
+        ok = np.flatnonzero(clr >= self.hard)
         if ok.size == 0:
             return
         hs = h(np.array([segs[i][-1] for i in ok])).tolist()
-        for i, hv in zip(ok.tolist(), hs, strict=True):
+        cost = self.costs[p[ok]] * self.tight_factor(clr[ok])
+        for i, hv, ci in zip(ok.tolist(), hs, cost.tolist(), strict=True):
             bi, seg = int(b[i]), segs[i]
-            g2 = batch[bi][1] + float(self.costs[p[i]])
+            g2 = batch[bi][1] + ci
             nodes.append((seg[-1], ks[bi], seg, fams[bi]))
             heapq.heappush(heap, (g2 + hv, g2, len(nodes) - 1))
 
