@@ -56,17 +56,17 @@ def test_a_passage_closed_at_a_turn_is_passed(closed_passage):
     assert np.abs(tr.base_cmd.v).max() <= 1.01 * lim.base_speed
 
 
-def test_the_closer_try_plans_with_less_clearance_only():
+def test_the_tries_plan_with_less_clearance_only():
     from wbmp.problem import load_problem
     from wbmp.run.recovery import CLOSE_CLEARANCE, Try
 
-    names = [t.name for t in TRIES]
-    assert names.index("closer") == names.index("wider") + 1
-    closer = TRIES[names.index("closer")]
     problem = load_problem("problems/dynamic/box_dropped.yaml")
     assert problem.options.clearance > CLOSE_CLEARANCE
-    assert closer.problem_for(problem).options.clearance == CLOSE_CLEARANCE
-    assert closer.problem_for(problem).start == problem.start
+    for tr in TRIES:
+        assert tr.problem_for(problem).options.clearance == CLOSE_CLEARANCE
+        assert tr.problem_for(problem).start == problem.start
     tight = problem.with_options(clearance=0.01)  # never more than the problem's own
-    assert closer.problem_for(tight).options.clearance == 0.01
-    assert Try("again").problem_for(problem) is problem
+    assert TRIES[0].problem_for(tight).options.clearance == 0.01
+    assert Try("again", clearance=None).problem_for(problem) is problem
+    with pytest.raises(ValueError, match="clearance"):
+        Try("again", clearance=-0.01)

@@ -5,19 +5,22 @@ rest is safe, so the run does not end there. It takes new frames at rest (later
 frames from a standstill see the change better) and tries again, each try wider
 than the last (:data:`TRIES`, a count, never a time):
 
-1. ``again``: the same replan after a few new frames;
+1. ``again``: the same replan (at the tries' clearance, below) after a few new frames;
 2. ``wider``: a wider base-route search (:data:`WIDE_EXPANSIONS` lattice expansions,
    :data:`WIDE_HEADINGS` headings) and more goal candidates;
-3. ``closer``: a wide try whose motion keeps only :data:`CLOSE_CLEARANCE` from the
-   map (the problem's clearance when less): a fused map's surfaces lie up to a voxel
-   proud of the true ones, so a door the robot passes with centimetres to spare in
-   the room may leave it less than the problem's clearance in the map;
-4. ``back_out``: drive back along the executed path (up to :data:`BACK_OUT_M` m of it
+3. ``back_out``: drive back along the executed path (up to :data:`BACK_OUT_M` m of it
    that the map keeps clear) and replan, wide, from there: a robot that stopped at a
    tight spot often turns where it came from;
-5. ``further_goals``: goal configurations further from the first ranked (those the
+4. ``further_goals``: goal configurations further from the first ranked (those the
    earlier tries had are skipped), wide;
-6. ``wait``: wait :data:`WAIT_FRAMES` frames for a change to pass, then wide again.
+5. ``wait``: wait :data:`WAIT_FRAMES` frames for a change to pass, then wide again.
+
+Every try's motion keeps :data:`CLOSE_CLEARANCE` from the map (the problem's clearance
+when less). A fused map's surfaces lie up to a voxel proud of the true ones (the
+surface is taken at the face of the voxel it was seen in, and Kinect noise moves the
+hit a voxel forward now and then), so a door the robot passes with centimetres to
+spare in the room may leave it less than the problem's clearance in the map: the
+replan at full clearance failed there, and asking it again only spends the tries.
 
 Every try is bounded by counts as a replan is (:mod:`wbmp.planning.replan`): a wide
 try's lattice searches share :data:`WIDE_REQUEST_EXPANSIONS` pops, so that one try
@@ -57,10 +60,10 @@ FAR_IK_ATTEMPTS = 24
 BACK_OUT_M = 0.8
 #: frames taken at rest before the wait try (at 5 Hz: 2 s)
 WAIT_FRAMES = 10
-#: clearance (m) of the closer try's motion: less than half of the map's 5 cm voxel,
-#: the most a fused surface lies proud of the true one. Tuned on the dev-seed (seed 1)
-#: box_past_door rooms of ``wbmp bench --fresh --dynamic``: a 1.02 m door with a box
-#: 1.19 m past it, which the base (0.80 m wide) passes at an angle
+#: clearance (m) of the tries' motions: less than half of the map's 5 cm voxel (a fused
+#: surface lies up to a voxel proud of the true one). Tuned on the dev-seed (seed 1)
+#: box_past_door rooms of ``wbmp bench --fresh --dynamic``: doors of 1.02 and 1.06 m with
+#: a box 1.05-1.19 m past them, which the base (0.80 m wide) passes at an angle
 CLOSE_CLEARANCE = 0.02
 
 
@@ -85,7 +88,7 @@ class Try:
         goal search then has :data:`FAR_IK_ATTEMPTS` IK attempts).
     clearance : float or None
         Clearance (m) of the try's motion when less than the problem's (None: the
-        problem's).
+        problem's; default :data:`CLOSE_CLEARANCE`).
     """
 
     name: str
@@ -94,7 +97,7 @@ class Try:
     candidates: int | None = None
     back_out: bool = False
     skip_goals: int = 0
-    clearance: float | None = None
+    clearance: float | None = CLOSE_CLEARANCE
 
     def __post_init__(self):
         if self.clearance is not None and self.clearance < 0.0:
@@ -112,7 +115,6 @@ class Try:
 TRIES = (
     Try("again", frames=3),
     Try("wider", wide=True, candidates=WIDE_CANDIDATES),
-    Try("closer", wide=True, candidates=WIDE_CANDIDATES, clearance=CLOSE_CLEARANCE),
     Try("back_out", wide=True, candidates=WIDE_CANDIDATES, back_out=True),
     Try("further_goals", wide=True, candidates=WIDE_CANDIDATES, skip_goals=WIDE_CANDIDATES),
     Try("wait", frames=WAIT_FRAMES, wide=True, candidates=WIDE_CANDIDATES),
