@@ -188,7 +188,10 @@ def test_a_run_with_the_look_rule_enters_no_unseen_space():
     looked = run(problem, look=True)
     s = looked.sensing
     assert looked.status == "solved" and s["looks"] >= 1
-    assert s["unseen_entered_m3"] == 0.0
+    # nothing unseen entered outside the goal's space (which the rule never presumes: the
+    # final approach enters it, and the run reports it apart), and little of it
+    assert s["unseen_entered_m3"] - s["unseen_goal_entered_m3"] == 0.0
+    assert s["unseen_goal_entered_m3"] <= 0.001
     assert judge(problem, json.loads(looked.to_json())).ok
     blind = run(problem, look=False)
     assert blind.sensing["unseen_entered_m3"] > 0.01

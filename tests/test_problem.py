@@ -65,7 +65,7 @@ def test_minimal_loads_with_defaults():
     assert p.world.unknown == "free" and p.world.sensing.mode == "exact"
     o = p.options
     assert (o.knots, o.clearance, o.time_limit, o.sample_dt, o.seed) == (40, 0.05, 10.0, 0.01, 0)
-    assert PlanOptions().knots is None  # by default the planner picks 40, 60 or 80
+    assert PlanOptions().knots is None  # by default the planner picks 20, 30, 40, 60 or 80
     assert dict(o.limits) == {}
 
 

@@ -108,8 +108,13 @@ def test_seed_knots_meet_the_arc_condition_and_grow_with_the_route(house, robot)
     qs = robot.home(np.array([-7.42, -2.72, 0.0]))
     long = plan_seed(house, qs, robot.home(np.array([6.12, -1.32, 1.57])), None)
     short = plan_seed(house, qs, robot.home(np.array([-3.07, -1.02, 0.0])), None)
-    assert len(short) == 40 and len(long) == 80  # ~5 m and ~15 m routes
+    from wbmp.planning.seed.knots import BASE_SPACING, route_length
+
+    assert len(short) == 30 and len(long) == 80  # ~5 m and ~15 m routes
     for seed in (short, long):
+        # at most BASE_SPACING of base travel per interval, and not twice as many knots
+        per = route_length(seed[:, :3]) / (len(seed) - 1)
+        assert BASE_SPACING / 2 < per <= BASE_SPACING * 1.01  # (the knots follow arcs)
         d = np.diff(seed[:, :3], axis=0)
         mid = seed[:-1, 2] + 0.5 * d[:, 2]
         # chord of each interval along the mid heading (thesis eq. 2.9): no sideways part
@@ -129,10 +134,10 @@ def test_long_drive_is_a_base_only_part_then_a_whole_body_window(house, robot):
     assert np.allclose(prefix[-1], seed[0])  # the window starts where the drive ends
     assert np.allclose(prefix[:, 3:], qs[3:])  # the arm rests while the base drives
     assert route_length(seed[:, :3]) <= WINDOW + 0.5
-    assert len(seed) == 40 and np.allclose(seed[-1, 3:], qg[3:])
+    assert len(seed) == 30 and np.allclose(seed[-1, 3:], qg[3:])  # a 5 m window
     d = np.diff(prefix[:, :3], axis=0)
     mid = prefix[:-1, 2] + 0.5 * d[:, 2]
     assert np.abs(-np.sin(mid) * d[:, 0] + np.cos(mid) * d[:, 1]).max() < 1e-6
     # a short drive is one whole-body seed
     prefix, seed = plan_seed_split(house, qs, robot.home(np.array([-3.07, -1.02, 0.0])), None)
-    assert prefix is None and len(seed) == 40
+    assert prefix is None and len(seed) == 30

@@ -153,9 +153,12 @@ class Lookahead:
         Samples between two voxelised configurations of the stretch.
     """
 
-    def __init__(self, robot, fusion, unseen, reach: SensorReach, stride: int = 4):
+    def __init__(self, robot, fusion, unseen, reach: SensorReach, stride: int | None = None):
         self.robot, self.fusion, self.unseen, self.reach = robot, fusion, unseen, reach
-        self.stride = max(int(stride), 1)
+        # the stretch is voxelised as the run's measure of what it entered is (every
+        # voxel the body touches, at the same samples), so that a voxel the measure
+        # counts is never one the look-ahead missed between its samples
+        self.stride = max(int(stride or unseen.stride), 1)
         grid = fusion.world.grid
         #: the log-odds a presumed voxel gets (just occupied: two misses observe it free)
         self.l_presumed = np.float32(grid.l_occ + 0.5 * (grid.l_hit - grid.l_occ))
@@ -208,7 +211,7 @@ class Lookahead:
         rows = rows[traj.t[rows] <= t_end]
         found, t_first = [], np.inf
         for r in rows:
-            v = body_voxels(grid, self.robot, traj.q[r], dilate=0.0)
+            v = body_voxels(grid, self.robot, traj.q[r])
             v = v[unseen[v]]
             if len(v):
                 v = v[~self.reach.blind(grid.flat_centres(v))]

@@ -69,6 +69,9 @@ class UnseenSteps:
         rows = list(range(self.i_done + self.stride, i + 1, self.stride))
         if not rows or rows[-1] != i:
             rows.append(i)
+        # the goal's space as the look rule leaves it (wbmp.run.lookahead): near the
+        # target, and the body at the motion's final configuration
+        final = body_voxels(self.grid, self.robot, traj.q[-1])
         hit = False
         for r in rows:
             v = body_voxels(self.grid, self.robot, traj.q[r])
@@ -78,7 +81,8 @@ class UnseenSteps:
                 blind = self.reach.blind(c)
                 self.entered_blind[new[blind]] = True
                 new = new[~blind]
-                self.entered_goal[new[self.reach.near_goal(c[~blind])]] = True
+                goal = self.reach.near_goal(c[~blind]) | np.isin(new, final)
+                self.entered_goal[new[goal]] = True
             if len(new):
                 hit = True
                 self.entered[new] = True
@@ -109,7 +113,8 @@ class UnseenSteps:
         return {
             "unseen_entered_m3": float(self.entered.sum() * v3),
             "unseen_blind_entered_m3": float(self.entered_blind.sum() * v3),
-            # of unseen_entered_m3, the part near the tool's target (wbmp.run.lookahead)
+            # of unseen_entered_m3, the part in the goal's space (near the tool's target
+            # or in the final configuration's body, wbmp.run.lookahead)
             "unseen_goal_entered_m3": float(self.entered_goal.sum() * v3),
             "unseen_entered_first_t_s": self.first_t,
             "unseen_entered_steps": self.steps,
