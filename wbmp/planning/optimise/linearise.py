@@ -192,7 +192,7 @@ def goal_parameters(goal, Q, mu: float) -> np.ndarray:
 
 
 def pack_parameters(
-    ctx: PlanningContext, nlp, Q, goal, mu: float, margin: float = 0.0, fields=None
+    ctx: PlanningContext, nlp, Q, goal, mu: float, margin: float = 0.0, fields=None, tangent=None
 ) -> np.ndarray:
     """Parameter vector of :class:`~.nlp.CompiledNlp` linearised at knots Q (N, 9).
 
@@ -200,7 +200,9 @@ def pack_parameters(
     point, each box slot the arm sphere of its frame closest to the base box; unused
     slots get constraints that always hold. ``margin`` (m) tightens the linearised
     distance constraints against linearisation error. ``fields``: the
-    :class:`FieldData` at Q when already computed.
+    :class:`FieldData` at Q when already computed. ``tangent``: the start-tangent rows'
+    parameters (:func:`wbmp.planning.optimise.start_tangent.parameters`), last, when the
+    NLP has them.
     """
     fd = FieldData.at(ctx, Q) if fields is None else fields
     N = len(fd.Q)
@@ -218,6 +220,8 @@ def pack_parameters(
     )
     mids = np.concatenate([sph[1::2].reshape(N - 1, -1), cir[1::2].reshape(N - 1, -1)], axis=1)
     vec = np.concatenate([knots.ravel(), mids.ravel(), goal_parameters(goal, fd.Q, mu)])
+    if tangent is not None:
+        vec = np.concatenate([vec, np.asarray(tangent, float).ravel()])
     if vec.size != nlp.np:
         raise RuntimeError(f"parameter layout mismatch: {vec.size} != {nlp.np}")
     return vec

@@ -32,6 +32,7 @@ import casadi as ca
 import numpy as np
 
 from wbmp.planning.core.kin import planner_kinematics
+from wbmp.planning.optimise import start_tangent as tangent
 from wbmp.planning.optimise.pieces import GOAL_PARAMS, PointLayout, load_pieces
 
 log = logging.getLogger("wbmp")
@@ -111,8 +112,10 @@ class CompiledNlp:
     ``layout.circles`` footprint slots, the capsule clearances of :attr:`self_slots`
     (one row per pair, or ``layout.self_pool`` selected ones), one box slot per entry
     of :attr:`box_slots`), then every
-    midpoint's (spheres and circles), then the N - 1 non-holonomic rows and the 7 goal
-    rows. :meth:`rows` gives an evaluation point's rows. The per-point pieces are
+    midpoint's (spheres and circles), then the N - 1 non-holonomic rows, with
+    ``start_tangent`` the :data:`~wbmp.planning.optimise.start_tangent.ROWS` start-tangent
+    rows (:mod:`~wbmp.planning.optimise.start_tangent`, their parameters last), and the 7
+    goal rows. :meth:`rows` gives an evaluation point's rows. The per-point pieces are
     compiled and cached (:mod:`wbmp.planning.optimise.pieces`) unless ``compiled`` is
     False; the derivatives IPOPT needs are assembled from theirs.
     """
@@ -125,9 +128,13 @@ class CompiledNlp:
         weights: NlpWeights,
         self_margin: float = 0.01,
         compiled: bool = True,
+        start_tangent: bool = False,
     ):
         t0 = time.perf_counter()
         self.robot, self.N, self.layout = robot, int(n_knots), layout
+        self.start_tangent = bool(start_tangent)
+        #: start-tangent rows (0: the problem without them)
+        self.n_tangent = tangent.ROWS if self.start_tangent else 0
         self.M = 2 * self.N - 1
         self.self_margin = float(self_margin)
         self.sphere_frame, self.sphere_local = merged_frames(robot)
@@ -167,9 +174,12 @@ class CompiledNlp:
         N, pt = self.N, self.point
         npk, npm = pt.n_params("knot"), pt.n_params("mid")
         nk, nm = pt.n_rows("knot"), pt.n_rows("mid")
-        self.np = npk * N + npm * (N - 1) + GOAL_PARAMS + 9 * N + 1
+        nt = self.n_tangent
+        npt = tangent.PARAMS if nt else 0
+        self.np = npk * N + npm * (N - 1) + GOAL_PARAMS + 9 * N + 1 + npt
         x, p = ca.MX.sym("x", 9 * N), ca.MX.sym("p", self.np)
-        lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", nk * N + nm * (N - 1) + N - 1 + 7)
+        lam_f = ca.MX.sym("lam_f")
+        lam_g = ca.MX.sym("lam_g", nk * N + nm * (N - 1) + N - 1 + nt + 7)
         X = ca.reshape(x, 9, N)
         Pk = ca.reshape(p[: npk * N], npk, N)
         Pm = ca.reshape(p[npk * N : npk * N + npm * (N - 1)], npm, N - 1)
@@ -180,7 +190,7 @@ class CompiledNlp:
         gk, Jk = fk.map(N)(X, Pk)
         gm, Jm = fm.map(N - 1)(Xm, Pm)
         gg, Jg = fg(X[:, -1], Pg)
-        rest, rest_h = _rest_functions(N, weights)
+        rest, rest_h = _rest_functions(N, weights, bool(nt))
         f, gnh, grad_f, Jnh = rest(x, pr)
         Hr = rest_h(x, pr, lam_f, lam_g[nk * N + nm * (N - 1) : -7])
         Z9 = ca.MX(9, 9)
@@ -218,6 +228,8 @@ class CompiledNlp:
         self.n_slots = nk * N + nm * (N - 1)
         self.ng = int(g.shape[0])
         self.nonholo = (self.n_slots, self.n_slots + N - 1)
+        #: rows of the start tangent (empty without it)
+        self.tangent_rows = (self.nonholo[1], self.nonholo[1] + nt)
 
     @property
     def solver_warm(self) -> ca.Function:
@@ -243,8 +255,9 @@ class CompiledNlp:
         return self._variants[key]
 
     # ----------------------------------------------------------------- solve
-    def bounds(self, goal, relax=None):
-        """Constraint bounds (lbg, ubg) for a goal (position/rotation/base may be None)."""
+    def bounds(self, goal, relax=None, tangent_on: bool = False):
+        """Constraint bounds (lbg, ubg) for a goal (position/rotation/base may be None);
+        ``tangent_on``: the start-tangent rows held (else free, when the NLP has them)."""
         lbg = np.zeros(self.ng)
         ubg = np.full(self.ng, np.inf)
         ns = self.point.n_map
@@ -255,7 +268,9 @@ class CompiledNlp:
             lbg[: self.n_slots] -= relax
         a, b = self.nonholo
         ubg[a:b] = 0.0
-        o = b
+        a, o = self.tangent_rows
+        if self.n_tangent:
+            lbg[a:o], ubg[a:o] = tangent.bounds(tangent_on)
         if goal.position is None:
             lbg[o : o + 3], ubg[o : o + 3] = -np.inf, np.inf
         else:
@@ -279,18 +294,24 @@ def _blocks(M, width: int):
     return ca.diagcat(*ca.horzsplit(M, width))
 
 
-def _rest_functions(N: int, weights: NlpWeights) -> tuple:
+def _rest_functions(N: int, weights: NlpWeights, start_tangent: bool = False) -> tuple:
     """SX functions of the rows and cost over all knots (no kinematics): ``(x (9N), pr) ->
     (f, g_nh, ∇f, ∂g_nh/∂x)`` with ``pr = (Q_prev (9N), mu)``, the cost (smoothness, steps,
     proximal term) and the midpoint non-holonomic rows, and ``(x, pr, lam_f, lam_nh) -> H``,
-    the Hessian of ``lam_f f + lam_nhᵀ g_nh``."""
-    x, pr = ca.SX.sym("x", 9 * N), ca.SX.sym("pr", 9 * N + 1)
-    lam_f, lam = ca.SX.sym("lam_f"), ca.SX.sym("lam_nh", N - 1)
+    the Hessian of ``lam_f f + lam_nhᵀ g_nh``. ``start_tangent``: ``g_nh`` also holds the
+    start-tangent rows and ``pr`` ends with their parameters
+    (:mod:`~wbmp.planning.optimise.start_tangent`)."""
+    npt = tangent.PARAMS if start_tangent else 0
+    x, pr = ca.SX.sym("x", 9 * N), ca.SX.sym("pr", 9 * N + 1 + npt)
+    lam_f = ca.SX.sym("lam_f")
+    lam = ca.SX.sym("lam_nh", N - 1 + (tangent.ROWS if start_tangent else 0))
     X = ca.reshape(x, 9, N)
     Xprev, mu = pr[: 9 * N], pr[9 * N]
     dX = X[:, 1:] - X[:, :-1]
     thm = 0.5 * (X[2, 1:] + X[2, :-1])
     g = (-ca.sin(thm) * dX[0, :] + ca.cos(thm) * dX[1, :]).T
+    if start_tangent:
+        g = ca.vertcat(g, tangent.rows(X, pr[9 * N + 1 :]))
     c = weights.coords
     W = ca.DM([c[0], c[0], c[1], *([c[2]] * 6)])
     d2 = X[:, 2:] - 2 * X[:, 1:-1] + X[:, :-2]
@@ -337,7 +358,11 @@ def compiled_nlp(
     layout: SlotLayout = SlotLayout(),
     weights: NlpWeights = NlpWeights(),
     compiled: bool = True,
+    start_tangent: bool = False,
 ) -> CompiledNlp:
     """The cached :class:`CompiledNlp` for a robot and knot count (``compiled``: per-point
-    pieces from the compiled cache; False: CasADi's virtual machine)."""
-    return CompiledNlp(robot, n_knots, layout, weights, compiled=compiled)
+    pieces from the compiled cache; False: CasADi's virtual machine; ``start_tangent``:
+    with the start-tangent rows, a separate NLP)."""
+    return CompiledNlp(
+        robot, n_knots, layout, weights, compiled=compiled, start_tangent=start_tangent
+    )

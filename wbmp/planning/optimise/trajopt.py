@@ -15,7 +15,9 @@ distance-field formulation):
 * self-collision: exact capsule–capsule distances and arm spheres against the
   base box, at the knots;
 * the tool reaches the target (position equality; orientation within tolerance);
-  the base ends at ``goal.base`` when given.
+  the base ends at ``goal.base`` when given;
+* optionally (a start velocity, a replan taking over at speed) the first two segments
+  leave the start along that velocity (:mod:`wbmp.planning.optimise.start_tangent`).
 
 The cost is smoothness (squared second differences) plus squared steps, plus a
 proximal term after the first round. The NLP itself (:mod:`wbmp.planning.optimise.nlp`)
@@ -34,6 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wbmp.planning.core.context import PlanningContext
+from wbmp.planning.optimise import start_tangent as tangent
 from wbmp.planning.optimise.linearise import (  # noqa: F401 (re-exported)
     SELF_MARGIN,
     FieldData,
@@ -170,12 +173,32 @@ STALL_VIOLATION = 0.02
 
 class TrajectoryOptimiser:
     """Sequential convex programming on the distance fields, each step an IPOPT solve of the
-    cached fixed-structure NLP (:mod:`wbmp.planning.optimise.nlp`)."""
+    cached fixed-structure NLP (:mod:`wbmp.planning.optimise.nlp`).
 
-    def __init__(self, ctx: PlanningContext, n_knots: int, opts: TrajoptOptions | None = None):
+    ``start_velocity`` (9,) or None: the velocity (SI) of the start state; when it is
+    not at rest (:func:`wbmp.planning.optimise.start_tangent.direction`), the first two
+    segments leave the start along it (:mod:`wbmp.planning.optimise.start_tangent`, the
+    ``"ipopt"`` backend only). None or zero: exactly the problem without it.
+    """
+
+    def __init__(
+        self,
+        ctx: PlanningContext,
+        n_knots: int,
+        opts: TrajoptOptions | None = None,
+        start_velocity=None,
+    ):
         self.ctx, self.N = ctx, int(n_knots)
         self.opts = opts or TrajoptOptions()
-        self.nlp = compiled_nlp(ctx.robot, self.N, compiled=self.opts.compiled)
+        qd0 = None if start_velocity is None else np.asarray(start_velocity, float).ravel()
+        if qd0 is not None and qd0.shape != (9,):
+            raise ValueError(f"start_velocity must have shape (9,), got {qd0.shape}")
+        #: the start velocity held by the start-tangent rows (None: not held)
+        self.start_velocity = qd0 if qd0 is not None and np.abs(qd0).max() > 0.0 else None
+        held = self.start_velocity is not None
+        if held and self.opts.backend != "ipopt":
+            raise ValueError("a start velocity needs TrajoptOptions.backend 'ipopt'")
+        self.nlp = compiled_nlp(ctx.robot, self.N, compiled=self.opts.compiled, start_tangent=held)
         self.stage = None
         if self.opts.backend == "fatrop":
             self.stage = stage_nlp(self.nlp, self.opts.max_iter)
@@ -228,7 +251,10 @@ class TrajectoryOptimiser:
         for m in np.flatnonzero(end):
             r = self.nlp.rows(m)
             relax[r.start : r.start + len(self.nlp.sphere_slots)] += end[m]
-        lbg, ubg = self.nlp.bounds(goal, relax)
+        qd0 = self.start_velocity
+        held = qd0 is not None and tangent.direction(seed[0], qd0) is not None
+        tan_p = tangent.parameters(seed[0], qd0) if self.nlp.start_tangent else None
+        lbg, ubg = self.nlp.bounds(goal, relax, tangent_on=held)
         iters, status, viol, solve_t = 0, "not_run", np.inf, 0.0
         mu, margin = 0.0, self.opts.linearisation_margin
         sol, fields, best = None, FieldData.at(self.ctx, Q), np.inf
@@ -237,7 +263,9 @@ class TrajectoryOptimiser:
                 log.debug("trajopt: the request's %d IPOPT iterations are spent", budget.total)
                 status = "iteration_budget_spent"
                 break
-            params = pack_parameters(self.ctx, self.nlp, Q, goal, mu, margin, fields=fields)
+            params = pack_parameters(
+                self.ctx, self.nlp, Q, goal, mu, margin, fields=fields, tangent=tan_p
+            )
             lbx, ubx = self._bounds(Q, seed[0])
             ts = time.perf_counter()
             args = dict(x0=Q.ravel(), p=params, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
@@ -293,8 +321,12 @@ class TrajectoryOptimiser:
 
     def _goal_and_drive_ok(self, Q, goal: GoalSpec) -> bool:
         """Tool at the target (1e-4 m; orientation within tolerance), base goal met, the
-        midpoint non-holonomic residual below 1e-4 m per segment, joint limits held."""
+        midpoint non-holonomic residual below 1e-4 m per segment, joint limits held, the
+        start tangent held (:data:`~wbmp.planning.optimise.start_tangent.TOL`)."""
         robot = self.ctx.robot
+        if self.start_velocity is not None:
+            if tangent.residual(Q, self.start_velocity) > tangent.TOL:
+                return False
         T = self.ctx.kin.tool_pose(Q[-1])
         if goal.position is not None and np.linalg.norm(T[:3, 3] - goal.position) > 1e-4:
             return False
