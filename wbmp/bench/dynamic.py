@@ -144,10 +144,11 @@ def generate_dynamic_problems(n: int, seed: int, progress=None, planners=None) -
     return out
 
 
-def run_dynamic_problem(path, look: bool = False) -> dict:
+def run_dynamic_problem(path, look: bool = False, take_over: bool = False) -> dict:
     """Run one problem file and judge the run; plain data for the report (one worker's job).
 
-    ``look``: the run's look-ahead rule (``wbmp run --look``, :mod:`wbmp.run.lookahead`).
+    ``look``: the run's look-ahead rule (``wbmp run --look``, :mod:`wbmp.run.lookahead`);
+    ``take_over``: replans take over at speed (``wbmp run --take-over``, docs/take-over.md).
 
     ``success`` is the judge's verdict (:func:`wbmp.judge.judge` on the ``run.json``
     document: the stitched motion against the obstacles present at each sample time,
@@ -157,7 +158,7 @@ def run_dynamic_problem(path, look: bool = False) -> dict:
     """
 
     t0 = time.perf_counter()
-    r = run(Path(path), look=look)
+    r = run(Path(path), look=look, take_over=take_over)
     wall = time.perf_counter() - t0
     sensed = r.sensing or {}
     verdict = judge(r.problem, json.loads(r.to_json()))
@@ -186,6 +187,7 @@ def run_dynamic_problem(path, look: bool = False) -> dict:
         "first_motion_time_s": float(r.first.trajectory.duration) if r.first.success else None,
         "first_plan_s": float(r.first.timing_s.total or 0.0),
         "look": bool(look),
+        "take_over": bool(take_over),
         "looks": int(sensed.get("looks", 0)),
         "unseen_entered_m3": sensed.get("unseen_entered_m3"),
         "unseen_blind_entered_m3": sensed.get("unseen_blind_entered_m3"),
@@ -194,13 +196,15 @@ def run_dynamic_problem(path, look: bool = False) -> dict:
     }
 
 
-def run_dynamic_bench(paths, workers: int = 1, progress=None, look: bool = False) -> dict:
+def run_dynamic_bench(
+    paths, workers: int = 1, progress=None, look: bool = False, take_over: bool = False
+) -> dict:
     """Run every problem file (``*.yaml`` in folders) and summarise (see the module docstring);
-    ``look``: with the run's look-ahead rule."""
+    ``look``: with the run's look-ahead rule; ``take_over``: replans take over at speed."""
 
     files = problem_files(paths)
     records = []
-    one = functools.partial(run_dynamic_problem, look=look)
+    one = functools.partial(run_dynamic_problem, look=look, take_over=take_over)
     if workers <= 1:
         for f in files:
             records.append(one(f))
@@ -239,6 +243,9 @@ def summarise(records) -> dict:
         "check_median_ms": None if not check else 1e3 * _pct(check, 50),
         "check_p95_ms": None if not check else 1e3 * _pct(check, 95),
         "replans": len(lat),
+        "took_over_at_speed": sum(
+            x.get("action") == "took_over_at_speed" for r in records for x in r["replans"]
+        ),
         "replan_latency_median_s": _pct(lat, 50),
         "replan_latency_p95_s": _pct(lat, 95),
         "replan_stages_median_s": _stage_medians(records),
@@ -291,7 +298,7 @@ def summary_text(s: dict) -> str:
     return "\n".join(
         [
             f"dynamic benchmark: {s['problems']} problems, {s['frames']} Kinect frames, "
-            f"{s['replans']} replans",
+            f"{s['replans']} replans ({s.get('took_over_at_speed', 0)} took over at speed)",
             f"  fuse 640x480 frame + SDF update  median {f(s['fuse_median_ms'], '.1f')} ms, "
             f"p95 {f(s['fuse_p95_ms'], '.1f')} ms (target median <= 30 ms)",
             f"  check rest of motion             median {f(s['check_median_ms'], '.2f')} ms, "

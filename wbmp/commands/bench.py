@@ -55,6 +55,11 @@ def add_arguments(parser) -> None:
         help="with --dynamic: runs with the look-ahead rule (wbmp run --look)",
     )
     parser.add_argument(
+        "--take-over",
+        action="store_true",
+        help="with --dynamic: replans take over at speed (wbmp run --take-over)",
+    )
+    parser.add_argument(
         "--report", metavar="DIR", help="also write DIR/report.md with PNG plots of the results"
     )
     parser.add_argument("--repeats", type=int, default=7, help="repeats per figure (median)")
@@ -237,7 +242,9 @@ def run_dynamic(args, targets) -> int:
             )
 
     workers = max(1, int(args.workers))
-    res = run_dynamic_bench(paths, workers=workers, progress=tell, look=args.look)
+    res = run_dynamic_bench(
+        paths, workers=workers, progress=tell, look=args.look, take_over=args.take_over
+    )
     print(summary_text(res["summary"]))
     if args.output:
         with open(args.output, "w") as fh:

@@ -37,6 +37,12 @@ def add_arguments(parser) -> None:
         help="the next stretch enters only observed space: unseen space it would enter is "
         "presumed occupied and the run replans round it (docs/sensing.md)",
     )
+    parser.add_argument(
+        "--take-over",
+        action="store_true",
+        help="a replan whose handover drives on starts the new motion from the moving state, "
+        "no stop (it stops and plans from rest when that fails; docs/take-over.md)",
+    )
     # lazy: the CLI imports every command at start; this loads on use
     from wbmp.commands._bag import add_bag_arguments
 
@@ -58,7 +64,7 @@ def run(args) -> int:
         return 2
     t0 = time.perf_counter()
     with StageProgress(enabled=not quiet) as progress:
-        result = run_problem(problem, progress=progress, look=args.look)
+        result = run_problem(problem, progress=progress, look=args.look, take_over=args.take_over)
     wall = time.perf_counter() - t0
     for warning in result.warnings:  # a contact with the true scene
         print(f"wbmp: warning: {warning}", file=sys.stderr)

@@ -184,15 +184,20 @@ def try_candidates(
     return fail(problem, last[0], last[1], clock)
 
 
-def finish_motion(problem, robot, verifier, limits, Q, goal, clock, verify_step=0.02) -> Solution:
-    """TOPP-RA, slip bound, verification and Solution for geometric knots Q (K, 9).
+def finish_motion(
+    problem, robot, verifier, limits, Q, goal, clock, verify_step=0.02, qd_start=None
+) -> Solution:
+    """TOPP-RA, slip bound, verification and Solution for geometric knots Q (K, 9);
+    ``qd_start`` (9,) or None: the motion starts at that velocity (along Q's start tangent).
 
     A failure is a Solution with status ``infeasible``; when the verification
     found contact its depth (m) is in ``penetration``.
     """
 
     with clock.stage("time_parameterise", "TOPP-RA"):
-        timed = time_parameterise_robust(Q, limits, robot, problem.options.sample_dt)
+        timed = time_parameterise_robust(
+            Q, limits, robot, problem.options.sample_dt, qd_start=qd_start
+        )
     if not timed.ok:
         return fail(problem, Status.INFEASIBLE, f"TOPP-RA: {timed.message}", clock)
     if timed.lateral_slip_m > MAX_LATERAL_SLIP:

@@ -99,6 +99,9 @@ class Attempt:
     iterations : CountBudget
         IPOPT iterations left for the request's optimisations together
         (``options.trajopt.request_iterations``, None: :data:`PLAN_ITERATIONS`).
+    qd_start : ndarray (9,) or None
+        The start state's velocity (a replan taking over at speed, ``plan_warm``): the
+        optimiser holds the start tangent to it and the timing starts at it. None: at rest.
     """
 
     problem: object
@@ -111,6 +114,7 @@ class Attempt:
     clock: StageClock
     budget: CountBudget = field(default_factory=CountBudget)
     iterations: CountBudget = field(default_factory=lambda: CountBudget(unit=IPOPT_UNIT))
+    qd_start: np.ndarray | None = None
 
     @property
     def robot(self):
@@ -190,6 +194,12 @@ def plan_warm_attempt(att: Attempt, warm: WarmStart) -> tuple[Solution, str]:
     if early is not None:
         return fail(att.problem, early[0], early[1], att.clock), "early"
     seedable, first = warm_old_goal(warm, att.ctx, att.verifier)
+    if att.qd_start is not None:  # at speed: the warm seed only (docs/take-over.md)
+        out = warm_seed(att, warm) if seedable and warm.seed is not None else None
+        if isinstance(out, Solution):
+            return out, "seed"
+        why = "no warm seed" if out is None else out.message
+        return fail(att.problem, Status.INFEASIBLE, f"at speed: {why}", att.clock), "seed"
     warm_failed = False
     if seedable and warm.seed is not None:
         out = warm_seed(att, warm)
@@ -318,7 +328,10 @@ def optimise(att: Attempt, seed, prefix=None, end_clearance=None):
     clock = att.clock
     ensure_nlp(att.robot, len(seed), att.options.trajopt.compiled, clock)
     with clock.stage("optimise", "trajectory optimisation (IPOPT)"):
-        res = TrajectoryOptimiser(att.ctx, len(seed), att.options.trajopt).solve(
+        opt = TrajectoryOptimiser(
+            att.ctx, len(seed), att.options.trajopt, start_velocity=att.qd_start
+        )
+        res = opt.solve(
             seed,
             att.goal,
             progress=clock.progress,
@@ -356,9 +369,8 @@ def refine(att: Attempt, Q, sol: Solution, end_clearance=None) -> Solution:
     )
     clock = att.clock
     with clock.stage("optimise", "trajectory optimisation (IPOPT), more clearance"):
-        res = TrajectoryOptimiser(att.ctx, len(Q), att.options.trajopt).solve(
-            Q, att.goal, end_clearance=end, budget=att.iterations
-        )
+        opt = TrajectoryOptimiser(att.ctx, len(Q), att.options.trajopt, start_velocity=att.qd_start)
+        res = opt.solve(Q, att.goal, end_clearance=end, budget=att.iterations)
     if not res.ok:
         return sol
     return finish(att, res.Q)
@@ -377,6 +389,7 @@ def finish(att: Attempt, Q) -> Solution:
         att.goal,
         att.clock,
         att.options.verify_step,
+        qd_start=att.qd_start,
     )
     if sol.success and att.options.execution_check:
         t0 = time.perf_counter()

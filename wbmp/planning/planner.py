@@ -7,8 +7,11 @@ kinematics, the worlds it built and their indexes); the stages and their order a
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass, field
+
+import numpy as np
 
 from wbmp.planning.attempts import StageClock
 from wbmp.planning.goal.ik import GoalOptions
@@ -118,27 +121,33 @@ class Planner:
             sol.problem_file = str(problem.source)
         return sol
 
-    def prepare(self, problem, replans: bool = False) -> float:
+    def prepare(self, problem, replans: bool = False, take_over: bool = False) -> float:
         """Set up the trajectory NLP of every knot count ``problem`` may use (s taken).
 
         :meth:`plan` sets each up on first use (a few tens of ms per knot count, reported
         as ``nlp_build``); a benchmark calls this once so that no timed plan pays for it.
         ``replans``: also the IPOPT instances of a replan's shorter rounds
         (:data:`wbmp.planning.replan.REPLAN_MAX_ITER`), as ``wbmp run`` does before it
-        starts, so that no timed replan pays for them either.
+        starts, so that no timed replan pays for them either; ``take_over``: also the NLPs
+        with the start-tangent rows (a replan taking over at speed).
         """
         t0 = time.perf_counter()
         robot = self.robot_for(problem)
         k = problem.options.knots
+        compiled = self.options.trajopt.compiled
         for n in KNOT_COUNTS if k is None else (int(k),):
-            nlp = compiled_nlp(robot, n, compiled=self.options.trajopt.compiled)
-            if replans:
-                for warm in (False, True):
-                    nlp.solver_with(warm, REPLAN_MAX_ITER)
+            for held in (False, True) if take_over else (False,):
+                nlp = compiled_nlp(robot, n, compiled=compiled, start_tangent=held)
+                if replans:
+                    for warm in (False, True):
+                        nlp.solver_with(warm, REPLAN_MAX_ITER)
         return time.perf_counter() - t0
 
-    def plan_warm(self, problem, world, warm: WarmStart, index=None, options=None) -> Solution:
-        """Plan ``problem`` (its start: a state at rest) in ``world``, reusing an old motion.
+    def plan_warm(
+        self, problem, world, warm: WarmStart, index=None, options=None, qd_start=None
+    ) -> Solution:
+        """Plan ``problem`` (its start: a state at rest, or moving at ``qd_start``) in
+        ``world``, reusing an old motion.
 
         The replan's planning step (:mod:`wbmp.run.replan`), in the order of
         :func:`wbmp.planning.pipeline.plan_warm_attempt`: the early checks (a closed door:
@@ -157,11 +166,16 @@ class Planner:
         ``index``: the world's :class:`~wbmp.planning.index.WorldIndex` (see :meth:`plan`).
         ``options``: :class:`PlannerOptions` for this replan only (a run's recovery tries
         widen the search, :mod:`wbmp.run.recovery`); None: the planner's.
+        ``qd_start`` (9,) or None: the start state's velocity (a replan taking over at
+        speed, docs/take-over.md): only the warm seed is tried, its first segments held
+        along ``qd_start`` and its timing starting at it; None or zero: from rest.
         """
         robot = self.robot_for(problem)
         index = index if index is not None else self.index_for(world)
         clock = StageClock(None)
         att = make_attempt(problem, robot, index, options or self.options, clock)
+        if qd_start is not None and np.abs(np.asarray(qd_start, float)).max() > 0.0:
+            att = dataclasses.replace(att, qd_start=np.asarray(qd_start, float))
         sol, used = plan_warm_attempt(att, warm)
         sol.metrics.extra["warm_start"] = used
         sol.world, sol.problem_spec = index.world, problem

@@ -296,6 +296,7 @@ def run(
     drive_on: bool = True,
     odometry: NoiseModel | None = WHEEL_NOISE,
     look: bool = False,
+    take_over: bool = False,
 ):
     """Plan and execute ``problem`` while its scene changes (see the module docstring).
 
@@ -318,6 +319,10 @@ def run(
     look : bool
         The look-ahead rule (:mod:`wbmp.run.lookahead`): the next stretch enters only
         observed space. False (default): unseen space is entered as free, and reported.
+    take_over : bool
+        A replan whose handover drives on takes over at speed (:mod:`wbmp.run.replan`,
+        docs/take-over.md): the new motion starts from the moving state, no stop;
+        it stops and plans from rest when that fails. False (default): it always stops.
 
     Returns
     -------
@@ -330,7 +335,7 @@ def run(
     t_wall = time.perf_counter()
     # one-off set-up, as a robot's start-up: the NLP of every knot count and the solvers of
     # a replan's rounds (else the first replan with a new knot count pays ~0.1-0.3 s)
-    planner.prepare(problem, replans=True)
+    planner.prepare(problem, replans=True, take_over=take_over)
     # the planner decides from the map only: the run's world has no ground truth
     world = dataclasses.replace(build_world(problem, robot, progress=progress), primitives=[])
     _hit_dominant(world.grid)
@@ -430,6 +435,7 @@ def run(
             traj.qd[h],
             stop=hand.stop,
             index=index,
+            take_over=take_over and hand.drive_on_s > 0.0,
         )
         # docs/design.md §4.1: from the frame that revealed the change (its fusion and the check
         # included) to the new motion being ready
@@ -458,6 +464,8 @@ def run(
                 message += f"; then {len(TRIES)} tries at rest ({', '.join(t.name for t in TRIES)})"
                 break
             k = next_frame(float(traj.t[-1] - new.trajectory.duration), period)
+        if new.metrics.extra.get("take_over") == "at_speed":
+            result.replans[-1].action = "took_over_at_speed"
         current = new
     result.trajectory = traj
     result.world = world

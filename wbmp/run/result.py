@@ -21,10 +21,11 @@ class ReplanRecord:
     ``stages`` (s, wall clock): ``fuse`` and ``check`` of the frame that revealed the
     change, the planner's stages (``map``, ``goal``, ``seed``, ``optimise``,
     ``time_parameterise``, ``verify``) and ``other`` (braking, stitching, the rest).
-    ``action``: what the run did with the answer (``taken``; ``kept_old``: a failed
-    replan left the still valid old motion going on; ``stopped``: it failed, the robot
-    stopped and the tries at rest began; ``failed``: a try at rest failed; ``ended``:
-    the last try failed and the run ended with it)
+    ``action``: what the run did with the answer (``taken``; ``took_over_at_speed``:
+    taken, the new motion starting from the moving state, no stop, docs/take-over.md;
+    ``kept_old``: a failed replan left the still valid old motion going on; ``stopped``:
+    it failed, the robot stopped and the tries at rest began; ``failed``: a try at rest
+    failed; ``ended``: the last try failed and the run ended with it)
     and ``tried``: the recovery try it was (``""``: a replan on a trigger; ``"look"``: the
     replan after a look, :mod:`wbmp.run.look`; see :mod:`wbmp.run.recovery`).
     """
@@ -48,6 +49,7 @@ class ReplanRecord:
             "brake_time_s": float(extra.get("brake_time_s", 0.0)),
             "drive_on_s": float(extra.get("drive_on_s", 0.0)),
             "warm_start": str(extra.get("warm_start", "")),
+            "take_over": str(extra.get("take_over", "")),
             "stages_s": {k: float(v) for k, v in self.stages.items()},
             "action": self.action,
             "tried": self.tried,

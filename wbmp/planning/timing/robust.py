@@ -40,7 +40,9 @@ def snap_still_joints(Q, tol: float = 1e-5) -> np.ndarray:
     return Q
 
 
-def time_parameterise_robust(Q, limits, robot, sample_dt: float, backend: str = "reach"):
+def time_parameterise_robust(
+    Q, limits, robot, sample_dt: float, backend: str = "reach", qd_start=None
+):
     """TOPP-RA timing of knots Q (K, 9) with still joints snapped.
 
     ``backend`` ``"reach"`` (default): the NumPy reachability solver, every spline piece of
@@ -55,11 +57,19 @@ def time_parameterise_robust(Q, limits, robot, sample_dt: float, backend: str = 
     a sampled Reeds–Shepp curve) would get a uniform grid that misses the acceleration
     peaks at its breakpoints (q″ of the C¹ path jumps there), so its grid keeps them all.
 
+    ``qd_start`` (9,) or None: a start velocity (a motion taking over at speed,
+    :func:`~wbmp.planning.timing.topp.time_parameterise`): the reach backend only, no
+    toppra retry (toppra starts at rest).
+
     Returns
     -------
     wbmp.planning.timing.topp.TimingResult
     """
     Q = snap_still_joints(Q)
+    if qd_start is not None and np.abs(np.asarray(qd_start, float)).max() > 0.0:
+        return time_parameterise(
+            Q, limits, half_track=robot.half_track, sample_dt=sample_dt, qd_start=qd_start
+        )
     if backend == "reach":
         timed = time_parameterise(
             Q, limits, half_track=robot.half_track, sample_dt=sample_dt, backend="reach"
