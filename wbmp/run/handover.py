@@ -19,12 +19,15 @@ velocity, so a run does not blend into the new motion at speed.
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 
 import numpy as np
 
 from wbmp.run.braking import brake_along
 from wbmp.run.stitch import sample_index
+
+log = logging.getLogger("wbmp")
 
 #: longest drive on the old motion after a trigger, s (about a replan's latency)
 DRIVE_ON = 0.5
@@ -83,16 +86,23 @@ def handover(check, traj, i: int, t_collide: float, limits, dt: float) -> Handov
     if j <= i or np.abs(traj.qd[j]).max() < 1e-9:
         return Handover(i, 0.0)
     if t_collide - float(traj.t[j]) - stop_time_bound(traj, j, limits) < DRIVE_ON_MARGIN:
+        log.debug("handover: brake at once (collision at %.2f s, too soon)", t_collide)
         return Handover(i, 0.0)  # no room, whatever the stop (saves computing it)
     stop = brake_along(traj, j, limits, dt)
     t_stop = float(traj.t[j]) + dt * (len(stop["q"]) - 1)
     if t_collide - t_stop < DRIVE_ON_MARGIN:
+        log.debug(
+            "handover: brake at once (the stop ends %.2f s before the collision)",
+            t_collide - t_stop,
+        )
         return Handover(i, 0.0)
     path = np.vstack([traj.q[i : j + 1], stop["q"]])
     if check.clearances(path)[0].min() < DRIVE_ON_CLEARANCE:
+        log.debug("handover: brake at once (the drive on or its stop is not clear)")
         return Handover(i, 0.0)
     now = brake_along(traj, i, limits, dt)
     ends = check.clearances(np.vstack([now["q"][-1], stop["q"][-1]]))[0]
     if ends[1] < ends[0]:
+        log.debug("handover: brake at once (tighter rest %.3f < %.3f m)", ends[1], ends[0])
         return Handover(i, 0.0, now)  # it would stop somewhere tighter: less room to replan
     return Handover(j, float(traj.t[j]) - t_i, stop)
