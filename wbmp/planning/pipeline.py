@@ -329,7 +329,7 @@ def optimise(att: Attempt, seed, prefix=None, end_clearance=None):
     ensure_nlp(att.robot, len(seed), att.options.trajopt.compiled, clock)
     with clock.stage("optimise", "trajectory optimisation (IPOPT)"):
         opt = TrajectoryOptimiser(
-            att.ctx, len(seed), att.options.trajopt, start_velocity=att.qd_start
+            att.ctx, len(seed), att.options.trajopt, start_velocity=att.qd_start, limits=att.limits
         )
         res = opt.solve(
             seed,
@@ -369,7 +369,9 @@ def refine(att: Attempt, Q, sol: Solution, end_clearance=None) -> Solution:
     )
     clock = att.clock
     with clock.stage("optimise", "trajectory optimisation (IPOPT), more clearance"):
-        opt = TrajectoryOptimiser(att.ctx, len(Q), att.options.trajopt, start_velocity=att.qd_start)
+        opt = TrajectoryOptimiser(
+            att.ctx, len(Q), att.options.trajopt, start_velocity=att.qd_start, limits=att.limits
+        )
         res = opt.solve(Q, att.goal, end_clearance=end, budget=att.iterations)
     if not res.ok:
         return sol

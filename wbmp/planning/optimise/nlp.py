@@ -255,9 +255,10 @@ class CompiledNlp:
         return self._variants[key]
 
     # ----------------------------------------------------------------- solve
-    def bounds(self, goal, relax=None, tangent_on: bool = False):
+    def bounds(self, goal, relax=None, tangent_step=None):
         """Constraint bounds (lbg, ubg) for a goal (position/rotation/base may be None);
-        ``tangent_on``: the start-tangent rows held (else free, when the NLP has them)."""
+        ``tangent_step``: the start-tangent rows held, each segment at least this long
+        along the start direction (None: free, when the NLP has them)."""
         lbg = np.zeros(self.ng)
         ubg = np.full(self.ng, np.inf)
         ns = self.point.n_map
@@ -270,7 +271,9 @@ class CompiledNlp:
         ubg[a:b] = 0.0
         a, o = self.tangent_rows
         if self.n_tangent:
-            lbg[a:o], ubg[a:o] = tangent.bounds(tangent_on)
+            lbg[a:o], ubg[a:o] = tangent.bounds(
+                tangent_step is not None, tangent.MIN_STEP if tangent_step is None else tangent_step
+            )
         if goal.position is None:
             lbg[o : o + 3], ubg[o : o + 3] = -np.inf, np.inf
         else:

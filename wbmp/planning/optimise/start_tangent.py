@@ -17,7 +17,10 @@ whole chord)
 
 is parallel to ``w = (v0, ω0, q̇0_arm)`` (``v0`` the forward speed) with a positive
 scale: ``B a_k = 0`` (``B`` (7, 8) an orthonormal basis of ``w``'s complement) and
-``ŵ · a_k >= MIN_STEP``. The first two segments are then one circular arc of the
+``ŵ · a_k >= λ_min`` (:func:`min_step`: together the two segments are at least as
+long as a stop along ``ŵ`` within the acceleration limits, else the optimiser may
+make them vanishingly short and turn at once, which no timing can follow from speed).
+The first two segments are then one circular arc of the
 curvature ``ω0 / v0`` with the arm moving in proportion, consistent with the
 midpoint non-holonomic rows, and the timing path's start tangent is ``q̇0``'s
 direction exactly (both PCHIP slopes are ``ŵ`` over the segments' common length
@@ -41,6 +44,8 @@ ROWS = SEGMENTS * 8
 PARAMS = 7 * 8 + 8
 #: smallest step (m and rad, along ŵ) of each held segment: the path leaves the start
 MIN_STEP = 1e-3
+#: the held segments together are this many times a stop's length along ŵ (:func:`min_step`)
+STOP_FACTOR = 1.2
 #: a start velocity whose (v, ω, arm) norm is below this (SI) counts as rest (no constraint)
 REST_SPEED = 1e-6
 #: largest relative residual |B a_k| / |a_k| of an accepted solution
@@ -100,12 +105,30 @@ def parameters(q0, qd0) -> np.ndarray:
     return np.concatenate([vt[1:].ravel(), w])
 
 
-def bounds(on: bool) -> tuple[np.ndarray, np.ndarray]:
-    """Lower and upper bounds (:data:`ROWS`,) of the rows: held when ``on``, else free."""
+def min_step(q0, qd0, limits=None) -> float:
+    """Smallest step ``λ_min`` (along ŵ) of each held segment from ``q0`` at ``qd0`` (9,):
+    :data:`MIN_STEP`, or half of :data:`STOP_FACTOR` times the length of a stop along ŵ
+    (each of ``v``, ``ω`` and the arm joints braking at its acceleration limit of
+    ``limits``, a :class:`~wbmp.robot.limits.RobotLimits`, needs ``|w| |w_j| / (2 a_j)``)
+    when that is longer; :data:`MIN_STEP` without ``limits``."""
+    w = direction(q0, qd0)
+    if w is None or limits is None:
+        return MIN_STEP
+    q0, qd0 = np.asarray(q0, float), np.asarray(qd0, float)
+    th = q0[2]
+    speed = np.r_[np.cos(th) * qd0[0] + np.sin(th) * qd0[1], qd0[2], qd0[3:]]
+    acc = np.r_[limits.base_accel, limits.base_yaw_accel, np.asarray(limits.arm_accel, float)]
+    stop = float(np.linalg.norm(speed) * np.max(np.abs(speed) / (2.0 * acc)))
+    return max(MIN_STEP, 0.5 * STOP_FACTOR * stop)
+
+
+def bounds(on: bool, step: float = MIN_STEP) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper bounds (:data:`ROWS`,) of the rows: held when ``on`` (each segment
+    at least ``step`` along ŵ), else free."""
     if not on:
         return np.full(ROWS, -np.inf), np.full(ROWS, np.inf)
     lo, hi = np.zeros(ROWS), np.zeros(ROWS)
-    lo[7::8], hi[7::8] = MIN_STEP, np.inf
+    lo[7::8], hi[7::8] = step, np.inf
     return lo, hi
 
 

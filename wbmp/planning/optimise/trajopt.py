@@ -178,7 +178,10 @@ class TrajectoryOptimiser:
     ``start_velocity`` (9,) or None: the velocity (SI) of the start state; when it is
     not at rest (:func:`wbmp.planning.optimise.start_tangent.direction`), the first two
     segments leave the start along it (:mod:`wbmp.planning.optimise.start_tangent`, the
-    ``"ipopt"`` backend only). None or zero: exactly the problem without it.
+    ``"ipopt"`` backend only); ``limits`` (:class:`~wbmp.robot.limits.RobotLimits`, None:
+    the robot's) sets how long those segments are at least
+    (:func:`~wbmp.planning.optimise.start_tangent.min_step`). None or zero: exactly the
+    problem without it.
     """
 
     def __init__(
@@ -187,6 +190,7 @@ class TrajectoryOptimiser:
         n_knots: int,
         opts: TrajoptOptions | None = None,
         start_velocity=None,
+        limits=None,
     ):
         self.ctx, self.N = ctx, int(n_knots)
         self.opts = opts or TrajoptOptions()
@@ -195,6 +199,7 @@ class TrajectoryOptimiser:
             raise ValueError(f"start_velocity must have shape (9,), got {qd0.shape}")
         #: the start velocity held by the start-tangent rows (None: not held)
         self.start_velocity = qd0 if qd0 is not None and np.abs(qd0).max() > 0.0 else None
+        self.limits = limits if limits is not None else ctx.robot.limits
         held = self.start_velocity is not None
         if held and self.opts.backend != "ipopt":
             raise ValueError("a start velocity needs TrajoptOptions.backend 'ipopt'")
@@ -254,7 +259,8 @@ class TrajectoryOptimiser:
         qd0 = self.start_velocity
         held = qd0 is not None and tangent.direction(seed[0], qd0) is not None
         tan_p = tangent.parameters(seed[0], qd0) if self.nlp.start_tangent else None
-        lbg, ubg = self.nlp.bounds(goal, relax, tangent_on=held)
+        step = tangent.min_step(seed[0], qd0, self.limits) if held else None
+        lbg, ubg = self.nlp.bounds(goal, relax, tangent_step=step)
         iters, status, viol, solve_t = 0, "not_run", np.inf, 0.0
         mu, margin = 0.0, self.opts.linearisation_margin
         sol, fields, best = None, FieldData.at(self.ctx, Q), np.inf
