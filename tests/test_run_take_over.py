@@ -1,0 +1,80 @@
+"""A run takes over at speed (issue 22, item 4; docs/take-over.md).
+
+On the bundled problems/bench_dynamic/dyn_1_025.yaml a box appears on the route while
+the robot drives, and the first replan's handover drives on (real Kinect frames,
+fusion, IPOPT, TOPP-RA, coal). With ``take_over=True`` the new motion starts from the
+moving state at the handover: the commanded motion does not stop there (its speed
+stays above zero across the join), its velocity changes across the join within the
+acceleration limits times the sample period, and the run reaches the goal with no
+contact, as the judge (``wbmp verify``) finds. Without it the same replan stops.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from wbmp.judge import judge
+from wbmp.robot import load_robot
+from wbmp.run import run
+
+ROOT = Path(__file__).resolve().parents[1]
+PROBLEM = ROOT / "problems" / "bench_dynamic" / "dyn_1_025.yaml"
+
+
+@pytest.fixture(scope="module")
+def taken():
+    return run(PROBLEM, take_over=True)
+
+
+def _speed(traj) -> np.ndarray:
+    """Forward speed of the base (m/s) at each sample."""
+    th = traj.q[:, 2]
+    return np.cos(th) * traj.qd[:, 0] + np.sin(th) * traj.qd[:, 1]
+
+
+def test_the_new_motion_takes_over_at_speed_without_a_stop(taken):
+    r = taken
+    assert r.status == "solved", r.message
+    first = r.replans[0]
+    assert first.action == "took_over_at_speed"
+    assert first.to_dict()["take_over"] == "at_speed"
+    assert first.to_dict()["brake_time_s"] == 0.0
+    tr = r.trajectory
+    dt = float(tr.t[1] - tr.t[0])
+    h = int(round(first.t / dt))
+    assert abs(tr.t[h] - first.t) < 1e-9
+    # moving across the join: no sample within 0.3 s of it at rest
+    window = slice(h - 30, h + 31)
+    assert np.abs(_speed(tr)[window]).min() > 0.05
+    assert np.linalg.norm(tr.qd[window], axis=1).min() > 0.05
+    # the velocity changes across the join within a_max x dt (+1 %)
+    problem = r.problem
+    limits = problem.options.limits.apply(load_robot(problem.robot_path).limits)
+    jump = np.abs(tr.qd[h] - tr.qd[h - 1])
+    assert jump[3:].max() <= 1.01 * max(limits.arm_accel) * dt
+    v = _speed(tr)
+    assert abs(v[h] - v[h - 1]) <= 1.01 * limits.base_accel * dt
+    assert abs(tr.qd[h, 2] - tr.qd[h - 1, 2]) <= 1.01 * limits.base_yaw_accel * dt
+    # the position follows the velocity across the join (trapezoid)
+    step = tr.q[h] - tr.q[h - 1] - 0.5 * (tr.qd[h] + tr.qd[h - 1]) * dt
+    assert np.abs(step).max() < 1e-3
+
+
+def test_the_run_reaches_the_goal_with_no_contact(taken):
+    verdict = judge(taken.problem, json.loads(taken.to_json()))
+    assert verdict.ok, verdict.lines()
+    assert verdict.safe
+
+
+def test_without_take_over_the_same_replan_stops():
+    r = run(PROBLEM)
+    first = r.replans[0]
+    assert first.action == "taken" and first.to_dict()["brake_time_s"] > 0.0
+    tr = r.trajectory
+    h = int(round(first.t / float(tr.t[1] - tr.t[0])))
+    stop = h + int(round(first.to_dict()["brake_time_s"] / 0.01))
+    assert np.linalg.norm(tr.qd[stop]) < 1e-9  # at rest where the stop ends
