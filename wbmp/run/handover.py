@@ -11,10 +11,11 @@ ends, and the robot comes to rest where the map leaves it at least as much room 
 where braking at once would (a tighter spot made a replan of dyn_1_001 find no way
 out). Otherwise it brakes at once (the handover is the trigger).
 
-The new motion still starts at rest. The timing stage can take over at speed
-(``time_parameterise(qd_start=...)``, a start velocity along the path's tangent), but
-the optimiser does not yet hold the new path's start tangent to the moving state's
-velocity, so a run does not blend into the new motion at speed.
+By default the new motion starts at rest. A run that takes over at speed
+(``run(..., take_over=True)``, docs/take-over.md) starts it from the moving state at a
+drive-on handover instead (:func:`wbmp.run.replan.at_speed`), the stop being only its
+fallback. A handover that brakes at once never takes over at speed (the new motion
+could not be ready at the state the robot is in when the change is seen).
 """
 
 from __future__ import annotations
@@ -36,10 +37,6 @@ DRIVE_ON_CLEARANCE = 0.0
 #: the old motion's first collision is at least this long after the stop ends, s (braking
 #: at once on the bundled box_dropped problem leaves 0.12 s)
 DRIVE_ON_MARGIN = 0.5
-#: a run taking over at speed (docs/take-over.md) also tries this shorter drive on and
-#: margin (s) when the one above is refused: the new motion starts there, moving, and the
-#: stop from there (which these rules keep clear) is only its fallback
-TAKE_OVER_LEAD = (0.25, 0.25)
 
 
 @dataclass(frozen=True)
@@ -82,50 +79,31 @@ def stop_time_bound(traj, j: int, limits) -> float:
     return float((speeds / amax).max())
 
 
-def _drive_on(check, traj, i: int, t_collide: float, limits, dt: float, lead, margin, now):
-    """The handover ``lead`` s after sample ``i`` when its rules hold (see the module
-    docstring; ``margin``: s between the stop's end and the first collision), else None.
-    ``now``: ``[stop]`` from ``i`` once computed (a list, filled on first use)."""
+def handover(check, traj, i: int, t_collide: float, limits, dt: float) -> Handover:
+    """The sample where braking begins after a trigger at sample ``i`` (see the module
+    docstring); ``t_collide`` is the old motion's first collision time, s."""
     t_i = float(traj.t[i])
-    j = sample_index(traj, t_i + lead)
+    j = sample_index(traj, t_i + DRIVE_ON)
     if j <= i or np.abs(traj.qd[j]).max() < 1e-9:
-        return None
-    if t_collide - float(traj.t[j]) - stop_time_bound(traj, j, limits) < margin:
-        log.debug("handover: no drive on %.2f s (collision at %.2f s, too soon)", lead, t_collide)
-        return None  # no room, whatever the stop (saves computing it)
+        return Handover(i, 0.0)
+    if t_collide - float(traj.t[j]) - stop_time_bound(traj, j, limits) < DRIVE_ON_MARGIN:
+        log.debug("handover: brake at once (collision at %.2f s, too soon)", t_collide)
+        return Handover(i, 0.0)  # no room, whatever the stop (saves computing it)
     stop = brake_along(traj, j, limits, dt)
     t_stop = float(traj.t[j]) + dt * (len(stop["q"]) - 1)
-    if t_collide - t_stop < margin:
+    if t_collide - t_stop < DRIVE_ON_MARGIN:
         log.debug(
-            "handover: no drive on %.2f s (its stop ends %.2f s before the collision)",
-            lead,
+            "handover: brake at once (the stop ends %.2f s before the collision)",
             t_collide - t_stop,
         )
-        return None
+        return Handover(i, 0.0)
     path = np.vstack([traj.q[i : j + 1], stop["q"]])
     if check.clearances(path)[0].min() < DRIVE_ON_CLEARANCE:
-        log.debug("handover: no drive on %.2f s (it or its stop is not clear)", lead)
-        return None
-    if not now:
-        now.append(brake_along(traj, i, limits, dt))
-    ends = check.clearances(np.vstack([now[0]["q"][-1], stop["q"][-1]]))[0]
-    if ends[1] < ends[0]:  # it would stop somewhere tighter: less room to replan
-        log.debug("handover: no drive on %.2f s (tighter rest %.3f < %.3f m)", lead, *ends[::-1])
-        return None
+        log.debug("handover: brake at once (the drive on or its stop is not clear)")
+        return Handover(i, 0.0)
+    now = brake_along(traj, i, limits, dt)
+    ends = check.clearances(np.vstack([now["q"][-1], stop["q"][-1]]))[0]
+    if ends[1] < ends[0]:
+        log.debug("handover: brake at once (tighter rest %.3f < %.3f m)", ends[1], ends[0])
+        return Handover(i, 0.0, now)  # it would stop somewhere tighter: less room to replan
     return Handover(j, float(traj.t[j]) - t_i, stop)
-
-
-def handover(check, traj, i: int, t_collide: float, limits, dt: float, leads=None) -> Handover:
-    """The sample where braking begins after a trigger at sample ``i`` (see the module
-    docstring); ``t_collide`` is the old motion's first collision time, s.
-
-    ``leads``: ``(drive on s, margin s)`` pairs tried in order (None: ``((DRIVE_ON,
-    DRIVE_ON_MARGIN),)``; a run taking over at speed adds :data:`TAKE_OVER_LEAD`); the
-    first whose rules hold is the handover, else it brakes at once.
-    """
-    now = []
-    for lead, margin in leads or ((DRIVE_ON, DRIVE_ON_MARGIN),):
-        hand = _drive_on(check, traj, i, t_collide, limits, dt, lead, margin, now)
-        if hand is not None:
-            return hand
-    return Handover(i, 0.0, now[0] if now else None)

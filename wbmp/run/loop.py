@@ -54,15 +54,7 @@ from wbmp.planning.index import WorldIndex
 from wbmp.planning.planner import Planner
 from wbmp.problem import load_problem
 from wbmp.run.braking import brake_along
-from wbmp.run.handover import (
-    DRIVE_ON,
-    DRIVE_ON_MARGIN,
-    TAKE_OVER_LEAD,
-    Handover,
-    first_collision,
-    handover,
-    stop_time_bound,
-)
+from wbmp.run.handover import Handover, first_collision, handover, stop_time_bound
 from wbmp.run.look import look_motion
 from wbmp.run.lookahead import LOOK_FRAMES, Lookahead, SensorReach
 from wbmp.run.motion_check import MotionCheck
@@ -330,8 +322,7 @@ def run(
     take_over : bool
         A replan whose handover drives on takes over at speed (:mod:`wbmp.run.replan`,
         docs/take-over.md): the new motion starts from the moving state, no stop;
-        it stops and plans from rest when that fails. The handover may then also drive
-        on for :data:`wbmp.run.handover.TAKE_OVER_LEAD`. False (default): it always stops.
+        it stops and plans from rest when that fails. False (default): it always stops.
 
     Returns
     -------
@@ -428,8 +419,7 @@ def run(
         triggers += 1
         hand = Handover(i, 0.0)
         if drive_on:
-            leads = ((DRIVE_ON, DRIVE_ON_MARGIN), TAKE_OVER_LEAD) if take_over else None
-            hand = handover(check, traj, i, min(t_first, t_deep), limits, dt, leads)
+            hand = handover(check, traj, i, min(t_first, t_deep), limits, dt)
         log.info("t = %.2f s: %s; replanning (driving on %.2f s)", tk, trigger, hand.drive_on_s)
         if progress is not None:
             progress("replan", None, f"t = {tk:.2f} s: {trigger}")
