@@ -7,6 +7,11 @@ moving state at the handover: the commanded motion does not stop there (its spee
 stays above zero across the join), its velocity changes across the join within the
 acceleration limits times the sample period, and the run reaches the goal with no
 contact, as the judge (``wbmp verify``) finds. Without it the same replan stops.
+
+A replan itself (on the static problems/bench/bench_s1_000.yaml, from a moving sample of
+its motion): at speed, the new motion starts at that sample's position and velocity;
+when the plan at speed fails (a start velocity with a sideways part no differential
+drive has, which the timing refuses), it stops along the old path and plans from rest.
 """
 
 from __future__ import annotations
@@ -18,8 +23,11 @@ import numpy as np
 import pytest
 
 from wbmp.judge import judge
+from wbmp.planning.planner import Planner
+from wbmp.problem import load_problem
 from wbmp.robot import load_robot
 from wbmp.run import run
+from wbmp.run.replan import replan
 
 ROOT = Path(__file__).resolve().parents[1]
 PROBLEM = ROOT / "problems" / "bench_dynamic" / "dyn_1_025.yaml"
@@ -78,3 +86,42 @@ def test_without_take_over_the_same_replan_stops():
     h = int(round(first.t / float(tr.t[1] - tr.t[0])))
     stop = h + int(round(first.to_dict()["brake_time_s"] / 0.01))
     assert np.linalg.norm(tr.qd[stop]) < 1e-9  # at rest where the stop ends
+
+
+@pytest.fixture(scope="module")
+def planned():
+    """A planner and its motion on a static bench problem (nothing changes in its map)."""
+    planner = Planner()
+    sol = planner.plan(load_problem(ROOT / "problems" / "bench" / "bench_s1_000.yaml"))
+    assert sol.success
+    return planner, sol
+
+
+def test_a_replan_at_speed_starts_at_the_moving_state(planned):
+    planner, sol = planned
+    tr = sol.trajectory
+    h = int(0.35 * len(tr.t))
+    assert np.linalg.norm(tr.qd[h]) > 0.1
+    new = replan(planner, sol, sol.world, float(tr.t[h]), tr.q[h], tr.qd[h], take_over=True)
+    assert new.success, new.message
+    assert new.metrics.extra["take_over"] == "at_speed"
+    np.testing.assert_allclose(new.trajectory.q[0], tr.q[h], atol=1e-9)
+    assert np.abs(new.trajectory.qd[0] - tr.qd[h]).max() < 1e-3  # no jump, no stop
+    assert np.linalg.norm(new.trajectory.qd[:30], axis=1).min() > 0.05
+    assert np.abs(new.trajectory.qd[-1]).max() == 0.0
+
+
+def test_a_failed_plan_at_speed_falls_back_to_the_stop(planned):
+    planner, sol = planned
+    tr = sol.trajectory
+    h = int(0.35 * len(tr.t))
+    qd = tr.qd[h].copy()
+    th = tr.q[h, 2]
+    qd[:2] += 0.2 * np.array([-np.sin(th), np.cos(th)])  # sideways: no diff-drive path leaves so
+    new = replan(planner, sol, sol.world, float(tr.t[h]), tr.q[h], qd, take_over=True)
+    assert new.metrics.extra["take_over"] == "stopped"
+    assert "tangent" in new.metrics.extra["take_over_failed"]
+    assert new.success, new.message  # from rest, after the stop along the old path
+    assert new.metrics.extra["brake_time_s"] > 0.0
+    k = int(round(new.metrics.extra["brake_time_s"] / 0.01))
+    assert np.linalg.norm(new.trajectory.qd[k]) < 1e-9
