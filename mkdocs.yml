@@ -82,6 +82,7 @@ nav:
       - Robot model: stages/robot.md
   - Sensing in partly seen rooms: sensing.md
   - Replanning policy: replanning.md
+  - Taking over at speed: take-over.md
   - The run page: run-page.md
   - Optimiser back-ends: optimiser.md
   - Performance (maps, sensing): performance.md
