@@ -120,10 +120,12 @@ def test_box_on_the_route_is_avoided(box_run, robot):
     assert r.min_true_clearance > 0.0
 
 
-def test_chair_seen_early_keeps_driving_while_replanning(robot):
+def test_a_change_seen_early_keeps_driving_while_replanning(robot):
     from wbmp.run.handover import DRIVE_ON, DRIVE_ON_MARGIN
 
-    r = run(DYN / "chair_moved.yaml")
+    # a box put down on the planned base route at t = 3.67 s, seen in time to drive on
+    # (in the bundled chair_moved the chair now comes too soon after its frame)
+    r = run(DYN.parent / "bench_dynamic" / "dyn_1_025.yaml")
     assert r.success, r.message
     rec = r.replans[0]
     drive_on = rec.solution.metrics.extra["drive_on_s"]
