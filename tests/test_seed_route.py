@@ -141,3 +141,31 @@ def test_long_drive_is_a_base_only_part_then_a_whole_body_window(house, robot):
     # a short drive is one whole-body seed
     prefix, seed = plan_seed_split(house, qs, robot.home(np.array([-3.07, -1.02, 0.0])), None)
     assert prefix is None and len(seed) == 30
+
+
+def test_knots_resampled_along_arcs_stay_on_the_drive():
+    from wbmp.planning.pipeline import denser_knots
+    from wbmp.planning.seed.knots import KNOT_COUNTS, resample_arcs
+
+    # a quarter circle of radius 2 m (forwards, turning left), then 1 m straight back
+    th = np.linspace(0.0, np.pi / 2, 6)
+    arc = np.column_stack([2 * np.sin(th), 2 * (1 - np.cos(th)), th])
+    back = np.array([[2.0, 2.0 - 0.5 * i, np.pi / 2] for i in range(1, 3)])
+    base = np.vstack([arc, back])
+    Q = np.hstack([base, np.linspace(0, 1, len(base))[:, None] * np.ones((1, 6))])
+    R = resample_arcs(Q, 25)
+    assert R.shape == (25, 9)
+    np.testing.assert_allclose(R[[0, -1]], Q[[0, -1]])
+    on_arc = R[:, 0] < 2.0 - 1e-9  # before the straight part (x = 2 m)
+    # the new knots lie on the circle, at the heading of its tangent
+    np.testing.assert_allclose(np.hypot(R[on_arc, 0], R[on_arc, 1] - 2.0), 2.0, atol=1e-9)
+    np.testing.assert_allclose(np.sin(R[on_arc, 2]), R[on_arc, 0] / 2.0, atol=1e-9)
+    # every new interval within one old one is an arc (no chord part across its mid
+    # heading); the one across the change from turning forwards to driving back, nearly
+    d = np.diff(R[:, :3], axis=0)
+    mid = R[:-1, 2] + 0.5 * d[:, 2]
+    lateral = np.sort(np.abs(-np.sin(mid) * d[:, 0] + np.cos(mid) * d[:, 1]))
+    assert lateral[-2] < 1e-9 and lateral[-1] < 5e-3
+    assert np.all(np.diff(R[:, 3]) >= -1e-12)  # the arm moves on monotonically
+    assert denser_knots(KNOT_COUNTS[0]) == KNOT_COUNTS[1]
+    assert denser_knots(KNOT_COUNTS[-1]) is None

@@ -48,6 +48,7 @@ from wbmp.planning.replan import (
     WarmStart,
 )
 from wbmp.planning.replan import old_goal as warm_old_goal
+from wbmp.planning.seed.knots import KNOT_COUNTS, resample_arcs
 from wbmp.planning.seed.passage import unreachable_reason
 from wbmp.planning.seed.plan import plan_seed_split
 from wbmp.planning.verify.coal_check import MotionVerifier
@@ -354,28 +355,47 @@ def optimise(att: Attempt, seed, prefix=None, end_clearance=None):
 
 
 def refine(att: Attempt, Q, sol: Solution, end_clearance=None) -> Solution:
-    """One more optimisation from ``Q`` with the clearance raised by the contact found
-    between evaluation points by the exact check (spheres are constrained only at knots
-    and midpoints); ``end_clearance`` (final approach) raised as much."""
+    """Another optimisation after the exact check found a contact between evaluation points
+    (spheres are constrained only at knots and midpoints): first from ``Q`` resampled to
+    the next knot count (:func:`denser_knots`: the contact lies where the knots are too
+    sparse), at the same clearance; then, if that gives no clear motion, from ``Q`` with
+    the clearance raised by the contact found (``end_clearance``, the final approach's,
+    raised as much)."""
+    n = denser_knots(len(Q))
+    if n is not None:
+        log.debug("re-optimising on %d knots after %.3f m of contact", n, sol.penetration)
+        ensure_nlp(att.robot, n, att.options.trajopt.compiled, att.clock)
+        out = _reoptimise(att, resample_arcs(Q, n), end_clearance, "more knots")
+        if out is not None and out.success:
+            return out
     more = sol.penetration + 0.02
-    att = dataclasses.replace(
+    raised = dataclasses.replace(
         att, ctx=dataclasses.replace(att.ctx, clearance=att.ctx.clearance + more)
     )
     end = None if end_clearance is None else end_clearance + more
     log.debug(
         "re-optimising with clearance %.3f m after %.3f m of contact",
-        att.ctx.clearance,
+        raised.ctx.clearance,
         sol.penetration,
     )
-    clock = att.clock
-    with clock.stage("optimise", "trajectory optimisation (IPOPT), more clearance"):
+    out = _reoptimise(raised, Q, end, "more clearance")
+    return sol if out is None else out
+
+
+def denser_knots(n: int) -> int | None:
+    """The knot count after ``n`` in :data:`~wbmp.planning.seed.knots.KNOT_COUNTS`, or None."""
+    more = [k for k in KNOT_COUNTS if k > n]
+    return min(more) if more else None
+
+
+def _reoptimise(att: Attempt, Q, end_clearance, why: str) -> Solution | None:
+    """The optimisation from ``Q`` (N, 9) and :func:`finish`, or None when it fails."""
+    with att.clock.stage("optimise", f"trajectory optimisation (IPOPT), {why}"):
         opt = TrajectoryOptimiser(
             att.ctx, len(Q), att.options.trajopt, start_velocity=att.qd_start, limits=att.limits
         )
-        res = opt.solve(Q, att.goal, end_clearance=end, budget=att.iterations)
-    if not res.ok:
-        return sol
-    return finish(att, res.Q)
+        res = opt.solve(Q, att.goal, end_clearance=end_clearance, budget=att.iterations)
+    return finish(att, res.Q) if res.ok else None
 
 
 def finish(att: Attempt, Q) -> Solution:
