@@ -457,11 +457,17 @@ def _world_text(w: WorldSpec) -> list[str]:
     return [
         f"world     {ext[0]:g} × {ext[1]:g} × {ext[2]:g} m from {_fmt(lo)} at "
         f"{w.resolution:g} m ({cells[0]} × {cells[1]} × {cells[2]} voxels); "
-        f"unseen voxels count as {w.unknown}",
+        f"unseen voxels count as {_unknown_text(w.unknown)}",
         f"          obstacles: {obstacles}; occupancy map: {omap}",
         f"          depth frames: {len(w.depth_frames)}; point clouds: {len(w.point_clouds)}; "
         f"sensing: {sensing}",
     ] + _rosbag_text(w)
+
+
+def _unknown_text(mode: str) -> str:
+    if mode == "observe":
+        return "free (observe: the arm's final approach only in observed space)"
+    return mode
 
 
 def _rosbag_text(w: WorldSpec) -> list[str]:

@@ -43,7 +43,7 @@ from wbmp.perception.rosbag import iter_bag_frames
 from wbmp.perception.rosmap import extrude_into, read_map
 from wbmp.perception.sdf import SignedDistanceField
 from wbmp.perception.simulate import render_depth
-from wbmp.perception.world_map import FLOOR_HEIGHT, World, sdf_mask, voxelise
+from wbmp.perception.world_map import FLOOR_HEIGHT, World, sdf_mask, unknown_as, voxelise
 from wbmp.transforms import pose_wxyz_to_matrix
 
 log = logging.getLogger("wbmp")
@@ -194,7 +194,7 @@ def build_world(
     timings["data_files"] = time.perf_counter() - t
     t = time.perf_counter()
     sdf = SignedDistanceField.from_occupancy(
-        sdf_mask(grid, w.unknown), grid.origin, grid.resolution
+        sdf_mask(grid, unknown_as(w.unknown)), grid.origin, grid.resolution
     )
     timings["sdf"] = time.perf_counter() - t
     timings["total"] = time.perf_counter() - t_all
@@ -202,5 +202,13 @@ def build_world(
         log.info("world %s built in %.3f s: %s", grid.shape, timings["total"], grid.counts())
     wall = w.wall_height if w.occupancy_map is not None else None
     return World(
-        grid.bounds, grid.resolution, grid, sdf, prims, clouds, timings, w.unknown, wall_height=wall
+        grid.bounds,
+        grid.resolution,
+        grid,
+        sdf,
+        prims,
+        clouds,
+        timings,
+        unknown_as(w.unknown),
+        wall_height=wall,
     )

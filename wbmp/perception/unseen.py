@@ -114,6 +114,36 @@ def _box_voxels(grid, pose, box_lo, box_hi, dilate) -> np.ndarray:
     return idx[inside]
 
 
+def _inside_flat(grid, idx) -> np.ndarray:
+    """Flat indices (unique) of voxel indices ``idx`` (N, 3) inside the grid, above the
+    floor layer."""
+    ok = np.all((idx >= 0) & (idx < np.array(grid.shape)), axis=1)
+    idx = idx[ok]
+    idx = idx[grid.origin[2] + (idx[:, 2] + 0.5) * grid.resolution >= FLOOR_HEIGHT]
+    return np.unique(np.ravel_multi_index(tuple(idx.T), grid.shape))
+
+
+def arm_spheres(robot) -> np.ndarray:
+    """Bool (S,): the collision spheres that move with the arm's joints (not the column,
+    mast or Kinect, fixed on the base)."""
+    q = robot.home(np.zeros(3))
+    moved = q.copy()
+    moved[3:] += 0.3
+    d = np.linalg.norm(robot.sphere_centres(moved) - robot.sphere_centres(q), axis=1)
+    return d > 1e-6
+
+
+def arm_voxels(grid, robot, q, mask, dilate=None) -> np.ndarray:
+    """Flat indices (unique) of the voxels the spheres ``mask`` (S,) bool (e.g.
+    :func:`arm_spheres`) reach at ``q`` (9,), floor layer and outside the grid left out
+    (``dilate`` as :func:`body_voxels`)."""
+    d = 0.5 * grid.resolution if dilate is None else float(dilate)
+    centres = np.asarray(robot.sphere_centres(np.asarray(q, float)), float)[mask]
+    if not len(centres):
+        return np.zeros(0, np.int64)
+    return _inside_flat(grid, _sphere_voxels(grid, centres, robot.sphere_radii[mask], d))
+
+
 def body_voxels(grid, robot, q, dilate=None) -> np.ndarray:
     """Flat indices (unique) of the grid voxels the robot's body at ``q`` (9,) reaches,
     floor layer and voxels outside the grid left out.
@@ -128,10 +158,7 @@ def body_voxels(grid, robot, q, dilate=None) -> np.ndarray:
             _box_voxels(grid, q[:3], *robot.base_box, d),
         ]
     )
-    ok = np.all((idx >= 0) & (idx < np.array(grid.shape)), axis=1)
-    idx = idx[ok]
-    idx = idx[grid.origin[2] + (idx[:, 2] + 0.5) * grid.resolution >= FLOOR_HEIGHT]
-    return np.unique(np.ravel_multi_index(tuple(idx.T), grid.shape))
+    return _inside_flat(grid, idx)
 
 
 def unseen_swept(grid, robot, t, Q, stride: int = 2) -> UnseenReport:

@@ -107,6 +107,18 @@ def _upright(prim) -> bool:
     return kind in ("Box", "Cylinder") and R[2, 0] == R[2, 1] == R[0, 2] == R[1, 2] == 0.0
 
 
+#: how a problem may count unseen voxels (``world.unknown``): ``observe`` plans through them
+#: as ``free`` does, and keeps the arm's final approach in observed space
+#: (:mod:`wbmp.planning.seed.observe`)
+UNKNOWN_MODES = ("free", "occupied", "observe")
+
+
+def unknown_as(mode: str) -> str:
+    """How the map counts unseen voxels (``"free"`` or ``"occupied"``) for the problem's
+    ``world.unknown`` ``mode`` (one of :data:`UNKNOWN_MODES`)."""
+    return "free" if mode == "observe" else mode
+
+
 def sdf_mask(
     grid: OccupancyGrid, unknown_as="free", floor_height=FLOOR_HEIGHT, xy=None
 ) -> np.ndarray:

@@ -48,9 +48,11 @@ from wbmp.planning.replan import (
     WarmStart,
 )
 from wbmp.planning.replan import old_goal as warm_old_goal
+from wbmp.planning.seed.observe import choose_view
 from wbmp.planning.seed.passage import unreachable_reason
 from wbmp.planning.seed.plan import plan_seed_split
 from wbmp.planning.verify.coal_check import MotionVerifier
+from wbmp.planning.verify.observe_report import add_observe_report
 from wbmp.robot.limits import RobotLimits
 from wbmp.solution import Solution, Status
 from wbmp.transforms import quat_wxyz_to_matrix
@@ -99,6 +101,9 @@ class Attempt:
     iterations : CountBudget
         IPOPT iterations left for the request's optimisations together
         (``options.trajopt.request_iterations``, None: :data:`PLAN_ITERATIONS`).
+    world : wbmp.perception.World or None
+        The map (its occupancy grid: what the sensors observed, for
+        ``world.unknown: observe``).
     """
 
     problem: object
@@ -111,6 +116,7 @@ class Attempt:
     clock: StageClock
     budget: CountBudget = field(default_factory=CountBudget)
     iterations: CountBudget = field(default_factory=lambda: CountBudget(unit=IPOPT_UNIT))
+    world: object = None
 
     @property
     def robot(self):
@@ -149,7 +155,17 @@ def make_attempt(problem, robot, index, options, clock) -> Attempt:
     iterations = CountBudget(options.trajopt.request_iterations or PLAN_ITERATIONS, IPOPT_UNIT)
     goal = goal_spec(problem)
     return Attempt(
-        problem, ctx, verifier, limits, q_start, goal, options, clock, budget, iterations
+        problem,
+        ctx,
+        verifier,
+        limits,
+        q_start,
+        goal,
+        options,
+        clock,
+        budget,
+        iterations,
+        index.world,
     )
 
 
@@ -183,7 +199,9 @@ def plan_warm_attempt(att: Attempt, warm: WarmStart) -> tuple[Solution, str]:
         request_iterations=its,
     )
     seed = dataclasses.replace(att.options.seed, request_expansions=total)
-    options = dataclasses.replace(att.options, trajopt=trajopt, seed=seed, execution_check=False)
+    options = dataclasses.replace(
+        att.options, trajopt=trajopt, seed=seed, execution_check=False, observe_view=False
+    )
     budgets = dict(budget=CountBudget(total), iterations=CountBudget(its, IPOPT_UNIT))
     att = dataclasses.replace(att, options=options, **budgets)
     early = early_status(att)
@@ -295,7 +313,49 @@ def seed_and_optimise(att: Attempt, cand, unfold: float):
         if att.budget.exhausted:
             why += att.budget.reason()
         return Outcome(Status.UNREACHABLE_GOAL, why, True)
-    return optimise(att, seed, prefix, end_clearance=getattr(cand, "end_clearance", None))
+    end = getattr(cand, "end_clearance", None)
+    if observing(att):
+        return observe_and_optimise(att, cand.q, prefix, seed, N, seed_opts, end)
+    return optimise(att, seed, prefix, end_clearance=end)
+
+
+def observing(att: Attempt) -> bool:
+    """True when the problem's ``world.unknown`` is ``observe`` (and the options let a
+    view be added: not in a replan, whose look is the run's)."""
+    mode = getattr(att.problem.world, "unknown", "free")
+    return mode == "observe" and att.world is not None and att.options.observe_view
+
+
+def observe_and_optimise(att: Attempt, q_goal, prefix, seed, N, seed_opts, end_clearance):
+    """``world.unknown: observe``: a view of the target region before the arm unfolds
+    (:func:`~wbmp.planning.seed.observe.choose_view`), the motion up to it kept as a
+    base-only prefix and the rest optimised from the view pose; the plain motion when no
+    view is needed, none could be added or the one with the view fails. A solved motion
+    gets :func:`~wbmp.planning.verify.observe_report.add_observe_report`."""
+    with att.clock.stage("seed", "a view of the target region before the arm unfolds"):
+        grid = att.world.grid
+        view = choose_view(grid, att.robot, att.verifier, att.ctx.clearance, prefix, seed, q_goal)
+        window = None
+        if view.added:
+            _, window = plan_seed_split(
+                att.ctx, view.q_view, q_goal, N, seed_opts, split=False, budget=att.budget
+            )
+            if window is None:
+                why = "no base route from the view pose to the goal configuration"
+                view = dataclasses.replace(view, prefix=None, reason=why)
+    sol = None
+    if window is not None:
+        sol = optimise(att, window, view.prefix, end_clearance=end_clearance)
+        if not (isinstance(sol, Solution) and sol.success):
+            why = f"the motion with the view failed: {sol.message}"
+            log.debug("observe: %s", why)
+            view = dataclasses.replace(view, prefix=None, reason=why)
+            sol = None
+    if sol is None:
+        sol = optimise(att, seed, prefix, end_clearance=end_clearance)
+    if isinstance(sol, Solution) and sol.success:
+        add_observe_report(sol, grid, att.robot, view)
+    return sol
 
 
 def warm_seed(att: Attempt, warm: WarmStart):

@@ -43,6 +43,9 @@ class PlannerOptions:
     #: them) and report it (``metrics.min_clearance_truth_m``, a warning on contact); the
     #: planner's decisions never use them (:mod:`wbmp.planning.verify.truth`)
     truth_report: bool = True
+    #: with ``world.unknown: observe``, add a view of the target region before the arm
+    #: unfolds (:mod:`wbmp.planning.seed.observe`); a replan does not (the run looks)
+    observe_view: bool = True
 
 
 class Planner:

@@ -45,6 +45,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wbmp.perception.unseen import body_voxels
+from wbmp.perception.visibility import in_view
 
 #: frame periods of look-ahead beyond the stop's time bound (the next frame may come late)
 LOOK_FRAMES = 3
@@ -58,25 +59,6 @@ LOOK_MIN_VOXELS = 10
 #: radius (m) round the tool's target where unseen space is looked at but not presumed
 #: occupied: the task sends the tool there, and presuming it would forbid the task
 GOAL_RADIUS = 0.3
-
-
-def in_view(T, intr, centres) -> np.ndarray:
-    """Bool (K,): voxel centres ``centres`` (K, 3) m a Kinect at ``T`` (4, 4) observes
-    when nothing occludes them: inside its image, at a depth within its range, and --
-    below the camera -- with the floor behind them within range (a pixel returns)."""
-    c = np.asarray(centres, float)
-    T = np.asarray(T, float)
-    pc = (c - T[:3, 3]) @ T[:3, :3]  # camera frame (x right, y down, z forward)
-    z = pc[:, 2]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u = intr.fx * pc[:, 0] / z + intr.cx
-        v = intr.fy * pc[:, 1] / z + intr.cy
-        cam_h = float(T[2, 3])
-        drop = cam_h - c[:, 2]  # height the ray falls from the camera to the voxel
-        floor_depth = np.where(drop > 0, z * cam_h / drop, np.inf)
-    ok = (z >= intr.min_range) & (z <= intr.max_range)
-    ok &= (u >= -0.5) & (u < intr.width - 0.5) & (v >= -0.5) & (v < intr.height - 0.5)
-    return ok & (floor_depth <= intr.max_range)
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,7 @@ import numpy as np
 
 from wbmp.errors import InputError
 from wbmp.perception.mapfile import read_meta
+from wbmp.perception.world_map import UNKNOWN_MODES
 from wbmp.schemas import checks as io
 from wbmp.schemas.checks import Spec, choice, existing_file, number, pose7, vector
 from wbmp.schemas.checks import setattr_frozen as _set
@@ -143,7 +144,9 @@ class WorldSpec(Spec):
     point_clouds : tuple of PointCloudSpec
     sensing : SensingSpec
     unknown : str
-        ``"free"`` or ``"occupied"``: how unseen voxels count.
+        ``"free"``, ``"occupied"`` or ``"observe"``: how unseen voxels count
+        (``observe``: as free, but the arm's final approach only in observed space,
+        docs/observe.md).
     events : tuple of EventSpec
         Scene changes during ``wbmp run`` (docs/design.md §3.2); ignored by ``wbmp solve``.
     map : Path or None
@@ -195,7 +198,7 @@ class WorldSpec(Spec):
             _set(self, "occupancy_map", existing_file(self.occupancy_map, "occupancy_map"))
         _set(self, "wall_height", number(self.wall_height, "wall_height", positive=True))
         _set(self, "sensing", io.spec(self.sensing, "sensing", SensingSpec))
-        choice(self.unknown, "unknown", ("free", "occupied"))
+        choice(self.unknown, "unknown", UNKNOWN_MODES)
         _set(self, "events", parse_events(self.events, "events"))
         check_event_names(self.obstacles, self.events)
 
