@@ -28,14 +28,20 @@ import numpy as np
 from wbmp.perception.unseen import arm_spheres, arm_voxels
 from wbmp.perception.visibility import observed_from
 
-#: fraction of the target region (unseen, below the camera) a view must observe
+#: fraction of the target region (unseen, below the camera) the drive must observe for
+#: no view to be added; a view is added when it observes :data:`MIN_GAIN` more of it
+#: than the drive, the latest pose and smallest turn within :data:`BEST_SLACK` of the best
 COVER_MIN = 0.9
+MIN_GAIN = 0.2
+BEST_SLACK = 0.05
+#: region voxels that score the candidate views (a spread subset of a larger region)
+MAX_SCORED = 400
 #: arm postures from the tucked one to the goal's voxelised for the target region
 REGION_STEPS = 8
 #: route knots tried as the view pose, from where the arm unfolds back to the start
-MAX_CANDIDATES = 24
-#: fractions of the turn that faces the target region tried at a pose, smallest first
-TURN_FRACTIONS = (0.0, 0.25, 0.5, 0.75, 1.0)
+MAX_CANDIDATES = 16
+#: fractions of the turn that faces the target region's centroid tried at a pose
+TURN_FRACTIONS = (0.0, 0.5, 1.0)
 #: heading step (rad) between the knots of the look's turn in place
 TURN_STEP = 0.25
 
@@ -144,7 +150,7 @@ def choose_view(grid, robot, verifier, clearance, prefix, seed, q_goal) -> ViewP
     -------
     ViewPlan
         ``prefix`` None and ``reason`` set when no view could be added (or, with
-        ``reason`` empty, none is needed).
+        ``reason`` empty, none is needed: the map or the drive observes the region).
     """
     seed = np.asarray(seed, float)
     k0 = _unfold_start(seed)
@@ -153,34 +159,51 @@ def choose_view(grid, robot, verifier, clearance, prefix, seed, q_goal) -> ViewP
     if not len(region):
         return ViewPlan(None, None, 0.0, region, 1.0, blind_m3)
     drive = seed[: k0 + 1] if prefix is None else np.vstack([prefix[:-1], seed[: k0 + 1]])
-    offset = len(drive) - (k0 + 1)
     c = grid.flat_centres(region)
+    if len(c) > MAX_SCORED:  # a fixed spread subset scores the poses
+        c = c[np.linspace(0, len(c) - 1, MAX_SCORED).astype(np.int64)]
     seen = _cumulative_seen(grid, robot, drive, c)
+    here = float(seen[0].mean())  # from the start pose
+    if here >= COVER_MIN:
+        return ViewPlan(None, None, 0.0, region, here, blind_m3)
     centroid = c.mean(0)
-    best = (0.0, "")
-    for i in _candidates(k0, offset):
+    tries = []  # (coverage, drive index, heading change)
+    for i in _candidates(len(drive) - 1):
         q = drive[i]
-        face = np.arctan2(centroid[1] - q[1], centroid[0] - q[0])
-        delta = _wrap(face - q[2])
-        for f in TURN_FRACTIONS:
-            turn = turn_knots(q, q[2] + f * delta)
-            poses = [robot.camera_pose(t) for t in turn[1:]]
-            now = (seen[i] | observed_from(grid, robot.kinect, poses, c)) if poses else seen[i]
-            cov = float(now.mean())
-            if cov > best[0]:
-                best = (cov, f"at ({q[0]:.2f}, {q[1]:.2f}) m")
-            if cov < COVER_MIN:
-                continue
-            if len(turn) > 1 and not _turn_clear(verifier, turn, clearance):
-                continue
-            pre = np.vstack([drive[: i + 1], turn[1:]])
-            return ViewPlan(pre, pre[-1].copy(), float(f * delta), region, cov, blind_m3)
-    why = (
-        f"no pose on the route before the arm unfolds shows {COVER_MIN:.0%} of the "
-        f"{len(region) * grid.resolution**3:.3f} m³ of unseen target region "
-        f"(best {best[0]:.0%} {best[1]})"
+        delta = _wrap(np.arctan2(centroid[1] - q[1], centroid[0] - q[0]) - q[2])
+        tries.append((float(seen[i].mean()), i, 0.0))
+        for f in TURN_FRACTIONS[1:]:
+            q_look = q.copy()
+            q_look[2] += f * delta
+            look = observed_from(grid, robot.kinect, [robot.camera_pose(q_look)], c)
+            tries.append((float((seen[i] | look).mean()), i, f * delta))
+    best = max(t[0] for t in tries)
+    if best - here < MIN_GAIN:
+        return ViewPlan(None, None, 0.0, region, here, blind_m3, _no_view(grid, region, here))
+    # near the best: the earliest pose without a turn (the arm waits least), else the
+    # latest pose with the smallest turn
+    near = [t for t in tries if t[0] >= min(best - BEST_SLACK, COVER_MIN)]
+    for cov, i, turn_rad in sorted(
+        near, key=lambda t: (t[2] != 0.0, t[1] * (1 - 2 * (t[2] != 0.0)), abs(t[2]))
+    ):
+        turn = turn_knots(drive[i], drive[i, 2] + turn_rad)
+        if len(turn) > 1 and not _turn_clear(verifier, turn, clearance):
+            continue
+        pre = np.vstack([drive[: i + 1], turn[1:]])
+        if len(pre) == 1:  # the start pose shows it
+            return ViewPlan(None, None, 0.0, region, cov, blind_m3)
+        return ViewPlan(pre, pre[-1].copy(), float(turn_rad), region, cov, blind_m3)
+    why = "every turn in place that shows the target region comes too near the map"
+    return ViewPlan(None, None, 0.0, region, here, blind_m3, why)
+
+
+def _no_view(grid, region, here) -> str:
+    """Why no view is added: no pose shows :data:`MIN_GAIN` more of the region."""
+    return (
+        f"no pose on the route before the arm unfolds, turned towards the "
+        f"{len(region) * grid.resolution**3:.3f} m³ of unseen target region, shows "
+        f"{MIN_GAIN:.0%} more of it than the start ({here:.0%})"
     )
-    return ViewPlan(None, None, 0.0, region, best[0], blind_m3, why)
 
 
 def _unfold_start(seed) -> int:
@@ -198,10 +221,9 @@ def _unfold_start(seed) -> int:
     return k
 
 
-def _candidates(k0: int, offset: int) -> list[int]:
-    """Drive indices tried as the view pose, the latest first: every knot back from the
-    unfolding (index ``k0 + offset`` of the drive), at most :data:`MAX_CANDIDATES`."""
-    last = k0 + offset
+def _candidates(last: int) -> list[int]:
+    """Drive indices tried as the view pose, the latest first: knots back from the
+    unfolding (index ``last`` of the drive), at most :data:`MAX_CANDIDATES`."""
     step = max(1, int(np.ceil((last + 1) / MAX_CANDIDATES)))
     return list(range(last, -1, -step))
 
