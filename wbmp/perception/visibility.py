@@ -52,9 +52,9 @@ def in_view(T, intr, centres) -> np.ndarray:
 
 def _ray_samples(grid, T, intr, centres):
     """Samples every half voxel along the rays from the camera at ``T`` through
-    ``centres`` (K, 3), up to the camera's range: ``(ray, s, pts, length)`` -- the ray of
-    each sample (M,), its distance from the camera (M,) m, its point (M, 3) and each
-    centre's distance (K,) m."""
+    ``centres`` (K, 3), up to the camera's range: ``(ray, s, pts, length, per_m)`` -- the
+    ray of each sample (M,), its distance from the camera (M,) m, its point (M, 3), each
+    centre's distance (K,) m and each ray's camera depth per m of ray (K,)."""
     o = T[:3, 3]
     vec = centres - o
     length = np.linalg.norm(vec, axis=1)
@@ -67,7 +67,7 @@ def _ray_samples(grid, T, intr, centres):
     ray = np.repeat(np.arange(len(centres)), n)
     k = np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n) + 1
     s = k * step
-    return ray, s, o + s[:, None] * unit[ray], length
+    return ray, s, o + s[:, None] * unit[ray], length, depth_per_m
 
 
 def first_surface(grid, T, intr, centres, unknown_returns: bool = False) -> np.ndarray:
@@ -76,14 +76,15 @@ def first_surface(grid, T, intr, centres, unknown_returns: bool = False) -> np.n
     voxel of ``grid`` (log-odds above its occupied threshold) or the floor z = 0,
     sampled every half voxel; inf when the ray meets none (no return).
 
-    ``unknown_returns``: an unseen voxel of the grid more than a voxel beyond the centre
-    counts as a surface too (unseen space behind may hold one: a room's wall)."""
+    ``unknown_returns``: an unseen voxel of the grid more than a voxel beyond the centre,
+    at a depth the camera measures (at least ``intr.min_range``), counts as a surface
+    too (unseen space behind may hold one: a room's wall)."""
     T = np.asarray(T, float)
     c = np.asarray(centres, float).reshape(-1, 3)
     out = np.full(len(c), np.inf)
     if not len(c):
         return out
-    ray, s, pts, length = _ray_samples(grid, T, intr, c)
+    ray, s, pts, length, per_m = _ray_samples(grid, T, intr, c)
     hit = pts[:, 2] <= 0.0
     hit |= _in_surface(grid, pts)
     if unknown_returns:
@@ -91,7 +92,8 @@ def first_surface(grid, T, intr, centres, unknown_returns: bool = False) -> np.n
         lo = grid.logodds.reshape(-1)[flat]
         unseen = np.zeros(len(pts), bool)
         unseen[ok] = (lo >= grid.l_free) & (lo <= grid.l_occ)
-        hit |= unseen & (s > length[ray] + grid.resolution)
+        far = (s > length[ray] + grid.resolution) & (s * per_m[ray] >= intr.min_range)
+        hit |= unseen & far
     np.minimum.at(out, ray[hit], s[hit])
     return out
 
