@@ -112,7 +112,8 @@ def test_the_view_turns_the_camera_onto_a_region_the_drive_never_sees(robot):
     after = _observed(_fused(grid, robot, world.primitives, [view.q_view]), view.region).mean()
     assert before < 0.3
     assert after > 0.8, after
-    assert view.covered >= after - 0.2  # the prediction agrees with the rendered frame
+    # the estimate the view was chosen on does not promise more than the frame shows
+    assert 0.5 < view.covered <= after + 0.05
 
 
 def test_the_prediction_observes_what_a_rendered_frame_carves(robot):

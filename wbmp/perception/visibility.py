@@ -16,6 +16,10 @@ from __future__ import annotations
 
 import numpy as np
 
+#: how far (m) behind a voxel unseen space is taken to hold a surface that returns
+#: (:func:`first_surface` with ``unknown_returns``); farther unseen space is taken as empty
+UNSEEN_BACKGROUND = 0.5
+
 
 def _camera_frame(T, centres):
     """Camera-frame coordinates (K, 3) (x right, y down, z forward) of world points."""
@@ -76,9 +80,10 @@ def first_surface(grid, T, intr, centres, unknown_returns: bool = False) -> np.n
     voxel of ``grid`` (log-odds above its occupied threshold) or the floor z = 0,
     sampled every half voxel; inf when the ray meets none (no return).
 
-    ``unknown_returns``: an unseen voxel of the grid more than a voxel beyond the centre,
-    at a depth the camera measures (at least ``intr.min_range``), counts as a surface
-    too (unseen space behind may hold one: a room's wall)."""
+    ``unknown_returns``: an unseen voxel of the grid more than a voxel and at most
+    :data:`UNSEEN_BACKGROUND` beyond the centre, at a depth the camera measures (at least
+    ``intr.min_range``), counts as a surface too (unseen space just behind may hold one:
+    a table top, a wall)."""
     T = np.asarray(T, float)
     c = np.asarray(centres, float).reshape(-1, 3)
     out = np.full(len(c), np.inf)
@@ -92,8 +97,9 @@ def first_surface(grid, T, intr, centres, unknown_returns: bool = False) -> np.n
         lo = grid.logodds.reshape(-1)[flat]
         unseen = np.zeros(len(pts), bool)
         unseen[ok] = (lo >= grid.l_free) & (lo <= grid.l_occ)
-        far = (s > length[ray] + grid.resolution) & (s * per_m[ray] >= intr.min_range)
-        hit |= unseen & far
+        behind = s - length[ray]
+        far = (behind > grid.resolution) & (behind <= UNSEEN_BACKGROUND)
+        hit |= unseen & far & (s * per_m[ray] >= intr.min_range)
     np.minimum.at(out, ray[hit], s[hit])
     return out
 
@@ -130,7 +136,7 @@ def _returns_behind(grid, T, intr, centres, unknown_returns) -> np.ndarray:
     return np.isfinite(hit) & (hit >= length - grid.resolution) & (depth >= intr.min_range)
 
 
-def observed_from(grid, intr, poses, centres, unknown_returns: bool = True) -> np.ndarray:
+def observed_from(grid, intr, poses, centres, unknown_returns: bool = False) -> np.ndarray:
     """Bool (K,): voxel centres ``centres`` (K, 3) m that frames from one of ``poses``
     (sequence of (4, 4) optical-frame poses) observe in the map ``grid``: in the image
     in front of the camera, and the ray's first surface (:func:`first_surface`) lies at

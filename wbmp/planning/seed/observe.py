@@ -13,7 +13,10 @@ and takes the latest pose from which the camera, over the drive there and a turn
 place at that pose (none when the drive already shows it, else the smallest of
 :data:`TURN_FRACTIONS` of the turn that faces the region), observes
 :data:`COVER_MIN` of the region (:func:`wbmp.perception.visibility.observed_from`:
-frustum, range and occlusion by the map's known-occupied voxels). The motion up to
+frustum, range, occlusion by the map's known-occupied voxels, and a surface behind
+that returns: a known one, or -- where to look is a guess about what the view will
+find -- unseen space within
+:data:`~wbmp.perception.visibility.UNSEEN_BACKGROUND` behind). The motion up to
 the view becomes a base-only prefix that the optimiser leaves as it is -- the arm
 tucked, the turn kept -- and the optimiser plans the rest from the view pose
 (:func:`view_prefix`), so the arm unfolds only after the view.
@@ -175,7 +178,8 @@ def choose_view(grid, robot, verifier, clearance, prefix, seed, q_goal) -> ViewP
         for f in TURN_FRACTIONS[1:]:
             q_look = q.copy()
             q_look[2] += f * delta
-            look = observed_from(grid, robot.kinect, [robot.camera_pose(q_look)], c)
+            T = robot.camera_pose(q_look)
+            look = observed_from(grid, robot.kinect, [T], c, unknown_returns=True)
             tries.append((float((seen[i] | look).mean()), i, f * delta))
     best = max(t[0] for t in tries)
     if best - here < MIN_GAIN:
@@ -236,9 +240,8 @@ def _cumulative_seen(grid, robot, drive, centres) -> np.ndarray:
     for i, q in enumerate(drive):
         todo = np.flatnonzero(~seen)
         if len(todo):
-            seen[todo[observed_from(grid, robot.kinect, [robot.camera_pose(q)], centres[todo])]] = (
-                True
-            )
+            T = robot.camera_pose(q)
+            seen[todo[observed_from(grid, robot.kinect, [T], centres[todo], True)]] = True
         out[i] = seen
     return out
 

@@ -9,7 +9,11 @@ mast's Kinect observes only in front of a surface, see :mod:`wbmp.run.lookahead`
 Of that volume, the part the Kinect observes from the motion's poses before the
 approach (the drive and the view, every :data:`POSE_SPACING_S` s, with the map's
 known-occupied voxels occluding: :func:`wbmp.perception.visibility.observed_from`)
-is ``approach_observed_m3``.
+is ``approach_observed_m3`` (``approach_observed_fraction``): a lower bound, since only
+the surfaces the map knows return there; ``approach_observable_fraction`` also counts a
+return from unseen space within :data:`~wbmp.perception.visibility.UNSEEN_BACKGROUND`
+behind (the estimate the view was chosen on). A frame from the robot observes the first,
+and the second when the space behind holds a surface; the run checks what it saw.
 """
 
 from __future__ import annotations
@@ -59,30 +63,34 @@ def add_observe_report(solution, grid, robot, view) -> dict:
     poses = [robot.camera_pose(Q[r]) for r in range(0, k + 1, max(1, round(POSE_SPACING_S / dt)))]
     poses.append(robot.camera_pose(Q[k]))
     vox = grid.resolution**3
-    seen = observed_from(grid, robot.kinect, poses, grid.flat_centres(region))
+    c = grid.flat_centres(region)
+    seen = observed_from(grid, robot.kinect, poses, c)
+    maybe = observed_from(grid, robot.kinect, poses, c, unknown_returns=True)
     out = {
         "approach_start_t_s": float(t[k]),
         "approach_unseen_m3": float(len(region) * vox),
         "approach_blind_m3": float(len(blind) * vox),
         "approach_observed_m3": float(seen.sum() * vox),
         "approach_observed_fraction": float(seen.mean()) if len(region) else 1.0,
+        "approach_observable_fraction": float(maybe.mean()) if len(region) else 1.0,
         "observed_view_added": bool(view.added),
         "observed_view_region_fraction": float(view.covered),
     }
     out.update(_view_entries(t, Q, k, view))
     solution.metrics.extra.update(out)
     solution.timing_s.extra["observe_report"] = time.perf_counter() - t0
-    frac = out["approach_observed_fraction"]
+    frac, upper = out["approach_observed_fraction"], out["approach_observable_fraction"]
     if not view.added and view.reason and len(region):
         solution.warnings.append(
             f"observe: no view of the target region could be added ({view.reason}); "
             f"the arm's final approach sweeps {out['approach_unseen_m3']:.3f} m³ unseen, "
             f"{frac:.0%} of it observed before it starts"
         )
-    elif frac < COVER_MIN:
+    elif upper < COVER_MIN:
         solution.warnings.append(
             f"observe: the poses before the arm's final approach observe {frac:.0%} of the "
-            f"{out['approach_unseen_m3']:.3f} m³ of unseen space it sweeps"
+            f"{out['approach_unseen_m3']:.3f} m³ of unseen space it sweeps "
+            f"({upper:.0%} if unseen space just behind it holds a surface)"
         )
     return out
 
