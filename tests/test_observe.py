@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import copy
+from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from wbmp.errors import InputError
 from wbmp.perception import build_world
@@ -132,3 +134,56 @@ def test_the_prediction_observes_what_a_rendered_frame_carves(robot):
     carved = _observed(_fused(grid, robot, world.primitives, [q]), flat)
     assert pred.sum() > 200
     assert (pred & carved).sum() / pred.sum() > 0.9
+
+
+def _approach_region(grid, robot, Q):
+    """Flat indices of the unseen voxels at most the camera's height the arm sweeps from
+    the start of the final approach (its report's definition) to the end."""
+    from wbmp.perception.unseen import arm_spheres, arm_voxels
+    from wbmp.planning.verify.observe_report import approach_start
+
+    k = approach_start(Q)
+    mask = arm_spheres(robot)
+    flat = np.unique(
+        np.concatenate([arm_voxels(grid, robot, Q[r], mask) for r in range(k, len(Q), 4)])
+    )
+    lo = grid.logodds.reshape(-1)[flat]
+    flat = flat[(lo >= grid.l_free) & (lo <= grid.l_occ)]
+    return k, flat[grid.flat_centres(flat)[:, 2] <= robot.camera_pose(Q[0])[2, 3]]
+
+
+def test_solve_with_observe_looks_at_the_target_before_the_arm_unfolds(robot):
+    """problems/observe_low_table.yaml: with ``free`` the arm unfolds at once into space
+    no frame has seen; with ``observe`` the base first turns so that the target lies in
+    the camera's frustum, the arm unfolds after that view, and frames rendered of the true
+    room from the poses before the final approach observe much more of the space it sweeps."""
+    from wbmp.planning.planner import Planner
+
+    path = Path(__file__).resolve().parents[1] / "problems" / "observe_low_table.yaml"
+    planner = Planner(robot)
+    sols = {}
+    for mode in ("free", "observe"):
+        text = path.read_text().replace("unknown: observe", f"unknown: {mode}")
+        sols[mode] = planner.plan(Problem.from_dict(yaml.safe_load(text), source=path))
+    obs, free = sols["observe"], sols["free"]
+    assert obs.success and free.success
+    m = obs.metrics.extra
+    assert m["observed_view_added"] and abs(m["observed_view_turn_rad"]) > 0.3
+    assert m["observed_view_t_s"] < m["approach_start_t_s"]
+    target = np.asarray(obs.problem_spec.goal.end_effector.position, float)[None]
+    tr = obs.trajectory
+    j = int(np.argmin(np.abs(tr.t - m["observed_view_t_s"])))
+    assert in_frustum(robot.camera_pose(tr.q[j]), robot.kinect, target, near=0.0)[0]
+    k_free, _ = _approach_region(free.world.grid, robot, free.trajectory.q)
+    assert not any(
+        in_frustum(robot.camera_pose(q), robot.kinect, target, near=0.0)[0]
+        for q in free.trajectory.q[: k_free + 1]
+    )
+    cover = {}
+    for mode, sol in sols.items():
+        grid, Q = sol.world.grid, sol.trajectory.q
+        k, flat = _approach_region(grid, robot, Q)
+        fused = _fused(grid, robot, sol.world.primitives, Q[: k + 1 : 10])
+        cover[mode] = _observed(fused, flat).mean()
+    assert cover["free"] < 0.1
+    assert cover["observe"] > cover["free"] + 0.3, cover
