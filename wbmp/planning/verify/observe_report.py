@@ -82,15 +82,15 @@ def add_observe_report(solution, grid, robot, view) -> dict:
     frac, upper = out["approach_observed_fraction"], out["approach_observable_fraction"]
     if not view.added and view.reason and len(region):
         solution.warnings.append(
-            f"observe: no view of the target region could be added ({view.reason}); "
-            f"the arm's final approach sweeps {out['approach_unseen_m3']:.3f} m³ unseen, "
-            f"{frac:.0%} of it observed before it starts"
+            f"unseen space in the final approach (observe): no view of the target region "
+            f"could be added ({view.reason}); the arm sweeps "
+            f"{out['approach_unseen_m3']:.3f} m³ unseen, {frac:.0%} of it observed before"
         )
     elif upper < COVER_MIN:
         solution.warnings.append(
-            f"observe: the poses before the arm's final approach observe {frac:.0%} of the "
-            f"{out['approach_unseen_m3']:.3f} m³ of unseen space it sweeps "
-            f"({upper:.0%} if unseen space just behind it holds a surface)"
+            f"unseen space in the final approach (observe): the poses before it observe "
+            f"{frac:.0%} of the {out['approach_unseen_m3']:.3f} m³ unseen the arm sweeps "
+            f"({upper:.0%} if unseen space just behind holds a surface)"
         )
     return out
 
