@@ -165,10 +165,12 @@ def choose_view(grid, robot, verifier, clearance, prefix, seed, q_goal) -> ViewP
     c = grid.flat_centres(region)
     if len(c) > MAX_SCORED:  # a fixed spread subset scores the poses
         c = c[np.linspace(0, len(c) - 1, MAX_SCORED).astype(np.int64)]
+    T0 = robot.camera_pose(drive[0])
+    known = float(observed_from(grid, robot.kinect, [T0], c).mean())
+    if known >= COVER_MIN:  # the start pose shows it against surfaces the map knows
+        return ViewPlan(None, None, 0.0, region, known, blind_m3)
     seen = _cumulative_seen(grid, robot, drive, c)
-    here = float(seen[0].mean())  # from the start pose
-    if here >= COVER_MIN:
-        return ViewPlan(None, None, 0.0, region, here, blind_m3)
+    here = float(seen[0].mean())  # from the start pose, the estimate
     centroid = c.mean(0)
     tries = []  # (coverage, drive index, heading change)
     for i in _candidates(len(drive) - 1):
@@ -183,7 +185,8 @@ def choose_view(grid, robot, verifier, clearance, prefix, seed, q_goal) -> ViewP
             tries.append((float((seen[i] | look).mean()), i, f * delta))
     best = max(t[0] for t in tries)
     if best - here < MIN_GAIN:
-        return ViewPlan(None, None, 0.0, region, here, blind_m3, _no_view(grid, region, here))
+        why = _no_view(grid, region, here, known)
+        return ViewPlan(None, None, 0.0, region, here, blind_m3, why)
     # near the best: the earliest pose without a turn (the arm waits least), else the
     # latest pose with the smallest turn
     near = [t for t in tries if t[0] >= min(best - BEST_SLACK, COVER_MIN)]
@@ -201,12 +204,13 @@ def choose_view(grid, robot, verifier, clearance, prefix, seed, q_goal) -> ViewP
     return ViewPlan(None, None, 0.0, region, here, blind_m3, why)
 
 
-def _no_view(grid, region, here) -> str:
-    """Why no view is added: no pose shows :data:`MIN_GAIN` more of the region."""
+def _no_view(grid, region, here, known) -> str:
+    """Why no view is added: no pose is estimated to show :data:`MIN_GAIN` more of the
+    region than the start (``here``; ``known``: against the surfaces the map knows)."""
     return (
-        f"no pose on the route before the arm unfolds, turned towards the "
-        f"{len(region) * grid.resolution**3:.3f} m³ of unseen target region, shows "
-        f"{MIN_GAIN:.0%} more of it than the start ({here:.0%})"
+        f"no pose on the route before the arm unfolds is estimated to show {MIN_GAIN:.0%} "
+        f"more of the {len(region) * grid.resolution**3:.3f} m³ of unseen target region "
+        f"than the start ({here:.0%}; {known:.0%} against the surfaces the map knows)"
     )
 
 
