@@ -8,18 +8,21 @@ at the goal's base pose (:func:`target_region`), those at most the camera's heig
 above the floor (above it the Kinect observes space only in front of a surface
 within range, :mod:`wbmp.run.lookahead`: they are reported, not looked at).
 
-:func:`choose_view` walks the seed's route back from where the arm starts to unfold
-and takes the latest pose from which the camera, over the drive there and a turn in
-place at that pose (none when the drive already shows it, else the smallest of
-:data:`TURN_FRACTIONS` of the turn that faces the region), observes
-:data:`COVER_MIN` of the region (:func:`wbmp.perception.visibility.observed_from`:
-frustum, range, occlusion by the map's known-occupied voxels, and a surface behind
-that returns: a known one, or -- where to look is a guess about what the view will
-find -- unseen space within
-:data:`~wbmp.perception.visibility.UNSEEN_BACKGROUND` behind). The motion up to
-the view becomes a base-only prefix that the optimiser leaves as it is -- the arm
-tucked, the turn kept -- and the optimiser plans the rest from the view pose
-(:func:`view_prefix`), so the arm unfolds only after the view.
+:func:`choose_view` tries the poses of the seed's route before the arm unfolds, from
+there back to the start: at each, the camera observes what the drive up to it showed
+and what a turn in place towards the region (:data:`TURN_FRACTIONS` of the way) shows
+(:func:`wbmp.perception.visibility.observed_from`: frustum, occlusion by the map's
+known-occupied voxels, and a surface behind that returns -- a known one, or, since
+where to look is a guess about what the view will find, unseen space within
+:data:`~wbmp.perception.visibility.UNSEEN_BACKGROUND` behind). Of the views within
+:data:`BEST_SLACK` of the best it keeps the earliest pose needing no turn (the arm only
+waits for the drive to show the region), else the latest pose with the smallest turn
+that keeps the clearance; none when the start pose shows :data:`COVER_MIN` of the region
+against surfaces the map knows, or no view shows :data:`MIN_GAIN` more than the start.
+The motion up to the view becomes a base-only prefix that the optimiser leaves as it
+is -- the arm tucked, the turn kept -- and the optimiser plans the rest from the view
+pose (:func:`wbmp.planning.pipeline.observe_and_optimise`), so the arm unfolds only
+after the view.
 """
 
 from __future__ import annotations
