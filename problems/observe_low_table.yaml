@@ -1,6 +1,6 @@
 # Tests world.unknown: observe: the only Kinect frame looked away from a low table behind and to the left of the start, so the view of the target region is a turn in place before the arm unfolds.
 # A 5 x 3 m room; the table (top at 0.5 m) stands 1 m behind-left of the start, which faces +x (the east wall);
-# the target is 0.1 m above the table top, 0.2 m in from its near edge. With `unknown: free` the arm reaches into
+# the target is 0.2 m above the table top, 0.2 m in from its near edge. With `unknown: free` the arm reaches into
 # space no sensor has seen.
 name: observe_low_table
 robot: robuter_ulm
@@ -9,7 +9,7 @@ start:
   arm: home
 goal:
   end_effector:
-    position: [2.5, 1.9, 0.6]
+    position: [2.5, 1.9, 0.7]
 world:
   bounds: [[0, 0, 0], [5, 3, 2]]
   resolution: 0.05
