@@ -69,7 +69,7 @@ def test_a_bad_unknown_names_the_field_and_the_three_choices():
     with pytest.raises(InputError) as err:
         _problem(unknown="peek")
     msg = str(err.value)
-    assert "unknown" in msg
+    assert "world.unknown" in msg
     for word in ("free", "occupied", "observe"):
         assert word in msg
 
