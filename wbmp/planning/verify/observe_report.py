@@ -30,7 +30,7 @@ from wbmp.planning.seed.observe import COVER_MIN, camera_height, unseen
 ARM_MOVED = 0.01
 #: time between the swept samples of the final approach, and between camera poses, s
 SWEEP_SPACING_S = 0.04
-POSE_SPACING_S = 0.1
+POSE_SPACING_S = 0.2
 
 
 def approach_start(Q, tol: float = ARM_MOVED) -> int:
