@@ -21,7 +21,6 @@ import logging
 import math
 import time
 from dataclasses import dataclass, field
-from types import SimpleNamespace
 
 import numpy as np
 
@@ -36,7 +35,7 @@ from wbmp.planning.attempts import (
 )
 from wbmp.planning.core.budget import CountBudget
 from wbmp.planning.core.context import PlanningContext
-from wbmp.planning.execute.tracking import simulate_execution
+from wbmp.planning.execute.report import add_execution_check
 from wbmp.planning.optimise.nlp import compiled_nlp
 from wbmp.planning.optimise.trajopt import GoalSpec, TrajectoryOptimiser
 from wbmp.planning.replan import (
@@ -491,19 +490,3 @@ def ensure_nlp(robot, n_knots: int, compiled: bool, clock) -> None:
     if dt > 1e-3:
         clock.times["nlp_build"] = clock.times.get("nlp_build", 0.0) + dt
         clock.t0 += dt
-
-
-def add_execution_check(sol: Solution, robot, seed) -> None:
-    """Simulate executing ``sol``'s trajectory (encoder odometry + Kanayama tracking,
-    :func:`simulate_execution`) and record it in ``metrics.extra`` (``execution_*``)."""
-    tr = sol.trajectory
-    timed = SimpleNamespace(ok=True, status="solved", t=tr.t, q=tr.q)
-    rep = simulate_execution(timed, robot, seed=int(seed))
-    sol.metrics.extra.update(
-        {
-            "execution_ok": bool(rep.ok),
-            "execution_max_base_error_m": float(rep.max_base_error_m),
-            "execution_rms_base_error_m": float(rep.rms_base_error_m),
-            "execution_final_tool_error_m": float(rep.final_tool_error_m),
-        }
-    )
