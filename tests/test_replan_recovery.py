@@ -70,3 +70,13 @@ def test_the_tries_plan_with_less_clearance_only():
     assert Try("again", clearance=None).problem_for(problem) is problem
     with pytest.raises(ValueError, match="clearance"):
         Try("again", clearance=-0.01)
+
+
+def test_a_run_with_the_look_rule_first_looks_at_what_it_presumed():
+    from types import SimpleNamespace
+
+    from wbmp.run.recovery import LOOK_TRY, tries_for
+
+    assert tries_for(SimpleNamespace(look=None)) == TRIES
+    looking = tries_for(SimpleNamespace(look=object()))
+    assert looking[0] is LOOK_TRY and LOOK_TRY.look and looking[1:] == TRIES

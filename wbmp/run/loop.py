@@ -60,7 +60,7 @@ from wbmp.run.lookahead import LOOK_FRAMES, Lookahead, SensorReach
 from wbmp.run.motion_check import MotionCheck
 from wbmp.run.odometry import WHEEL_NOISE, RunOdometry
 from wbmp.run.policy import TriggerGate, old_motion_holds
-from wbmp.run.recovery import TRIES, at_rest, back_out, try_options
+from wbmp.run.recovery import recover, tries_for
 from wbmp.run.replan import replan
 from wbmp.run.result import ReplanRecord, RunResult, replan_stages
 from wbmp.run.sonar import RunSonar
@@ -180,6 +180,18 @@ class _Senses:
         """The centroid (3,) m of unseen space ahead a turn should look at, or None."""
         return None if self.look is None else self.look.look_target(traj, i, period)
 
+    def presumed_near(self, q, radius: float):
+        """The centroid (3,) m of the voxels still presumed occupied within ``radius`` m
+        of the base at ``q`` (9,), or None (none, or no look-ahead rule)."""
+        if self.look is None:
+            return None
+        flat = np.flatnonzero(self.look.still_presumed())
+        if not len(flat):
+            return None
+        c = self.fusion.world.grid.flat_centres(flat)
+        near = np.hypot(c[:, 0] - q[0], c[:, 1] - q[1]) <= radius
+        return c[near].mean(axis=0) if near.any() else None
+
     def finish(self, traj) -> None:
         """What the senses report at the end of the motion ``traj`` (``result.sensing``)."""
         self.unseen.advance(traj, len(traj.t) - 1, self._presumed())
@@ -192,54 +204,6 @@ class _Senses:
         self.result.record_knowledge(
             self.sonar.returns(), self.unseen.unseen_mask(), self.unseen.entered
         )
-
-
-def recover(planner, problem, current, old, h, traj, eyes, period, limits):
-    """The counted tries at rest after a failed replan (:mod:`wbmp.run.recovery`).
-
-    ``old``: the motion that was being replaced (its rest from sample ``h`` is the warm
-    seed), ``traj``: the stitched motion so far, ending at rest. Returns ``(traj, new)``:
-    the stitched motion (with the time waited at rest, any back-out and ``new``'s motion
-    when it succeeded) and the last try's Solution.
-    """
-    robot, result = planner.robot_for(problem), eyes.result
-    dt = float(problem.options.sample_dt)
-    new = None
-    for n, tr in enumerate(TRIES, 1):
-        for _ in range(tr.frames):
-            traj = at_rest(traj, 1, period, robot)
-            t = float(traj.t[-1])
-            eyes.frame(traj, len(traj.t) - 1, t, int(round(t / period)))
-        t0 = eyes.t0  # the latency of a try: from its last frame's fusion on
-        note = ""
-        if tr.back_out:
-            back = back_out(traj, eyes.check, limits, robot, dt)
-            if back is not None:
-                traj = join(traj, len(traj.t) - 1, back, robot)
-                note = f", backed out {back.duration:.1f} s along the executed path"
-        q = traj.q[-1]
-        new = replan(
-            planner,
-            dataclasses.replace(current, trajectory=old),
-            eyes.check.world,
-            float(old.t[h]),
-            q,
-            np.zeros(9),
-            problem=tr.problem_for(problem),
-            index=eyes.index,
-            options=try_options(planner.options, tr),
-        )
-        lat = time.perf_counter() - t0
-        why = f"recovery try {n}/{len(TRIES)} at rest: {tr.name}{note}"
-        log.info("t = %.2f s: %s: %s", traj.t[-1], why, new.status)
-        stages = replan_stages(new, **result.timings[-1], latency_s=lat)
-        act = "taken" if new.success else "failed"
-        result.replans.append(
-            ReplanRecord(traj.t[-1], why, lat, new.status, new, stages, act, tr.name)
-        )
-        if new.success:
-            return join(traj, len(traj.t) - 1, new.trajectory, robot), new
-    return traj, new
 
 
 def next_frame(t: float, period: float) -> int:
@@ -280,7 +244,9 @@ def look_and_replan(planner, problem, current, traj, i, looked, eyes, period, li
     result.replans.append(ReplanRecord(t_end, why, lat, new.status, new, stages, act, "look"))
     if new.success:
         return join(looked, len(looked.t) - 1, new.trajectory, robot), new, k
-    out, new = recover(planner, problem, current, traj, i, looked, eyes, period, limits)
+    out, new = recover(
+        planner, problem, current, traj, i, looked, eyes, period, limits, TRIGGER_CLEARANCE
+    )
     k = next_frame(float(out.t[-1]) - (new.trajectory.duration if new.success else 0.0), period)
     if not new.success:
         result.replans[-1].action = "ended"
@@ -457,11 +423,14 @@ def run(
         traj = join(traj, h, new.trajectory, robot)
         if not new.success:  # at rest, clear of the map: try again (wbmp.run.recovery)
             result.replans[-1].action = "stopped"
-            traj, new = recover(planner, problem, current, old, h, traj, eyes, period, limits)
+            traj, new = recover(
+                planner, problem, current, old, h, traj, eyes, period, limits, TRIGGER_CLEARANCE
+            )
             if not new.success:
                 result.replans[-1].action = "ended"
                 status, message = new.status, f"replan at t = {old.t[h]:.2f} s: {new.message}"
-                message += f"; then {len(TRIES)} tries at rest ({', '.join(t.name for t in TRIES)})"
+                names = [r.tried for r in result.replans if r.tried][-len(tries_for(eyes)) :]
+                message += f"; then {len(names)} tries at rest ({', '.join(names)})"
                 break
             k = next_frame(float(traj.t[-1] - new.trajectory.duration), period)
         if new.metrics.extra.get("take_over") == "at_speed":

@@ -5,6 +5,13 @@ rest is safe, so the run does not end there. It takes new frames at rest (later
 frames from a standstill see the change better) and tries again, each try wider
 than the last (:data:`TRIES`, a count, never a time):
 
+0. ``look`` (runs with the look-ahead rule only, :mod:`wbmp.run.lookahead`): when space
+   presumed occupied because no sensor observed it lies within :data:`LOOK_RADIUS` of
+   the robot, turn in place to face it (:func:`wbmp.run.look.look_motion`), take the
+   frames of the turn and :data:`LOOK_FRAMES_AT_REST` more, and replan: evidence
+   replaces the presumption, and a presumption that blocked the way is gone if the
+   space is free. Frames at rest alone face where the robot stopped, which is rarely
+   where the presumed space lies;
 1. ``again``: the same replan (at the tries' clearance, below) after a few new frames;
 2. ``wider``: a wider base-route search (:data:`WIDE_EXPANSIONS` lattice expansions,
    :data:`WIDE_HEADINGS` headings) and more goal candidates;
@@ -32,13 +39,20 @@ try (``tried``: its name) with its status.
 from __future__ import annotations
 
 import dataclasses
+import logging
+import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from wbmp.planning.seed.repair import path_length, resample
 from wbmp.planning.timing.robust import time_parameterise_robust
-from wbmp.run.stitch import make_trajectory
+from wbmp.run.look import look_motion
+from wbmp.run.replan import replan
+from wbmp.run.result import ReplanRecord, replan_stages
+from wbmp.run.stitch import join, make_trajectory, sample_index
+
+log = logging.getLogger("wbmp")
 
 #: lattice expansions of one wide search (the planner's default is 2500); the request's
 #: WIDE_REQUEST_EXPANSIONS bound it further
@@ -89,6 +103,9 @@ class Try:
     clearance : float or None
         Clearance (m) of the try's motion when less than the problem's (None: the
         problem's; default :data:`CLOSE_CLEARANCE`).
+    look : bool
+        Turn in place to look at the presumed space near the robot first (the try is
+        made only by runs with the look-ahead rule).
     """
 
     name: str
@@ -98,6 +115,7 @@ class Try:
     back_out: bool = False
     skip_goals: int = 0
     clearance: float | None = CLOSE_CLEARANCE
+    look: bool = False
 
     def __post_init__(self):
         if self.clearance is not None and self.clearance < 0.0:
@@ -110,6 +128,13 @@ class Try:
             return problem
         return problem.with_options(clearance=float(self.clearance))
 
+
+#: radius (m) round the base within which presumed space is looked at by the look try
+LOOK_RADIUS = 3.0
+#: frames taken at rest after the look try's turn
+LOOK_FRAMES_AT_REST = 2
+#: the look try (before TRIES, in runs with the look-ahead rule)
+LOOK_TRY = Try("look", frames=0, look=True)
 
 #: the tries, in order (the run gives up after the last)
 TRIES = (
@@ -179,3 +204,85 @@ def back_out(traj, check, limits, robot, dt: float, length: float = BACK_OUT_M):
     qd = np.asarray(timed.qd, float).copy()
     qd[0] = qd[-1] = 0.0
     return make_trajectory(0.0, dt, timed.q, qd, timed.qdd, robot)
+
+
+def tries_for(eyes) -> tuple:
+    """The tries of a run whose senses are ``eyes``: :data:`LOOK_TRY` first when the run
+    has the look-ahead rule."""
+    return (LOOK_TRY, *TRIES) if eyes.look is not None else TRIES
+
+
+def look_at_presumed(traj, eyes, period, limits, robot, clearance):
+    """``(traj, note)``: ``traj`` (ending at rest) with a turn in place to face the presumed
+    space near the robot and its frames, or unchanged (``note`` says why)."""
+    q = traj.q[-1]
+    centroid = eyes.presumed_near(q, LOOK_RADIUS)
+    if centroid is None:
+        return traj, ", nothing presumed near"
+    dt = float(traj.t[1] - traj.t[0]) if len(traj.t) > 1 else 0.01
+    i = len(traj.t) - 1
+    looked = look_motion(traj, i, centroid, eyes.check, eyes.unseen, limits, dt, robot, clearance)
+    if looked is None:
+        return traj, ", no clear turn to look"
+    k = int(np.floor(float(traj.t[-1]) / period + 1e-9)) + 1
+    while k * period <= float(looked.t[-1]) + 1e-9:
+        eyes.frame(looked, sample_index(looked, k * period), k * period, k)
+        k += 1
+    traj = looked
+    for _ in range(LOOK_FRAMES_AT_REST):
+        traj = at_rest(traj, 1, period, robot)
+        t = float(traj.t[-1])
+        eyes.frame(traj, len(traj.t) - 1, t, int(round(t / period)))
+    return traj, f", turned to {float(traj.q[-1, 2]):+.2f} rad"
+
+
+def recover(planner, problem, current, old, h, traj, eyes, period, limits, clearance=-0.025):
+    """The counted tries at rest after a failed replan (:func:`tries_for`).
+
+    ``old``: the motion that was being replaced (its rest from sample ``h`` is the warm
+    seed), ``traj``: the stitched motion so far, ending at rest; ``eyes``: the run's
+    senses (frames, the check, the index, the result); ``clearance`` (m): what a look's
+    turn keeps from the map. Returns ``(traj, new)``: the stitched motion (with the time
+    waited at rest, any look or back-out and ``new``'s motion when it succeeded) and the
+    last try's Solution.
+    """
+    robot, result = planner.robot_for(problem), eyes.result
+    dt = float(problem.options.sample_dt)
+    tries = tries_for(eyes)
+    new = None
+    for n, tr in enumerate(tries, 1):
+        for _ in range(tr.frames):
+            traj = at_rest(traj, 1, period, robot)
+            t = float(traj.t[-1])
+            eyes.frame(traj, len(traj.t) - 1, t, int(round(t / period)))
+        note = ""
+        if tr.look:
+            traj, note = look_at_presumed(traj, eyes, period, limits, robot, clearance)
+        t0 = eyes.t0  # the latency of a try: from its last frame's fusion on
+        if tr.back_out:
+            back = back_out(traj, eyes.check, limits, robot, dt)
+            if back is not None:
+                traj = join(traj, len(traj.t) - 1, back, robot)
+                note = f", backed out {back.duration:.1f} s along the executed path"
+        new = replan(
+            planner,
+            dataclasses.replace(current, trajectory=old),
+            eyes.check.world,
+            float(old.t[h]),
+            traj.q[-1],
+            np.zeros(9),
+            problem=tr.problem_for(problem),
+            index=eyes.index,
+            options=try_options(planner.options, tr),
+        )
+        lat = time.perf_counter() - t0
+        why = f"recovery try {n}/{len(tries)} at rest: {tr.name}{note}"
+        log.info("t = %.2f s: %s: %s", traj.t[-1], why, new.status)
+        stages = replan_stages(new, **result.timings[-1], latency_s=lat)
+        act = "taken" if new.success else "failed"
+        result.replans.append(
+            ReplanRecord(traj.t[-1], why, lat, new.status, new, stages, act, tr.name)
+        )
+        if new.success:
+            return join(traj, len(traj.t) - 1, new.trajectory, robot), new
+    return traj, new
