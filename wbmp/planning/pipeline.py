@@ -24,7 +24,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from wbmp.perception.costmap import footprint_clearance
 from wbmp.planning.attempts import (
     Outcome,
     StageClock,
@@ -35,6 +34,7 @@ from wbmp.planning.attempts import (
 )
 from wbmp.planning.core.budget import CountBudget
 from wbmp.planning.core.context import PlanningContext
+from wbmp.planning.early import early_status
 from wbmp.planning.execute.report import add_execution_check
 from wbmp.planning.optimise.nlp import compiled_nlp
 from wbmp.planning.optimise.trajopt import GoalSpec, TrajectoryOptimiser
@@ -49,7 +49,6 @@ from wbmp.planning.replan import (
 from wbmp.planning.replan import old_goal as warm_old_goal
 from wbmp.planning.seed.knots import KNOT_COUNTS, resample_arcs
 from wbmp.planning.seed.observe import choose_view
-from wbmp.planning.seed.passage import unreachable_reason
 from wbmp.planning.seed.plan import plan_seed_split
 from wbmp.planning.verify.coal_check import MotionVerifier
 from wbmp.planning.verify.observe_report import add_observe_report
@@ -59,10 +58,6 @@ from wbmp.transforms import quat_wxyz_to_matrix
 
 log = logging.getLogger("wbmp")
 
-#: highest tool point the arm reaches (shoulder 0.73 m + reach 1.03 m), m
-MAX_TOOL_HEIGHT = 1.75
-#: farthest horizontal distance from the base's footprint centre to a reachable target, m
-MAX_HORIZONTAL_REACH = 1.35
 #: contact (m) between evaluation points found by the exact check that is re-optimised with
 #: the clearance raised by it (more is not a near miss)
 REFINE_PENETRATION = 0.05
@@ -75,6 +70,12 @@ IPOPT_UNIT = "IPOPT iterations"
 #: (bench_s1_029) and 55 IPOPT iterations (sim_kinect_room), each from its first candidate
 PLAN_EXPANSIONS = 10000
 PLAN_ITERATIONS = 300
+#: knots a coarse seed is optimised again on when it gives no motion (the count every
+#: motion had before 20 and 30 were added), and the fraction of the request's IPOPT
+#: iterations its first try leaves for that. Found on the dynamic test split (seed 9973):
+#: a 30-knot first plan spent the whole budget where 40 knots solve in 28 iterations
+DENSE_KNOTS = 40
+DENSE_RESERVE = 1.0 / 3.0
 
 
 @dataclass(frozen=True)
@@ -274,40 +275,6 @@ def _try(att: Attempt, cands, max_candidates: int, time_limit=None) -> Solution:
 
 
 # ---------------------------------------------------------------------- the stages
-def early_status(att: Attempt):
-    """(status, message) for problems decided without planning, else None."""
-    ctx, goal, q_start = att.ctx, att.goal, att.q_start
-    robot = ctx.robot
-    dm, _, ds = att.verifier.clearances(q_start)  # the map and the robot only
-    if dm < -1e-3:
-        return Status.START_IN_COLLISION, f"the start configuration collides (map {dm:.3f} m)"
-    if ds < -1e-3:
-        return Status.START_IN_COLLISION, "the start configuration collides with itself"
-    if not robot.within_limits(q_start):
-        return Status.START_IN_COLLISION, "the start arm configuration is outside joint limits"
-    if goal.position is not None:
-        p = np.asarray(goal.position)
-        if ctx.sdf.query(p[None])[0] < 0.04:
-            return Status.GOAL_IN_COLLISION, "the target point lies inside an obstacle"
-        if p[2] > MAX_TOOL_HEIGHT:
-            return Status.UNREACHABLE_GOAL, f"the target is higher than {MAX_TOOL_HEIGHT} m"
-        why = unreachable_reason(ctx, q_start, p[:2], MAX_HORIZONTAL_REACH)
-        if why is not None:
-            return Status.UNREACHABLE_GOAL, why
-    if goal.base is not None:
-        x, y, th = goal.base
-        ths = [th] if th is not None else np.linspace(-np.pi, np.pi, 16, endpoint=False)
-        clr = max(
-            footprint_clearance(ctx.costmap, robot.footprint_circles, [[x, y, t]])[0] for t in ths
-        )
-        if clr < 0:
-            return Status.GOAL_IN_COLLISION, "the goal base pose collides with the map"
-        why = unreachable_reason(ctx, q_start, ctx.footprint_centre([x, y, ths[0]]), 0.5)
-        if why is not None:
-            return Status.UNREACHABLE_GOAL, why
-    return None
-
-
 def seed_and_optimise(att: Attempt, cand, unfold: float):
     """One try towards goal candidate ``cand``: seed (arm unfolding over the last
     ``unfold`` of the route), then :func:`optimise`; an Outcome when there is no route."""
@@ -384,20 +351,19 @@ def optimise(att: Attempt, seed, prefix=None, end_clearance=None):
     """Optimisation from ``seed`` (N, 9), :func:`finish`, and one :func:`refine` on small
     contact; ``prefix`` (P, 9) or None: a base-only drive before the seed;
     ``end_clearance`` (m) or None: the arm's clearance over the final approach
-    (:class:`wbmp.planning.replan.WarmStart`)."""
-    clock = att.clock
-    ensure_nlp(att.robot, len(seed), att.options.trajopt.compiled, clock)
-    with clock.stage("optimise", "trajectory optimisation (IPOPT)"):
-        opt = TrajectoryOptimiser(
-            att.ctx, len(seed), att.options.trajopt, start_velocity=att.qd_start, limits=att.limits
-        )
-        res = opt.solve(
-            seed,
-            att.goal,
-            progress=clock.progress,
-            end_clearance=end_clearance,
-            budget=att.iterations,
-        )
+    (:class:`wbmp.planning.replan.WarmStart`).
+
+    A seed of fewer than :data:`DENSE_KNOTS` knots that the optimiser cannot turn into a
+    motion is optimised again on that many (resampled along its arcs): a coarse seed
+    cuts the corners of a tight drive that a denser one passes. Its first try leaves
+    :data:`DENSE_RESERVE` of the request's IPOPT iterations for the second.
+    """
+    coarse = len(seed) < DENSE_KNOTS
+    res = _solve(att, seed, end_clearance, DENSE_RESERVE if coarse else 0.0)
+    if not res.ok and coarse and not att.iterations.exhausted:
+        log.debug("optimising again on %d knots (%d failed)", DENSE_KNOTS, len(seed))
+        seed = resample_arcs(seed, DENSE_KNOTS)
+        res = _solve(att, seed, end_clearance)
     if not res.ok:
         return Outcome(
             Status.INFEASIBLE,
@@ -411,6 +377,25 @@ def optimise(att: Attempt, seed, prefix=None, end_clearance=None):
     if prefix is None and 0.0 < sol.penetration <= REFINE_PENETRATION:
         sol = refine(att, res.Q, sol, end_clearance=end_clearance)
     return sol
+
+
+def _solve(att: Attempt, seed, end_clearance, reserve: float = 0.0):
+    """The optimiser's result from ``seed`` (N, 9), leaving ``reserve`` (a fraction) of
+    the request's IPOPT iterations unspent."""
+    clock, budget = att.clock, att.iterations
+    if reserve > 0.0 and budget.left is not None:
+        budget = CountBudget(int(budget.left * (1.0 - reserve)), IPOPT_UNIT)
+    ensure_nlp(att.robot, len(seed), att.options.trajopt.compiled, clock)
+    with clock.stage("optimise", "trajectory optimisation (IPOPT)"):
+        opt = TrajectoryOptimiser(
+            att.ctx, len(seed), att.options.trajopt, start_velocity=att.qd_start, limits=att.limits
+        )
+        res = opt.solve(
+            seed, att.goal, progress=clock.progress, end_clearance=end_clearance, budget=budget
+        )
+    if budget is not att.iterations:
+        att.iterations.spend(budget.spent)
+    return res
 
 
 def refine(att: Attempt, Q, sol: Solution, end_clearance=None) -> Solution:

@@ -44,11 +44,14 @@ from wbmp.planning.optimise.linearise import (  # noqa: F401 (re-exported)
     eval_points,
     pack_parameters,
 )
-from wbmp.planning.optimise.nlp import compiled_nlp
+from wbmp.planning.optimise.nlp import IPOPT_OPTIONS, compiled_nlp
 from wbmp.planning.optimise.stage_nlp import stage_nlp
 from wbmp.transforms import rotation_angle
 
 log = logging.getLogger("wbmp")
+
+#: IPOPT's iterations per round when the options set none
+DEFAULT_MAX_ITER = dict(IPOPT_OPTIONS)["max_iter"]
 
 
 @dataclass(frozen=True)
@@ -282,7 +285,7 @@ class TrajectoryOptimiser:
                 status = "Solve_Succeeded" if out["success"] else f"fatrop_{out['status']}"
             else:
                 warm = sol is not None and self.opts.warm_start
-                solver = self.nlp.solver_with(warm, self.opts.max_iter)
+                solver = self.nlp.solver_with(warm, round_iterations(self.opts.max_iter, budget))
                 if warm:
                     args.update(lam_x0=sol["lam_x"], lam_g0=sol["lam_g"])
                 out = sol = solver(**args)
@@ -377,6 +380,23 @@ class TrajectoryOptimiser:
         for m in range(min(self.nlp.M, 8)):
             relax[self.nlp.rows(m)] = worst * max(0.0, 1.0 - m / 8.0) + (1.0 if m == 0 else 0)
         return relax
+
+
+#: a round's IPOPT iterations are capped at what the request has left, rounded down to a
+#: multiple of this (at least this): few solver instances, a request over by less than it
+ROUND_ITER_STEP = 25
+
+
+def round_iterations(max_iter, budget) -> int | None:
+    """IPOPT's ``max_iter`` for a round: ``max_iter`` (None: IPOPT_OPTIONS' 200), at most the
+    ``budget``'s iterations left (CountBudget or None) rounded down to a multiple of
+    :data:`ROUND_ITER_STEP`; None when that is the default (the base solver)."""
+    left = None if budget is None else budget.left
+    if left is None:
+        return max_iter
+    full = DEFAULT_MAX_ITER if max_iter is None else int(max_iter)
+    cap = max(ROUND_ITER_STEP, (left // ROUND_ITER_STEP) * ROUND_ITER_STEP)
+    return max_iter if cap >= full else cap
 
 
 def _violation(slacks, relax, nlp, end=None) -> float:
