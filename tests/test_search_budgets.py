@@ -132,3 +132,19 @@ def test_the_goal_search_stops_once_its_qp_steps_are_spent(bench_case):
     np.testing.assert_allclose(few[0].q, first[0].q)
     with pytest.raises(ValueError):
         GoalOptions(max_ik_steps=0)
+
+
+def test_a_round_takes_no_more_iterations_than_the_request_has_left(bench_case):
+    from wbmp.planning.optimise.trajopt import ROUND_ITER_STEP, round_iterations
+
+    assert round_iterations(None, None) is None and round_iterations(80, None) == 80
+    assert round_iterations(None, CountBudget(1000, "IPOPT iterations")) is None
+    assert round_iterations(None, CountBudget(130, "IPOPT iterations")) == 125
+    assert round_iterations(None, CountBudget(7, "IPOPT iterations")) == ROUND_ITER_STEP
+    # a request with a few iterations left: the optimiser stops within a step of them
+    ctx, q0, goal, first = bench_case
+    seed = plan_seed(ctx, q0, first[0].q, 40)
+    opt = TrajectoryOptimiser(ctx, 40, TrajoptOptions())
+    few = CountBudget(8, "IPOPT iterations")
+    out = opt.solve(seed, goal, budget=few)
+    assert few.spent == out.iterations <= ROUND_ITER_STEP
