@@ -15,16 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wbmp.perception.build import build_world
-from wbmp.planning.attempts import goal_candidates
-from wbmp.planning.goal.ik import GoalOptions
-from wbmp.planning.index import WorldIndex
 from wbmp.planning.optimise.linearise import eval_points
 from wbmp.planning.optimise.trajopt import TrajectoryOptimiser, TrajoptOptions
-from wbmp.planning.pipeline import goal_spec, start_configuration
-from wbmp.planning.seed.plan import plan_seed
-from wbmp.problem import load_problem
-from wbmp.robot import load_robot
 
 ROOT = Path(__file__).resolve().parents[1]
 N = 40
@@ -33,17 +25,10 @@ W = np.array([1.0, 1.0, 0.2] + [0.05] * 6)
 
 
 @pytest.fixture(scope="module")
-def case():
+def case(bench_s1_000):
     """Context, exact verifier, seed (N, 9) and goal of bench_s1_000."""
-    robot = load_robot("robuter_ulm")
-    problem = load_problem(ROOT / "problems" / "bench" / "bench_s1_000.yaml")
-    world = build_world(problem, robot)
-    ctx, verifier = WorldIndex(world).context(robot, problem.options.clearance)
-    goal = goal_spec(problem)
-    q0 = start_configuration(problem, robot)
-    cand = next(goal_candidates(ctx, q0, goal, GoalOptions()), None)
-    assert cand is not None
-    return ctx, verifier, plan_seed(ctx, q0, cand.q, N), goal
+    b = bench_s1_000
+    return b.ctx, b.verifier, b.seed, b.goal
 
 
 @pytest.fixture(scope="module")

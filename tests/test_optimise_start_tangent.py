@@ -19,39 +19,24 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wbmp.perception.build import build_world
-from wbmp.planning.attempts import goal_candidates
-from wbmp.planning.goal.ik import GoalOptions
-from wbmp.planning.index import WorldIndex
 from wbmp.planning.optimise import start_tangent
 from wbmp.planning.optimise.trajopt import TrajectoryOptimiser
-from wbmp.planning.pipeline import goal_spec, start_configuration
-from wbmp.planning.seed.plan import plan_seed
 from wbmp.planning.seed.repair import resample
 from wbmp.planning.timing.robust import time_parameterise_robust
-from wbmp.problem import load_problem
-from wbmp.robot import load_robot
 
 ROOT = Path(__file__).resolve().parents[1]
 N = 40
 
 
 @pytest.fixture(scope="module")
-def case():
+def case(bench_s1_000):
     """Context, verifier, limits, goal, the start, a lattice seed and a planned motion."""
-    robot = load_robot("robuter_ulm")
-    problem = load_problem(ROOT / "problems" / "bench" / "bench_s1_000.yaml")
-    world = build_world(problem, robot)
-    ctx, verifier = WorldIndex(world).context(robot, problem.options.clearance)
-    goal = goal_spec(problem)
-    q0 = start_configuration(problem, robot)
-    cand = next(goal_candidates(ctx, q0, goal, GoalOptions()), None)
-    assert cand is not None
-    seed = plan_seed(ctx, q0, cand.q, N)
-    limits = problem.options.limits.apply(robot.limits)
+    b = bench_s1_000
+    ctx, verifier, goal, seed = b.ctx, b.verifier, b.goal, b.seed
+    limits = b.problem.options.limits.apply(b.robot.limits)
     res = TrajectoryOptimiser(ctx, N).solve(seed, goal)
     assert res.ok
-    timed = time_parameterise_robust(res.Q, limits, robot, 0.01)
+    timed = time_parameterise_robust(res.Q, limits, b.robot, 0.01)
     assert timed.ok
     return ctx, verifier, limits, goal, seed, res.Q, timed
 
