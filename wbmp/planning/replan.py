@@ -39,12 +39,10 @@ REPLAN_MAX_ITER = 80
 #: found no route (dyn_1_001, a passage closed at a turn) took 25 000 and 3 s unbounded
 REPLAN_EXPANSIONS = 4000
 #: IPOPT iterations of all the optimisations of one replan together (warm seed, goal
-#: candidates, seed variants, refinements), about 0.7 s of CPU at 40 knots. Tuned on ``wbmp
+#: candidates, seed variants, refinements), about 1 s of CPU at 40 knots. Tuned on ``wbmp
 #: bench --dynamic problems/bench_dynamic`` and problems/dynamic: the replans that gave a
-#: motion took at most 135 (dyn_1_014: a failed goal candidate of 67, then 68; dyn_1_009:
-#: a failed solve of 99, then 14); at 200 dyn_1_014's replan took 1.6 s, and every failed
-#: replan spent the whole budget (the p95 of the latency)
-REPLAN_ITERATIONS = 150
+#: motion took at most 115 (dyn_1_002: one solve; dyn_1_009: a failed solve of 99, then 14)
+REPLAN_ITERATIONS = 200
 #: the warm seed is tried when the old goal configuration is at most this deep in the map, m
 WARM_GOAL_DEPTH = 0.02
 #: a replan keeps at least this clearance (m) near the target (see :func:`goal_clearance`)
