@@ -363,7 +363,7 @@ def optimise(att: Attempt, seed, prefix=None, end_clearance=None):
     if not res.ok and coarse and not att.iterations.exhausted:
         log.debug("optimising again on %d knots (%d failed)", DENSE_KNOTS, len(seed))
         seed = resample_arcs(seed, DENSE_KNOTS)
-        res = _solve(att, seed, end_clearance)
+        res = _solve(att, seed, end_clearance, why="on more knots")
     if not res.ok:
         return Outcome(
             Status.INFEASIBLE,
@@ -379,14 +379,14 @@ def optimise(att: Attempt, seed, prefix=None, end_clearance=None):
     return sol
 
 
-def _solve(att: Attempt, seed, end_clearance, reserve: float = 0.0):
+def _solve(att: Attempt, seed, end_clearance, reserve: float = 0.0, why: str = ""):
     """The optimiser's result from ``seed`` (N, 9), leaving ``reserve`` (a fraction) of
-    the request's IPOPT iterations unspent."""
+    the request's IPOPT iterations unspent; ``why`` names the try in the progress."""
     clock, budget = att.clock, att.iterations
     if reserve > 0.0 and budget.left is not None:
         budget = CountBudget(int(budget.left * (1.0 - reserve)), IPOPT_UNIT)
     ensure_nlp(att.robot, len(seed), att.options.trajopt.compiled, clock)
-    with clock.stage("optimise", "trajectory optimisation (IPOPT)"):
+    with clock.stage("optimise", " ".join(["trajectory optimisation (IPOPT)", why]).strip()):
         opt = TrajectoryOptimiser(
             att.ctx, len(seed), att.options.trajopt, start_velocity=att.qd_start, limits=att.limits
         )
@@ -408,8 +408,8 @@ def refine(att: Attempt, Q, sol: Solution, end_clearance=None) -> Solution:
     n = denser_knots(len(Q))
     if n is not None:
         log.debug("re-optimising on %d knots after %.3f m of contact", n, sol.penetration)
-        ensure_nlp(att.robot, n, att.options.trajopt.compiled, att.clock)
-        out = _reoptimise(att, resample_arcs(Q, n), end_clearance, "more knots")
+        dense = resample_arcs(Q, n)
+        out = _reoptimise(att, dense, end_clearance, "on more knots")
         if out is not None and out.success:
             return out
     more = sol.penetration + 0.02
@@ -422,7 +422,7 @@ def refine(att: Attempt, Q, sol: Solution, end_clearance=None) -> Solution:
         raised.ctx.clearance,
         sol.penetration,
     )
-    out = _reoptimise(raised, Q, end, "more clearance")
+    out = _reoptimise(raised, Q, end, "with more clearance")
     return sol if out is None else out
 
 
@@ -433,12 +433,8 @@ def denser_knots(n: int) -> int | None:
 
 
 def _reoptimise(att: Attempt, Q, end_clearance, why: str) -> Solution | None:
-    """The optimisation from ``Q`` (N, 9) and :func:`finish`, or None when it fails."""
-    with att.clock.stage("optimise", f"trajectory optimisation (IPOPT), {why}"):
-        opt = TrajectoryOptimiser(
-            att.ctx, len(Q), att.options.trajopt, start_velocity=att.qd_start, limits=att.limits
-        )
-        res = opt.solve(Q, att.goal, end_clearance=end_clearance, budget=att.iterations)
+    """The optimisation from ``Q`` (N, 9) (:func:`_solve`) and :func:`finish`, or None."""
+    res = _solve(att, Q, end_clearance, why=why)
     return finish(att, res.Q) if res.ok else None
 
 

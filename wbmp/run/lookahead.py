@@ -119,6 +119,15 @@ class SensorReach:
             return np.zeros(len(c), bool)
         return np.linalg.norm(c - np.asarray(self.goal), axis=1) <= GOAL_RADIUS
 
+    def goal_space(self, grid, robot, flat, q_final) -> np.ndarray:
+        """Bool (K,): of the grid's voxels ``flat`` (K,), those in the goal's space, which
+        is looked at but never presumed occupied: near the tool's goal
+        (:meth:`near_goal`) or in the body at the motion's final configuration
+        ``q_final`` (9,)."""
+        flat = np.asarray(flat)
+        final = body_voxels(grid, robot, q_final)
+        return self.near_goal(grid.flat_centres(flat)) | np.isin(flat, final)
+
 
 class Lookahead:
     """Presume unseen space on the next stretch occupied (see the module docstring).
@@ -168,8 +177,7 @@ class Lookahead:
         flat, t_first = self._unseen_on(traj, i, horizon)
         if len(flat):
             grid = self.fusion.world.grid
-            final = body_voxels(grid, self.robot, traj.q[-1])
-            flat = flat[~self.reach.near_goal(grid.flat_centres(flat)) & ~np.isin(flat, final)]
+            flat = flat[~self.reach.goal_space(grid, self.robot, flat, traj.q[-1])]
         return flat, (t_first if len(flat) else np.inf)
 
     def away_from(self, flat, Q, margin: float):

@@ -60,7 +60,7 @@ from wbmp.run.lookahead import LOOK_FRAMES, Lookahead, SensorReach
 from wbmp.run.motion_check import MotionCheck
 from wbmp.run.odometry import WHEEL_NOISE, RunOdometry
 from wbmp.run.policy import TriggerGate, old_motion_holds
-from wbmp.run.recovery import recover, tries_for
+from wbmp.run.recovery import frames_along, next_frame, recover, tries_for
 from wbmp.run.replan import replan
 from wbmp.run.result import ReplanRecord, RunResult, replan_stages
 from wbmp.run.sonar import RunSonar
@@ -206,11 +206,6 @@ class _Senses:
         )
 
 
-def next_frame(t: float, period: float) -> int:
-    """The number of the first frame after time ``t`` (s), frames every ``period`` s."""
-    return int(np.floor(t / period + 1e-9)) + 1
-
-
 def look_and_replan(planner, problem, current, traj, i, looked, eyes, period, limits):
     """Take the frames of a look (``looked``: ``traj`` up to sample ``i``, a stop and a
     turn in place, :func:`wbmp.run.look.look_motion`) and replan at rest after it.
@@ -219,11 +214,7 @@ def look_and_replan(planner, problem, current, traj, i, looked, eyes, period, li
     recovery try's) and the next frame's number."""
     robot, result = planner.robot_for(problem), eyes.result
     t_i, t_end = float(traj.t[i]), float(looked.t[-1])
-    k = next_frame(t_i, period)
-    while k * period <= t_end + 1e-9:
-        tk = k * period
-        eyes.frame(looked, sample_index(looked, tk), tk, k)
-        k += 1
+    k = frames_along(looked, t_i, eyes, period)
     t0 = eyes.t0
     q = looked.q[-1]
     new = replan(
@@ -429,7 +420,7 @@ def run(
             if not new.success:
                 result.replans[-1].action = "ended"
                 status, message = new.status, f"replan at t = {old.t[h]:.2f} s: {new.message}"
-                names = [r.tried for r in result.replans if r.tried][-len(tries_for(eyes)) :]
+                names = [tr.name for tr in tries_for(eyes)]
                 message += f"; then {len(names)} tries at rest ({', '.join(names)})"
                 break
             k = next_frame(float(traj.t[-1] - new.trajectory.duration), period)

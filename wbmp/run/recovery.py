@@ -170,6 +170,30 @@ def try_options(options, tr: Try):
     return dataclasses.replace(options, **changes)
 
 
+def next_frame(t: float, period: float) -> int:
+    """The number of the first frame after time ``t`` (s), frames every ``period`` s."""
+    return int(np.floor(t / period + 1e-9)) + 1
+
+
+def frames_along(motion, t_from: float, eyes, period: float) -> int:
+    """Take ``eyes``' frames of ``motion`` after time ``t_from`` (s), one every ``period``
+    s up to its end; returns the number of the next frame."""
+    k = next_frame(t_from, period)
+    while k * period <= float(motion.t[-1]) + 1e-9:
+        eyes.frame(motion, sample_index(motion, k * period), k * period, k)
+        k += 1
+    return k
+
+
+def frames_at_rest(traj, frames: int, eyes, period: float, robot):
+    """``traj`` (ending at rest) held still for ``frames`` frames, each taken by ``eyes``."""
+    for _ in range(frames):
+        traj = at_rest(traj, 1, period, robot)
+        t = float(traj.t[-1])
+        eyes.frame(traj, len(traj.t) - 1, t, int(round(t / period)))
+    return traj
+
+
 def at_rest(traj, frames: int, period: float, robot):
     """``traj`` (ending at rest) held still for ``frames`` sensing periods more."""
     dt = float(traj.t[1] - traj.t[0]) if len(traj.t) > 1 else 0.01
@@ -224,15 +248,8 @@ def look_at_presumed(traj, eyes, period, limits, robot, clearance):
     looked = look_motion(traj, i, centroid, eyes.check, eyes.unseen, limits, dt, robot, clearance)
     if looked is None:
         return traj, ", no clear turn to look"
-    k = int(np.floor(float(traj.t[-1]) / period + 1e-9)) + 1
-    while k * period <= float(looked.t[-1]) + 1e-9:
-        eyes.frame(looked, sample_index(looked, k * period), k * period, k)
-        k += 1
-    traj = looked
-    for _ in range(LOOK_FRAMES_AT_REST):
-        traj = at_rest(traj, 1, period, robot)
-        t = float(traj.t[-1])
-        eyes.frame(traj, len(traj.t) - 1, t, int(round(t / period)))
+    frames_along(looked, float(traj.t[-1]), eyes, period)
+    traj = frames_at_rest(looked, LOOK_FRAMES_AT_REST, eyes, period, robot)
     return traj, f", turned to {float(traj.q[-1, 2]):+.2f} rad"
 
 
@@ -251,10 +268,7 @@ def recover(planner, problem, current, old, h, traj, eyes, period, limits, clear
     tries = tries_for(eyes)
     new = None
     for n, tr in enumerate(tries, 1):
-        for _ in range(tr.frames):
-            traj = at_rest(traj, 1, period, robot)
-            t = float(traj.t[-1])
-            eyes.frame(traj, len(traj.t) - 1, t, int(round(t / period)))
+        traj = frames_at_rest(traj, tr.frames, eyes, period, robot)
         note = ""
         if tr.look:
             traj, note = look_at_presumed(traj, eyes, period, limits, robot, clearance)

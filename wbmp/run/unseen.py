@@ -69,9 +69,6 @@ class UnseenSteps:
         rows = list(range(self.i_done + self.stride, i + 1, self.stride))
         if not rows or rows[-1] != i:
             rows.append(i)
-        # the goal's space as the look rule leaves it (wbmp.run.lookahead): near the
-        # target, and the body at the motion's final configuration
-        final = body_voxels(self.grid, self.robot, traj.q[-1])
         hit = False
         for r in rows:
             v = body_voxels(self.grid, self.robot, traj.q[r])
@@ -81,8 +78,9 @@ class UnseenSteps:
                 blind = self.reach.blind(c)
                 self.entered_blind[new[blind]] = True
                 new = new[~blind]
-                goal = self.reach.near_goal(c[~blind]) | np.isin(new, final)
-                self.entered_goal[new[goal]] = True
+                if len(new):  # the goal's space as the look rule leaves it
+                    goal = self.reach.goal_space(self.grid, self.robot, new, traj.q[-1])
+                    self.entered_goal[new[goal]] = True
             if len(new):
                 hit = True
                 self.entered[new] = True

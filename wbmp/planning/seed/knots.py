@@ -13,6 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from wbmp.planning.timing.path import segment_arcs
+from wbmp.robot.diffdrive import arc_pose
+
 #: knot counts the planner uses (the NLP is built once per count and process). The cost
 #: of an IPOPT iteration is close to linear in the knots and the iteration count does not
 #: grow with fewer (docs/optimiser.md, "Fewer knots"); 20 and 30 were added after
@@ -102,38 +105,27 @@ def piece_knots(seg, k: int) -> np.ndarray:
 
 
 def resample_arcs(Q, n: int) -> np.ndarray:
-    """``n`` configurations (n, 9) along the knots ``Q`` (K, 9), ends kept, evenly spaced
-    in :func:`route_length` of the base plus the arm's travel.
+    """``n`` configurations (n, 9) along the knots ``Q`` (K, 9, θ unwrapped), ends kept,
+    evenly spaced in base travel (turns weighted by :data:`TURN_WEIGHT`) plus the
+    largest arm joint's travel.
 
-    Each interval of ``Q`` is taken as the drive a differential base makes between its
-    knots: a circular arc whose chord lies along the mid heading (the non-holonomic
-    condition the optimiser holds, thesis eq. 2.9), forwards or backwards, the arm
-    moving linearly; so the new knots lie on that motion and each of their intervals is
-    again such an arc.
+    Each interval is taken as the drive between its knots
+    (:func:`wbmp.planning.timing.path.segment_arcs`: a circular arc, forwards or
+    backwards, the arm moving linearly), so the new knots lie on that drive
+    (:func:`wbmp.robot.diffdrive.arc_pose`) and every new interval within one old one is
+    again an exact arc.
     """
     Q = np.asarray(Q, float)
     d = np.diff(Q, axis=0)
-    chord = np.hypot(d[:, 0], d[:, 1])
-    w = chord + TURN_WEIGHT * np.abs(d[:, 2]) + np.abs(d[:, 3:]).max(axis=1)
+    L, dth, _ = segment_arcs(Q)
+    w = np.hypot(d[:, 0], d[:, 1]) + TURN_WEIGHT * np.abs(dth) + np.abs(d[:, 3:]).max(axis=1)
     s = np.r_[0.0, np.cumsum(w)]
     if s[-1] <= 1e-12:
         return np.repeat(Q[:1], n, axis=0)
     u = np.linspace(0.0, s[-1], n)
-    k = np.clip(np.searchsorted(s, u, side="right") - 1, 0, len(d) - 1)
-    f = np.where(w[k] > 0, (u - s[k]) / np.where(w[k] > 0, w[k], 1.0), 0.0)
-    out = Q[k] + f[:, None] * d[k]  # the arm (and θ) linear along each interval
-    dth = d[k, 2]
-    mid = Q[k, 2] + 0.5 * dth
-    ahead = np.sign(np.cos(mid) * d[k, 0] + np.sin(mid) * d[k, 1])
-    half = 0.5 * dth
-    ratio = np.where(
-        np.abs(half) > 1e-9, half / np.where(np.abs(half) > 1e-9, np.sin(half), 1.0), 1.0
-    )
-    length = ahead * chord[k] * ratio  # signed arc length of the interval
-    curved = np.abs(dth) > 1e-9
-    th0, th = Q[k, 2], Q[k, 2] + f * dth
-    r = np.where(curved, length / np.where(curved, dth, 1.0), 0.0)
-    out[:, 0] = np.where(curved, Q[k, 0] + r * (np.sin(th) - np.sin(th0)), out[:, 0])
-    out[:, 1] = np.where(curved, Q[k, 1] - r * (np.cos(th) - np.cos(th0)), out[:, 1])
+    k = np.clip(np.searchsorted(s, u, side="right") - 1, 0, len(w) - 1)
+    f = np.clip((u - s[k]) / np.where(w[k] > 0, w[k], 1.0), 0.0, 1.0)
+    out = Q[k] + f[:, None] * d[k]
+    out[:, :3] = arc_pose(Q[k, :3].T, f * L[k], f * dth[k]).T
     out[0], out[-1] = Q[0], Q[-1]
     return out
