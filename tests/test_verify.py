@@ -16,7 +16,13 @@ import pytest
 from wbmp.perception.primitives import Box
 from wbmp.planning.core.kin import planner_kinematics
 from wbmp.planning.verify.batch_fk import BatchKinematics, displacement_bound
-from wbmp.planning.verify.coal_check import MotionVerifier, densify, point_travel
+from wbmp.planning.verify.coal_check import (
+    MotionVerifier,
+    decimate,
+    densify,
+    point_travel,
+    resample,
+)
 from wbmp.robot import load_robot
 
 RES = 0.05
@@ -111,6 +117,20 @@ def test_point_travel_bounds_the_sphere_centres(robot):
     move = np.linalg.norm(np.diff(C, axis=0), axis=2).max(axis=1)
     assert np.all(point_travel(robot, Q) >= move - 1e-12)
     assert point_travel(robot, Q).max() <= 0.02 + 1e-9
+
+
+def test_resample_equals_densify_of_decimate(robot):
+    """The verifier's one-pass resampling gives the samples of the two-pass one, on a
+    motion with a slow stretch (decimated) and fast ones (subdivided)."""
+    rng = np.random.default_rng(6)
+    q0 = robot.home((1, 1, 0))
+    near = q0 + np.r_[0.1, 0.05, 0.1, np.full(6, 0.1)]  # 400 samples over a few cm
+    W = [near] + [robot.random_configuration(rng) for _ in range(2)]
+    Q = np.concatenate([motion(robot, [q0, near], 400), motion(robot, W, 7)])
+    S = resample(robot, Q, 0.02)
+    ref = densify(robot, decimate(robot, Q, 0.02), 0.02)
+    assert S.shape == ref.shape and len(decimate(robot, Q[:400], 0.02)) < 100
+    np.testing.assert_allclose(S, ref, rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize("seed", [3, 4, 5])

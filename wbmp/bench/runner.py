@@ -232,8 +232,9 @@ def _world(problem, robot):
         _CACHE["worlds"] = IndexedWorlds()
     t0 = time.perf_counter()
     index, _ = _CACHE["worlds"].get(problem, robot)
-    # the planners' per-world index (costmap, verifier mesh), built once, handed to each
-    index.context(robot, problem.options.clearance)
+    # the planners' per-world index (costmap, contexts, verifier mesh), built once and
+    # handed to each: per-map work, timed as the map's, as its SDF is
+    index.prepare(robot, problem.options.clearance)
     map_time = time.perf_counter() - t0
     return index, map_time
 

@@ -85,6 +85,16 @@ class WorldIndex:
             self._contexts[ckey] = ctx
         return self._contexts[ckey], verifier
 
+    def prepare(self, robot, clearance: float) -> None:
+        """Build everything a first plan on this world would build: the context for
+        ``robot`` and ``clearance`` (m), and its verifier's map mesh
+        (:meth:`~wbmp.planning.verify.coal_check.MotionVerifier.prepare`). A planner that
+        builds a world, or a benchmark that hands one to several planners, calls it in
+        its map stage; a run's replans do not (their verifier's mesh is built on first
+        use, where a query comes near the map)."""
+        _, verifier = self.context(robot, clearance)
+        verifier.prepare()
+
     def truth_verifier(self, robot) -> MotionVerifier | None:
         """The verifier of the world's true primitives alone (no map, built once;
         :func:`wbmp.planning.verify.truth.truth_verifier`); None without any."""

@@ -111,6 +111,7 @@ class Planner:
         if index is None and world is None:
             with clock.stage("map", "building the occupancy map and SDF (once per map)"):
                 index, _ = self.worlds.get(problem, robot, progress=progress)
+                index.prepare(robot, problem.options.clearance)
         elif index is None:
             index = self.index_for(world)
         world = index.world

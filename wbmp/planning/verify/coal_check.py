@@ -142,6 +142,12 @@ class MotionVerifier:
         ).reshape(-1, 2)
         self.build_time = time.perf_counter() - t0
 
+    def prepare(self) -> None:
+        """Build the map's mesh now rather than at the first query
+        (:meth:`~wbmp.planning.verify.map_mesh.TiledMapMesh.prepare`), so that preparing a
+        map, not the first plan on it, pays for it."""
+        self.map_mesh.prepare()
+
     @property
     def mesh(self) -> coal.BVHModelOBBRSS | None:
         """The whole map's mesh (:func:`voxel_mesh`'s, built on first use; the verifier's
@@ -303,7 +309,7 @@ class MotionVerifier:
         if samples is not None:
             S = np.asarray(samples, float)
         else:
-            S = densify(self.robot, decimate(self.robot, Q, max_step), max_step)
+            S = resample(self.robot, Q, max_step)
         vals = self._sweep(S)
         worst = vals.min(axis=1) if self.has_truth else vals[:, [0, 2]].min(axis=1)
         k = int(np.argmin(worst))
@@ -396,18 +402,39 @@ def decimate(robot, Q, max_step: float) -> np.ndarray:
     Q = np.atleast_2d(np.asarray(Q, float))
     if len(Q) < 3:
         return Q.copy()
-    cum = np.r_[0.0, np.cumsum(point_travel(robot, Q))]
-    keep, i = [0], 0
+    return Q[_decimation(np.r_[0.0, np.cumsum(point_travel(robot, Q))], max_step)]
+
+
+def _decimation(cum, max_step: float) -> np.ndarray:
+    """Indices kept by :func:`decimate` from the cumulative travel ``cum`` (M,) m."""
+    keep, i, M = [0], 0, len(cum)
     while True:
-        # first sample beyond the step (cum - cum[i] is non-decreasing)
-        k = i + int(np.searchsorted(cum[i:] - cum[i], max_step, side="right"))
-        if k >= len(Q):
+        # first sample beyond the step (cum is non-decreasing)
+        k = int(np.searchsorted(cum, cum[i] + max_step, side="right"))
+        if k >= M:
             break
         i = max(k - 1, i + 1)
         keep.append(i)
-    if keep[-1] != len(Q) - 1:
-        keep.append(len(Q) - 1)
-    return Q[keep]
+    if keep[-1] != M - 1:
+        keep.append(M - 1)
+    return np.array(keep, np.int64)
+
+
+def resample(robot, Q, max_step: float) -> np.ndarray:
+    """``densify(robot, decimate(robot, Q, max_step), max_step)`` with one
+    :func:`point_travel`: the verifier's dense samples of a timed motion Q (M, 9).
+
+    The same samples: a kept stretch of several steps has summed travel, hence travel,
+    at most ``max_step`` (one sample in :func:`densify`), and a single step's travel is
+    the same in both.
+    """
+    Q = np.atleast_2d(np.asarray(Q, float))
+    if len(Q) < 3:
+        return densify(robot, Q, max_step)
+    cum = np.r_[0.0, np.cumsum(point_travel(robot, Q))]
+    keep = _decimation(cum, max_step)
+    travel = np.diff(cum[keep])
+    return _subdivide(Q[keep], travel, max_step)
 
 
 def densify(robot, Q, max_step: float) -> np.ndarray:
@@ -416,7 +443,12 @@ def densify(robot, Q, max_step: float) -> np.ndarray:
     Q = np.atleast_2d(np.asarray(Q, float))
     if len(Q) < 2:
         return Q.copy()
-    n = np.maximum(1, np.ceil(point_travel(robot, Q) / max_step).astype(np.int64))
+    return _subdivide(Q, point_travel(robot, Q), max_step)
+
+
+def _subdivide(Q, travel, max_step: float) -> np.ndarray:
+    """Q (M, 9) with segment i cut into ``ceil(travel[i] / max_step)`` equal steps."""
+    n = np.maximum(1, np.ceil(travel / max_step).astype(np.int64))
     seg = np.repeat(np.arange(len(n)), n)  # segment of each new sample
     t = (np.arange(len(seg)) - np.repeat(np.cumsum(n) - n, n) + 1) / np.repeat(n, n)
     dense = Q[seg] + t[:, None] * (Q[seg + 1] - Q[seg])

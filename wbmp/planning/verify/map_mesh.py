@@ -147,6 +147,13 @@ class TiledMapMesh:
             self._span = np.concatenate([np.minimum(lo, top), np.minimum(hi, top)], axis=1)
         return self._quads
 
+    def prepare(self) -> None:
+        """Build now what the first queries would build: the whole mesh when the map is
+        measured whole (a room); nothing for a map measured by columns (a house), whose
+        columns are meshed where a query comes near."""
+        if not self.by_columns:
+            self.whole()
+
     def whole(self) -> coal.BVHModelOBBRSS | None:
         """The whole map's mesh (:func:`voxel_mesh`'s), built once; None when empty."""
         if self._whole is None and not self.empty:
