@@ -328,7 +328,11 @@ def _rest_functions(N: int, weights: NlpWeights, start_tangent: bool = False) ->
 
 
 #: IPOPT options of every solve (warm starts add theirs). MUMPS without its own scaling:
-#: a third less time per iteration here, same iterations (``wbmp bench`` on problems/bench)
+#: a third less time per iteration here, same iterations (``wbmp bench`` on problems/bench).
+#: No residual check of each step's linear solve (``fast_step_computation``) and MUMPS'
+#: QAMD ordering (``mumps_pivot_order 6``): 0.87 of the CPU time on the 38 optimiser calls
+#: of problems/bench, replayed 4 times, the same iterations, knots equal to 1e-9 m/rad
+#: (docs/optimiser.md)
 IPOPT_OPTIONS = (
     ("print_level", 0),
     ("mu_strategy", "adaptive"),
@@ -340,6 +344,8 @@ IPOPT_OPTIONS = (
     ("sb", "yes"),
     ("mumps_permuting_scaling", 0),
     ("mumps_scaling", 0),
+    ("mumps_pivot_order", 6),
+    ("fast_step_computation", "yes"),
 )
 
 #: IPOPT options added for a warm start (primal and dual values of the previous round)
