@@ -122,3 +122,24 @@ def test_run_steps_count_what_neither_sensor_observed(robot):
     assert again.summary()["unseen_entered_m3"] == pytest.approx(
         ref.unseen_m3 * (1 - upper.sum() / bz.sum()), rel=1e-9
     )
+
+
+def test_sphere_voxels_equal_brute_force():
+    """The voxels reached by spheres of mixed sizes are exactly those whose centres lie
+    within radius + dilate of a centre (every voxel of a small grid tested)."""
+    from wbmp.perception.occupancy import OccupancyGrid
+    from wbmp.perception.unseen import _sphere_voxels
+
+    grid = OccupancyGrid.from_bounds(([-0.3, -0.2, 0.0], [0.9, 1.0, 1.1]), 0.05)
+    rng = np.random.default_rng(7)
+    centres = rng.uniform([0.0, 0.1, 0.2], [0.6, 0.7, 0.8], size=(12, 3))
+    radii = rng.choice([0.03, 0.08, 0.21], size=12) + rng.uniform(0, 0.01, 12)
+    got = _sphere_voxels(grid, centres, radii, 0.025)
+    inside = np.all((got >= 0) & (got < np.array(grid.shape)), axis=1)
+    got = {tuple(v) for v in got[inside]}  # the grid's voxels (the caller drops the rest)
+    ijk = np.stack(np.meshgrid(*[np.arange(n) for n in grid.shape], indexing="ij"), -1)
+    ijk = ijk.reshape(-1, 3)
+    ctr = grid.origin + (ijk + 0.5) * grid.resolution
+    d = np.linalg.norm(ctr[:, None] - centres[None], axis=-1)
+    want = {tuple(v) for v in ijk[(d <= radii + 0.025).any(axis=1)]}
+    assert got == want and len(want) > 100

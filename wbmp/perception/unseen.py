@@ -78,16 +78,28 @@ class UnseenReport:
 
 
 def _sphere_voxels(grid, centres, radii, dilate) -> np.ndarray:
-    """Voxel indices (N, 3) whose centres lie within radius + ``dilate`` of the sphere centres."""
+    """Voxel indices (N, 3) whose centres lie within radius + ``dilate`` of the sphere centres
+    (S, 3), radii (S,) m; a voxel reached by several spheres appears once per sphere.
+
+    Each sphere is tested against the cube of ``ceil(reach / res)`` voxels round the voxel
+    of its centre (a voxel centre within ``reach`` lies in it), the spheres of one cube size
+    together.
+    """
     res = grid.resolution
-    reach = radii + dilate
-    n = int(np.ceil(reach.max() / res))
-    off = np.stack(np.meshgrid(*[np.arange(-n, n + 1)] * 3, indexing="ij"), -1).reshape(-1, 3)
+    centres = np.asarray(centres, float).reshape(-1, 3)
+    reach = np.asarray(radii, float) + dilate
+    half = np.ceil(reach / res).astype(np.int64)
     base = np.floor((centres - grid.origin) / res).astype(np.int64)  # (S, 3)
-    idx = base[:, None, :] + off[None, :, :]  # (S, O, 3)
-    ctr = grid.origin + (idx + 0.5) * res
-    ok = np.sum((ctr - centres[:, None, :]) ** 2, axis=-1) <= (reach**2)[:, None]
-    return idx[ok]
+    out = []
+    for n in np.unique(half):
+        sel = np.flatnonzero(half == n)
+        r = np.arange(-n, n + 1)
+        off = np.stack(np.meshgrid(r, r, r, indexing="ij"), -1).reshape(-1, 3)
+        idx = base[sel, None, :] + off[None, :, :]  # (s, O, 3)
+        ctr = grid.origin + (idx + 0.5) * res
+        ok = np.sum((ctr - centres[sel, None, :]) ** 2, axis=-1) <= (reach[sel] ** 2)[:, None]
+        out.append(idx[ok])
+    return np.concatenate(out) if out else np.zeros((0, 3), np.int64)
 
 
 def _box_voxels(grid, pose, box_lo, box_hi, dilate) -> np.ndarray:
@@ -117,10 +129,16 @@ def _box_voxels(grid, pose, box_lo, box_hi, dilate) -> np.ndarray:
 def _inside_flat(grid, idx) -> np.ndarray:
     """Flat indices (unique) of voxel indices ``idx`` (N, 3) inside the grid, above the
     floor layer."""
+    return np.unique(_flat(grid, idx))
+
+
+def _flat(grid, idx) -> np.ndarray:
+    """Flat indices (repeats kept) of voxel indices ``idx`` (N, 3) inside the grid, above
+    the floor layer."""
     ok = np.all((idx >= 0) & (idx < np.array(grid.shape)), axis=1)
     idx = idx[ok]
     idx = idx[grid.origin[2] + (idx[:, 2] + 0.5) * grid.resolution >= FLOOR_HEIGHT]
-    return np.unique(np.ravel_multi_index(tuple(idx.T), grid.shape))
+    return np.ravel_multi_index(tuple(idx.T), grid.shape)
 
 
 def arm_spheres(robot) -> np.ndarray:
@@ -150,6 +168,11 @@ def body_voxels(grid, robot, q, dilate=None) -> np.ndarray:
 
     ``dilate`` (m, default half a voxel: every voxel the body touches): a voxel counts
     when its centre lies within the body grown by it (0: centres inside the body)."""
+    return np.unique(_body_flat(grid, robot, q, dilate))
+
+
+def _body_flat(grid, robot, q, dilate=None) -> np.ndarray:
+    """:func:`body_voxels` with repeats (a voxel reached by several parts)."""
     q = np.asarray(q, float)
     d = 0.5 * grid.resolution if dilate is None else float(dilate)
     idx = np.vstack(
@@ -158,7 +181,22 @@ def body_voxels(grid, robot, q, dilate=None) -> np.ndarray:
             _box_voxels(grid, q[:3], *robot.base_box, d),
         ]
     )
-    return _inside_flat(grid, idx)
+    return _flat(grid, idx)
+
+
+#: rows of a motion voxelised together by :func:`unseen_swept` (memory: ~2 MB a row)
+SWEEP_CHUNK = 16
+
+
+def _bodies_flat(grid, robot, Q, dilate=None) -> np.ndarray:
+    """Flat indices (repeats kept) of the voxels the body reaches at any of ``Q`` (R, 9):
+    the spheres of all rows in one :func:`_sphere_voxels`."""
+    d = 0.5 * grid.resolution if dilate is None else float(dilate)
+    C = np.concatenate([np.asarray(robot.sphere_centres(q), float) for q in Q])
+    radii = np.tile(robot.sphere_radii, len(Q))
+    parts = [_sphere_voxels(grid, C, radii, d)]
+    parts += [_box_voxels(grid, q[:3], *robot.base_box, d) for q in Q]
+    return _flat(grid, np.vstack(parts))
 
 
 def unseen_swept(grid, robot, t, Q, stride: int = 2) -> UnseenReport:
@@ -181,15 +219,22 @@ def unseen_swept(grid, robot, t, Q, stride: int = 2) -> UnseenReport:
     if rows and rows[-1] != len(Q) - 1:
         rows.append(len(Q) - 1)
     # the body's space at the start is free: the robot stands there
-    seen_start = body_voxels(grid, robot, Q[0])
-    for i in rows:
-        v = np.setdiff1d(body_voxels(grid, robot, Q[i]), seen_start, assume_unique=True)
+    start = np.zeros(lo.size, bool)
+    start[_body_flat(grid, robot, Q[0])] = True
+    done = 0
+    while done < len(rows) and first_t is None:  # row by row until the first unseen voxel
+        i = rows[done]
+        done += 1
+        v = _body_flat(grid, robot, Q[i])
+        v = v[~start[v]]
         swept[v] = True
-        if first_t is None:
-            u = v[(lo[v] >= grid.l_free) & (lo[v] <= grid.l_occ)]
-            if len(u):
-                first_t = float(t[i])
-                first_xyz = grid.flat_centres(u).mean(0)
+        u = np.unique(v[(lo[v] >= grid.l_free) & (lo[v] <= grid.l_occ)])
+        if len(u):
+            first_t = float(t[i])
+            first_xyz = grid.flat_centres(u).mean(0)
+    for j in range(done, len(rows), SWEEP_CHUNK):  # then the rest, many rows at once
+        v = _bodies_flat(grid, robot, Q[rows[j : j + SWEEP_CHUNK]])
+        swept[v[~start[v]]] = True
     unseen = swept & (lo >= grid.l_free) & (lo <= grid.l_occ)
     vox = grid.resolution**3
     box_lo = box_hi = None
