@@ -110,7 +110,7 @@ def test_seed_knots_meet_the_arc_condition_and_grow_with_the_route(house, robot)
     short = plan_seed(house, qs, robot.home(np.array([-3.07, -1.02, 0.0])), None)
     from wbmp.planning.seed.knots import BASE_SPACING, route_length
 
-    assert len(short) == 30 and len(long) == 60  # ~6 m and ~15 m routes at 0.3 m a knot
+    assert len(short) == 30 and len(long) == 80  # ~6 m and ~15 m routes at 0.25 m a knot
     for seed in (short, long):
         # at most BASE_SPACING of base travel per interval, and not twice as many knots
         per = route_length(seed[:, :3]) / (len(seed) - 1)
@@ -134,7 +134,7 @@ def test_long_drive_is_a_base_only_part_then_a_whole_body_window(house, robot):
     assert np.allclose(prefix[-1], seed[0])  # the window starts where the drive ends
     assert np.allclose(prefix[:, 3:], qs[3:])  # the arm rests while the base drives
     assert route_length(seed[:, :3]) <= WINDOW + 0.5
-    assert len(seed) == 20 and np.allclose(seed[-1, 3:], qg[3:])  # a 5 m window at 0.3 m a knot
+    assert len(seed) == 30 and np.allclose(seed[-1, 3:], qg[3:])  # a 5 m window at 0.25 m a knot
     d = np.diff(prefix[:, :3], axis=0)
     mid = prefix[:-1, 2] + 0.5 * d[:, 2]
     assert np.abs(-np.sin(mid) * d[:, 0] + np.cos(mid) * d[:, 1]).max() < 1e-6
