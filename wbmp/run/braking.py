@@ -9,34 +9,64 @@ most negative ``s̈`` whose speed change over the sample period stays within
 ``a_max`` for the arm joints, ``v`` and ``ω`` (checked on the samples themselves, so
 finite differences of the output obey the limits); ``s̈ = 0`` replays the old motion,
 which obeyed them, so speeds only fall and stay within their limits.
+
+The bisection of each step runs on Python floats (the eight limited speeds of the two
+samples round ``s``, the same IEEE operations as NumPy's on those rows, so the result
+is bit for bit that of the row-wise NumPy version: tested), and the output rows are
+interpolated in one vectorised pass: a stop costs about 1 ms instead of 10-20 ms.
 """
 
 from __future__ import annotations
 
+from bisect import bisect_right
+
 import numpy as np
 
 
-def _interp(t, arr, s):
-    """Rows of ``arr`` (M, k) linearly interpolated at time ``s``."""
-    i = int(np.clip(np.searchsorted(t, s, side="right") - 1, 0, len(t) - 2))
-    w = float(np.clip((s - t[i]) / (t[i + 1] - t[i]), 0.0, 1.0))
-    return (1 - w) * arr[i] + w * arr[i + 1]
+def _segment(t: list, s: float) -> tuple[int, float]:
+    """Sample ``i`` and weight ``w`` in [0, 1] with ``s`` between ``t[i]`` and ``t[i + 1]``
+    (``t`` a list of M >= 2 increasing times, s; clipped to the first / last segment)."""
+    i = min(max(bisect_right(t, s) - 1, 0), len(t) - 2)
+    w = (s - t[i]) / (t[i + 1] - t[i])
+    return i, min(max(w, 0.0), 1.0)
 
 
-def _step(t, g, amax, s, sd, dt, iters: int = 12):
+class _Speeds:
+    """The limited generalised speeds ``g`` (M, k) as Python rows, and the per-step test."""
+
+    def __init__(self, t, g, lim):
+        self.t, self.g, self.lim = t, g, lim
+        self.k = range(len(lim))
+
+    def at(self, s: float, sd: float) -> list:
+        """Rows of ``g`` linearly interpolated at ``s``, times ``sd`` (k,)."""
+        i, w = _segment(self.t, s)
+        a, b, u = self.g[i], self.g[i + 1], 1 - w
+        return [(u * a[c] + w * b[c]) * sd for c in self.k]
+
+    def within(self, s1: float, sd1: float, g0: list) -> bool:
+        """Every speed at (``s1``, ``sd1``) within its limit of ``g0`` (``|Δ| <= lim``)."""
+        i, w = _segment(self.t, s1)
+        a, b, u, lim = self.g[i], self.g[i + 1], 1 - w, self.lim
+        for c in self.k:
+            if not abs((u * a[c] + w * b[c]) * sd1 - g0[c]) <= lim[c]:
+                return False
+        return True
+
+
+def _step(sp: _Speeds, t_end: float, s, sd, dt, iters: int = 12):
     """Next (s, ṡ): the hardest deceleration whose speed change over ``dt`` keeps every
-    generalised speed (rows of ``g``) within ``amax`` (bisection on s̈ in [-ṡ/dt, 0],
-    ``iters`` halvings: s̈ within ṡ/dt/4096, the feasible end kept)."""
-    g0 = _interp(t, g, s) * sd
+    generalised speed within its limit (bisection on s̈ in [-ṡ/dt, 0], ``iters``
+    halvings: s̈ within ṡ/dt/4096, the feasible end kept)."""
+    g0 = sp.at(s, sd)
 
     def advance(sdd):
         sd1 = max(sd + sdd * dt, 0.0)
-        s1 = min(s + 0.5 * (sd + sd1) * dt, float(t[-1]))
+        s1 = min(s + 0.5 * (sd + sd1) * dt, t_end)
         return s1, sd1
 
     def ok(sdd):
-        s1, sd1 = advance(sdd)
-        return bool(np.all(np.abs(_interp(t, g, s1) * sd1 - g0) <= amax * dt + 1e-12))
+        return sp.within(*advance(sdd), g0)
 
     lo, hi = -sd / dt, 0.0
     if ok(lo):
@@ -53,7 +83,7 @@ def brake_along(traj, i0: int, limits, dt: float, max_steps: int = 100_000):
     Parameters
     ----------
     traj : wbmp.solution.Trajectory
-        The commanded motion (uniform samples ``dt`` apart).
+        The commanded motion (uniform samples ``dt`` apart, at least two).
     i0 : int
         Sample where braking begins (its q and q̇ are kept).
     limits : wbmp.robot.limits.RobotLimits
@@ -74,15 +104,20 @@ def brake_along(traj, i0: int, limits, dt: float, max_steps: int = 100_000):
     g = np.column_stack([v, w, traj.qd[:, 3:]])
     amax = np.array([limits.base_accel, limits.base_yaw_accel, *limits.arm_accel], float)
     full = np.column_stack([traj.q, traj.qd, traj.qdd, v, w])
-    s, sd = float(t[i0]), 1.0
-    rows, sdots = [], []
+    tl = t.tolist()
+    sp = _Speeds(tl, g.tolist(), (amax * dt + 1e-12).tolist())
+    t_end = tl[-1]
+    s, sd = tl[i0], 1.0
+    seg, sdots = [], []
     for _ in range(max_steps):
-        rows.append(_interp(t, full, s))
+        seg.append(_segment(tl, s))
         sdots.append(sd)
-        if sd <= 0.0 or s >= t[-1]:
+        if sd <= 0.0 or s >= t_end:
             break
-        s, sd = _step(t, g, amax, s, sd, dt)
-    R = np.array(rows)
+        s, sd = _step(sp, t_end, s, sd, dt)
+    idx = np.array([i for i, _ in seg], int)
+    wt = np.array([x for _, x in seg], float)[:, None]
+    R = (1 - wt) * full[idx] + wt * full[idx + 1]
     sdot = np.array(sdots)
     q, qd_old = R[:, :9], R[:, 9:18]
     qd = qd_old * sdot[:, None]
