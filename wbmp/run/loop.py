@@ -67,6 +67,7 @@ from wbmp.run.sonar import RunSonar
 from wbmp.run.stitch import join, sample_index
 from wbmp.run.true_scene import TrueScene, robot_frame
 from wbmp.run.unseen import UnseenSteps
+from wbmp.schemas.checks import arm_joint_limits
 
 log = logging.getLogger("wbmp")
 
@@ -143,14 +144,14 @@ class _Senses:
         q_true, q_map = self.odo.frame(traj, i) if self.odometry else (traj.q[i], traj.q[i])
         seed = self.seed + 1000 + k
         depth, _ = robot_frame(self.scene, self.robot, q_true, t, seed=seed, noise=self.noise)
+        poses = self.odo.poses if self.odometry else None
+        self.sonar.measure(traj, t, poses=poses)  # the ring's readings since the last frame
+        # the robot's processing of the frame starts here (the sensors' simulation is done)
         self.t0 = time.perf_counter()
         region = self.fusion.integrate(depth, self.robot.camera_pose(q_map), shadow=SHADOW_DEPTH)
         self.result.timings.append({"fuse_s": time.perf_counter() - self.t0, "check_s": 0.0})
         self.check.update(region)
-        poses = self.odo.poses if self.odometry else None
-        self.heard = self.sonar.advance(
-            traj, t, poses=poses
-        )  # the ring's firings, into the costmap
+        self.heard = self.sonar.advance(traj, t, poses=poses)  # the readings, into the costmap
         if region.changed or self.heard:  # the planner's costmap, verifier and contexts are stale
             self.index.map_changed(self.check.costmap)
         return region
@@ -293,6 +294,7 @@ def run(
     # one-off set-up, as a robot's start-up: the NLP of every knot count and the solvers of
     # a replan's rounds (else the first replan with a new knot count pays ~0.1-0.3 s)
     planner.prepare(problem, replans=True, take_over=take_over)
+    arm_joint_limits(problem.robot_path)  # read once: each replan's start problem checks them
     # the planner decides from the map only: the run's world has no ground truth
     world = dataclasses.replace(build_world(problem, robot, progress=progress), primitives=[])
     _hit_dominant(world.grid)

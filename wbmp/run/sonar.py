@@ -60,6 +60,8 @@ class RunSonar:
         self.cpu_s = 0.0
         self.first_block_t = None
         self._returns = []  # (k, 4) arrays [t, x, y, z] of the echoes, map frame
+        #: readings taken by :meth:`measure`, not yet in the map: (n, t, q, map pose, idx, r)
+        self._pending = []
 
     def fire(self, q, t: float, n: int, group: int, map_pose=None):
         """Fire one group at configuration ``q`` (9,) at time ``t`` s (firing number ``n``).
@@ -68,11 +70,21 @@ class RunSonar:
         robot's estimate; default ``q[:3]``, the pose the true scene is measured from).
         Returns the sonar indices (k,) and their readings (k,) m (``inf``: no echo).
         """
+        idx, r = self._measure(q, t, n, group)
+        self._insert(q, t, idx, r, map_pose)
+        return idx, r
+
+    def _measure(self, q, t: float, n: int, group: int):
+        """The readings (k,) m of group ``group`` at ``q`` (9,) and time ``t``: the true scene
+        then, seeded noise of firing ``n``; returns the sonar indices (k,) and the readings."""
         idx = self.model.group_members(group, len(self.sonars))
         rng = np.random.default_rng([self.seed, int(n)])
         pose = np.asarray(q, float)[:3]
-        r = ring_ranges(self.scene.primitives(t), pose, self.sonars, self.model, rng, idx)
-        at = pose if map_pose is None else np.asarray(map_pose, float)[:3]
+        return idx, ring_ranges(self.scene.primitives(t), pose, self.sonars, self.model, rng, idx)
+
+    def _insert(self, q, t: float, idx, r, map_pose=None) -> None:
+        """Put the readings ``r`` of the sonars ``idx`` into the band, posed at ``map_pose``."""
+        at = np.asarray(q, float)[:3] if map_pose is None else np.asarray(map_pose, float)[:3]
         o, ax = sonar_origins(at, self.sonars)[idx], sonar_axes(at, self.sonars)[idx]
         for k in range(len(idx)):
             self.arcs += self.band.insert(o[k], ax[k], r[k], self.model, grid=self.world.grid)
@@ -82,28 +94,42 @@ class RunSonar:
         if echo.any():
             xyz = o[echo] + r[echo, None] * ax[echo]
             self._returns.append(np.column_stack([np.full(len(xyz), float(t)), xyz]))
-        return idx, r
 
     def returns(self) -> np.ndarray:
         """(E, 4) every echo so far: time s and position m [t, x, y, z], where the map put it."""
         return np.concatenate(self._returns) if self._returns else np.zeros((0, 4))
+
+    def measure(self, traj, t_now: float, poses=None) -> None:
+        """Take the readings of every group due in ``(t_done, t_now]`` along ``traj`` (the
+        simulated sensor: the true scene measured from the true pose), not yet put in
+        the map; :meth:`advance` puts them in. A run measures before it starts timing a
+        frame's processing, as it renders the Kinect frame (the readings are the
+        sensor's, not the robot's computation). ``poses`` as in :meth:`advance`."""
+        c0 = time.process_time()
+        t_from = self._pending[-1][1] if self._pending else self.t_done
+        for n, t, g in self.model.firings(t_from, t_now):
+            i = sample_index(traj, t)
+            q = traj.q[i]
+            est = None
+            if poses is not None:
+                true, est = poses(i)
+                q = np.concatenate([true, q[3:]])
+            idx, r = self._measure(q, t, n, g)
+            self._pending.append((n, t, q, est, idx, r))
+        self.cpu_s += time.process_time() - c0
 
     def advance(self, traj, t_now: float, poses=None) -> bool:
         """Fire every group due in ``(t_done, t_now]`` along ``traj`` and update the costmap.
 
         ``poses``: callable sample index -> (true base pose (3,), estimated base pose (3,));
         None: the commanded pose for both. Returns True when the sonar's blocked columns
-        changed.
+        changed. Readings already taken by :meth:`measure` are used as they are.
         """
+        self.measure(traj, t_now, poses)
         c0 = time.process_time()
-        for n, t, g in self.model.firings(self.t_done, t_now):
-            i = sample_index(traj, t)
-            q = traj.q[i]
-            if poses is None:
-                self.fire(q, t, n, g)
-            else:
-                true, est = poses(i)
-                self.fire(np.concatenate([true, q[3:]]), t, n, g, map_pose=est)
+        pending, self._pending = self._pending, []
+        for _, t, q, est, idx, r in pending:
+            self._insert(q, t, idx, r, map_pose=est)
         self.t_done = max(self.t_done, float(t_now))
         changed = self.check.set_overlay(self.band.blocked())
         if changed:
