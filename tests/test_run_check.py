@@ -96,6 +96,41 @@ def test_a_low_box_ahead_is_seen_by_the_footprint_check(world, robot):
     np.testing.assert_array_equal(check.costmap.blocked, want.blocked)
 
 
+def test_the_check_along_a_motion_equals_the_plain_check_as_the_map_changes(world, robot):
+    """Frame by frame the rows checked shrink and the map changes (a box is fused in):
+    the cached sphere centres give the plain check's clearances bit for bit."""
+    from wbmp.run.stitch import make_trajectory
+
+    problem = load_problem(DYN / "box_dropped.yaml")
+    q0 = start_configuration(problem, robot)
+    Q = _drive(q0, 1.5, n=120)
+    traj = make_trajectory(0.0, 0.01, Q, np.zeros_like(Q), np.zeros_like(Q), robot)
+    check = MotionCheck(robot, planner_kinematics(robot), world)
+    ahead = q0[:2] + 1.4 * np.array([np.cos(q0[2]), np.sin(q0[2])])
+    T = np.eye(4)
+    T[:3, 3] = [*ahead, 0.125]
+    cam = robot.camera_pose(q0)
+    depth = render_depth([Box([0.3, 0.6, 0.25], T)], cam, noise=None)
+    fusion = MapFusion(world)
+    seen = []
+    for i in (0, 10, 20, 23, 40):
+        rows = np.arange(i, len(Q), 5)
+        got = check.clearances_along(traj, rows)
+        want = check.clearances(Q[rows])
+        np.testing.assert_array_equal(got[0], want[0])
+        np.testing.assert_array_equal(got[1], want[1])
+        seen.append(float(got[0].min()))
+        for _ in range(2):  # the next frame sees the box (the mapping model: two hits)
+            check.update(fusion.integrate(depth, cam))
+    assert seen[0] > 0.0 > min(seen[1:])  # the box the frames saw is found on the way
+    # a new motion (a replan's) is checked on its own centres, not the old ones
+    other = make_trajectory(0.0, 0.01, Q[::-1].copy(), np.zeros_like(Q), np.zeros_like(Q), robot)
+    rows = np.arange(3, len(Q), 5)
+    np.testing.assert_array_equal(
+        check.clearances_along(other, rows)[0], check.clearances(other.q[rows])[0]
+    )
+
+
 def test_repaired_path_keeps_the_old_path_outside_the_blocked_stretch(world, robot):
     problem = load_problem(DYN / "box_dropped.yaml")
     q0 = start_configuration(problem, robot)

@@ -322,7 +322,7 @@ def run(
         t0 = eyes.t0
         gate.observe(region, heard=eyes.heard)
         rows = np.arange(i, len(traj.t), check_stride)
-        per, base = check.clearances(traj.q[rows])
+        per, base = check.clearances_along(traj, rows)
         j = int(np.argmin(per))
         clr, part = float(per[j]), ("base" if base[j] else "arm")
         result.timings[-1]["check_s"] = time.perf_counter() - t0 - result.timings[-1]["fuse_s"]
@@ -350,7 +350,7 @@ def run(
                     break
                 current = new
                 continue
-            per, base = check.clearances(traj.q[rows])  # with the presumed voxels
+            per, base = check.clearances_along(traj, rows)  # with the presumed voxels
             j = int(np.argmin(per))
             clr, part = float(per[j]), ("base" if base[j] else "arm")
             t_first = t_deep = t_look

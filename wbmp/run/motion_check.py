@@ -45,6 +45,8 @@ class MotionCheck:
         #: blocked cells (nx, ny) of another sensor ORed into the costmap (the sonar ring's)
         self.overlay = np.zeros_like(self.blocked)
         self.costmap = self._costmap()
+        #: the motion whose sphere centres are cached (:meth:`clearances_along`): its ``q``
+        self._fk_q, self._fk, self._fk_done = None, None, None
 
     def _costmap(self) -> BaseCostmap:
         g = self.world.grid
@@ -80,7 +82,29 @@ class MotionCheck:
         """Clearance (K,) in m of each row of Q (K, 9) and whether the base is closest (K,)
         (else a sphere of the arm or mast in the SDF)."""
         Q = np.atleast_2d(Q)
-        C = self.kin.sphere_centres_batch(Q)  # (K, S, 3)
+        return self._clearances(Q, self.kin.sphere_centres_batch(Q))
+
+    def clearances_along(self, traj, rows) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`clearances` of the samples ``rows`` (K,) of ``traj`` (its ``q`` (N, 9)).
+
+        The sphere centres of each sample are computed once per motion (the map changes
+        from frame to frame, the motion's forward kinematics do not): a frame's check only
+        computes those of samples no earlier frame checked. Each sample's centres are
+        those of :meth:`clearances` bit for bit (one CasADi function per sample)."""
+        Q = np.asarray(traj.q)
+        rows = np.asarray(rows, int)
+        if Q is not self._fk_q:
+            S = len(self.radii)
+            self._fk_q, self._fk = Q, np.zeros((len(Q), S, 3))
+            self._fk_done = np.zeros(len(Q), bool)
+        todo = rows[~self._fk_done[rows]]
+        if len(todo):
+            self._fk[todo] = self.kin.sphere_centres_batch(Q[todo])
+            self._fk_done[todo] = True
+        return self._clearances(Q[rows], self._fk[rows])
+
+    def _clearances(self, Q, C) -> tuple[np.ndarray, np.ndarray]:
+        """Clearances (K,) of Q (K, 9) whose sphere centres are C (K, S, 3), base closest (K,)."""
         d = self.world.sdf.query(C.reshape(-1, 3)).reshape(C.shape[:2]) - self.radii[None, :]
         arm = d.min(axis=1)
         base = footprint_clearance(self.costmap, self.circles, Q[:, :3])
