@@ -30,7 +30,7 @@ import numpy as np
 from scipy import ndimage
 
 from wbmp.perception.camera import KinectIntrinsics
-from wbmp.perception.projective import apply_frame, frame_voxels
+from wbmp.perception.projective import apply_frame, frame_pixels, frame_voxels
 from wbmp.perception.sensor_model import apply_frame_ranged, new_surface
 from wbmp.perception.truncated_edt import clipped_signed_box, reach
 from wbmp.perception.world_map import FLOOR_HEIGHT, sdf_mask
@@ -210,9 +210,10 @@ class MapFusion:
             apply_frame(grid, fv)
         else:
             src = None
+            px = frame_pixels(grid, depth, intr, T, floor)  # binned once for both
             if shadow > 0 and self.sensor.known_shadow:
-                src = new_surface(grid, sdf.values, depth, intr, T, floor, self.sensor)
-            fv = frame_voxels(grid, depth, intr, T, floor, shadow, source=src)
+                src = new_surface(grid, sdf.values, depth, intr, T, floor, self.sensor, px)
+            fv = frame_voxels(grid, depth, intr, T, floor, shadow, source=src, pixels=px)
             apply_frame_ranged(grid, fv, T, self.sensor)
         return self._update(fv.touched)
 

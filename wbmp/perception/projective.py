@@ -266,7 +266,44 @@ def _project_box(grid, near_lim, shadow, intr, R, t, lo, hi):
     return flat[miss], out_s
 
 
-def frame_voxels(grid, depth, intr, T, floor_height=None, shadow=0.0, source=None) -> FrameVoxels:
+@dataclass(frozen=True)
+class FramePixels:
+    """One depth frame's pixels binned into the grid (:func:`frame_pixels`).
+
+    Attributes
+    ----------
+    d : float32 ndarray (H, W)
+        Depth, m, 0 where there is no valid return.
+    valid, far : bool ndarray (H, W)
+        Valid returns; beyond-range readings.
+    flat, hit, above : ndarray (H, W)
+        :func:`pixel_voxels` of the valid returns.
+    """
+
+    d: np.ndarray
+    valid: np.ndarray
+    far: np.ndarray
+    flat: np.ndarray
+    hit: np.ndarray
+    above: np.ndarray
+
+
+def frame_pixels(grid, depth, intr, T, floor_height=None) -> FramePixels:
+    """The valid returns of ``depth`` (H, W) m and their voxels (:func:`pixel_voxels`),
+    computed once for :func:`frame_voxels` and
+    :func:`wbmp.perception.sensor_model.new_surface` of the same frame."""
+    d = np.asarray(depth, np.float32)
+    with np.errstate(invalid="ignore"):
+        valid = (d >= np.float32(intr.min_range)) & (d <= np.float32(intr.max_range))
+        far = (d > np.float32(intr.max_range)) & np.isfinite(d)
+    d = np.where(valid, d, np.float32(0))
+    flat, hit, above = pixel_voxels(grid, d, valid, intr, np.asarray(T, float), floor_height)
+    return FramePixels(d, valid, far, flat, hit, above)
+
+
+def frame_voxels(
+    grid, depth, intr, T, floor_height=None, shadow=0.0, source=None, pixels=None
+) -> FrameVoxels:
     """Voxels one depth frame hits, misses and shadows (rules in the module docstring).
 
     Parameters
@@ -282,6 +319,8 @@ def frame_voxels(grid, depth, intr, T, floor_height=None, shadow=0.0, source=Non
     source : bool ndarray (H, W), optional
         Pixels whose return may cast a shadow (default: every return above the floor;
         :func:`wbmp.perception.sensor_model.new_surface`: new surfaces only).
+    pixels : FramePixels, optional
+        :func:`frame_pixels` of this frame, when already computed.
 
     Returns
     -------
@@ -289,12 +328,9 @@ def frame_voxels(grid, depth, intr, T, floor_height=None, shadow=0.0, source=Non
     """
     T = np.asarray(T, float)
     res = grid.resolution
-    d = np.asarray(depth, np.float32)
-    with np.errstate(invalid="ignore"):
-        valid = (d >= np.float32(intr.min_range)) & (d <= np.float32(intr.max_range))
-        far = (d > np.float32(intr.max_range)) & np.isfinite(d)
-    d = np.where(valid, d, np.float32(0))
-    flat, hit, above = pixel_voxels(grid, d, valid, intr, T, floor_height)
+    px = pixels if pixels is not None else frame_pixels(grid, depth, intr, T, floor_height)
+    valid, far, flat, hit, above = px.valid, px.far, px.flat, px.hit, px.above
+    d = px.d.copy()  # beyond-range readings are set below
     size = int(np.prod(grid.shape))
     hits = _unique_flat(flat[hit], size)
     d[far] = np.float32(intr.max_range + res)

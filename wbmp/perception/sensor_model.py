@@ -66,7 +66,7 @@ from scipy.special import ndtr
 
 from wbmp.errors import InputError
 from wbmp.perception.camera import KinectNoise
-from wbmp.perception.projective import SHADOW_MARGIN, pixel_voxels
+from wbmp.perception.projective import SHADOW_MARGIN, frame_pixels
 
 #: depth table step (m) and reach (m) of the per-depth log-odds tables
 TABLE_STEP, TABLE_MAX = 0.005, 12.0
@@ -165,7 +165,7 @@ def voxel_depth(grid, flat, T) -> np.ndarray:
     return z0 + res * (i * axis[0] + j * axis[1] + k * axis[2])
 
 
-def new_surface(grid, sdf_values, depth, intr, T, floor_height, model) -> np.ndarray:
+def new_surface(grid, sdf_values, depth, intr, T, floor_height, model, pixels=None) -> np.ndarray:
     """Bool (H, W): pixels whose return puts a new surface into the map.
 
     A return at optical depth ``Z`` is new when its hit turns its voxel occupied
@@ -174,13 +174,11 @@ def new_surface(grid, sdf_values, depth, intr, T, floor_height, model) -> np.nda
     the map already holds (``sdf_values`` (nx, ny, nz) m, the map's SDF before the
     frame: the return may lie ``2 s`` in front of or behind the true surface). Only the
     returns of new surfaces cast a shadow (module docstring). ``T`` (4, 4): the optical
-    frame in world.
+    frame in world. ``pixels``: :func:`wbmp.perception.projective.frame_pixels` of this
+    frame, when already computed.
     """
-    d = np.asarray(depth, np.float32)
-    with np.errstate(invalid="ignore"):
-        valid = (d >= np.float32(intr.min_range)) & (d <= np.float32(intr.max_range))
-    d = np.where(valid, d, np.float32(0))
-    flat, inside, _ = pixel_voxels(grid, d, valid, intr, np.asarray(T, float), floor_height)
+    px = pixels if pixels is not None else frame_pixels(grid, depth, intr, T, floor_height)
+    d, flat, inside = px.d, px.flat, px.hit
     f = flat[inside]
     z = d[inside]
     hit_t, _, tol_t = model.tables(grid.resolution)
