@@ -32,7 +32,8 @@ class MotionCheck:
     Attributes
     ----------
     costmap : wbmp.perception.costmap.BaseCostmap
-        The base costmap of the current map, kept up to date by :meth:`update`.
+        The base costmap of the current map, kept up to date by :meth:`update` and
+        :meth:`set_overlay` (rebuilt once when next read after either changed it).
     """
 
     def __init__(self, robot, kin, world):
@@ -44,9 +45,16 @@ class MotionCheck:
         self.blocked = band_blocked(g, world.unknown_as)
         #: blocked cells (nx, ny) of another sensor ORed into the costmap (the sonar ring's)
         self.overlay = np.zeros_like(self.blocked)
-        self.costmap = self._costmap()
+        self._cm = None  # the costmap, built when read (None: stale)
         #: the motion whose sphere centres are cached (:meth:`clearances_along`): its ``q``
         self._fk_q, self._fk, self._fk_done = None, None, None
+
+    @property
+    def costmap(self) -> BaseCostmap:
+        """The base costmap of the current map (see the class docstring)."""
+        if self._cm is None:
+            self._cm = self._costmap()
+        return self._cm
 
     def _costmap(self) -> BaseCostmap:
         g = self.world.grid
@@ -58,7 +66,7 @@ class MotionCheck:
         if np.array_equal(mask, self.overlay):
             return False
         self.overlay = mask.copy()
-        self.costmap = self._costmap()
+        self._cm = None
         return True
 
     def update(self, region) -> bool:
@@ -75,7 +83,7 @@ class MotionCheck:
         if np.array_equal(new, self.blocked[sl]):
             return False
         self.blocked[sl] = new
-        self.costmap = self._costmap()
+        self._cm = None
         return True
 
     def clearances(self, Q) -> tuple[np.ndarray, np.ndarray]:
