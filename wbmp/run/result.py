@@ -18,9 +18,11 @@ from wbmp.solution import EndEffectorResult, Metrics, Solution, StageTiming, Sta
 class ReplanRecord:
     """One replan: simulated time (s), why, measured latency (s), status, the new Solution.
 
-    ``stages`` (s, wall clock): ``fuse`` and ``check`` of the frame that revealed the
+    ``stages`` (s, wall clock): ``fuse`` and ``check`` (the sonar readings into the map
+    included; the sensors' simulation is not timed) of the frame that revealed the
     change, the planner's stages (``map``, ``goal``, ``seed``, ``optimise``,
-    ``time_parameterise``, ``verify``) and ``other`` (braking, stitching, the rest).
+    ``time_parameterise``, ``verify``) and ``other`` (the handover and braking, the
+    replan's start problem, the planner's work outside its stages: docs/replan-latency.md).
     ``action``: what the run did with the answer (``taken``; ``took_over_at_speed``:
     taken, the new motion starting from the moving state, no stop, docs/take-over.md;
     ``kept_old``: a failed replan left the still valid old motion going on; ``stopped``:
