@@ -250,3 +250,44 @@ def test_low_box_run_makes_no_contact(low_box_run):
     # stopped or went round: either way at rest at the end and exit code as the status
     assert np.abs(np.asarray(d["trajectory"]["qd"])[-1]).max() < 1e-6
     assert code == (0 if d["success"] else 1)
+
+
+def test_readings_taken_before_a_frame_are_those_fired_at_it():
+    """A run takes the ring's readings before it times a frame's processing
+    (``RunSonar.measure``) and puts them in after the Kinect fusion (``advance``): the
+    band, the costmap overlay, the echoes and the counts are those of firing each group
+    at ``advance`` (the readings of the true scene alone do not depend on the map)."""
+    import dataclasses
+
+    from wbmp.perception.build import build_world
+    from wbmp.planning.core.kin import planner_kinematics
+    from wbmp.planning.pipeline import start_configuration
+    from wbmp.run.motion_check import MotionCheck
+    from wbmp.run.sonar import RunSonar
+    from wbmp.run.stitch import make_trajectory
+    from wbmp.run.true_scene import TrueScene
+
+    p = load_problem(LOW_BOX)
+    robot = load_robot(p.robot_path)
+    world = dataclasses.replace(build_world(p, robot), primitives=[])
+    q0 = start_configuration(p, robot)
+    n = 121  # 1.2 s driving ahead at 0.5 m/s, through the low box's place
+    Q = np.repeat(q0[None], n, axis=0)
+    s = 0.5 * 0.01 * np.arange(n)
+    Q[:, 0] += s * np.cos(q0[2])
+    Q[:, 1] += s * np.sin(q0[2])
+    qd = np.zeros_like(Q)
+    qd[:, 0], qd[:, 1] = 0.5 * np.cos(q0[2]), 0.5 * np.sin(q0[2])
+    traj = make_trajectory(0.0, 0.01, Q, qd, np.zeros_like(Q), robot)
+    scene = TrueScene(p.world)
+    kin = planner_kinematics(robot)
+    a = RunSonar(robot, world, MotionCheck(robot, kin, world), scene, 5)
+    b = RunSonar(robot, world, MotionCheck(robot, kin, world), scene, 5)
+    for t in np.arange(0.1, 1.2 + 1e-9, 0.1):
+        b.measure(traj, t)
+        assert a.advance(traj, t) == b.advance(traj, t)
+        np.testing.assert_array_equal(a.band.logodds, b.band.logodds)
+        np.testing.assert_array_equal(a.check.overlay, b.check.overlay)
+    np.testing.assert_array_equal(a.returns(), b.returns())
+    assert (a.readings, a.echoes, a.arcs, a.changes) == (b.readings, b.echoes, b.arcs, b.changes)
+    assert a.echoes > 0 and a.check.overlay.any()  # the ring heard the box and blocked cells
