@@ -32,7 +32,8 @@ class MotionCheck:
     Attributes
     ----------
     costmap : wbmp.perception.costmap.BaseCostmap
-        The base costmap of the current map, kept up to date by :meth:`update`.
+        The base costmap of the current map, kept up to date by :meth:`update` and
+        :meth:`set_overlay` (rebuilt once when next read after either changed it).
     """
 
     def __init__(self, robot, kin, world):
@@ -44,7 +45,16 @@ class MotionCheck:
         self.blocked = band_blocked(g, world.unknown_as)
         #: blocked cells (nx, ny) of another sensor ORed into the costmap (the sonar ring's)
         self.overlay = np.zeros_like(self.blocked)
-        self.costmap = self._costmap()
+        self._cm = None  # the costmap, built when read (None: stale)
+        #: the motion whose sphere centres are cached (:meth:`clearances_along`): its ``q``
+        self._fk_q, self._fk, self._fk_done = None, None, None
+
+    @property
+    def costmap(self) -> BaseCostmap:
+        """The base costmap of the current map (see the class docstring)."""
+        if self._cm is None:
+            self._cm = self._costmap()
+        return self._cm
 
     def _costmap(self) -> BaseCostmap:
         g = self.world.grid
@@ -56,7 +66,7 @@ class MotionCheck:
         if np.array_equal(mask, self.overlay):
             return False
         self.overlay = mask.copy()
-        self.costmap = self._costmap()
+        self._cm = None
         return True
 
     def update(self, region) -> bool:
@@ -73,14 +83,36 @@ class MotionCheck:
         if np.array_equal(new, self.blocked[sl]):
             return False
         self.blocked[sl] = new
-        self.costmap = self._costmap()
+        self._cm = None
         return True
 
     def clearances(self, Q) -> tuple[np.ndarray, np.ndarray]:
         """Clearance (K,) in m of each row of Q (K, 9) and whether the base is closest (K,)
         (else a sphere of the arm or mast in the SDF)."""
         Q = np.atleast_2d(Q)
-        C = self.kin.sphere_centres_batch(Q)  # (K, S, 3)
+        return self._clearances(Q, self.kin.sphere_centres_batch(Q))
+
+    def clearances_along(self, traj, rows) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`clearances` of the samples ``rows`` (K,) of ``traj`` (its ``q`` (N, 9)).
+
+        The sphere centres of each sample are computed once per motion (the map changes
+        from frame to frame, the motion's forward kinematics do not): a frame's check only
+        computes those of samples no earlier frame checked. Each sample's centres are
+        those of :meth:`clearances` bit for bit (one CasADi function per sample)."""
+        Q = np.asarray(traj.q)
+        rows = np.asarray(rows, int)
+        if Q is not self._fk_q:
+            S = len(self.radii)
+            self._fk_q, self._fk = Q, np.zeros((len(Q), S, 3))
+            self._fk_done = np.zeros(len(Q), bool)
+        todo = rows[~self._fk_done[rows]]
+        if len(todo):
+            self._fk[todo] = self.kin.sphere_centres_batch(Q[todo])
+            self._fk_done[todo] = True
+        return self._clearances(Q[rows], self._fk[rows])
+
+    def _clearances(self, Q, C) -> tuple[np.ndarray, np.ndarray]:
+        """Clearances (K,) of Q (K, 9) whose sphere centres are C (K, S, 3), base closest (K,)."""
         d = self.world.sdf.query(C.reshape(-1, 3)).reshape(C.shape[:2]) - self.radii[None, :]
         arm = d.min(axis=1)
         base = footprint_clearance(self.costmap, self.circles, Q[:, :3])
