@@ -83,6 +83,7 @@ nav:
   - Sensing in partly seen rooms: sensing.md
   - Replanning policy: replanning.md
   - Taking over at speed: take-over.md
+  - Replan latency, what it measures: replan-latency.md
   - Look before reaching (unknown observe): observe.md
   - The run page: run-page.md
   - Optimiser back-ends: optimiser.md
