@@ -116,12 +116,12 @@ def test_failed_self_test_is_detected_and_rebuilt(robot, point_layout, own_cache
 def test_no_compiler_still_plans(robot, point_layout, tmp_path, monkeypatch, caplog):
     monkeypatch.setenv("WBMP_CACHE_DIR", str(tmp_path))
     monkeypatch.setenv("CC", str(tmp_path / "no-such-compiler"))
-    nlp_mod.compiled_nlp.cache_clear()
+    nlp_mod.clear_nlp_cache()
     try:
         with caplog.at_level("WARNING", logger="wbmp"):
             sol = _plan(robot, True)
     finally:
-        nlp_mod.compiled_nlp.cache_clear()
+        nlp_mod.clear_nlp_cache()
     assert sol.status == "solved"
     assert "no C compiler" in caplog.text
     assert not any(tmp_path.rglob("*.so")), "nothing is compiled without a compiler"

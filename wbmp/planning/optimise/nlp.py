@@ -360,7 +360,6 @@ IPOPT_WARM_OPTIONS = (
 )
 
 
-@functools.lru_cache(maxsize=8)
 def compiled_nlp(
     robot,
     n_knots: int,
@@ -371,7 +370,27 @@ def compiled_nlp(
 ) -> CompiledNlp:
     """The cached :class:`CompiledNlp` for a robot and knot count (``compiled``: per-point
     pieces from the compiled cache; False: CasADi's virtual machine; ``start_tangent``:
-    with the start-tangent rows, a separate NLP)."""
+    with the start-tangent rows, a separate NLP).
+
+    One cache entry per distinct problem, however the arguments are passed (an
+    ``lru_cache`` on this signature would keep ``f(r, 40)`` and
+    ``f(r, 40, start_tangent=False)`` apart, and rebuild an evicted one inside a timed plan).
+    """
+    return _cached_nlp(robot, int(n_knots), layout, weights, bool(compiled), bool(start_tangent))
+
+
+#: NLPs kept per process: every knot count of :data:`wbmp.planning.seed.knots.KNOT_COUNTS`
+#: with and without the start-tangent rows, and room to spare
+NLP_CACHE_SIZE = 16
+
+
+def clear_nlp_cache() -> None:
+    """Forget every kept NLP (e.g. after the compiled pieces' cache changed)."""
+    _cached_nlp.cache_clear()
+
+
+@functools.lru_cache(maxsize=NLP_CACHE_SIZE)
+def _cached_nlp(robot, n_knots, layout, weights, compiled, start_tangent) -> CompiledNlp:
     return CompiledNlp(
         robot, n_knots, layout, weights, compiled=compiled, start_tangent=start_tangent
     )
