@@ -43,13 +43,26 @@ from wbmp.planning.replan import WarmStart, goal_clearance
 from wbmp.planning.seed.repair import seed_from_rest
 from wbmp.run.braking import brake_along
 from wbmp.run.stitch import make_trajectory, sample_index
+from wbmp.schemas.checks import arm_joint_limits
 from wbmp.solution import Solution
 
 log = logging.getLogger("wbmp")
 
 
-def _problem_from(problem, q):
-    return problem.with_start(base=np.asarray(q[:3], float), arm=np.asarray(q[3:], float))
+#: a measured arm joint may lie past its limit by the round-off of the timed path's
+#: interpolation (1.7e-8 rad in a Kinect-room run); a replan starts from it clamped to the
+#: limit when within this (rad), a larger excess is still an error of the start problem
+START_LIMIT_TOL = 1e-6
+
+
+def start_problem(problem, q):
+    """``problem`` starting at the robot's state ``q`` (9,): base pose and arm, each arm
+    joint past its limit by at most :data:`START_LIMIT_TOL` rad clamped to it."""
+    arm = np.asarray(q[3:], float)
+    lo, hi = arm_joint_limits(problem.robot_path)
+    near = (arm >= lo - START_LIMIT_TOL) & (arm <= hi + START_LIMIT_TOL)
+    arm = np.where(near, np.clip(arm, lo, hi), arm)
+    return problem.with_start(base=np.asarray(q[:3], float), arm=arm)
 
 
 def _warm(robot, world, problem, sub, rest_q):
@@ -70,7 +83,7 @@ def at_speed(planner, problem, world, traj, i0: int, qd, index=None, options=Non
     q = traj.q[i0]
     ahead = traj.q[i0 + 1 :]
     rest_q = np.vstack([q, ahead]) if len(ahead) else np.vstack([q, q])
-    sub, warm = _warm(robot, world, problem, _problem_from(problem, q), rest_q)
+    sub, warm = _warm(robot, world, problem, start_problem(problem, q), rest_q)
     new = planner.plan_warm(sub, world, warm, index=index, options=options, qd_start=qd)
     if new.success:
         dt = float(problem.options.sample_dt)
@@ -162,7 +175,7 @@ def replan(
     rest_q = (
         np.vstack([q_stop, ahead[k + 1 :]]) if len(ahead) > k + 1 else np.vstack([q_stop, q_stop])
     )
-    sub, warm = _warm(robot, world, problem, _problem_from(problem, q_stop), rest_q)
+    sub, warm = _warm(robot, world, problem, start_problem(problem, q_stop), rest_q)
     new = planner.plan_warm(sub, world, warm, index=index, options=options)
     latency = time.perf_counter() - t0
     extra = {
