@@ -125,3 +125,16 @@ def test_a_failed_plan_at_speed_falls_back_to_the_stop(planned):
     assert new.metrics.extra["brake_time_s"] > 0.0
     k = int(round(new.metrics.extra["brake_time_s"] / 0.01))
     assert np.linalg.norm(new.trajectory.qd[k]) < 1e-9
+
+
+def test_a_start_velocity_change_is_judged_against_the_acceleration_limits():
+    from wbmp.planning.timing.topp import START_JUMP_FRACTION, start_jump_excess
+
+    limits = load_robot("robuter_ulm").limits
+    dt, f = 0.01, START_JUMP_FRACTION
+    assert start_jump_excess(np.zeros(9), limits, dt) == 0.0
+    base = np.r_[0.6, 0.8, 0.0, np.zeros(6)] * limits.base_accel * f * dt  # |Δv| = one allowance
+    assert start_jump_excess(base, limits, dt) == pytest.approx(1.0)
+    arm = np.zeros(9)
+    arm[5] = -2.0 * limits.arm_accel[2] * f * dt  # twice the allowance of joint 3
+    assert start_jump_excess(arm, limits, dt) == pytest.approx(2.0)

@@ -155,18 +155,37 @@ def stage_excess(path: GeometricPath, ss, sd, limits, half_track, fractions=(0.2
     return worst
 
 
-#: largest relative distance of a start velocity from the path's start tangent
-START_TANGENT_TOL = 1e-3
+#: the velocity change a start velocity may need to lie on the path's start tangent, as a
+#: fraction of what the acceleration limits allow in one sample period: the join of a
+#: take-over then stays within the limits (a relative 1e-3 of the speed refused starts at
+#: 1 m/s that needed 1-2 mm/s, a twelfth of what one 10 ms period allows)
+START_JUMP_FRACTION = 0.5
 
 
-def start_path_speed(path: GeometricPath, qd) -> tuple[float, float]:
-    """``(ṡ, err)``: the path speed at s = 0 whose velocity ``q'(0) ṡ`` is nearest to
-    ``qd`` (9,) (least squares, ṡ >= 0) and the relative distance ``|q'(0) ṡ - qd| / |qd|``."""
+def start_path_speed(path: GeometricPath, qd) -> tuple[float, np.ndarray]:
+    """``(ṡ, jump)``: the path speed at s = 0 whose velocity ``q'(0) ṡ`` is nearest to
+    ``qd`` (9,) (least squares, ṡ >= 0) and the velocity change ``q'(0) ṡ - qd`` (9,)."""
     qd = np.asarray(qd, float)
     _, qs, _ = path_at(path.spline, np.zeros(1))
     qs = qs[0]
     sd = max(0.0, float(qs @ qd) / float(qs @ qs))
-    return sd, float(np.linalg.norm(qs * sd - qd) / max(np.linalg.norm(qd), 1e-12))
+    return sd, qs * sd - qd
+
+
+def start_jump_excess(jump, limits, sample_dt: float) -> float:
+    """Largest ratio (>= 0) of a start velocity change ``jump`` (9,) (SI) to what the
+    acceleration limits allow in ``START_JUMP_FRACTION`` of a sample period ``sample_dt``
+    (s): base translation (norm) against ``base_accel``, heading against
+    ``base_yaw_accel``, each arm joint against its ``arm_accel``; <= 1 when allowed."""
+    allow = START_JUMP_FRACTION * float(sample_dt)
+    jump = np.abs(np.asarray(jump, float))
+    return float(
+        max(
+            np.hypot(jump[0], jump[1]) / (limits.base_accel * allow),
+            jump[2] / (limits.base_yaw_accel * allow),
+            np.max(jump[3:] / (np.asarray(limits.arm_accel, float) * allow)),
+        )
+    )
 
 
 def stage_times(ss, sd):
@@ -311,9 +330,13 @@ def time_parameterise(
     if qd_start is not None and np.abs(np.asarray(qd_start, float)).max() > 0.0:
         if backend != "reach":
             raise InputError("qd_start needs the 'reach' backend", field="qd_start")
-        sd0, err = start_path_speed(path, qd_start)
-        if err > START_TANGENT_TOL:
-            msg = f"the start velocity leaves the path's tangent by {err:.3g} (relative)"
+        sd0, jump = start_path_speed(path, qd_start)
+        excess = start_jump_excess(jump, limits, sample_dt)
+        if excess > 1.0:
+            msg = (
+                f"the start velocity leaves the path's tangent: {excess:.3g} x the change "
+                f"the acceleration limits allow in {START_JUMP_FRACTION} of a sample period"
+            )
             return _failure(INFEASIBLE, msg, path)
         solve = functools.partial(solve_reach, sd_start=sd0)
     n = None if gridpoints is None else int(gridpoints)
