@@ -105,6 +105,9 @@ def test_a_replan_at_speed_starts_at_the_moving_state(planned):
     new = replan(planner, sol, sol.world, float(tr.t[h]), tr.q[h], tr.qd[h], take_over=True)
     assert new.success, new.message
     assert new.metrics.extra["take_over"] == "at_speed"
+    from wbmp.planning.replan import REPLAN_ITERATIONS
+
+    assert 0 < new.metrics.extra["ipopt_iterations"] <= REPLAN_ITERATIONS  # counted, reported
     np.testing.assert_allclose(new.trajectory.q[0], tr.q[h], atol=1e-9)
     assert np.abs(new.trajectory.qd[0] - tr.qd[h]).max() < 1e-3  # no jump, no stop
     assert np.linalg.norm(new.trajectory.qd[:30], axis=1).min() > 0.05

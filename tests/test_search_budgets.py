@@ -148,3 +148,22 @@ def test_a_round_takes_no_more_iterations_than_the_request_has_left(bench_case):
     few = CountBudget(8, "IPOPT iterations")
     out = opt.solve(seed, goal, budget=few)
     assert few.spent == out.iterations <= ROUND_ITER_STEP
+
+
+def test_a_plan_reports_the_counts_it_spent():
+    """The counts of a request are in the solution, within its budgets, and the same on a
+    second plan of the same problem (counts, not clocks)."""
+    from wbmp.planning.pipeline import PLAN_EXPANSIONS, PLAN_ITERATIONS
+    from wbmp.planning.planner import Planner
+
+    planner = Planner()
+    problem = load_problem(ROOT / "problems" / "narrow_door.yaml")
+    a, b = planner.plan(problem), planner.plan(problem)
+    assert a.success and b.success
+    pops, its = a.metrics.extra["lattice_expansions"], a.metrics.extra["ipopt_iterations"]
+    assert 0 <= pops <= PLAN_EXPANSIONS  # 0 when the grid route needed no lattice search
+    assert 0 < its <= PLAN_ITERATIONS
+    assert (pops, its) == (
+        b.metrics.extra["lattice_expansions"],
+        b.metrics.extra["ipopt_iterations"],
+    )

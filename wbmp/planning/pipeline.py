@@ -181,7 +181,17 @@ def plan_attempt(att: Attempt) -> Solution:
     if early is not None:
         return fail(att.problem, early[0], early[1], att.clock)
     cands = goal_candidates(att.ctx, att.q_start, att.goal, att.options.goal)
-    return _try(att, _while_budget(att, cands), max_candidates=att.options.max_candidates)
+    sol = _try(att, _while_budget(att, cands), max_candidates=att.options.max_candidates)
+    return with_counts(sol, att)
+
+
+def with_counts(sol: Solution, att: Attempt) -> Solution:
+    """``sol`` with the counts its request spent in ``metrics.extra`` (reported, the
+    budgets that decide are these counts, never the clock): ``lattice_expansions`` and
+    ``ipopt_iterations``."""
+    sol.metrics.extra["lattice_expansions"] = int(att.budget.spent)
+    sol.metrics.extra["ipopt_iterations"] = int(att.iterations.spent)
+    return sol
 
 
 def plan_warm_attempt(att: Attempt, warm: WarmStart) -> tuple[Solution, str]:
@@ -209,6 +219,12 @@ def plan_warm_attempt(att: Attempt, warm: WarmStart) -> tuple[Solution, str]:
     )
     budgets = dict(budget=CountBudget(total), iterations=CountBudget(its, IPOPT_UNIT))
     att = dataclasses.replace(att, options=options, **budgets)
+    sol, step = _warm_order(att, warm)
+    return with_counts(sol, att), step
+
+
+def _warm_order(att: Attempt, warm: WarmStart) -> tuple[Solution, str]:
+    """The body of :func:`plan_warm_attempt` on its budgeted Attempt."""
     early = early_status(att)
     if early is not None:
         return fail(att.problem, early[0], early[1], att.clock), "early"

@@ -27,8 +27,10 @@ class ReplanRecord:
     taken, the new motion starting from the moving state, no stop, docs/take-over.md;
     ``kept_old``: a failed replan left the still valid old motion going on; ``stopped``:
     it failed, the robot stopped and the tries at rest began; ``failed``: a try at rest
-    failed; ``ended``: the last try failed and the run ended with it)
-    and ``tried``: the recovery try it was (``""``: a replan on a trigger; ``"look"``: the
+    failed; ``ended``: the last try failed and the run ended with it);
+    ``lattice_expansions`` and ``ipopt_iterations`` in :meth:`to_dict`: the counts the
+    replan spent of its budgets (:mod:`wbmp.planning.replan`), which decide it; ``tried``:
+    the recovery try it was (``""``: a replan on a trigger; ``"look"``: the
     replan after a look, :mod:`wbmp.run.look`; see :mod:`wbmp.run.recovery`).
     """
 
@@ -53,6 +55,9 @@ class ReplanRecord:
             "warm_start": str(extra.get("warm_start", "")),
             "take_over": str(extra.get("take_over", "")),
             "stages_s": {k: float(v) for k, v in self.stages.items()},
+            # the counts that bound the replan (its wall clock only reports)
+            "lattice_expansions": int(extra.get("lattice_expansions", 0)),
+            "ipopt_iterations": int(extra.get("ipopt_iterations", 0)),
             "action": self.action,
             "tried": self.tried,
         }
