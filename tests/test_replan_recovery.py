@@ -80,3 +80,12 @@ def test_a_run_with_the_look_rule_first_looks_at_what_it_presumed():
     assert tries_for(SimpleNamespace(look=None)) == TRIES
     looking = tries_for(SimpleNamespace(look=object()))
     assert looking[0] is LOOK_TRY and LOOK_TRY.look and looking[1:] == TRIES
+
+
+def test_every_replan_reports_the_counts_it_spent(closed_passage):
+    from wbmp.planning.replan import REPLAN_ITERATIONS
+    from wbmp.run.recovery import WIDE_REQUEST_EXPANSIONS
+
+    recs = [x.to_dict() for x in closed_passage.replans]
+    assert recs and all(0 < d["ipopt_iterations"] <= REPLAN_ITERATIONS for d in recs)
+    assert all(0 <= d["lattice_expansions"] <= WIDE_REQUEST_EXPANSIONS for d in recs)

@@ -182,6 +182,7 @@ def replan(
         "brake_time_s": float(brake.duration),
         "replan_latency_s": float(latency),
         "warm_start": new.metrics.extra.get("warm_start", ""),
+        **{k: new.metrics.extra.get(k, 0) for k in ("lattice_expansions", "ipopt_iterations")},
         **took,
     }
     if not new.success:
