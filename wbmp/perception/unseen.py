@@ -173,15 +173,7 @@ def body_voxels(grid, robot, q, dilate=None) -> np.ndarray:
 
 def _body_flat(grid, robot, q, dilate=None) -> np.ndarray:
     """:func:`body_voxels` with repeats (a voxel reached by several parts)."""
-    q = np.asarray(q, float)
-    d = 0.5 * grid.resolution if dilate is None else float(dilate)
-    idx = np.vstack(
-        [
-            _sphere_voxels(grid, np.asarray(robot.sphere_centres(q), float), robot.sphere_radii, d),
-            _box_voxels(grid, q[:3], *robot.base_box, d),
-        ]
-    )
-    return _flat(grid, idx)
+    return _bodies_flat(grid, robot, np.asarray(q, float)[None], dilate)
 
 
 #: rows of a motion voxelised together by :func:`unseen_swept` (memory: ~2 MB a row)

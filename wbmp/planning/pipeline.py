@@ -179,7 +179,7 @@ def plan_attempt(att: Attempt) -> Solution:
     """``plan``'s order: the early checks, then goal candidates × seed variants."""
     early = early_status(att)
     if early is not None:
-        return fail(att.problem, early[0], early[1], att.clock)
+        return with_counts(fail(att.problem, early[0], early[1], att.clock), att)
     cands = goal_candidates(att.ctx, att.q_start, att.goal, att.options.goal)
     sol = _try(att, _while_budget(att, cands), max_candidates=att.options.max_candidates)
     return with_counts(sol, att)
