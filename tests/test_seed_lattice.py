@@ -170,3 +170,25 @@ def test_seed_options_reject_a_band_outside_the_clearance():
         SeedOptions(tight_fraction=1.5)
     with pytest.raises(ValueError, match="tight_fraction"):
         SeedOptions(tight_cost=-1.0)
+
+
+def test_closed_set_keys_of_one_pose_and_of_many_agree(robot):
+    """The per-pop key and the batched keys name the same lattice cells (negative
+    coordinates and headings too), and different cells get different keys."""
+    search = LatticeSearch(gap_context(robot), SeedOptions(), CLEARANCE)
+    rng = np.random.default_rng(7)
+    poses = np.c_[rng.uniform(-30, 30, (400, 2)), rng.uniform(-20, 20, 400)]
+    fams = rng.integers(0, 2, 400)
+    many = search._keys(poses, fams)
+    assert many == [search._key(p, int(f)) for p, f in zip(poses, fams, strict=True)]
+    o = search.opts
+    cells = {
+        (
+            int(np.floor(p[0] / o.xy_resolution)),
+            int(np.floor(p[1] / o.xy_resolution)),
+            int(np.round(p[2] / (2 * np.pi / o.n_headings))) % o.n_headings,
+            int(f),
+        )
+        for p, f in zip(poses, fams, strict=True)
+    }
+    assert len(set(many)) == len(cells)

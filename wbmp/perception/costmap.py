@@ -11,6 +11,7 @@ clearance at every circle centre keeps the outline clear).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy import ndimage
@@ -89,25 +90,38 @@ class BaseCostmap:
 
     def query(self, xy) -> np.ndarray:
         """Bilinear distance (M,) at world points ``xy`` (M, 2), m: the value of
-        :meth:`query_with_gradient` (the same arithmetic in the same order) without the
-        gradient; the footprint checks of the seed searches spend most of their time here."""
+        :meth:`query_with_gradient` (the same arithmetic in the same order, so the same
+        values) without the gradient. The footprint checks of the seed searches spend
+        most of their time here, so the axes are taken apart and the four corners read
+        from the flat field."""
         xy = np.atleast_2d(np.asarray(xy, float))
+        return self.query_xy(xy[:, 0], xy[:, 1])
+
+    def query_xy(self, x, y) -> np.ndarray:
+        """:meth:`query` at the points (``x``, ``y``) (M,), m."""
         nx, ny = self.dist.shape
-        g_raw = (xy - self.origin) / self.resolution - 0.5
-        g = np.clip(g_raw, 0, [nx - 1 - 1e-9, ny - 1 - 1e-9])
-        i0 = np.floor(g).astype(int)
-        f = g - i0
-        i, j = i0[:, 0], i0[:, 1]
-        i1, j1 = np.minimum(i + 1, nx - 1), np.minimum(j + 1, ny - 1)
-        d = self.dist
-        fx, fy = f[:, 0], f[:, 1]
-        v = d[i, j] * (1 - fx) * (1 - fy) + d[i1, j] * fx * (1 - fy) + d[i, j1] * (1 - fx) * fy
-        v = v + d[i1, j1] * fx * fy
-        off = g - g_raw
-        if np.any(off):
-            dist_out = np.linalg.norm(off * self.resolution, axis=1)
+        gx_raw = (x - self.origin[0]) / self.resolution - 0.5
+        gy_raw = (y - self.origin[1]) / self.resolution - 0.5
+        gx = np.minimum(np.maximum(gx_raw, 0.0), nx - 1 - 1e-9)
+        gy = np.minimum(np.maximum(gy_raw, 0.0), ny - 1 - 1e-9)
+        i, j = gx.astype(np.intp), gy.astype(np.intp)  # floor: g >= 0
+        fx, fy = gx - i, gy - j
+        ax, ay = 1 - fx, 1 - fy
+        row0, row1 = i * ny, np.minimum(i + 1, nx - 1) * ny
+        j1 = np.minimum(j + 1, ny - 1)
+        d = self._flat
+        v = d[row0 + j] * ax * ay + d[row1 + j] * fx * ay + d[row0 + j1] * ax * fy
+        v = v + d[row1 + j1] * fx * fy
+        ox, oy = (gx - gx_raw) * self.resolution, (gy - gy_raw) * self.resolution
+        if ox.any() or oy.any():
+            dist_out = np.sqrt(ox * ox + oy * oy)
             v = np.where(dist_out > 1e-12, v - dist_out, v)
         return v
+
+    @cached_property
+    def _flat(self) -> np.ndarray:
+        """:attr:`dist` as one contiguous row-major vector (nx · ny,), m (built once)."""
+        return np.ascontiguousarray(self.dist).ravel()
 
     def query_with_gradient(self, xy):
         """Bilinear distance (M,) and its gradient (M, 2) at ``xy`` (M, 2), m.
@@ -167,9 +181,13 @@ def footprint_points(circles, pose) -> np.ndarray:
 
 def footprint_clearance(costmap: BaseCostmap, circles, poses) -> np.ndarray:
     """Smallest (distance - circle radius) (P,) over the footprint, for poses (P, 3)."""
-    poses = np.atleast_2d(poses)
-    pts = footprint_points(circles, poses).reshape(-1, 2)
-    d = costmap.query(pts).reshape(len(poses), len(circles)) - circles[:, 2]
+    poses = np.atleast_2d(np.asarray(poses, float))
+    th = poses[:, 2, None]
+    c, s = np.cos(th), np.sin(th)
+    lx, ly = circles[:, 0], circles[:, 1]
+    px = poses[:, 0, None] + c * lx - s * ly  # (P, C): the arithmetic of footprint_points
+    py = poses[:, 1, None] + s * lx + c * ly
+    d = costmap.query_xy(px.ravel(), py.ravel()).reshape(px.shape) - circles[:, 2]
     return d.min(axis=1)
 
 

@@ -136,8 +136,14 @@ class HeadingField:
         th = poses[:, 2]
         cx = poses[:, 0] + FOOTPRINT_CENTRE_X * np.cos(th)
         cy = poses[:, 1] + FOOTPRINT_CENTRE_X * np.sin(th)
-        cm = self.costmap
-        ij = np.floor((np.stack([cx, cy], axis=1) - cm.origin) / self.res).astype(int)
-        ij = np.clip(ij, 0, np.array(self.free.shape[1:]) - 1)
-        k = np.round(th / (2 * np.pi / self.n)).astype(int) % self.n
-        return k, ij[:, 0], ij[:, 1]
+        return self.state_of(cx, cy, th)
+
+    def state_of(self, cx, cy, th):
+        """:meth:`state` of the poses whose footprint centres are (``cx``, ``cy``) (K,), m,
+        at headings ``th`` (K,), rad."""
+        ox, oy = self.costmap.origin
+        _, nx, ny = self.free.shape
+        i = np.minimum(np.maximum(np.floor((cx - ox) / self.res).astype(np.intp), 0), nx - 1)
+        j = np.minimum(np.maximum(np.floor((cy - oy) / self.res).astype(np.intp), 0), ny - 1)
+        k = np.round(th / (2 * np.pi / self.n)).astype(np.intp) % self.n
+        return k, i, j

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import heapq
 import logging
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -46,6 +47,9 @@ BATCH = 4
 #: heap pops of a first search with the 2-D geodesic alone, before the heading-aware
 #: field is built for a context (most repairs end within them)
 LAZY_FIELD = 64
+#: closed-set keys pack the lattice cell (x, y) with this offset and bit width (cells of
+#: ``xy_resolution`` within ±2^19 of the origin: ±52 km at 0.1 m)
+KEY_OFFSET, KEY_BITS = 1 << 19, 21
 #: distance to the goal within which the best node of each batch tries the analytic
 #: rotate-drive-rotate connection, m (a corridor is entered at one heading only)
 SHOT_RADIUS = 2.0
@@ -180,6 +184,13 @@ def _rotate_drive_rotate(a, b, sample):
     return np.concatenate(out)
 
 
+def _farther(pose, goal, radius: float) -> bool:
+    """True when ``pose`` (3,) is plainly (by more than 1 %) farther than ``radius`` (m)
+    from ``goal`` (3,) in the plane: a plain-Python test that spares the exact one."""
+    dx, dy = float(goal[0] - pose[0]), float(goal[1] - pose[1])
+    return dx * dx + dy * dy > (1.01 * radius) ** 2
+
+
 class LatticeSearch:
     """Hybrid-A* search for one (start, goal) pair on a planning context."""
 
@@ -189,6 +200,8 @@ class LatticeSearch:
         self.hard = self.clearance * opts.tight_fraction
         self.circles = ctx.robot.footprint_circles
         dth = 2 * np.pi / opts.n_headings
+        #: the heading bin, rad
+        self.dth = dth
         s, n = opts.step, max(2, int(np.ceil(opts.step / opts.sample)))
         nt = max(2, int(np.ceil(dth * 0.3 / opts.sample)))
         #: (length, dtheta, samples, cost)
@@ -248,13 +261,22 @@ class LatticeSearch:
         depth = np.clip((self.clearance - clr) / self.clearance, 0.0, 1.0)
         return 1.0 + self.opts.tight_cost * depth
 
-    def _keys(self, poses, fam: int = 0) -> list:
-        """Closed-set keys (cell x, cell y, heading bin, ``fam``) of poses (K, 3)."""
+    def _keys(self, poses, fams) -> list:
+        """Closed-set keys (ints) of poses (K, 3) in families ``fams`` (K,) of int: the
+        lattice cell x, cell y, heading bin and family packed into one integer."""
         o = self.opts
-        ij = np.floor(poses[:, :2] / o.xy_resolution).astype(int)
-        k = np.round(poses[:, 2] / (2 * np.pi / o.n_headings)).astype(int) % o.n_headings
-        f = [fam] * len(poses)
-        return list(zip(ij[:, 0].tolist(), ij[:, 1].tolist(), k.tolist(), f, strict=True))
+        ij = np.floor(poses[:, :2] / o.xy_resolution).astype(np.int64) + KEY_OFFSET
+        k = np.round(poses[:, 2] / self.dth).astype(np.int64) % o.n_headings
+        code = ((ij[:, 0] << KEY_BITS) + ij[:, 1]) * o.n_headings + k
+        return (code * 2 + fams).tolist()
+
+    def _key(self, pose, fam: int) -> int:
+        """The key of :meth:`_keys` for one pose (3,), in plain Python (the same integers)."""
+        o = self.opts
+        i = math.floor(pose[0] / o.xy_resolution) + KEY_OFFSET
+        j = math.floor(pose[1] / o.xy_resolution) + KEY_OFFSET
+        k = round(float(pose[2] / self.dth)) % o.n_headings
+        return (((i << KEY_BITS) + j) * o.n_headings + k) * 2 + fam
 
     def _heuristic(self, goal, geo, headings: bool = True):
         """h(poses (K, 3)) -> (K,): estimated cost from the poses to ``goal``, m.
@@ -268,19 +290,21 @@ class LatticeSearch:
         ``headings`` False, or a map too large for the field: the geodesic alone.
         """
         cm = self.ctx.costmap
-        hi = np.array(cm.shape) - 1
         field = self._field() if headings else None
         h3 = None if field is None else field.to_goal(goal)
+        ox, oy = cm.origin
+        hx, hy = cm.shape[0] - 1, cm.shape[1] - 1
 
         def h(poses):
-            cx = poses[:, 0] + FOOTPRINT_CENTRE_X * np.cos(poses[:, 2])
-            cy = poses[:, 1] + FOOTPRINT_CENTRE_X * np.sin(poses[:, 2])
-            ij = np.floor((np.stack([cx, cy], axis=1) - cm.origin) / cm.resolution).astype(int)
-            ij = np.clip(ij, 0, hi)
-            g2 = geo[ij[:, 0], ij[:, 1]]
+            th = poses[:, 2]
+            cx = poses[:, 0] + FOOTPRINT_CENTRE_X * np.cos(th)
+            cy = poses[:, 1] + FOOTPRINT_CENTRE_X * np.sin(th)
+            i = np.minimum(np.maximum(np.floor((cx - ox) / cm.resolution).astype(np.intp), 0), hx)
+            j = np.minimum(np.maximum(np.floor((cy - oy) / cm.resolution).astype(np.intp), 0), hy)
+            g2 = geo[i, j]
             if h3 is None:
                 return g2
-            v = h3[field.state(poses)]
+            v = h3[field.state_of(cx, cy, th)]
             return np.where(np.isfinite(v), np.maximum(v, g2), g2 + NO_WAY_PENALTY)
 
         return h
@@ -362,7 +386,7 @@ class LatticeSearch:
                 _, g, k = heapq.heappop(heap)
                 it += 1
                 pose, fam = nodes[k][0], nodes[k][3]
-                key = self._keys(pose[None], fam)[0]
+                key = self._key(pose, fam)
                 if key in closed:
                     continue
                 closed.add(key)
@@ -388,29 +412,32 @@ class LatticeSearch:
         fams = [nodes[k][3] for k in ks]
         ends = self._ends(poses)  # (B, n_prims, 3)
         n_p = ends.shape[1]
-        keys = self._keys(ends.reshape(-1, 3))
-        keep = np.array([key[:3] + (fams[i // n_p],) not in closed for i, key in enumerate(keys)])
-        b, p = np.divmod(np.flatnonzero(keep), n_p)
+        keys = self._keys(ends.reshape(-1, 3), np.repeat(fams, n_p))
+        keep = [i for i, key in enumerate(keys) if key not in closed]
+        b, p = np.divmod(np.array(keep, dtype=np.intp), n_p)
         if b.size == 0:
             return
-        segs, clr = self._segments(poses, b, p)
+        world, first, clr = self._segments(poses, b, p)
         ok = np.flatnonzero(clr >= self.hard)
         if ok.size == 0:
             return
-        hs = h(np.array([segs[i][-1] for i in ok])).tolist()
+        start, stop = first[ok].tolist(), first[ok + 1].tolist()
+        hs = h(world[first[ok + 1] - 1]).tolist()
         cost = self.costs[p[ok]] * self.tight_factor(clr[ok])
-        for i, hv, ci in zip(ok.tolist(), hs, cost.tolist(), strict=True):
-            bi, seg = int(b[i]), segs[i]
-            g2 = batch[bi][1] + ci
-            nodes.append((seg[-1], ks[bi], seg, fams[bi]))
+        for i, a, z, hv, ci in zip(b[ok].tolist(), start, stop, hs, cost.tolist(), strict=True):
+            seg = world[a:z]
+            g2 = batch[i][1] + ci
+            nodes.append((seg[-1], ks[i], seg, fams[i]))
             heapq.heappush(heap, (g2 + hv, g2, len(nodes) - 1))
 
     def _segments(self, poses, b, p):
-        """Poses of primitive ``p[i]`` from ``poses[b[i]]`` (list of (k, 3)) and the smallest
-        footprint clearance along each (K,), m."""
+        """The poses of primitive ``p[i]`` from ``poses[b[i]]``, one after another (M, 3),
+        where each primitive's start (K + 1,: ``world[first[i]:first[i + 1]]``), and the
+        smallest footprint clearance along each (K,), m."""
         counts = self.counts[p]
-        offsets = np.r_[0, np.cumsum(counts)[:-1]]
-        idx = np.repeat(self.first[p] - offsets, counts) + np.arange(counts.sum())
+        first = np.zeros(len(p) + 1, dtype=np.intp)
+        np.cumsum(counts, out=first[1:])
+        idx = np.repeat(self.first[p] - first[:-1], counts) + np.arange(first[-1])
         loc = self.flat[idx]
         base = poses[np.repeat(b, counts)]
         c, s = np.cos(base[:, 2]), np.sin(base[:, 2])
@@ -423,7 +450,7 @@ class LatticeSearch:
             axis=1,
         )
         clr = footprint_clearance(self.ctx.costmap, self.circles, world)
-        return np.split(world, offsets[1:]), np.minimum.reduceat(clr, offsets)
+        return world, first, np.minimum.reduceat(clr, first[:-1])
 
     def _ends(self, poses):
         """End poses (B, n_prims, 3) of the primitives from ``poses`` (B, 3)."""
@@ -442,6 +469,8 @@ class LatticeSearch:
         """True within :data:`SHOT_RADIUS` of the goal, facing it or away from it within one
         heading bin (the best node of each batch then tries the rotate–drive–rotate
         connection: a passage entered at one heading only, the goal down a corridor)."""
+        if _farther(pose, goal, SHOT_RADIUS):
+            return False
         d = goal[:2] - pose[:2]
         if float(np.hypot(*d)) >= SHOT_RADIUS:
             return False
@@ -449,6 +478,8 @@ class LatticeSearch:
         return min(abs(off), np.pi - abs(off)) < 2 * np.pi / self.opts.n_headings
 
     def _near_goal(self, pose, goal) -> bool:
+        if _farther(pose, goal, self.opts.goal_radius):
+            return False
         d = np.hypot(*(goal[:2] - pose[:2]))
         return d < self.opts.goal_radius and abs(np.angle(np.exp(1j * (goal[2] - pose[2])))) < (
             self.opts.goal_heading + 2.0 * d
