@@ -74,9 +74,9 @@ class SeedOptions:
     max_expansions : int
         Search budget, heap pops (a whole-route search; a repair gets
         :data:`REPAIR_EXPANSIONS`): a count, never a time, so that the same search
-        gives the same route on any machine. At about 0.2 ms a pop the search gives up
-        within about 0.5 s; the routes found in the dynamic benchmark's replans took at
-        most about 1000.
+        gives the same route on any machine. At 0.2-0.3 ms of CPU a pop on the
+        project's 2-core machine the search gives up within about 0.5-0.75 s; the routes
+        found in the dynamic benchmark's replans took at most about 1000.
     goal_radius, goal_heading : float
         Distance (m) and heading difference (rad) from which the analytic
         connection to the goal is tried.

@@ -33,8 +33,8 @@ BLOCKED_DEPTH = 0.025
 #: path length (m) kept clear of the blocked stretch on each side of the detour
 MARGIN = 0.6
 #: lattice expansions of a repair's whole-stretch search (a count, not a time, so that the
-#: same replan gives the same seed on any machine; about the 0.5 s the repair had before at
-#: ~0.2 ms a pop; a failed repair falls back to a new seed)
+#: same replan gives the same seed on any machine; about the 0.5 s the repair had before, at
+#: 0.2-0.3 ms of CPU a pop; a failed repair falls back to a new seed)
 REPAIR_SEARCH_EXPANSIONS = 2500
 #: lattice pops of all of a repair's searches together (its local repairs, the whole-stretch
 #: search and its finer-heading retry): a failed repair falls back to new goal candidates,
