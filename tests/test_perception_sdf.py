@@ -142,3 +142,19 @@ def test_inside_distances_equal_the_full_transform_shells_and_solids(radius, she
     assert np.array_equal(got, ref)
     depth = ndimage.distance_transform_edt(mask).max()
     assert depth > {6.0: 1.0, 7.0: 3.0, 14.0: 11.0}[radius]  # each path is taken
+
+
+def test_a_field_updated_in_place_is_queried_current():
+    """A run updates the SDF's samples in place (perception.incremental): the queries read
+    the samples as they are now, not a copy taken earlier."""
+    rng = np.random.default_rng(11)
+    values = rng.normal(size=(12, 10, 8))
+    sdf = SignedDistanceField(values, np.zeros(3), 0.1)
+    pts = rng.uniform(0.05, 0.65, (200, 3))
+    before = sdf.query(pts)
+    sdf.values[3:9, 2:7, 1:6] += 0.5
+    v, g = sdf.query_with_gradient(pts)
+    fresh = SignedDistanceField(sdf.values.copy(), np.zeros(3), 0.1)
+    v2, g2 = fresh.query_with_gradient(pts)
+    assert np.array_equal(v, v2) and np.array_equal(g, g2)
+    assert np.abs(v - before).max() > 0.1  # the update reached the queried cells

@@ -178,27 +178,39 @@ class SignedDistanceField:
         along axes where the point lies outside the sample span and is clamped).
         """
         i0, t, inside = self._cell(points)
-        v = self.values
-        ix, iy, iz = i0.T
+        c000, c100, c010, c110, c001, c101, c011, c111 = self._corners(i0)
         tx, ty, tz = t.T
-
-        def c(a, b, d):
-            return v[ix + a, iy + b, iz + d]
-
-        c00 = c(0, 0, 0) * (1 - tx) + c(1, 0, 0) * tx
-        c10 = c(0, 1, 0) * (1 - tx) + c(1, 1, 0) * tx
-        c01 = c(0, 0, 1) * (1 - tx) + c(1, 0, 1) * tx
-        c11 = c(0, 1, 1) * (1 - tx) + c(1, 1, 1) * tx
-        c0 = c00 * (1 - ty) + c10 * ty
-        c1 = c01 * (1 - ty) + c11 * ty
-        val = c0 * (1 - tz) + c1 * tz
-        dx0 = (c(1, 0, 0) - c(0, 0, 0)) * (1 - ty) + (c(1, 1, 0) - c(0, 1, 0)) * ty
-        dx1 = (c(1, 0, 1) - c(0, 0, 1)) * (1 - ty) + (c(1, 1, 1) - c(0, 1, 1)) * ty
-        gx = dx0 * (1 - tz) + dx1 * tz
-        gy = (c10 - c00) * (1 - tz) + (c11 - c01) * tz
+        ux, uy, uz = 1 - tx, 1 - ty, 1 - tz
+        c00 = c000 * ux + c100 * tx
+        c10 = c010 * ux + c110 * tx
+        c01 = c001 * ux + c101 * tx
+        c11 = c011 * ux + c111 * tx
+        c0 = c00 * uy + c10 * ty
+        c1 = c01 * uy + c11 * ty
+        val = c0 * uz + c1 * tz
+        dx0 = (c100 - c000) * uy + (c110 - c010) * ty
+        dx1 = (c101 - c001) * uy + (c111 - c011) * ty
+        gx = dx0 * uz + dx1 * tz
+        gy = (c10 - c00) * uz + (c11 - c01) * tz
         gz = c1 - c0
         grad = np.stack([gx, gy, gz], axis=1) / self.resolution
         return val, np.where(inside, grad, 0.0)
+
+    def _corners(self, i0) -> tuple:
+        """The eight samples (N,) each of the cells whose lower corners are ``i0`` (N, 3),
+        in the order (0,0,0), (1,0,0), (0,1,0), (1,1,0), (0,0,1), (1,0,1), (0,1,1), (1,1,1);
+        read from the flat samples (a view: a field updated in place stays current)."""
+        v = self.values
+        ix, iy, iz = i0.T
+        if not v.flags.c_contiguous:
+            return tuple(v[ix + a, iy + b, iz + d] for d in (0, 1) for b in (0, 1) for a in (0, 1))
+        _, ny, nz = v.shape
+        flat = v.ravel()
+        base = (ix * ny + iy) * nz + iz
+        sx, sy = ny * nz, nz
+        return tuple(
+            flat[base + (a * sx + b * sy + d)] for d in (0, 1) for b in (0, 1) for a in (0, 1)
+        )
 
     def query(self, points) -> np.ndarray:
         """Trilinear value (N,) m at points (N, 3) m."""
