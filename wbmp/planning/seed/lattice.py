@@ -31,6 +31,7 @@ from wbmp.perception.costmap import footprint_clearance
 from wbmp.planning.core.budget import CountBudget
 from wbmp.planning.core.context import FOOTPRINT_CENTRE_X, PlanningContext
 from wbmp.planning.seed.heading_field import COARSEN, MAX_STATES, HeadingField
+from wbmp.planning.seed.primitives import arc_poses, plainly_farther, rotate_drive_rotate
 
 log = logging.getLogger("wbmp")
 
@@ -145,52 +146,6 @@ class SeedOptions:
             )
 
 
-def _arc(pose, length, dtheta, n):
-    """Poses (n, 3) along an arc from ``pose`` of signed ``length`` and heading change."""
-    t = np.linspace(0, 1, n + 1)[1:]
-    x, y, th = pose
-    ths = th + dtheta * t
-    if abs(dtheta) < 1e-9:
-        xs, ys = x + length * t * np.cos(th), y + length * t * np.sin(th)
-    else:
-        r = length / dtheta
-        xs = x + r * (np.sin(ths) - np.sin(th))
-        ys = y - r * (np.cos(ths) - np.cos(th))
-    return np.stack([xs, ys, ths], axis=1)
-
-
-def _rotate_drive_rotate(a, b, sample):
-    """Poses from ``a`` to ``b``: turn to face b, drive straight, turn to b's heading."""
-    d = b[:2] - a[:2]
-    dist = float(np.hypot(*d))
-    out = []
-    th = a[2]
-    if dist > 1e-6:
-        head = np.arctan2(d[1], d[0])
-        dth = np.angle(np.exp(1j * (head - th)))
-        # drive backwards when that needs less turning
-        if abs(dth) > np.pi / 2:
-            dth = np.angle(np.exp(1j * (head + np.pi - th)))
-            dist = -dist
-        n = max(1, int(np.ceil(abs(dth) * 0.3 / sample)))
-        out.append(_arc(a, 0.0, dth, n))
-        th = th + dth
-        n = max(1, int(np.ceil(abs(dist) / sample)))
-        out.append(_arc(np.r_[a[:2], th], dist, 0.0, n))
-    last = np.r_[b[:2], th]
-    dth = np.angle(np.exp(1j * (b[2] - th)))
-    n = max(1, int(np.ceil(abs(dth) * 0.3 / sample)))
-    out.append(_arc(last, 0.0, dth, n))
-    return np.concatenate(out)
-
-
-def _farther(pose, goal, radius: float) -> bool:
-    """True when ``pose`` (3,) is plainly (by more than 1 %) farther than ``radius`` (m)
-    from ``goal`` (3,) in the plane: a plain-Python test that spares the exact one."""
-    dx, dy = float(goal[0] - pose[0]), float(goal[1] - pose[1])
-    return dx * dx + dy * dy > (1.01 * radius) ** 2
-
-
 class LatticeSearch:
     """Hybrid-A* search for one (start, goal) pair on a planning context."""
 
@@ -219,7 +174,7 @@ class LatticeSearch:
         # every primitive as m poses relative to its start pose (padded by repeating the end)
         local = []
         for length, d, k, _ in prims:
-            seg = _arc(np.zeros(3), length, d, k)
+            seg = arc_poses(np.zeros(3), length, d, k)
             local.append(np.vstack([seg, np.repeat(seg[-1:], m - k, axis=0)]))
         self.local = np.stack(local)  # (n_prims, m, 3)
         self.costs = np.array([p[3] for p in prims])
@@ -348,7 +303,7 @@ class LatticeSearch:
         geo = self.ctx.geodesic_from(self.ctx.footprint_centre(goal))
         if not np.isfinite(self._heuristic(goal, geo, headings=False)(start[None])[0]):
             return None
-        direct = _rotate_drive_rotate(start, goal, self.opts.sample)
+        direct = rotate_drive_rotate(start, goal, self.opts.sample)
         if np.hypot(*(goal[:2] - start[:2])) < 1.5 and self.free(direct):
             return np.vstack([start, direct])
         lazy = 0
@@ -392,7 +347,7 @@ class LatticeSearch:
                 closed.add(key)
                 near = self._near_goal(pose, goal)
                 if near or (not batch and self._in_shot(pose, goal)):
-                    tail = _rotate_drive_rotate(pose, goal, self.opts.sample)
+                    tail = rotate_drive_rotate(pose, goal, self.opts.sample)
                     if self.free(tail, tight=near):
                         self.pops = it
                         return self._path(nodes, k, tail)
@@ -469,7 +424,7 @@ class LatticeSearch:
         """True within :data:`SHOT_RADIUS` of the goal, facing it or away from it within one
         heading bin (the best node of each batch then tries the rotate–drive–rotate
         connection: a passage entered at one heading only, the goal down a corridor)."""
-        if _farther(pose, goal, SHOT_RADIUS):
+        if plainly_farther(pose, goal, SHOT_RADIUS):
             return False
         d = goal[:2] - pose[:2]
         if float(np.hypot(*d)) >= SHOT_RADIUS:
@@ -478,7 +433,7 @@ class LatticeSearch:
         return min(abs(off), np.pi - abs(off)) < 2 * np.pi / self.opts.n_headings
 
     def _near_goal(self, pose, goal) -> bool:
-        if _farther(pose, goal, self.opts.goal_radius):
+        if plainly_farther(pose, goal, self.opts.goal_radius):
             return False
         d = np.hypot(*(goal[:2] - pose[:2]))
         return d < self.opts.goal_radius and abs(np.angle(np.exp(1j * (goal[2] - pose[2])))) < (
@@ -501,7 +456,7 @@ class LatticeSearch:
         roots = [(start[None], 0.0)]
         if abs(turn) > 1e-3:
             n = max(1, int(np.ceil(abs(turn) * 0.3 / o.sample)))
-            lead = np.vstack([start[None], _arc(start, 0.0, turn, n)])
+            lead = np.vstack([start[None], arc_poses(start, 0.0, turn, n)])
             if self.free(lead[1:]):
                 near = np.hypot(*(goal[:2] - start[:2])) < SHORT_SEARCH
                 roots = [(start[None], 0.0 if near else UNSNAPPED_COST)]
