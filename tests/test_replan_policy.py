@@ -132,7 +132,7 @@ def test_prefix_knots_of_lattice_arcs_time_without_sideways_slip(robot):
     forward arcs, a straight; the pattern of dyn_1_014's replan): its knots lie on the
     route, arcs are cut every PREFIX_ARC_SPACING, and the timed path keeps the slip bound."""
     from wbmp.planning.attempts import MAX_LATERAL_SLIP
-    from wbmp.planning.seed.lattice import _arc
+    from wbmp.planning.seed.primitives import arc_poses
     from wbmp.planning.seed.plan import PREFIX_ARC_SPACING, _prefix_knots
     from wbmp.planning.timing.robust import time_parameterise_robust
 
@@ -141,7 +141,7 @@ def test_prefix_knots_of_lattice_arcs_time_without_sideways_slip(robot):
     moves = ((0, 0.164, 10), (-0.25, -np.pi / 8, 25), (0, -1.178, 20))
     moves += ((0.25, -np.pi / 8, 25), (0.25, -np.pi / 8, 25), (1.0, 0.0, 100))
     for length, dth, n in moves:
-        parts.append(_arc(parts[-1][-1], length, dth, n))
+        parts.append(arc_poses(parts[-1][-1], length, dth, n))
     route = np.vstack(parts)
     Q = _prefix_knots(route, np.r_[pose, robot.home(np.zeros(3))[3:]])
     step = np.diff(Q[:, :3], axis=0)
