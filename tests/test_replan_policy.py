@@ -132,8 +132,8 @@ def test_prefix_knots_of_lattice_arcs_time_without_sideways_slip(robot):
     forward arcs, a straight; the pattern of dyn_1_014's replan): its knots lie on the
     route, arcs are cut every PREFIX_ARC_SPACING, and the timed path keeps the slip bound."""
     from wbmp.planning.attempts import MAX_LATERAL_SLIP
-    from wbmp.planning.seed.primitives import arc_poses
     from wbmp.planning.seed.plan import PREFIX_ARC_SPACING, _prefix_knots
+    from wbmp.planning.seed.primitives import arc_poses
     from wbmp.planning.timing.robust import time_parameterise_robust
 
     pose = np.array([5.295, 1.901, -2.52])
