@@ -167,3 +167,44 @@ def test_a_plan_reports_the_counts_it_spent():
         b.metrics.extra["lattice_expansions"],
         b.metrics.extra["ipopt_iterations"],
     )
+
+
+def test_a_failed_warm_seed_leaves_the_request_the_rest_of_its_iterations(robot):
+    """A warm seed that cannot become a motion (the start held still, the target over 3 m
+    away: three trust-region rounds cannot reach it) spends at most its share of the replan's
+    IPOPT iterations, booked in the request's budget, where the same optimisation with the
+    whole budget spends more."""
+    import dataclasses
+
+    from wbmp.planning.attempts import StageClock
+    from wbmp.planning.optimise.trajopt import ROUND_ITER_STEP
+    from wbmp.planning.pipeline import IPOPT_UNIT, make_attempt, optimise, warm_seed
+    from wbmp.planning.planner import PlannerOptions
+    from wbmp.planning.replan import WARM_ROUNDS, WARM_SEED_ITERATIONS, WarmStart
+
+    problem = load_problem(ROOT / "problems" / "bench" / "bench_s1_000.yaml")
+    index = WorldIndex(build_world(problem, robot))
+    att = make_attempt(problem, robot, index, PlannerOptions(), StageClock())
+    target = np.asarray(att.goal.position)
+    cm = att.ctx.costmap
+    xs, ys = cm.cell_centres()
+    X, Y = np.meshgrid(xs, ys, indexing="ij")
+    far = (np.hypot(X - target[0], Y - target[1]) > 3.0) & (cm.dist > 0.8)
+    assert far.any(), "the room has open floor 3 m from the target"
+    i, j = np.unravel_index(np.argmax(np.where(far, cm.dist, -1.0)), cm.shape)
+    q0 = att.q_start.copy()
+    q0[:2] = X[i, j], Y[i, j]
+    att = dataclasses.replace(att, q_start=q0)
+    still = np.repeat(q0[None], 20, axis=0)
+    trajopt = dataclasses.replace(att.options.trajopt, max_rounds=WARM_ROUNDS)
+    whole = dataclasses.replace(
+        att,
+        options=dataclasses.replace(att.options, trajopt=trajopt),
+        iterations=CountBudget(200, IPOPT_UNIT),
+    )
+    assert not getattr(optimise(whole, still), "success", False)
+    assert whole.iterations.spent > WARM_SEED_ITERATIONS
+    mine = dataclasses.replace(att, iterations=CountBudget(200, IPOPT_UNIT))
+    out = warm_seed(mine, WarmStart(goal=still[-1], seed=lambda ctx, budget: still))
+    assert not getattr(out, "success", False)
+    assert 0 < mine.iterations.spent < WARM_SEED_ITERATIONS + ROUND_ITER_STEP

@@ -44,6 +44,7 @@ from wbmp.planning.replan import (
     REPLAN_MAX_ITER,
     REPLAN_STALL_RATIO,
     WARM_ROUNDS,
+    WARM_SEED_ITERATIONS,
     WarmStart,
 )
 from wbmp.planning.replan import old_goal as warm_old_goal
@@ -352,15 +353,22 @@ def observe_and_optimise(att: Attempt, q_goal, prefix, seed, N, seed_opts, end_c
 
 
 def warm_seed(att: Attempt, warm: WarmStart):
-    """The optimiser from ``warm.seed`` (:data:`WARM_ROUNDS` rounds): a Solution, or None
+    """The optimiser from ``warm.seed`` (:data:`WARM_ROUNDS` rounds, at most
+    :data:`WARM_SEED_ITERATIONS` of the request's IPOPT iterations): a Solution, or None
     when there is no seed, or the failure (an Outcome or failed Solution)."""
     with att.clock.stage("seed", "the old motion repaired around the change"):
         seed = warm.seed(att.ctx, att.budget)
     if seed is None:
         return None
+    left = att.iterations.left
+    cap = WARM_SEED_ITERATIONS if left is None else min(left, WARM_SEED_ITERATIONS)
+    share = CountBudget(cap, f"{IPOPT_UNIT} (the warm seed's share)")
     trajopt = dataclasses.replace(att.options.trajopt, max_rounds=WARM_ROUNDS)
-    att = dataclasses.replace(att, options=dataclasses.replace(att.options, trajopt=trajopt))
-    return optimise(att, seed, None, end_clearance=warm.end_clearance)
+    options = dataclasses.replace(att.options, trajopt=trajopt)
+    mine = dataclasses.replace(att, options=options, iterations=share)
+    out = optimise(mine, seed, None, end_clearance=warm.end_clearance)
+    att.iterations.spend(share.spent)
+    return out
 
 
 def optimise(att: Attempt, seed, prefix=None, end_clearance=None):
