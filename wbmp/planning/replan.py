@@ -31,7 +31,7 @@ WARM_ROUNDS = 3
 #: included, so that a repair that fails leaves the new goals and the old goal's lattice
 #: seed their share. Tuned on ``wbmp bench --dynamic problems/bench_dynamic`` and the dev
 #: Kinect rooms (seed 1) with ``--look``: the warm seeds that gave a motion took 13-37
-#: (18 replans); the ones that failed took 101-185 and left the new goal none
+#: (18 replans); the ones that failed took 101-202 and left the new goal none
 #: (dyn_1_011, dyn_1_017, kinect_free_s1_009)
 WARM_SEED_ITERATIONS = 80
 #: a replan's optimiser gives up on a stalled linearisation (``TrajoptOptions.stall_ratio``)
