@@ -172,21 +172,21 @@ def footprint_points(circles, pose) -> np.ndarray:
 
     ``pose`` (3,) gives (C, 2); poses (P, 3) give (P, C, 2).
     """
+    return np.stack(_footprint_xy(circles, pose), axis=-1)
+
+
+def _footprint_xy(circles, pose) -> tuple[np.ndarray, np.ndarray]:
+    """World x and y (..., C) of the footprint circle centres at base pose(s) (..., 3), m."""
     pose = np.asarray(pose, float)
     x, y, th = pose[..., 0, None], pose[..., 1, None], pose[..., 2, None]
     c, s = np.cos(th), np.sin(th)
     lx, ly = circles[:, 0], circles[:, 1]
-    return np.stack([x + c * lx - s * ly, y + s * lx + c * ly], axis=-1)
+    return x + c * lx - s * ly, y + s * lx + c * ly
 
 
 def footprint_clearance(costmap: BaseCostmap, circles, poses) -> np.ndarray:
     """Smallest (distance - circle radius) (P,) over the footprint, for poses (P, 3)."""
-    poses = np.atleast_2d(np.asarray(poses, float))
-    th = poses[:, 2, None]
-    c, s = np.cos(th), np.sin(th)
-    lx, ly = circles[:, 0], circles[:, 1]
-    px = poses[:, 0, None] + c * lx - s * ly  # (P, C): the arithmetic of footprint_points
-    py = poses[:, 1, None] + s * lx + c * ly
+    px, py = _footprint_xy(circles, np.atleast_2d(poses))  # (P, C) each
     d = costmap.query_xy(px.ravel(), py.ravel()).reshape(px.shape) - circles[:, 2]
     return d.min(axis=1)
 

@@ -16,6 +16,7 @@ and plain data and returns plain data (arrays, a :class:`~wbmp.solution.Solution
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import logging
 import math
@@ -360,15 +361,12 @@ def warm_seed(att: Attempt, warm: WarmStart):
         seed = warm.seed(att.ctx, att.budget)
     if seed is None:
         return None
-    left = att.iterations.left
-    cap = WARM_SEED_ITERATIONS if left is None else min(left, WARM_SEED_ITERATIONS)
-    share = CountBudget(cap, f"{IPOPT_UNIT} (the warm seed's share)")
     trajopt = dataclasses.replace(att.options.trajopt, max_rounds=WARM_ROUNDS)
     options = dataclasses.replace(att.options, trajopt=trajopt)
-    mine = dataclasses.replace(att, options=options, iterations=share)
-    out = optimise(mine, seed, None, end_clearance=warm.end_clearance)
-    att.iterations.spend(share.spent)
-    return out
+    unit = f"{IPOPT_UNIT} (the warm seed's share)"
+    with att.iterations.portion(WARM_SEED_ITERATIONS, unit) as share:
+        mine = dataclasses.replace(att, options=options, iterations=share)
+        return optimise(mine, seed, None, end_clearance=warm.end_clearance)
 
 
 def optimise(att: Attempt, seed, prefix=None, end_clearance=None):
@@ -406,20 +404,21 @@ def optimise(att: Attempt, seed, prefix=None, end_clearance=None):
 def _solve(att: Attempt, seed, end_clearance, reserve: float = 0.0, why: str = ""):
     """The optimiser's result from ``seed`` (N, 9), leaving ``reserve`` (a fraction) of
     the request's IPOPT iterations unspent; ``why`` names the try in the progress."""
-    clock, budget = att.clock, att.iterations
-    if reserve > 0.0 and budget.left is not None:
-        budget = CountBudget(int(budget.left * (1.0 - reserve)), IPOPT_UNIT)
+    clock, left = att.clock, att.iterations.left
+    part = (
+        att.iterations.portion(int(left * (1.0 - reserve)))
+        if reserve > 0.0 and left is not None
+        else contextlib.nullcontext(att.iterations)
+    )
     ensure_nlp(att.robot, len(seed), att.options.trajopt.compiled, clock)
-    with clock.stage("optimise", " ".join(["trajectory optimisation (IPOPT)", why]).strip()):
+    title = " ".join(["trajectory optimisation (IPOPT)", why]).strip()
+    with clock.stage("optimise", title), part as budget:
         opt = TrajectoryOptimiser(
             att.ctx, len(seed), att.options.trajopt, start_velocity=att.qd_start, limits=att.limits
         )
-        res = opt.solve(
+        return opt.solve(
             seed, att.goal, progress=clock.progress, end_clearance=end_clearance, budget=budget
         )
-    if budget is not att.iterations:
-        att.iterations.spend(budget.spent)
-    return res
 
 
 def refine(att: Attempt, Q, sol: Solution, end_clearance=None) -> Solution:

@@ -14,6 +14,8 @@ budget. A count, never a time: the same request gives the same result on any mac
 
 from __future__ import annotations
 
+import contextlib
+
 
 class CountBudget:
     """A count of work (``unit``) left for one planning request.
@@ -61,3 +63,15 @@ class CountBudget:
     def reason(self) -> str:
         """`` within the request's N <unit>`` once exhausted, else ``""`` (for messages)."""
         return f" within the request's {self.total} {self.unit}" if self.exhausted else ""
+
+    @contextlib.contextmanager
+    def portion(self, cap: int, unit: str | None = None):
+        """A budget of at most ``cap`` of what is left here (``cap`` when this one is
+        unbounded), for one part of the request; what the part spends is booked here when
+        the ``with`` block ends. ``unit`` (default: this budget's) names it in messages."""
+        left = self.left
+        part = CountBudget(int(cap) if left is None else min(left, int(cap)), unit or self.unit)
+        try:
+            yield part
+        finally:
+            self.spend(part.spent)
